@@ -1,0 +1,94 @@
+cmake_minimum_required(VERSION 3.18)
+project(legible VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# The wheel build (scikit-build-core sets SKBUILD) compiles only the library and the module.
+if(SKBUILD)
+  set(_legible_dev_default OFF)
+else()
+  set(_legible_dev_default ON)
+endif()
+option(LEGIBLE_BUILD_TESTS "Build the GoogleTest suites" ${_legible_dev_default})
+option(LEGIBLE_BUILD_BENCHMARKS "Build the C++ micro-benchmarks" ${_legible_dev_default})
+option(LEGIBLE_BUILD_PYTHON "Build the pybind11 module legible._core" ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(orocos_kdl REQUIRED)
+find_package(urdfdom REQUIRED)
+find_package(fcl 0.7 REQUIRED)
+find_package(ompl REQUIRED)
+find_package(Threads REQUIRED)
+
+# ---------------------------------------------------------------- core library
+file(GLOB_RECURSE LEGIBLE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/*.cpp)
+add_library(legible STATIC ${LEGIBLE_SOURCES})
+add_library(legible::legible ALIAS legible)
+target_include_directories(legible PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cpp/include
+                                          ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_include_directories(legible SYSTEM PUBLIC ${orocos_kdl_INCLUDE_DIRS} ${OMPL_INCLUDE_DIRS})
+target_link_libraries(legible PUBLIC Eigen3::Eigen fcl urdfdom::urdfdom_model
+                                     ${orocos_kdl_LIBRARIES} ${OMPL_LIBRARIES} Threads::Threads)
+target_compile_options(legible PRIVATE -Wall -Wextra)
+
+# The built-in WAM URDF lives once, in the Python package; C++ gets it embedded as a string.
+set(LEGIBLE_WAM_URDF ${CMAKE_CURRENT_SOURCE_DIR}/python/legible/data/wam7.urdf)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${LEGIBLE_WAM_URDF})
+if(EXISTS ${LEGIBLE_WAM_URDF})
+  file(READ ${LEGIBLE_WAM_URDF} LEGIBLE_WAM_URDF_TEXT)
+else()
+  set(LEGIBLE_WAM_URDF_TEXT "")
+endif()
+configure_file(${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/embedded_wam7_urdf.hpp.in
+               ${CMAKE_CURRENT_BINARY_DIR}/generated/legible/embedded_wam7_urdf.hpp @ONLY)
+
+# ---------------------------------------------------------------- python module
+if(LEGIBLE_BUILD_PYTHON)
+  find_package(Python COMPONENTS Interpreter Development.Module REQUIRED)
+  find_package(pybind11 CONFIG REQUIRED)
+  file(GLOB LEGIBLE_BINDING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bindings/*.cpp)
+  pybind11_add_module(_core ${LEGIBLE_BINDING_SOURCES})
+  target_link_libraries(_core PRIVATE legible)
+  target_compile_options(_core PRIVATE -Wall -Wextra)
+  if(SKBUILD)
+    install(TARGETS _core LIBRARY DESTINATION legible)
+  else()
+    # Developer build: the module lands in <build>/python/legible/, which the package's
+    # __init__ joins to its __path__ (pkgutil.extend_path) when <build>/python is on sys.path.
+    set_target_properties(_core PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/python/legible)
+  endif()
+endif()
+
+# ---------------------------------------------------------------- tests and benchmarks
+if(LEGIBLE_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  file(GLOB LEGIBLE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/tests/test_*.cpp)
+  foreach(src ${LEGIBLE_TEST_SOURCES})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_link_libraries(${name} PRIVATE legible GTest::gtest GTest::gtest_main)
+    target_compile_options(${name} PRIVATE -Wall -Wextra)
+    target_compile_definitions(${name} PRIVATE
+      LEGIBLE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/cpp/tests/data")
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  endforeach()
+endif()
+
+if(LEGIBLE_BUILD_BENCHMARKS)
+  file(GLOB LEGIBLE_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/bench/bench_*.cpp)
+  foreach(src ${LEGIBLE_BENCH_SOURCES})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_link_libraries(${name} PRIVATE legible)
+    target_compile_options(${name} PRIVATE -Wall -Wextra)
+  endforeach()
+endif()

@@ -1,0 +1,59 @@
+# Single entry point. `make demo` and `make test` each install what is missing, build, and run.
+SHELL := /bin/bash
+PYTHON ?= python3
+BUILD_DIR ?= build
+JOBS ?= $(shell nproc)
+APT_PACKAGES := libeigen3-dev libfcl-dev liborocos-kdl-dev liburdfdom-dev liburdfdom-headers-dev \
+	libompl-dev libgtest-dev pybind11-dev libboost-serialization-dev libboost-filesystem-dev \
+	libboost-system-dev ninja-build
+PIP_PACKAGES := numpy scipy matplotlib tqdm pytest pybind11 scikit-build-core
+SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
+export PYTHONPATH := $(CURDIR)/python:$(CURDIR)/$(BUILD_DIR)/python$(if $(PYTHONPATH),:$(PYTHONPATH))
+export MPLBACKEND ?= Agg
+
+.PHONY: all deps build test test-cpp test-python demo bench install clean
+
+all: build
+
+deps: $(BUILD_DIR)/.deps-stamp
+
+$(BUILD_DIR)/.deps-stamp:
+	@missing=$$(for p in $(APT_PACKAGES); do dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q "install ok installed" || echo $$p; done); \
+	if [ -n "$$missing" ]; then \
+	  echo "installing system packages:" $$missing; \
+	  $(SUDO) apt-get update -qq && DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq $$missing; \
+	fi
+	@missing=$$(for p in $(PIP_PACKAGES); do m=$${p//-/_}; $(PYTHON) -c "import $$m" 2>/dev/null || echo $$p; done); \
+	if [ -n "$$missing" ]; then \
+	  echo "installing Python packages:" $$missing; \
+	  $(PYTHON) -m pip install -q $$missing; \
+	fi
+	@mkdir -p $(BUILD_DIR) && touch $@
+
+build: deps
+	@if [ ! -f $(BUILD_DIR)/build.ninja ]; then \
+	  cmake -S . -B $(BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=Release -DPython_EXECUTABLE=$$(command -v $(PYTHON)) \
+	    -Dpybind11_DIR=$$($(PYTHON) -m pybind11 --cmakedir); \
+	fi
+	cmake --build $(BUILD_DIR) -j $(JOBS)
+
+test: build
+	$(MAKE) --no-print-directory test-cpp test-python
+
+test-cpp:
+	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
+
+test-python:
+	$(PYTHON) -m pytest -q tests/python
+
+demo: build
+	$(PYTHON) -m legible.cli demo --out out
+
+bench: build
+	$(PYTHON) benchmarks/run_all.py --out benchmarks/results
+
+install: deps
+	$(PYTHON) -m pip install .
+
+clean:
+	rm -rf $(BUILD_DIR) out

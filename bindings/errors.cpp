@@ -1,0 +1,17 @@
+// C++ exception types -> Python exceptions. Later registrations are tried first, so the base
+// class InvalidArgument is registered before its subclass ModelError.
+#include "bindings.hpp"
+
+#include "legible/errors.hpp"
+
+namespace legible::python {
+
+void bindErrors(pybind11::module_& m) {
+  namespace py = pybind11;
+  auto invalid = py::register_exception<InvalidArgument>(m, "InvalidArgumentError", PyExc_ValueError);
+  py::register_exception<ModelError>(m, "ModelError", invalid.ptr());
+  py::register_exception<FileError>(m, "FileError", PyExc_OSError);
+  py::register_exception<PlanningError>(m, "PlanningError", PyExc_RuntimeError);
+}
+
+}  // namespace legible::python

@@ -1,0 +1,14 @@
+"""legible: observer-aware motion planning (functional, predictable, legible, deceptive motion).
+
+A C++17 core (robot models, FCL collision checking, CHOMP with sparse constraint projection,
+the observer's goal inference and the legibility functionals, OMPL baselines) under a thin
+Python layer. See README.md for a tour and ``legible.cli`` for the command line.
+"""
+
+# Developer builds put the compiled module in <build>/python/legible/; joining every
+# "legible" directory on sys.path lets `from . import _core` find it there.
+__path__ = __import__("pkgutil").extend_path(__path__, __name__)
+
+from ._core import FileError, InvalidArgumentError, ModelError, PlanningError
+
+__version__ = "0.1.0"
