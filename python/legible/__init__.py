@@ -10,5 +10,14 @@ Python layer. See README.md for a tour and ``legible.cli`` for the command line.
 __path__ = __import__("pkgutil").extend_path(__path__, __name__)
 
 from ._core import FileError, InvalidArgumentError, ModelError, PlanningError
+from .robots import *  # noqa: F401,F403
+from .world import *  # noqa: F401,F403
+from .optimization import *  # noqa: F401,F403
+from .constraints import *  # noqa: F401,F403
+from .observer import *  # noqa: F401,F403
+from .planning import *  # noqa: F401,F403
+from .functional import *  # noqa: F401,F403
+from .demonstrations import *  # noqa: F401,F403
+from . import norms, robots, scenes  # noqa: F401
 
 __version__ = "0.1.0"

@@ -1,0 +1,1 @@
+"""Demo steps run by `legible demo` (make demo)."""

@@ -1,0 +1,1 @@
+"""Plotting helpers (matplotlib); each function takes an optional axes."""
