@@ -1,4 +1,8 @@
 // One binder per room of the library; module.cpp calls them in dependency order.
+// Holder conventions shared by all binders: RobotModel is bound with a
+// std::shared_ptr<RobotModel> holder (Python name Robot), Scene with std::shared_ptr<Scene>;
+// functions that take robots or scenes accept those holders and pass them on as the core's
+// RobotModelPtr / ScenePtr (pointers to const). Result and PlanStatus are bound in chomp.cpp.
 #pragma once
 
 #include <pybind11/pybind11.h>
