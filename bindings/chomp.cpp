@@ -1,7 +1,235 @@
+// CHOMP and the shared result types: legible.PlanStatus, legible.Result, legible.Metric,
+// legible.ChompOptions (base of the Python class) and _chomp_solve (wrapped by
+// python/legible/optimization.py as legible.chomp).
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+
+#include <sstream>
+
 #include "bindings.hpp"
+#include "legible/chomp_solver.hpp"
+#include "legible/distance_field_cache.hpp"
+#include "legible/metric.hpp"
+#include "legible/result.hpp"
+
+namespace py = pybind11;
 
 namespace legible::python {
+namespace {
 
-void bindChomp(pybind11::module_& m) { (void)m; }
+using RobotHolder = std::shared_ptr<RobotModel>;
+using SceneHolder = std::shared_ptr<Scene>;
+
+/// A 2-D float64 array-like as a row-major matrix, validated before its memory is read.
+RowMatrix toMatrix(const py::object& obj, const char* arg) {
+  const auto arr = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(obj);
+  if (!arr) throw InvalidArgument(std::string(arg) + " must be an array of numbers");
+  if (arr.ndim() != 2)
+    throw InvalidArgument(std::string(arg) + " must be 2-D, got " + std::to_string(arr.ndim()) +
+                          " dimensions");
+  RowMatrix m = Eigen::Map<const RowMatrix>(arr.data(), arr.shape(0), arr.shape(1));
+  requireFinite(m, arg);
+  return m;
+}
+
+Vector toVector(const py::object& obj, const char* arg) {
+  const auto arr = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(obj);
+  if (!arr || arr.ndim() != 1) throw InvalidArgument(std::string(arg) + " must be a 1-D array of numbers");
+  Vector v = Eigen::Map<const Vector>(arr.data(), arr.shape(0));
+  requireFinite(v, arg);
+  return v;
+}
+
+DistanceFieldCache& fieldCache() {
+  static DistanceFieldCache cache(16);
+  return cache;
+}
+
+std::string resultRepr(const Result& r) {
+  std::ostringstream os;
+  os << "Result(status='" << toString(r.status) << "', success=" << (r.success ? "True" : "False")
+     << ", waypoints=" << r.trajectory.rows() << ", iterations=" << r.iterations
+     << ", time_s=" << r.time_s << ", min_clearance=" << r.min_clearance
+     << ", path_length=" << r.path_length << ")";
+  return os.str();
+}
+
+std::string metricRepr(const Metric& m) {
+  std::ostringstream os;
+  os << "Metric(size=" << m.size() << ", bandwidth=" << m.bandwidth();
+  if (m.jointWeights().size() > 0) os << ", joint_weights=" << m.jointWeights().size();
+  if (m.hasDifferencing()) os << ", waypoints=" << m.trajectoryLength();
+  os << ")";
+  return os.str();
+}
+
+std::string optionsRepr(const ChompOptions& o) {
+  std::ostringstream os;
+  os << "ChompOptions(max_iterations=" << o.max_iterations << ", eta=" << o.eta
+     << ", obstacle_weight=" << o.obstacle_weight << ", epsilon=" << o.epsilon
+     << ", relative_tolerance=" << o.relative_tolerance << ", time_limit_s=" << o.time_limit_s
+     << ", collision_check_resolution=" << o.collision_check_resolution
+     << ", check_interval=" << o.check_interval
+     << ", stop_when_feasible=" << (o.stop_when_feasible ? "True" : "False")
+     << ", restarts=" << o.restarts << ", seed=" << o.seed << ", perturbation=" << o.perturbation
+     << ", verify_with_fcl=" << (o.verify_with_fcl ? "True" : "False")
+     << ", sdf_resolution=" << o.sdf_resolution
+     << ", joint_limit_iterations=" << o.joint_limit_iterations << ")";
+  return os.str();
+}
+
+Result chompSolve(const RobotHolder& robot, const py::object& scene_obj, const py::object& initial,
+                  const ChompOptions& options, bool free_goal, const py::object& metric_obj) {
+  if (!robot) throw InvalidArgument("robot must be a legible.Robot");
+  validate(options);
+  ChompProblem problem;
+  problem.robot = robot;
+  problem.initial = toMatrix(initial, "initial");
+  problem.free_goal = free_goal;
+  if (!metric_obj.is_none()) problem.metric = metric_obj.cast<Metric>();
+  if (!scene_obj.is_none()) {
+    const SceneHolder scene = scene_obj.cast<SceneHolder>();
+    if (!scene) throw InvalidArgument("scene must be a legible.Scene or None");
+    // The solve runs without the GIL, so it works on a copy the caller cannot edit meanwhile.
+    problem.scene = std::make_shared<const Scene>(*scene);
+    if (!scene->empty() && options.obstacle_weight > 0.0)
+      problem.sdf = fieldCache().get(scene, fieldPadding(options), options.sdf_resolution);
+  }
+  py::gil_scoped_release release;
+  return solveChomp(problem, options);
+}
+
+}  // namespace
+
+void bindChomp(py::module_& m) {
+  py::enum_<PlanStatus>(m, "PlanStatus", "Why a planner stopped (str() gives the snake_case name).")
+      .value("CONVERGED", PlanStatus::Converged)
+      .value("ITERATION_LIMIT", PlanStatus::IterationLimit)
+      .value("TIME_LIMIT", PlanStatus::TimeLimit)
+      .value("SOLVED", PlanStatus::Solved)
+      .value("NO_SOLUTION", PlanStatus::NoSolution)
+      .value("START_IN_COLLISION", PlanStatus::StartInCollision)
+      .value("GOAL_IN_COLLISION", PlanStatus::GoalInCollision)
+      .value("GOAL_UNREACHABLE", PlanStatus::GoalUnreachable)
+      .value("CONSTRAINTS_INFEASIBLE", PlanStatus::ConstraintsInfeasible)
+      .value("TRUST_REGION_INFEASIBLE", PlanStatus::TrustRegionInfeasible)
+      .def("__str__", [](PlanStatus s) { return toString(s); });
+
+  py::class_<Result>(m, "Result", "What every planner returns; failure to plan is a status here.")
+      .def(py::init<>())
+      .def_property(
+          "trajectory", [](const Result& r) { return r.trajectory; },
+          [](Result& r, const py::object& t) { r.trajectory = toMatrix(t, "trajectory"); },
+          "(N, dof) trajectory, both endpoints included.")
+      .def_property(
+          "status", [](const Result& r) { return toString(r.status); },
+          [](Result& r, PlanStatus s) { r.status = s; },
+          "Why the planner stopped, as a string ('converged', 'iteration_limit', 'time_limit', ...);\n"
+          "assign a PlanStatus to change it.")
+      .def_readwrite("plan_status", &Result::status, "The status as a PlanStatus enum.")
+      .def_readwrite("success", &Result::success, "A collision-free trajectory meeting the constraints.")
+      .def_readwrite("collision_free", &Result::collision_free,
+                     "FCL-verified collision-free over the whole path at a fine resolution.")
+      .def_readwrite("iterations", &Result::iterations)
+      .def_readwrite("time_s", &Result::time_s, "Wall time of the whole call (s).")
+      .def_readwrite("time_to_first_feasible_s", &Result::time_to_first_feasible_s,
+                     "Seconds until the first collision-free iterate (-1 if never).")
+      .def_property_readonly(
+          "time_to_first_feasible",
+          [](const Result& r) -> py::object {
+            if (r.time_to_first_feasible_s < 0) return py::none();
+            return py::float_(r.time_to_first_feasible_s);
+          },
+          "Seconds until the first collision-free iterate, or None if there was none.")
+      .def_readwrite("min_clearance", &Result::min_clearance,
+                     "Minimum signed distance to the scene and self along the path's waypoints (m).")
+      .def_readwrite("path_length", &Result::path_length, "Configuration-space path length (rad).")
+      .def_readwrite("constraint_violation", &Result::constraint_violation)
+      .def_readwrite("collision_checks", &Result::collision_checks)
+      .def_readwrite("us_per_check", &Result::us_per_check)
+      .def_property(
+          "cost_history",
+          [](const Result& r) {
+            py::dict d;
+            for (const auto& [name, values] : r.cost_history)
+              d[py::str(name)] = py::array_t<double>(values.size(), values.data());
+            return d;
+          },
+          [](Result& r, const std::map<std::string, std::vector<double>>& h) { r.cost_history = h; },
+          "Per-term cost per iteration, dict of 1-D arrays (iteration 0 = the initial trajectory).")
+      .def_readwrite("scores", &Result::scores, "Named scalar scores (e.g. final cost terms).")
+      .def_readwrite("message", &Result::message)
+      .def("__repr__", &resultRepr);
+
+  m.def("path_length", [](const py::object& t) { return pathLength(toMatrix(t, "trajectory")); },
+        py::arg("trajectory"), "Configuration-space length: sum of norms of consecutive differences.");
+
+  py::class_<Metric>(m, "Metric",
+                     "Banded SPD metric A over the free waypoints (Eq. 4.7), factorised once.\n"
+                     "Discretisation: dt = 1/(N-1); velocity A = K^T K / dt so that\n"
+                     "C = 1/2 * integral |xi'|^2 dt = 1/2 x^T A x + x^T b + c exactly.")
+      .def_static("velocity", &Metric::velocity, py::arg("n_free"), py::arg("free_end") = false,
+                  "A = K^T K of Eq. 4.7 for n_free free waypoints (free_end: last row free too).")
+      .def_static("acceleration", &Metric::acceleration, py::arg("n_free"), py::arg("free_end") = false)
+      .def_static("jerk", &Metric::jerk, py::arg("n_free"), py::arg("free_end") = false)
+      .def_static("differences", &Metric::differences, py::arg("order"), py::arg("n_free"),
+                  py::arg("free_end") = false, "Finite-difference metric of any order >= 1.")
+      .def_static("from_bands", [](const py::object& bands) { return Metric::fromBands(toMatrix(bands, "bands")); },
+                  py::arg("bands"), "SPD matrix from its lower bands: bands[k, i] = M[i + k, i].")
+      .def("reweighted", [](const Metric& m, const py::object& w) { return m.reweighted(toVector(w, "weights")); },
+           py::arg("weights"), "K^T diag(weights) K (one weight per row of K, Fig. 5.5).")
+      .def("with_joint_weights",
+           [](const Metric& m, const py::object& w) { return m.withJointWeights(toVector(w, "joint_weights")); },
+           py::arg("joint_weights"), "Per-joint weights W of Eq. 5.20.")
+      .def("__add__", &Metric::operator+)
+      .def("__mul__", &Metric::operator*)
+      .def("__rmul__", &Metric::operator*)
+      .def("solve", [](const Metric& m, const py::object& b) {
+             RowMatrix x = toMatrix(b, "block");
+             m.solveInPlace(x);
+             return x;
+           }, py::arg("block"), "A^-1 X for an (n, dof) block (banded, O(n dof bandwidth)).")
+      .def("multiply", [](const Metric& m, const py::object& b) {
+             const RowMatrix x = toMatrix(b, "block");
+             RowMatrix out(x.rows(), x.cols());
+             m.multiply(x, out);
+             return out;
+           }, py::arg("block"), "A X for an (n, dof) block.")
+      .def("squared_norm", [](const Metric& m, const py::object& b) { return m.squaredNorm(toMatrix(b, "block")); },
+           py::arg("block"), "||X||_A^2 = sum_j w_j X_j^T A X_j.")
+      .def("dense", &Metric::dense, "Dense copy of A (small problems and tests only).")
+      .def_property_readonly("size", &Metric::size)
+      .def_property_readonly("bandwidth", &Metric::bandwidth)
+      .def_property_readonly("joint_weights", &Metric::jointWeights)
+      .def_property_readonly("bands", &Metric::bands)
+      .def_property_readonly("differencing_rows", &Metric::differencingRows)
+      .def("__repr__", &metricRepr);
+
+  py::class_<ChompOptions>(m, "ChompOptions", "CHOMP settings (see legible.ChompOptions).")
+      .def(py::init<>())
+      .def_readwrite("max_iterations", &ChompOptions::max_iterations)
+      .def_readwrite("eta", &ChompOptions::eta)
+      .def_readwrite("obstacle_weight", &ChompOptions::obstacle_weight)
+      .def_readwrite("epsilon", &ChompOptions::epsilon)
+      .def_readwrite("relative_tolerance", &ChompOptions::relative_tolerance)
+      .def_readwrite("time_limit_s", &ChompOptions::time_limit_s)
+      .def_readwrite("collision_check_resolution", &ChompOptions::collision_check_resolution)
+      .def_readwrite("check_interval", &ChompOptions::check_interval)
+      .def_readwrite("stop_when_feasible", &ChompOptions::stop_when_feasible)
+      .def_readwrite("restarts", &ChompOptions::restarts)
+      .def_readwrite("seed", &ChompOptions::seed)
+      .def_readwrite("perturbation", &ChompOptions::perturbation)
+      .def_readwrite("verify_with_fcl", &ChompOptions::verify_with_fcl)
+      .def_readwrite("sdf_resolution", &ChompOptions::sdf_resolution)
+      .def_readwrite("joint_limit_iterations", &ChompOptions::joint_limit_iterations)
+      .def("validate", [](const ChompOptions& o) { validate(o); },
+           "Raises InvalidArgumentError naming the first invalid option.")
+      .def("__repr__", &optionsRepr);
+
+  m.def("_chomp_solve", &chompSolve, py::arg("robot"), py::arg("scene"), py::arg("initial"),
+        py::arg("options"), py::arg("free_goal") = false, py::arg("metric") = py::none(),
+        "Runs CHOMP from an (N, dof) initial trajectory (use legible.chomp).");
+}
 
 }  // namespace legible::python

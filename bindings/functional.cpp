@@ -1,7 +1,74 @@
+// Bindings of the OMPL functional baseline (legible/ompl_planner.hpp). The Python entry point
+// is legible.plan_functional (python/legible/functional.py), which builds FunctionalOptions.
+#include <pybind11/eigen.h>
+#include <pybind11/stl.h>
+
+#include <sstream>
+
 #include "bindings.hpp"
+#include "legible/ompl_planner.hpp"
 
 namespace legible::python {
 
-void bindFunctional(pybind11::module_& m) { (void)m; }
+namespace py = pybind11;
+
+void bindFunctional(py::module_& m) {
+  py::class_<FunctionalOptions>(m, "FunctionalOptions",
+                                "Options of one OMPL planning call (see legible.plan_functional).")
+      .def(py::init<>())
+      .def_readwrite("planner", &FunctionalOptions::planner, "OMPL planner name")
+      .def_readwrite("time_limit", &FunctionalOptions::time_limit, "wall-time budget (s)")
+      .def_readwrite("seed", &FunctionalOptions::seed, "OMPL random seed")
+      .def_readwrite("simplify", &FunctionalOptions::simplify,
+                     "shortcut and smooth within the remaining budget")
+      .def_readwrite("n_waypoints", &FunctionalOptions::n_waypoints,
+                     "waypoints of the returned trajectory, uniform in arc length")
+      .def_readwrite("resolution", &FunctionalOptions::resolution,
+                     "motion-validation step (rad, max-norm); 0 derives it from workspace_resolution")
+      .def_readwrite("workspace_resolution", &FunctionalOptions::workspace_resolution,
+                     "largest motion (m) of any robot point between checked states")
+      .def_readwrite("verify_resolution", &FunctionalOptions::verify_resolution,
+                     "final re-check step (rad); 0 is a quarter of the validation step")
+      .def_readwrite("range", &FunctionalOptions::range, "planner step size (rad); 0 is OMPL's default")
+      .def_readwrite("goal_bias", &FunctionalOptions::goal_bias, "goal bias of RRT / RRT*")
+      .def_readwrite("goal_tolerance", &FunctionalOptions::goal_tolerance,
+                     "distance within which a state reaches the goal")
+      .def_readwrite("verbose", &FunctionalOptions::verbose, "print OMPL's log")
+      .def("__repr__", [](const FunctionalOptions& o) {
+        std::ostringstream s;
+        s << "FunctionalOptions(planner='" << o.planner << "', time_limit=" << o.time_limit
+          << ", seed=" << o.seed << ", simplify=" << (o.simplify ? "True" : "False")
+          << ", n_waypoints=" << o.n_waypoints << ", resolution=" << o.resolution
+          << ", workspace_resolution=" << o.workspace_resolution << ", range=" << o.range << ")";
+        return s.str();
+      });
+
+  py::class_<OmplPlanner>(m, "OmplPlanner",
+                          "OMPL geometric planners (RRT-Connect, RRT*, ...) over a robot's joint "
+                          "space with the project's FCL collision checker (thesis §4.1.4).")
+      .def(py::init([](std::shared_ptr<RobotModel> robot, std::shared_ptr<Scene> scene) {
+             return OmplPlanner(robot, scene);
+           }),
+           py::arg("robot"), py::arg("scene"))
+      .def(
+          "plan_to_any",
+          [](const OmplPlanner& p, const Vector& start, const RowMatrix& goals,
+             const FunctionalOptions& options) { return p.planToAny(start, goals, options); },
+          py::arg("start"), py::arg("goals"), py::arg("options") = FunctionalOptions(),
+          py::call_guard<py::gil_scoped_release>(),
+          "Plans from start (dof,) to any row of goals (k, dof); returns a Result.")
+      .def("joint_resolution", &OmplPlanner::jointResolution, py::arg("workspace_step"),
+           "Joint step (rad, max-norm) moving no robot point by more than workspace_step (m).")
+      .def_property_readonly("lever_arms", &OmplPlanner::leverArms,
+                             "per-joint bound on the distance to the geometry it carries (m)")
+      .def_static("planner_names", &OmplPlanner::plannerNames, "valid planner names")
+      .def("__repr__", [](const OmplPlanner& p) {
+        return "OmplPlanner(robot='" + p.robot().name() + "', dof=" + std::to_string(p.robot().dof()) +
+               ", scene objects=" + std::to_string(p.scene().size()) + ")";
+      });
+
+  m.def("resample_uniform", &resampleUniform, py::arg("path"), py::arg("n"),
+        "Resamples the polyline through the rows of path at n points uniform in arc length.");
+}
 
 }  // namespace legible::python

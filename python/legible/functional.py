@@ -1,1 +1,123 @@
-__all__ = []
+"""Functional motion: the OMPL baseline of the thesis (§4.1.4, §7.3.3).
+
+``plan_functional`` plans a collision-free joint-space path with one of OMPL's geometric
+planners (bi-directional RRT-Connect by default, RRT*, ...), checked by the project's FCL
+collision checker, shortcut and smoothed within the time budget, and returned as a ``Result``
+resampled to ``n_waypoints`` uniform in arc length. The heavy work runs in C++ without the GIL.
+"""
+
+import numpy as np
+
+from . import _core
+
+__all__ = ["plan_functional", "OmplPlanner", "FunctionalOptions", "functional_planners",
+           "resample_uniform"]
+
+OmplPlanner = _core.OmplPlanner
+FunctionalOptions = _core.FunctionalOptions
+resample_uniform = _core.resample_uniform
+
+
+def functional_planners():
+    """Names accepted by ``plan_functional(planner=...)``."""
+    return list(_core.OmplPlanner.planner_names())
+
+
+def _goal_rows(robot, goal, seed):
+    """Goal configurations as a (k, dof) float array; a GoalRegion is sampled with IK."""
+    if hasattr(goal, "sample_configurations"):
+        goal = goal.sample_configurations(robot, seed=seed)
+    rows = np.asarray(goal, dtype=float)
+    dof = robot.dof
+    if rows.ndim == 1:
+        rows = rows[None, :]
+    if rows.ndim != 2 or rows.shape[1] != dof or rows.shape[0] < 1:
+        raise _core.InvalidArgumentError(
+            f"goal must have shape ({dof},) or (k >= 1, {dof}), got {np.shape(goal)}")
+    return np.ascontiguousarray(rows)
+
+
+def plan_functional(robot, scene, start, goal, planner="rrt_connect", time_limit=1.0, seed=0,
+                    simplify=True, n_waypoints=100, resolution=None, verbose=False, *,
+                    workspace_resolution=0.02, verify_resolution=None, range=None,
+                    goal_bias=0.05, goal_tolerance=1e-6,
+                    select_least_legible=None, observer=None, goal_index=None):
+    """Plans functional (merely collision-free) motion with OMPL; returns a ``Result``.
+
+    Parameters
+    ----------
+    robot, scene : the robot (``legible.Robot`` / built-in) and the world (``legible.Scene``;
+        ``None`` for an empty scene).
+    start : (dof,) start configuration, inside the joint limits.
+    goal : (dof,) goal configuration, or (k, dof) goal set (the planner may reach any of
+        them), or an object with ``sample_configurations(robot, seed=)`` (a workspace goal
+        region sampled with IK).
+    planner : "rrt_connect" (bi-directional RRT, thesis §4.1.4), "rrt_star", ... see
+        ``functional_planners()``; an unknown name raises ``InvalidArgumentError``.
+    time_limit : wall-time budget (s) of planning plus simplification; RRT* uses all of it.
+    seed : OMPL seed; the same seed and inputs give the same path.
+    simplify : shortcut and B-spline-smooth the path within the remaining budget.
+    n_waypoints : rows of the returned trajectory, uniform in arc length.
+    resolution : motion-validation step in joint space (rad, max-norm); ``None`` derives it
+        from ``workspace_resolution`` (m, thesis: 2 cm) with a bound on the robot's lever arms.
+    verbose : print OMPL's log.
+    select_least_legible : k >= 1 plans k paths (seeds ``seed .. seed+k-1``) and keeps the
+        successful one with the smallest legibility for ``observer`` and ``goal_index`` (the
+        §7.3.3 selection rule, which emphasises functional paths that mislead an observer).
+
+    Returns
+    -------
+    Result with ``status`` (Solved / NoSolution / StartInCollision / GoalInCollision),
+    ``trajectory`` (n_waypoints, dof) or (0, dof), ``success``, ``collision_free``,
+    ``time_s``, ``time_to_first_feasible_s``, ``path_length`` (rad), ``collision_checks``,
+    ``us_per_check``.
+    """
+    if scene is None:
+        scene = _core.Scene()
+    options = _core.FunctionalOptions()
+    options.planner = str(planner)
+    options.time_limit = float(time_limit)
+    options.seed = int(seed)
+    options.simplify = bool(simplify)
+    options.n_waypoints = int(n_waypoints)
+    options.resolution = 0.0 if resolution is None else float(resolution)
+    options.workspace_resolution = float(workspace_resolution)
+    options.verify_resolution = 0.0 if verify_resolution is None else float(verify_resolution)
+    options.range = 0.0 if range is None else float(range)
+    options.goal_bias = float(goal_bias)
+    options.goal_tolerance = float(goal_tolerance)
+    options.verbose = bool(verbose)
+    start = np.ascontiguousarray(start, dtype=float)
+    if start.ndim != 1:
+        raise _core.InvalidArgumentError(f"start must have shape ({robot.dof},), got {start.shape}")
+    goals = _goal_rows(robot, goal, seed)
+    engine = _core.OmplPlanner(robot, scene)
+    if select_least_legible is None:
+        return engine.plan_to_any(start, goals, options)
+    return _select_least_legible(engine, start, goals, options, int(select_least_legible),
+                                 observer, goal_index)
+
+
+def _select_least_legible(engine, start, goals, options, k, observer, goal_index):
+    """§7.3.3: plan k functional paths and keep the least legible successful one."""
+    if k < 1:
+        raise _core.InvalidArgumentError(f"select_least_legible must be >= 1, got {k}")
+    if observer is None or goal_index is None:
+        raise _core.InvalidArgumentError(
+            "select_least_legible needs observer= (a legible.Observer) and goal_index=")
+    best, best_score, first = None, np.inf, None
+    base_seed = options.seed
+    for i in range(k):
+        options.seed = base_seed + i
+        result = engine.plan_to_any(start, goals, options)
+        first = first or result
+        if not result.success:
+            continue
+        score = float(observer.legibility(result.trajectory, goal_index))
+        if score < best_score:
+            best, best_score = result, score
+    options.seed = base_seed
+    if best is None:
+        return first
+    best.scores = dict(best.scores, legibility=best_score, selected_from=float(k))
+    return best

@@ -1,6 +1,12 @@
 // CollisionChecker: FCL checks of robot configurations against a scene and the robot itself.
 // Holds posed FCL copies of the robot's links, so one checker must not be used by two threads
 // at once; create one per thread (construction is cheap).
+//
+// One check computes forward kinematics once, moves the robot's FCL objects, and tests
+// robot-scene pairs and the enabled self-collision pairs (RobotModel::selfCollisionDisabled)
+// with an AABB pre-test before FCL's narrow phase; no allocation per check. The scene is read
+// through its pointer: after any edit (Scene::version() changes) the checker re-reads it on
+// its next call, so do not edit a scene while another thread checks against it.
 #pragma once
 
 #include <cstdint>
@@ -31,31 +37,55 @@ struct PathCheckReport {
   std::int64_t checks = 0;                 ///< configurations checked
 };
 
+/// How robot-scene pairs are found.
+enum class Broadphase {
+  AabbLoop,  ///< every robot object against every scene object, AABB test first (default)
+  Manager,   ///< FCL's DynamicAABBTreeCollisionManager over the scene objects
+};
+
+struct CollisionCheckerOptions {
+  Broadphase broadphase = Broadphase::AabbLoop;
+  bool self_collision = true;  ///< also check the enabled robot-robot pairs
+};
+
 class CollisionChecker {
  public:
-  CollisionChecker(RobotModelPtr robot, ScenePtr scene);
+  /// Throws InvalidArgument if robot or scene is null.
+  CollisionChecker(RobotModelPtr robot, ScenePtr scene, CollisionCheckerOptions options = {});
 
-  /// True if q collides with the scene or the robot itself (q is checked for size/finite).
+  /// True if q collides with the scene or the robot itself (q is checked for size/finite;
+  /// joint limits are not checked).
   bool inCollision(const Eigen::Ref<const Vector>& q);
-  /// Minimum signed distance over scene and self pairs.
+  /// Minimum signed distance over scene and self pairs; +inf (empty names) when there is no
+  /// pair to measure (empty scene and no enabled self pairs). Primitive pairs are exact (FCL
+  /// with libccd); a penetrating mesh pair reports a negative value whose magnitude is only a
+  /// lower bound of the depth (FCL has no signed distance for meshes).
   DistanceReport distance(const Eigen::Ref<const Vector>& q);
   /// One flag per row of `configurations` (rows are configurations).
   std::vector<bool> inCollisionBatch(const Eigen::Ref<const RowMatrix>& configurations);
-  /// Checks the straight joint-space segment q0 -> q1 at `resolution` radians (max-norm step).
+  /// Checks the straight joint-space segment q0 -> q1 at `resolution` radians (max-norm step),
+  /// endpoints included, in order from q0; stops at the first collision.
   PathCheckReport checkSegment(const Eigen::Ref<const Vector>& q0,
                                const Eigen::Ref<const Vector>& q1, double resolution);
   /// Checks every waypoint and every segment of a trajectory at `resolution`.
   PathCheckReport checkPath(const Eigen::Ref<const RowMatrix>& trajectory, double resolution);
 
+  /// Configurations checked so far (every inCollision, distance, batch row, segment sample).
   std::int64_t numChecks() const { return checks_; }
   void resetCounters() { checks_ = 0; }
+  /// Number of robot-robot geometry pairs checked for self-collision.
+  int numSelfPairs() const;
   const RobotModel& robot() const { return *robot_; }
   const Scene& scene() const { return *scene_; }
+  const CollisionCheckerOptions& options() const { return options_; }
 
  private:
   struct Impl;
+  void checkQ(const Eigen::Ref<const Vector>& q, const char* arg) const;
+  bool collides(const Eigen::Ref<const Vector>& q);
   RobotModelPtr robot_;
   ScenePtr scene_;
+  CollisionCheckerOptions options_;
   std::shared_ptr<Impl> impl_;
   std::int64_t checks_ = 0;
 };

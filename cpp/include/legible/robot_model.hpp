@@ -97,6 +97,14 @@ class RobotModel {
   /// `check_limits`) lies within the joint limits (tolerance 1e-9).
   void checkConfiguration(const Vector& q, const std::string& arg, bool check_limits) const;
 
+  /// Links whose joints move `link`, from the base outwards (`link` itself included when it
+  /// has a joint). The columns of its Jacobians that can be non-zero belong to their joints.
+  const std::vector<int>& supportLinks(int link) const;
+  /// Names of the links of the selected subtree, in links() order.
+  std::vector<std::string> linkNames() const;
+  /// Names of the actuated joints, in configuration order.
+  std::vector<std::string> jointNames() const;
+
   /// The whole parsed tree, for KDL solvers.
   const KDL::Tree& kdlTree() const { return tree_; }
 
@@ -108,6 +116,7 @@ class RobotModel {
   std::vector<CollisionGeometry> collision_;
   std::vector<BodySphere> spheres_;
   std::vector<std::vector<bool>> self_collision_disabled_;
+  std::vector<std::vector<int>> support_;  ///< per link: moving ancestors, base first
   KDL::Tree tree_;
   friend class RobotModelBuilder;
 };

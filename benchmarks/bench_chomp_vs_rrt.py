@@ -1,0 +1,305 @@
+"""CHOMP vs RRT-Connect vs RRT* on grasping in clutter (thesis §4.1.4, Table 4.1, Fig. 4.7).
+
+What it measures, in one process (planners interleaved problem by problem):
+
+* Tuning on the training split only: a small grid per planner (RRT range, RRT* range and goal
+  bias, CHOMP eta and obstacle weight), scored by success rate, then time (RRTs) or path
+  length; the chosen settings are used unchanged on the test split.
+* Table 4.1 on the test split: success % and mean path length (rad) per planner per time
+  budget. RRT-Connect and RRT* run once per seed per problem per budget; CHOMP (deterministic)
+  once per problem per budget, and its randomized variant (restarts with a seed) per seed.
+  The RRTs stop planning and shortcutting at the budget; CHOMP stops at its time limit, which
+  includes its final FCL check (the thesis's rule).
+* Time to first feasible (median, p90) per planner, from the runs with the largest budget.
+* H2: for every successful RRT-Connect run, CHOMP on the same problem with the RRT's time to
+  first solution as its budget: in what share is it feasible, and how much shorter is it
+  (thesis: 78 %, 57 % shorter).
+* The microwave-in-a-corner problem (Fig. 4.7, 8 start/goal pairs): success and time.
+* Collision-check cost in the RRT runs (thesis: 444 µs per OpenRAVE check).
+
+Sizes: ``--quick`` (smoke), default (``make bench``, about 10 minutes on 2 cores: a subset of
+the test problems, 5 seeds, budgets 0.01 s .. 2 s, RRT* at budgets up to 1 s), ``--full``
+(the thesis size: every test problem, 20 seeds, budgets 0.01 s .. 20 s).
+Writes ``chomp_vs_rrt.json``, ``chomp_vs_rrt.md`` and ``chomp_vs_rrt*.png`` to ``--out``.
+"""
+
+import argparse
+import json
+import os
+import sys
+import time
+
+import numpy as np
+from tqdm import tqdm
+
+import legible as lg
+from legible import scenes
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+THESIS_BUDGETS = [1.0, 2.0, 3.0, 5.0, 10.0, 20.0]
+FAST_BUDGETS = [0.01, 0.02, 0.05, 0.1, 0.2, 0.5]
+THESIS_TABLE_4_1 = {  # budget: (RRT success %, CHOMP success %, RRT length, CHOMP length)
+    1.0: (16.5, 24.7, 4.37, 3.69), 2.0: (47.0, 68.2, 6.85, 4.89), 3.0: (57.1, 70.6, 6.64, 4.94),
+    5.0: (66.3, 74.1, 6.69, 5.00), 10.0: (88.0, 74.7, 6.79, 5.03), 20.0: (90.2, 74.7, 6.58, 5.03),
+}
+
+SIZES = {
+    "quick": dict(n_test=2, n_train=1, seeds=2, budgets=[0.05, 0.5], star_budgets=[0.2],
+                  random_seeds=1, microwave_pairs=2, microwave_seeds=1, microwave_budget=1.0,
+                  tune_seeds=1, tune_budget=0.5),
+    "default": dict(n_test=6, n_train=3, seeds=5, budgets=FAST_BUDGETS + [1.0, 2.0],
+                    star_budgets=[0.1, 0.5, 1.0], random_seeds=2, microwave_pairs=8,
+                    microwave_seeds=3, microwave_budget=2.0, tune_seeds=2, tune_budget=1.0),
+    "full": dict(n_test=None, n_train=None, seeds=20, budgets=FAST_BUDGETS + THESIS_BUDGETS,
+                 star_budgets=FAST_BUDGETS + THESIS_BUDGETS, random_seeds=20, microwave_pairs=8,
+                 microwave_seeds=20, microwave_budget=20.0, tune_seeds=5, tune_budget=5.0),
+}
+
+RRT_GRID = [dict(range=None), dict(range=0.5), dict(range=1.0)]
+STAR_GRID = [dict(range=None, goal_bias=0.05), dict(range=0.5, goal_bias=0.05),
+             dict(range=0.5, goal_bias=0.2)]
+CHOMP_GRID = [dict(eta=10.0, obstacle_weight=10.0), dict(eta=5.0, obstacle_weight=10.0),
+              dict(eta=10.0, obstacle_weight=30.0)]
+N_WAYPOINTS = 100
+
+
+def _problems(split, limit):
+    """Grasp-in-clutter problems of one split (thesis §4.1.4), at most `limit`."""
+    problems = [p for p in scenes.grasp_in_clutter() if p.split == split]
+    return problems if limit is None else problems[:limit]
+
+
+def _microwave(limit):
+    """The Fig. 4.7 microwave-in-a-corner start/goal pairs."""
+    problems = list(scenes.microwave_in_corner())
+    return problems[:limit]
+
+
+def run_rrt(problem, planner, budget, seed, params):
+    res = lg.plan_functional(problem.robot, problem.scene, problem.start, problem.goal,
+                             planner=planner, time_limit=budget, seed=seed,
+                             n_waypoints=N_WAYPOINTS, range=params.get("range"),
+                             goal_bias=params.get("goal_bias", 0.05))
+    return dict(success=bool(res.success), path_length=float(res.path_length),
+                time_s=float(res.time_s), first_feasible_s=float(res.time_to_first_feasible_s),
+                checks=int(res.collision_checks), us_per_check=float(res.us_per_check))
+
+
+def run_chomp(problem, budget, params, restarts=0, seed=0):
+    options = lg.ChompOptions()
+    for key, value in params.items():
+        setattr(options, key, value)
+    options.time_limit_s = budget
+    options.restarts = restarts
+    options.seed = seed
+    res = lg.chomp(problem.robot, problem.scene, problem.start, problem.goal,
+                   n_waypoints=N_WAYPOINTS, options=options)
+    return dict(success=bool(res.success), path_length=float(res.path_length),
+                time_s=float(res.time_s), first_feasible_s=float(res.time_to_first_feasible_s))
+
+
+def _score(runs, by):
+    """Tuning score: success rate first, then the median of `by` over successes (smaller wins)."""
+    ok = [r for r in runs if r["success"]]
+    rate = len(ok) / max(1, len(runs))
+    return (-rate, float(np.median([r[by] for r in ok])) if ok else np.inf)
+
+
+def tune(train, size, progress):
+    """Picks each planner's parameters on the training split only."""
+    budget, seeds = size["tune_budget"], range(size["tune_seeds"])
+    chosen, report = {}, {}
+    for name, grid, runner, by in [
+        ("rrt_connect", RRT_GRID, lambda p, g, s: run_rrt(p, "rrt_connect", budget, 1000 + s, g), "time_s"),
+        ("rrt_star", STAR_GRID, lambda p, g, s: run_rrt(p, "rrt_star", budget, 1000 + s, g), "path_length"),
+        ("chomp", CHOMP_GRID, lambda p, g, s: run_chomp(p, budget, g), "path_length"),
+    ]:
+        scores = []
+        for params in grid:
+            runs = [runner(p, params, s) for p in train for s in (seeds if name != "chomp" else [0])]
+            progress.update(len(runs))
+            scores.append((_score(runs, by), params))
+        best = min(scores, key=lambda x: x[0])
+        chosen[name] = best[1]
+        report[name] = [dict(params=p, success=-s[0], median=s[1]) for s, p in scores]
+    return chosen, report
+
+
+def _stats(values):
+    if not values:
+        return dict(n=0, median=None, p90=None, mean=None)
+    v = np.asarray(values, dtype=float)
+    return dict(n=int(v.size), median=float(np.median(v)), p90=float(np.percentile(v, 90)),
+                mean=float(v.mean()))
+
+
+def _summary(runs):
+    ok = [r for r in runs if r["success"]]
+    return dict(runs=len(runs), success_pct=100.0 * len(ok) / max(1, len(runs)),
+                mean_path_length=float(np.mean([r["path_length"] for r in ok])) if ok else None)
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", default=os.path.join(HERE, "results"))
+    parser.add_argument("--quick", action="store_true", help="smoke-test size")
+    parser.add_argument("--full", action="store_true", help="thesis size (hours)")
+    args = parser.parse_args(argv)
+    size_name = "quick" if args.quick else ("full" if args.full else "default")
+    size = SIZES[size_name]
+    os.makedirs(args.out, exist_ok=True)
+    started = time.perf_counter()
+
+    train, test = _problems("train", size["n_train"]), _problems("test", size["n_test"])
+    microwave = _microwave(size["microwave_pairs"])
+    seeds, budgets, star_budgets = list(range(size["seeds"])), size["budgets"], size["star_budgets"]
+    random_seeds = list(range(size["random_seeds"]))
+    n_tune = (len(RRT_GRID) + len(STAR_GRID)) * len(train) * size["tune_seeds"] + len(CHOMP_GRID) * len(train)
+    n_runs = len(test) * (len(budgets) * (len(seeds) + 1 + len(random_seeds)) + len(star_budgets) * len(seeds))
+    n_h2 = len(test) * len(seeds)
+    n_micro = len(microwave) * (size["microwave_seeds"] + 1)
+    progress = tqdm(total=n_tune + n_runs + n_h2 + n_micro, desc="chomp_vs_rrt", unit="run",
+                    file=sys.stderr)
+
+    params, tuning = tune(train, size, progress)
+    runs = {"rrt_connect": {b: [] for b in budgets}, "rrt_star": {b: [] for b in star_budgets},
+            "chomp": {b: [] for b in budgets}, "chomp_randomized": {b: [] for b in budgets}}
+    h2 = []
+    for problem in test:
+        for b in budgets:
+            for s in seeds:
+                runs["rrt_connect"][b].append(run_rrt(problem, "rrt_connect", b, s, params["rrt_connect"]))
+            runs["chomp"][b].append(run_chomp(problem, b, params["chomp"]))
+            for s in random_seeds:
+                runs["chomp_randomized"][b].append(run_chomp(problem, b, params["chomp"], restarts=3, seed=s))
+            progress.update(len(seeds) + 1 + len(random_seeds))
+        for b in star_budgets:
+            for s in seeds:
+                runs["rrt_star"][b].append(run_rrt(problem, "rrt_star", b, s, params["rrt_star"]))
+            progress.update(len(seeds))
+        # H2: CHOMP given exactly the time RRT-Connect took to its first solution.
+        for r in runs["rrt_connect"][budgets[-1]][-len(seeds):]:
+            if r["success"]:
+                c = run_chomp(problem, max(r["first_feasible_s"], 1e-3), params["chomp"])
+                h2.append(dict(rrt_length=r["path_length"], chomp_feasible=c["success"],
+                               chomp_length=c["path_length"], budget=r["first_feasible_s"]))
+            progress.update(1)
+
+    micro = {"rrt_connect": [], "chomp": []}
+    for problem in microwave:
+        for s in range(size["microwave_seeds"]):
+            micro["rrt_connect"].append(run_rrt(problem, "rrt_connect", size["microwave_budget"], s,
+                                                params["rrt_connect"]))
+        micro["chomp"].append(run_chomp(problem, size["microwave_budget"], params["chomp"]))
+        progress.update(size["microwave_seeds"] + 1)
+    progress.close()
+
+    table = {name: {str(b): _summary(v) for b, v in per.items()} for name, per in runs.items()}
+    first = {name: _stats([r["first_feasible_s"] for r in per[max(per)] if r["success"]])
+             for name, per in runs.items()}
+    rrt_runs = [r for name in ("rrt_connect", "rrt_star") for per in runs[name].values() for r in per]
+    total_checks = sum(r["checks"] for r in rrt_runs)
+    check_us = (sum(r["checks"] * r["us_per_check"] for r in rrt_runs) / total_checks) if total_checks else None
+    feasible = [h for h in h2 if h["chomp_feasible"]]
+    shorter = [1.0 - h["chomp_length"] / h["rrt_length"] for h in feasible if h["rrt_length"] > 0]
+    result = dict(
+        size=size_name, size_settings=size, n_test_problems=len(test), n_train_problems=len(train),
+        tuned_parameters=params, tuning=tuning, table_4_1=table, time_to_first_feasible=first,
+        h2=dict(rrt_successes=len(h2), chomp_feasible_pct=100.0 * len(feasible) / max(1, len(h2)),
+                chomp_shorter_pct_mean=100.0 * float(np.mean(shorter)) if shorter else None,
+                thesis=dict(chomp_feasible_pct=78.0, chomp_shorter_pct_mean=57.0)),
+        microwave={name: dict(**_summary(v), time=_stats([r["time_s"] for r in v if r["success"]]))
+                   for name, v in micro.items()},
+        collision_checks=dict(total=total_checks, us_per_check=check_us, thesis_us_per_check=444.0),
+        thesis_table_4_1={str(k): v for k, v in THESIS_TABLE_4_1.items()},
+        wall_time_s=time.perf_counter() - started,
+    )
+    with open(os.path.join(args.out, "chomp_vs_rrt.json"), "w") as f:
+        json.dump(result, f, indent=2, default=float)
+    with open(os.path.join(args.out, "chomp_vs_rrt.md"), "w") as f:
+        f.write(_markdown(result, budgets, star_budgets))
+    _plot(result, budgets, star_budgets, args.out)
+    return result
+
+
+def _fmt(x, digits=2):
+    return "-" if x is None else f"{x:.{digits}f}"
+
+
+def _markdown(r, budgets, star_budgets):
+    t = r["table_4_1"]
+    lines = [
+        "# CHOMP vs RRT-Connect vs RRT* (thesis §4.1.4, Table 4.1)", "",
+        f"Size `{r['size']}`: {r['n_test_problems']} test problems (parameters tuned on "
+        f"{r['n_train_problems']} training problems), {r['size_settings']['seeds']} seeds per RRT "
+        f"run; wall time {r['wall_time_s']:.0f} s. Written by `benchmarks/bench_chomp_vs_rrt.py`.", "",
+        f"Tuned parameters: `{json.dumps(r['tuned_parameters'])}`", "",
+        "| budget (s) | RRT-Connect success % | CHOMP success % | CHOMP randomized success % | "
+        "RRT* success % | RRT-Connect length (rad) | CHOMP length (rad) | RRT* length (rad) | "
+        "thesis RRT / CHOMP success % | thesis RRT / CHOMP length |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for b in sorted(set(budgets) | set(star_budgets)):
+        k = str(b)
+        rc, ch = t["rrt_connect"].get(k), t["chomp"].get(k)
+        cr, st = t["chomp_randomized"].get(k), t["rrt_star"].get(k)
+        thesis = THESIS_TABLE_4_1.get(b)
+        lines.append("| " + " | ".join([
+            f"{b:g}",
+            _fmt(rc and rc["success_pct"], 1), _fmt(ch and ch["success_pct"], 1),
+            _fmt(cr and cr["success_pct"], 1), _fmt(st and st["success_pct"], 1),
+            _fmt(rc and rc["mean_path_length"]), _fmt(ch and ch["mean_path_length"]),
+            _fmt(st and st["mean_path_length"]),
+            f"{thesis[0]} / {thesis[1]}" if thesis else "",
+            f"{thesis[2]} / {thesis[3]}" if thesis else ""]) + " |")
+    lines += ["", "## Time to first feasible (s), runs at the largest budget", "",
+              "| planner | n | median | p90 |", "|---|---|---|---|"]
+    for name, s in r["time_to_first_feasible"].items():
+        lines.append(f"| {name} | {s['n']} | {_fmt(s['median'], 4)} | {_fmt(s['p90'], 4)} |")
+    h = r["h2"]
+    lines += ["", "## H2: CHOMP at the time RRT-Connect returns its first solution", "",
+              f"Over {h['rrt_successes']} successful RRT-Connect runs: CHOMP feasible in "
+              f"{_fmt(h['chomp_feasible_pct'], 1)} % (thesis 78 %), on average "
+              f"{_fmt(h['chomp_shorter_pct_mean'], 1)} % shorter where feasible (thesis 57 %).", "",
+              "## Microwave in a corner (Fig. 4.7)", "",
+              "| planner | runs | success % | median time (s) |", "|---|---|---|---|"]
+    for name, m in r["microwave"].items():
+        lines.append(f"| {name} | {m['runs']} | {_fmt(m['success_pct'], 1)} | {_fmt(m['time']['median'], 3)} |")
+    c = r["collision_checks"]
+    lines += ["", "## Collision checks in the RRT runs", "",
+              f"{c['total']} checks, {_fmt(c['us_per_check'], 1)} µs per check (FCL; thesis: 444 µs "
+              "per OpenRAVE check).", ""]
+    return "\n".join(lines)
+
+
+def _plot(r, budgets, star_budgets, out):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    t = r["table_4_1"]
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    for name, label, bs in [("rrt_connect", "RRT-Connect", budgets), ("chomp", "CHOMP", budgets),
+                            ("chomp_randomized", "CHOMP randomized", budgets),
+                            ("rrt_star", "RRT*", star_budgets)]:
+        xs = sorted(bs)
+        axes[0].plot(xs, [t[name][str(b)]["success_pct"] for b in xs], "o-", label=label)
+        lengths = [t[name][str(b)]["mean_path_length"] for b in xs]
+        axes[1].plot(xs, [np.nan if v is None else v for v in lengths], "o-", label=label)
+    tb = sorted(THESIS_TABLE_4_1)
+    axes[0].plot(tb, [THESIS_TABLE_4_1[b][0] for b in tb], "k--", lw=1, label="thesis RRT")
+    axes[0].plot(tb, [THESIS_TABLE_4_1[b][1] for b in tb], "k:", lw=1, label="thesis CHOMP")
+    for ax, ylabel in zip(axes, ["success (%)", "mean path length (rad)"]):
+        ax.set_xscale("log")
+        ax.set_xlabel("time budget (s)")
+        ax.set_ylabel(ylabel)
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=8)
+    fig.suptitle("Grasping in clutter, test split (thesis Table 4.1)")
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "chomp_vs_rrt.png"), dpi=120)
+    plt.close(fig)
+
+
+if __name__ == "__main__":
+    main()

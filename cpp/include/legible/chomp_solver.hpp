@@ -1,0 +1,85 @@
+// CHOMP (thesis §4.1): natural-gradient descent (Eq. 4.12) on U = U_prior + alpha U_obs +
+// sum_k w_k U_k over the free waypoints of a trajectory, with joint limits kept by a correction
+// smoothed through A^-1, FCL-verified feasibility, and the best feasible iterate kept (CHOMP can
+// oscillate between feasible and infeasible iterates, §4.1.4 note 6).
+//
+// The update itself is a StepRule (default NaturalGradientStep); constraint projection and
+// trust regions plug in there. Extra objective terms (legibility, deception) plug in as Costs.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <utility>
+#include <vector>
+
+#include "legible/cost.hpp"
+#include "legible/distance_field.hpp"
+#include "legible/metric.hpp"
+#include "legible/result.hpp"
+#include "legible/robot_model.hpp"
+#include "legible/scene.hpp"
+#include "legible/step_rule.hpp"
+
+namespace legible {
+
+/// Solver settings. Units: radians, metres, seconds. With the discretisation of metric.hpp the
+/// prior's Hessian is A itself, so eta = 1 is a full Newton step on the smoothness prior.
+struct ChompOptions {
+  int max_iterations = 200;          ///< iteration cap (>= 0)
+  double eta = 10.0;                 ///< step regulariser: delta = -(1/eta) A^-1 grad U (> 0)
+  double obstacle_weight = 10.0;     ///< alpha, weight of U_obs (>= 0)
+  double epsilon = 0.05;             ///< clearance band of Eq. 4.1 (m, > 0)
+  double relative_tolerance = 1e-5;  ///< stop when |U_k-1 - U_k| <= tol * |U_k-1| (>= 0)
+  double time_limit_s = 10.0;        ///< wall-time budget of the whole call (s, > 0)
+  double collision_check_resolution = 0.01;  ///< max joint step between FCL checks (rad, > 0)
+  /// After the first feasible iterate, FCL-check only every this many iterations (>= 1);
+  /// before it, every iterate whose body spheres clear the SDF is checked.
+  int check_interval = 5;
+  bool stop_when_feasible = false;   ///< return the first FCL-feasible iterate at once
+  int restarts = 0;                  ///< randomized restarts after an infeasible run (>= 0)
+  std::uint64_t seed = 0;            ///< seed of the restart perturbations
+  double perturbation = 0.3;         ///< max joint offset of a restart perturbation (rad, >= 0)
+  bool verify_with_fcl = true;       ///< false: feasibility = every body sphere clears the SDF
+  double sdf_resolution = 0.02;      ///< voxel size of the SDF built when none is given (m)
+  int joint_limit_iterations = 10;   ///< smoothed joint-limit corrections per step (>= 0)
+};
+
+/// One planning problem. Trajectories follow DESIGN.md: (N, dof), row 0 the start, row N-1
+/// the goal; the free rows are 1..N-2, or 1..N-1 when `free_goal`.
+struct ChompProblem {
+  RobotModelPtr robot;
+  ScenePtr scene;  ///< may be null: no obstacles (self-collision still checked)
+  /// Optional SDF of `scene`; built from the scene (sdf_resolution) when null.
+  std::shared_ptr<const DistanceField> sdf;
+  Trajectory initial;      ///< initial trajectory (N >= 3 rows)
+  bool free_goal = false;  ///< the last row is free too (goal sets; pair with a projecting rule)
+  /// Step metric A over the free rows; default Metric::velocity(n_free, free_goal).
+  std::optional<Metric> metric;
+  /// Prior term U_prior (weight 1); default SmoothnessCost over the metric when the metric
+  /// has a differencing matrix, else over the velocity metric.
+  CostPtr prior;
+  /// Extra weighted terms, e.g. legibility: U += weight * cost.
+  std::vector<std::pair<CostPtr, double>> extra_costs;
+  /// Update rule; null means NaturalGradientStep (Eq. 4.12).
+  StepRulePtr step_rule;
+};
+
+/// Runs CHOMP. Throws InvalidArgument (naming the argument) for bad input: null robot, dof
+/// mismatch, NaN, N < 3, a metric of the wrong size, start/goal/initial outside the joint
+/// limits, bad options. A start (or fixed goal) in collision is a Result status.
+Result solveChomp(const ChompProblem& problem, const ChompOptions& options = {});
+
+/// The SDF solveChomp builds when none is given: `scene` over its bounds padded by
+/// `padding` metres (>= epsilon, so that beyond the grid, where the field extrapolates, the
+/// obstacle cost is zero as it should be), at `resolution` metres.
+std::shared_ptr<const DistanceField> makeSceneDistanceField(const Scene& scene, double padding,
+                                                            double resolution);
+
+/// Padding of the SDF solveChomp builds: max(2 epsilon, 0.1) metres.
+double fieldPadding(const ChompOptions& options);
+
+/// Throws InvalidArgument naming the offending option unless `options` is valid.
+void validate(const ChompOptions& options);
+
+}  // namespace legible

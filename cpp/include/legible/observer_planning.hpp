@@ -1,0 +1,60 @@
+// Observer-aware planning (thesis §6.1-6.2, §8.2): predictable, legible and deceptive
+// trajectories with CHOMP. Each starts from the predictable trajectory (CHOMP on the
+// smoothness prior C with obstacles) and then follows the natural gradient of
+//   U = -LEGIBILITY            (Eq. 6.10; with a scene U = -LEGIBILITY + alpha U_obs, Eq. 6.11)
+//   U = deception functional   (Eqs. 8.1-8.3)
+// optionally inside the trust region C[xi] <= beta of the observer's cost (Eqs. 6.12-6.20),
+// with optional multi-start (legibility has local optima, Fig. 6.9). The CHOMP result comes
+// back with `scores` filled and the observer's C recorded per iteration in cost_history.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+
+#include "legible/chomp_solver.hpp"
+#include "legible/deception_cost.hpp"
+#include "legible/observer.hpp"
+#include "legible/result.hpp"
+
+namespace legible {
+
+struct ObserverPlanOptions {
+  int n_waypoints = 100;               ///< N >= 3, endpoints included
+  ChompOptions predictable;            ///< settings of the predictable (smoothness) solve
+  ChompOptions optimizer = defaultObserverOptimizer();  ///< settings of the observer-aware solve
+  std::optional<double> trust_region;  ///< beta: C[xi] <= beta (>= 0); none = unconstrained
+  /// Initial (predictable) trajectory; empty = solve for it with `predictable`.
+  Trajectory initial;
+  int multi_start = 0;         ///< extra starts from seeded smooth perturbations (>= 0)
+  std::uint64_t seed = 0;      ///< seed of the multi-start perturbations
+  double perturbation = 0.2;   ///< peak offset of a perturbation, as a fraction of |goal - start|
+  double confidence = 0.8;     ///< threshold of the "time P(correct) first exceeds" score
+  /// Settings tuned for U = -LEGIBILITY: a unit natural-gradient step, more iterations.
+  static ChompOptions defaultObserverOptimizer();
+};
+
+/// CHOMP on the smoothness prior from `start` to `goal` (a configuration) with the scene's
+/// obstacles: the trajectory the observer expects (Eq. 3.10). Throws InvalidArgument for
+/// size mismatches, NaN, N < 3.
+Result planPredictable(RobotModelPtr robot, ScenePtr scene, const Vector& start, const Vector& goal,
+                       const ObserverPlanOptions& options = {});
+
+/// Legible motion toward goal `goal_index` of `observer`, ending at configuration `goal`.
+/// Status TrustRegionInfeasible (with the predictable trajectory) when beta is below the
+/// predictable trajectory's C. Throws InvalidArgument for a negative beta, an index out of
+/// range, an observer whose configuration dimension differs from the robot's.
+Result planLegible(RobotModelPtr robot, ScenePtr scene, const Vector& start, const Vector& goal,
+                   ObserverPtr observer, int goal_index, const ObserverPlanOptions& options = {});
+
+/// Deceptive motion (§8.2) toward goal `goal_index` (ending at configuration `goal`), with
+/// `decoy_index` the goal to convey or confuse with (-1: the nearest other goal).
+Result planDeceptive(RobotModelPtr robot, ScenePtr scene, const Vector& start, const Vector& goal,
+                     ObserverPtr observer, int goal_index, DeceptionStrategy strategy,
+                     int decoy_index = -1, const ObserverPlanOptions& options = {});
+
+/// Fills result.scores with legibility, predictability, log_predictability, cost (the
+/// observer's C), smoothness (configuration-space C) and confident_time (first t with
+/// P(G_R) > threshold, -1 if never) for `trajectory`.
+void scoreTrajectory(const Observer& observer, int goal_index, double threshold, Result& result);
+
+}  // namespace legible

@@ -1,0 +1,136 @@
+#include "legible/obstacle_cost.hpp"
+
+#include <chrono>
+#include <limits>
+#include <utility>
+
+namespace legible {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+/// Norm of v and its unit direction; zero-length segments contribute no direction.
+double normAndDirection(const Eigen::Vector3d& v, Eigen::Vector3d& unit) {
+  const double n = v.norm();
+  if (n > 0.0) unit = v / n; else unit.setZero();
+  return n;
+}
+
+}  // namespace
+
+ObstacleCost::ObstacleCost(RobotModelPtr robot, std::shared_ptr<const DistanceField> sdf,
+                           double epsilon)
+    : robot_(std::move(robot)), sdf_(std::move(sdf)), epsilon_(epsilon) {
+  if (!robot_) throw InvalidArgument("robot must not be null");
+  if (!sdf_) throw InvalidArgument("sdf must not be null");
+  if (!(epsilon > 0.0) || !std::isfinite(epsilon))
+    throw InvalidArgument("epsilon must be positive and finite (metres), got " + std::to_string(epsilon));
+  spheres_ = robot_->bodySpheres();
+  if (spheres_.empty()) throw InvalidArgument("robot '" + robot_->name() + "' has no body spheres");
+  jacobian_.resize(3, robot_->dof());
+  joint_force_.resize(robot_->dof());
+}
+
+double ObstacleCost::workspaceCost(double d, double* slope) const {
+  if (d < 0.0) {
+    *slope = -1.0;
+    return -d + 0.5 * epsilon_;
+  }
+  if (d <= epsilon_) {
+    *slope = (d - epsilon_) / epsilon_;
+    return 0.5 * (d - epsilon_) * (d - epsilon_) / epsilon_;
+  }
+  *slope = 0.0;
+  return 0.0;
+}
+
+double ObstacleCost::evaluate(const Trajectory& xi, bool with_gradient) {
+  const int n = static_cast<int>(xi.rows());
+  const int s = static_cast<int>(spheres_.size());
+  if (xi.cols() != robot_->dof())
+    throw InvalidArgument("trajectory must have " + std::to_string(robot_->dof()) +
+                          " columns (robot dof), got " + std::to_string(xi.cols()));
+  if (n < 2) throw InvalidArgument("trajectory must have at least 2 rows, got " + std::to_string(n));
+  requireFinite(xi, "trajectory");
+  if (static_cast<int>(kinematics_.size()) != n) kinematics_.assign(n, KinematicsData(*robot_));
+  const std::size_t total = static_cast<std::size_t>(n) * s;
+  if (centers_.size() != total) {
+    centers_.resize(total);
+    cost_grad_.resize(total);
+    force_.resize(total);
+    cost_.resize(total);
+  }
+  Clock::time_point t0 = profiling_ ? Clock::now() : Clock::time_point{};
+  for (int i = 0; i < n; ++i) {
+    forwardKinematics(*robot_, kinematics_[i], xi.row(i).transpose());
+    for (int u = 0; u < s; ++u)
+      centers_[i * s + u] = kinematics_[i].link_poses[spheres_[u].link] * spheres_[u].center;
+  }
+  Clock::time_point t1 = profiling_ ? Clock::now() : Clock::time_point{};
+  double min_clearance = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < total; ++k) {
+    const double d = sdf_->valueAndGradient(centers_[k], cost_grad_[k]) - spheres_[k % s].radius;
+    min_clearance = std::min(min_clearance, d);
+    double slope = 0.0;
+    cost_[k] = workspaceCost(d, &slope);
+    cost_grad_[k] *= slope;
+  }
+  Clock::time_point t2 = profiling_ ? Clock::now() : Clock::time_point{};
+  last_min_clearance_ = min_clearance;
+
+  double total_cost = 0.0;
+  if (with_gradient)
+    for (auto& f : force_) f.setZero();
+  Eigen::Vector3d unit;
+  for (int i = 0; i < n; ++i) {
+    const int lo = std::max(i - 1, 0), hi = std::min(i + 1, n - 1);
+    for (int u = 0; u < s; ++u) {
+      const std::size_t k = static_cast<std::size_t>(i) * s + u;
+      const double c = cost_[k];
+      const bool active = c > 0.0 || cost_grad_[k].squaredNorm() > 0.0;
+      if (!active) continue;
+      const double len = 0.5 * normAndDirection(centers_[hi * s + u] - centers_[lo * s + u], unit);
+      total_cost += c * len;
+      if (!with_gradient) continue;
+      force_[k] += len * cost_grad_[k];
+      force_[hi * s + u] += 0.5 * c * unit;
+      force_[lo * s + u] -= 0.5 * c * unit;
+    }
+  }
+  if (profiling_) {
+    timings_.kinematics_s += seconds(t0, t1);
+    timings_.distance_s += seconds(t1, t2);
+  }
+  return total_cost;
+}
+
+double ObstacleCost::value(const Trajectory& trajectory) { return evaluate(trajectory, false); }
+
+double ObstacleCost::valueAndGradient(const Trajectory& xi, Trajectory& gradient) {
+  const double u_obs = evaluate(xi, true);
+  Clock::time_point t0 = profiling_ ? Clock::now() : Clock::time_point{};
+  const int n = static_cast<int>(xi.rows());
+  const int s = static_cast<int>(spheres_.size());
+  gradient.resize(n, xi.cols());
+  gradient.setZero();
+  for (int i = 0; i < n; ++i) {
+    for (int u = 0; u < s; ++u) {
+      const Eigen::Vector3d& f = force_[static_cast<std::size_t>(i) * s + u];
+      if (f.squaredNorm() == 0.0) continue;
+      pointJacobian(*robot_, kinematics_[i], spheres_[u].link, centers_[i * s + u], jacobian_);
+      joint_force_.noalias() = jacobian_.transpose() * f;
+      gradient.row(i) += joint_force_.transpose();
+    }
+  }
+  if (profiling_) {
+    timings_.kinematics_s += seconds(t0, Clock::now());
+    ++timings_.calls;
+  }
+  return u_obs;
+}
+
+}  // namespace legible

@@ -1,0 +1,42 @@
+#include "legible/smoothness_cost.hpp"
+
+#include <utility>
+
+namespace legible {
+
+SmoothnessCost::SmoothnessCost(Metric metric, std::string name)
+    : metric_(std::move(metric)), name_(std::move(name)) {
+  if (!metric_.hasDifferencing())
+    throw InvalidArgument("metric of a SmoothnessCost must be a finite-difference metric (velocity, "
+                          "acceleration, jerk, their reweightings and sums)");
+}
+
+void SmoothnessCost::check(const Trajectory& trajectory) const {
+  if (trajectory.rows() != metric_.trajectoryLength())
+    throw InvalidArgument("trajectory must have " + std::to_string(metric_.trajectoryLength()) +
+                          " rows for this smoothness cost, got " + std::to_string(trajectory.rows()));
+  const Vector& w = metric_.jointWeights();
+  if (w.size() > 0 && trajectory.cols() != w.size())
+    throw InvalidArgument("trajectory must have " + std::to_string(w.size()) +
+                          " columns (one per joint weight), got " + std::to_string(trajectory.cols()));
+}
+
+double SmoothnessCost::value(const Trajectory& trajectory) {
+  check(trajectory);
+  residuals_.resize(metric_.differencingRows(), trajectory.cols());
+  metric_.applyDifferencing(trajectory, residuals_);
+  const Vector& w = metric_.jointWeights();
+  if (w.size() == 0) return 0.5 * residuals_.squaredNorm();
+  return 0.5 * (residuals_.colwise().squaredNorm().transpose().array() * w.array()).sum();
+}
+
+double SmoothnessCost::valueAndGradient(const Trajectory& trajectory, Trajectory& gradient) {
+  const double c = value(trajectory);
+  const Vector& w = metric_.jointWeights();
+  if (w.size() > 0) residuals_.array().rowwise() *= w.transpose().array();
+  gradient.resize(trajectory.rows(), trajectory.cols());
+  metric_.applyDifferencingTranspose(residuals_, gradient);
+  return c;
+}
+
+}  // namespace legible

@@ -1,0 +1,195 @@
+#include "legible/goal_set.hpp"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+
+#include "legible/metric.hpp"
+
+namespace legible {
+
+ConfigurationGoalConstraint::ConfigurationGoalConstraint(Function f, int k, int dof,
+                                                         ConstraintKind kind, std::string name)
+    : f_(std::move(f)), k_(k), dof_(dof), kind_(kind), name_(std::move(name)) {
+  if (!f_) throw InvalidArgument(name_ + ": the goal function is empty");
+  if (k_ < 1 || dof_ < 1)
+    throw InvalidArgument(name_ + ": need k >= 1 rows and dof >= 1, got k=" + std::to_string(k_) +
+                          ", dof=" + std::to_string(dof_));
+}
+
+std::shared_ptr<ConfigurationGoalConstraint> ConfigurationGoalConstraint::linear(
+    const RowMatrix& G, const Vector& c) {
+  if (G.rows() != c.size() || G.rows() < 1 || G.cols() < 1)
+    throw InvalidArgument("linear goal set: G must be (k, dof) with k = len(c) >= 1, got (" +
+                          std::to_string(G.rows()) + ", " + std::to_string(G.cols()) + ") and " +
+                          std::to_string(c.size()));
+  requireFinite(G, "G");
+  requireFinite(c, "c");
+  return std::make_shared<ConfigurationGoalConstraint>(
+      [G, c](const Vector& q, Vector& value, RowMatrix& jacobian) {
+        value = G * q - c;
+        jacobian = G;
+      },
+      static_cast<int>(G.rows()), static_cast<int>(G.cols()), ConstraintKind::Equality,
+      "linear_goal");
+}
+
+void requireFreeGoal(const FreeRows& free, const std::string& constraint_name) {
+  if (!free.goalFree())
+    throw InvalidArgument(constraint_name +
+                          " constrains the goal, so the last waypoint must be free (free_goal / "
+                          "a goal set); free rows end at " + std::to_string(free.last) + " of " +
+                          std::to_string(free.rows));
+}
+
+int ConfigurationGoalConstraint::size(const FreeRows& free) const {
+  if (free.dof != dof_)
+    throw InvalidArgument(name_ + " is for " + std::to_string(dof_) +
+                          " joints; trajectory has " + std::to_string(free.dof) + " columns");
+  requireFreeGoal(free, name_);
+  return k_;
+}
+
+void ConfigurationGoalConstraint::evaluate(const Trajectory& trajectory, const FreeRows& free,
+                                           ConstraintBlock& out) {
+  size(free);
+  q_ = trajectory.row(free.last).transpose();
+  f_(q_, value_, jacobian_);
+  if (value_.size() != k_ || jacobian_.rows() != k_ || jacobian_.cols() != dof_)
+    throw InvalidArgument(name_ + ": the goal function must return " + std::to_string(k_) +
+                          " values and a (" + std::to_string(k_) + ", " + std::to_string(dof_) +
+                          ") Jacobian");
+  out.value = value_;
+  out.kind.assign(k_, kind_);
+  out.clear();
+  for (int r = 0; r < k_; ++r)
+    for (int j = 0; j < dof_; ++j)
+      if (jacobian_(r, j) != 0.0) out.jacobian.emplace_back(r, free.column(free.last, j), jacobian_(r, j));
+}
+
+GoalSetStep::GoalSetStep(std::vector<ConstraintPtr> goal_constraints, double regularization)
+    : constraints_(std::move(goal_constraints)), regularization_(regularization) {
+  for (std::size_t c = 0; c < constraints_.size(); ++c)
+    if (!constraints_[c]) throw InvalidArgument("goal_constraints[" + std::to_string(c) + "] is null");
+  if (!(regularization_ > 0.0)) throw InvalidArgument("regularization must be positive");
+  blocks_.resize(constraints_.size());
+}
+
+void GoalSetStep::step(const StepContext& context, Trajectory& delta) {
+  FreeRows free;
+  free.rows = static_cast<int>(context.trajectory.rows());
+  free.dof = static_cast<int>(context.trajectory.cols());
+  free.first = context.first_free;
+  free.last = context.last_free;
+  free.check();
+  requireFreeGoal(free, "goal_set step");
+  checkTrajectoryLayout(context.trajectory, free, "trajectory");
+  const int n = free.count(), dof = free.dof;
+  if (context.metric.size() != n)
+    throw InvalidArgument("metric has size " + std::to_string(context.metric.size()) +
+                          " but there are " + std::to_string(n) + " free waypoints");
+  if (!(context.eta > 0.0)) throw InvalidArgument("eta must be positive");
+
+  // Unconstrained step of Eq. 4.12: -1/eta A^-1 g over the free rows.
+  RowMatrix step = -context.gradient.middleRows(free.first, n) / context.eta;
+  requireFinite(step, "gradient");
+  context.metric.solveInPlace(step);
+
+  // Last column of A^-1 (per joint it is a / w_j; the ratio a_i / a_n is joint-independent).
+  RowMatrix unit = RowMatrix::Zero(n, dof);
+  unit.row(n - 1).setOnes();
+  context.metric.solveInPlace(unit);
+  smoothing_ = unit.col(0) / unit(n - 1, 0);
+  Vector weights = Vector::Ones(dof);
+  if (context.metric.jointWeights().size() == dof) weights = context.metric.jointWeights();
+
+  // Endpoint system: rows of B~ (k x dof) and b, linearised at xi_i.
+  int k = 0;
+  for (std::size_t c = 0; c < constraints_.size(); ++c) {
+    constraints_[c]->evaluate(context.trajectory, free, blocks_[c]);
+    k += static_cast<int>(blocks_[c].value.size());
+  }
+  RowMatrix Bt = RowMatrix::Zero(k, dof);
+  Vector b(k);
+  std::vector<ConstraintKind> kind(k);
+  int offset = 0;
+  for (std::size_t c = 0; c < constraints_.size(); ++c) {
+    const ConstraintBlock& block = blocks_[c];
+    const int kc = static_cast<int>(block.value.size());
+    for (const Triplet& t : block.jacobian) {
+      const int j = t.col() - free.column(free.last, 0);
+      if (j < 0 || j >= dof)
+        throw InvalidArgument("constraint '" + constraints_[c]->name() +
+                              "' acts on waypoints other than the goal; use KktProjectionStep");
+      Bt(offset + t.row(), j) += t.value();
+    }
+    b.segment(offset, kc) = block.value;
+    std::copy(block.kind.begin(), block.kind.end(), kind.begin() + offset);
+    offset += kc;
+  }
+  requireFinite(b, "goal constraint value");
+
+  // Euclidean (W^-1-weighted) endpoint projection of the unconstrained end configuration,
+  // with an active set over inequality rows: dq = -D B~^T (B~ D B~^T)^-1 (B~ u + b).
+  const Vector u = step.row(n - 1).transpose();
+  const Vector D = weights.cwiseInverse();
+  std::vector<char> active(k, 0);
+  for (int r = 0; r < k; ++r) active[r] = kind[r] == ConstraintKind::Equality || b[r] >= 0.0;
+  Vector dq = Vector::Zero(dof);
+  for (int pass = 0; pass < 4 * k + 4; ++pass) {
+    std::vector<int> rows;
+    for (int r = 0; r < k; ++r)
+      if (active[r]) rows.push_back(r);
+    const int m = static_cast<int>(rows.size());
+    Vector mu = Vector::Zero(m);
+    dq.setZero();
+    if (m > 0) {
+      RowMatrix Ba(m, dof);
+      Vector ba(m);
+      for (int a = 0; a < m; ++a) Ba.row(a) = Bt.row(rows[a]), ba[a] = b[rows[a]];
+      Eigen::MatrixXd S = Ba * D.asDiagonal() * Ba.transpose();
+      const double scale = std::max(S.diagonal().maxCoeff(), 1e-300);
+      S.diagonal().array() += regularization_ * scale;
+      mu = S.ldlt().solve(Ba * u + ba);
+      dq = -(D.asDiagonal() * (Ba.transpose() * mu));
+    }
+    const Vector lin = Bt * (u + dq) + b;
+    bool added = false;
+    for (int r = 0; r < k; ++r)
+      if (!active[r] && lin[r] > 1e-12) active[r] = 1, added = true;
+    if (added) continue;
+    int drop = -1;
+    double most_negative = -1e-14;
+    for (int a = 0; a < m; ++a)
+      if (kind[rows[a]] == ConstraintKind::Inequality && mu[a] < most_negative)
+        most_negative = mu[a], drop = rows[a];
+    if (drop < 0) break;
+    active[drop] = 0;
+  }
+  const Vector lin = Bt * (u + dq) + b;
+  residual_ = 0.0;
+  for (int r = 0; r < k; ++r)
+    residual_ = std::max(residual_, kind[r] == ConstraintKind::Equality || active[r]
+                                        ? std::abs(lin[r])
+                                        : std::max(lin[r], 0.0));
+  if (!dq.allFinite()) dq.setZero();
+
+  // Smooth the endpoint correction back linearly (the 1/beta A_1^T term of Eq. 4.19).
+  delta.setZero(free.rows, dof);
+  for (int i = 0; i < n; ++i)
+    delta.row(free.first + i) = step.row(i) + smoothing_[i] * dq.transpose();
+}
+
+double GoalSetStep::violation(const Trajectory& trajectory) const {
+  const FreeRows free = FreeRows::of(trajectory, true);
+  free.check();
+  checkTrajectoryLayout(trajectory, free, "trajectory");
+  double worst = 0.0;
+  for (std::size_t c = 0; c < constraints_.size(); ++c) {
+    constraints_[c]->evaluate(trajectory, free, blocks_[c]);
+    worst = std::max(worst, constraintViolation(blocks_[c]));
+  }
+  return worst;
+}
+
+}  // namespace legible

@@ -1,0 +1,333 @@
+#include "legible/ompl_planner.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <mutex>
+#include <sstream>
+
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/SpaceInformation.h>
+#include <ompl/base/goals/GoalStates.h>
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/geometric/PathSimplifier.h>
+#include <ompl/geometric/planners/prm/LazyPRMstar.h>
+#include <ompl/geometric/planners/prm/PRM.h>
+#include <ompl/geometric/planners/prm/PRMstar.h>
+#include <ompl/geometric/planners/rrt/RRT.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/geometric/planners/rrt/RRTstar.h>
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include "joint_space.hpp"
+#include "resample.hpp"
+#include "validity.hpp"
+
+namespace legible {
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+using functional::CheckerValidity;
+using functional::CheckStats;
+using functional::JointSpace;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double secondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// ompl::RNG::setSeed acts on a process-wide seed generator: hold this lock from setSeed until
+// every OMPL object that draws a seed at construction (planners, simplifier) exists.
+std::mutex& seedMutex() {
+  static std::mutex m;
+  return m;
+}
+
+std::string joinNames(const std::vector<std::string>& names) {
+  std::string out;
+  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
+ob::PlannerPtr makePlanner(const std::string& name, const ob::SpaceInformationPtr& si,
+                           const FunctionalOptions& o) {
+  if (name == "rrt_connect") {
+    auto p = std::make_shared<og::RRTConnect>(si);
+    if (o.range > 0) p->setRange(o.range);
+    return p;
+  }
+  if (name == "rrt") {
+    auto p = std::make_shared<og::RRT>(si);
+    if (o.range > 0) p->setRange(o.range);
+    p->setGoalBias(o.goal_bias);
+    return p;
+  }
+  if (name == "rrt_star") {
+    auto p = std::make_shared<og::RRTstar>(si);
+    if (o.range > 0) p->setRange(o.range);
+    p->setGoalBias(o.goal_bias);
+    return p;
+  }
+  if (name == "prm") return std::make_shared<og::PRM>(si);
+  if (name == "prm_star") return std::make_shared<og::PRMstar>(si);
+  if (name == "lazy_prm_star") return std::make_shared<og::LazyPRMstar>(si);
+  throw InvalidArgument("planner must be one of " + joinNames(OmplPlanner::plannerNames()) +
+                        "; got '" + name + "'");
+}
+
+void validateOptions(const FunctionalOptions& o) {
+  const auto names = OmplPlanner::plannerNames();
+  if (std::find(names.begin(), names.end(), o.planner) == names.end())
+    throw InvalidArgument("planner must be one of " + joinNames(names) + "; got '" + o.planner + "'");
+  auto positive = [](double v, const char* name) {
+    if (!(std::isfinite(v) && v > 0.0))
+      throw InvalidArgument(std::string(name) + " must be a positive finite number, got " +
+                            std::to_string(v));
+  };
+  auto nonNegative = [](double v, const char* name) {
+    if (!(std::isfinite(v) && v >= 0.0))
+      throw InvalidArgument(std::string(name) + " must be >= 0 and finite (0 derives it), got " +
+                            std::to_string(v));
+  };
+  positive(o.time_limit, "time_limit");
+  positive(o.workspace_resolution, "workspace_resolution");
+  positive(o.goal_tolerance, "goal_tolerance");
+  nonNegative(o.resolution, "resolution");
+  nonNegative(o.verify_resolution, "verify_resolution");
+  nonNegative(o.range, "range");
+  if (!(o.goal_bias >= 0.0 && o.goal_bias <= 1.0))
+    throw InvalidArgument("goal_bias must be in [0, 1], got " + std::to_string(o.goal_bias));
+  if (o.n_waypoints < 2)
+    throw InvalidArgument("n_waypoints must be >= 2, got " + std::to_string(o.n_waypoints));
+}
+
+/// Path states -> rows, continuous joints unwrapped along the path; row 0 is `start` exactly.
+Trajectory pathToRows(const og::PathGeometric& path, const JointSpace& space, const Vector& start) {
+  const auto n = static_cast<Eigen::Index>(path.getStateCount());
+  Trajectory rows(n, space.dof());
+  Vector q(space.dof());
+  Vector previous = start;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    space.fromState(path.getState(static_cast<std::size_t>(i)), q);
+    if (i == 0) q = start;
+    space.unwrapNear(previous, q);
+    rows.row(i) = q.transpose();
+    previous = q;
+  }
+  return rows;
+}
+
+Vector computeLeverArms(const RobotModel& robot) {
+  Vector arms = Vector::Zero(robot.dof());
+  const auto& links = robot.links();
+  std::vector<double> extent(links.size(), 0.0);
+  for (const auto& s : robot.bodySpheres())
+    if (s.link >= 0) extent[s.link] = std::max(extent[s.link], s.center.norm() + s.radius);
+  // Walk up from every link m: a joint at link k's frame carries m's geometry at a distance of
+  // at most (offsets from k down to m) + extent of m.
+  for (std::size_t m = 0; m < links.size(); ++m) {
+    double down = 0.0;
+    for (int k = static_cast<int>(m); k >= 0; k = links[k].parent) {
+      const LinkInfo& link = links[k];
+      if (link.joint >= 0) {
+        if (link.joint_type == JointType::Prismatic) {
+          arms[link.joint] = 1.0;
+          const JointInfo& joint = robot.joints()[link.joint];
+          const double travel = std::max(std::abs(joint.lower), std::abs(joint.upper));
+          if (std::isfinite(travel)) down += travel;
+        } else {
+          arms[link.joint] = std::max(arms[link.joint], down + extent[m]);
+        }
+      }
+      down += link.origin.translation().norm();
+    }
+  }
+  return arms;
+}
+
+}  // namespace
+
+OmplPlanner::OmplPlanner(RobotModelPtr robot, ScenePtr scene)
+    : robot_(std::move(robot)), scene_(std::move(scene)) {
+  if (!robot_) throw InvalidArgument("robot must not be None");
+  if (!scene_) throw InvalidArgument("scene must not be None");
+  lever_arms_ = computeLeverArms(*robot_);
+}
+
+std::vector<std::string> OmplPlanner::plannerNames() {
+  // Not offered: InformedRRT* and BIT* (their informed sampler, PathLengthDirectInfSampler,
+  // crashes in this Debian build: liborocos-kdl exports Eigen template instantiations that
+  // the dynamic linker binds in place of libompl's own ones) and the KPIECE family (its
+  // default projection trips an Eigen assertion inside libompl).
+  return {"rrt_connect", "rrt_star", "rrt", "prm", "prm_star", "lazy_prm_star"};
+}
+
+double OmplPlanner::jointResolution(double workspace_step) const {
+  if (!(std::isfinite(workspace_step) && workspace_step > 0.0))
+    throw InvalidArgument("workspace_resolution must be a positive finite number, got " +
+                          std::to_string(workspace_step));
+  const double sum = lever_arms_.sum();
+  // A robot whose joints carry no geometry (lever arms 0): fall back to the step itself.
+  return sum > 0.0 ? workspace_step / sum : workspace_step;
+}
+
+Result OmplPlanner::plan(const Vector& start, const Vector& goal,
+                         const FunctionalOptions& options) const {
+  robot_->checkConfiguration(goal, "goal", true);
+  return planToAny(start, RowMatrix(goal.transpose()), options);
+}
+
+Result OmplPlanner::planToAny(const Vector& start, const RowMatrix& goals,
+                              const FunctionalOptions& options) const {
+  const auto t0 = Clock::now();
+  validateOptions(options);
+  const int dof = robot_->dof();
+  robot_->checkConfiguration(start, "start", true);
+  if (goals.rows() < 1 || goals.cols() != dof)
+    throw InvalidArgument("goals must have shape (k >= 1, " + std::to_string(dof) + "), got (" +
+                          std::to_string(goals.rows()) + ", " + std::to_string(goals.cols()) + ")");
+  for (Eigen::Index i = 0; i < goals.rows(); ++i)
+    robot_->checkConfiguration(goals.row(i).transpose(), "goal " + std::to_string(i), true);
+
+  Result result;
+  result.status = PlanStatus::NoSolution;
+  result.trajectory = Trajectory(0, dof);
+  CollisionChecker checker(robot_, scene_);
+  auto finish = [&](PlanStatus status, const std::string& message) {
+    result.status = status;
+    result.message = message;
+    result.time_s = secondsSince(t0);
+    return result;
+  };
+  if (checker.inCollision(start)) return finish(PlanStatus::StartInCollision, "start is in collision");
+  std::vector<Vector> free_goals;
+  for (Eigen::Index i = 0; i < goals.rows(); ++i) {
+    Vector g = goals.row(i).transpose();
+    if (!checker.inCollision(g)) free_goals.push_back(g);
+  }
+  if (free_goals.empty())
+    return finish(PlanStatus::GoalInCollision,
+                  goals.rows() == 1 ? "goal is in collision" : "every goal is in collision");
+  checker.resetCounters();
+
+  const double resolution =
+      options.resolution > 0 ? options.resolution : jointResolution(options.workspace_resolution);
+  const double verify_resolution =
+      options.verify_resolution > 0 ? options.verify_resolution : 0.25 * resolution;
+
+  ompl::msg::setLogLevel(options.verbose ? ompl::msg::LOG_INFO : ompl::msg::LOG_NONE);
+  CheckStats stats;
+  std::unique_lock<std::mutex> seed_lock(seedMutex());
+  {
+    // OMPL refuses seed 0 and complains (at LOG_ERROR) when reseeding after the first use;
+    // reseeding is intended here, so keep that message out of the user's log.
+    const auto level = ompl::msg::getLogLevel();
+    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+    ompl::RNG::setSeed(options.seed == std::numeric_limits<std::uint32_t>::max() ? 1u
+                                                                                  : options.seed + 1u);
+    ompl::msg::setLogLevel(level);
+  }
+  JointSpace space(*robot_, options.seed);
+  auto si = std::make_shared<ob::SpaceInformation>(space.space());
+  CheckerValidity validity(space, checker, stats);
+  si->setStateValidityChecker(std::make_shared<functional::StateValidity>(si, validity));
+  si->setMotionValidator(
+      std::make_shared<functional::ResolutionMotionValidator>(si, validity, resolution));
+  si->setup();
+
+  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+  ob::State* state = si->allocState();
+  space.toState(start, state);
+  pdef->addStartState(state);
+  if (free_goals.size() == 1) {
+    space.toState(free_goals[0], state);
+    pdef->setGoalState(state, options.goal_tolerance);
+  } else {
+    auto goal_states = std::make_shared<ob::GoalStates>(si);
+    for (const auto& g : free_goals) {
+      space.toState(g, state);
+      goal_states->addState(state);
+    }
+    goal_states->setThreshold(options.goal_tolerance);
+    pdef->setGoal(goal_states);
+  }
+  si->freeState(state);
+  auto objective = std::make_shared<ob::PathLengthOptimizationObjective>(si);
+  pdef->setOptimizationObjective(objective);
+  double first_solution_s = -1.0;
+  pdef->setIntermediateSolutionCallback(
+      [&](const ob::Planner*, const std::vector<const ob::State*>&, const ob::Cost) {
+        if (first_solution_s < 0) first_solution_s = secondsSince(t0);
+      });
+
+  ob::PlannerPtr planner = makePlanner(options.planner, si, options);
+  planner->setProblemDefinition(pdef);
+  planner->setup();
+  og::PathSimplifier simplifier(si, pdef->getGoal(), objective);
+  seed_lock.unlock();
+
+  const double budget = options.time_limit;
+  const ob::PlannerStatus status =
+      planner->solve(ob::timedPlannerTerminationCondition(std::max(0.0, budget - secondsSince(t0))));
+  const bool solved = status == ob::PlannerStatus::EXACT_SOLUTION && pdef->hasExactSolution();
+  if (!solved) {
+    result.collision_checks = stats.checks;
+    result.us_per_check = stats.checks > 0 ? 1e6 * stats.seconds / stats.checks : 0.0;
+    return finish(PlanStatus::NoSolution,
+                  std::string("no exact solution within ") + std::to_string(budget) +
+                      " s (OMPL status: " + status.asString() + ")");
+  }
+  if (first_solution_s < 0) first_solution_s = secondsSince(t0);
+
+  auto& path = *pdef->getSolutionPath()->as<og::PathGeometric>();
+  Trajectory raw = pathToRows(path, space, start);
+  result.scores["raw_path_length"] = pathLength(raw);
+  if (options.simplify) {
+    const double remaining = budget - secondsSince(t0);
+    if (remaining > 0)
+      simplifier.simplify(path, ob::timedPlannerTerminationCondition(remaining), false);
+  }
+  const Trajectory vertices = pathToRows(path, space, start);
+  result.scores["simplified_path_length"] = pathLength(vertices);
+  result.collision_checks = stats.checks;
+  result.us_per_check = stats.checks > 0 ? 1e6 * stats.seconds / stats.checks : 0.0;
+
+  // Uniform resampling may cut a corner of the validated polyline; re-verify at a fine
+  // resolution and fall back to a resampling that keeps every vertex.
+  result.trajectory = resampleUniform(vertices, options.n_waypoints);
+  PathCheckReport report = checker.checkPath(result.trajectory, verify_resolution);
+  std::string how = "solved";
+  if (!report.collision_free && vertices.rows() <= options.n_waypoints) {
+    result.trajectory = functional::resampleKeepingVertices(vertices, options.n_waypoints);
+    report = checker.checkPath(result.trajectory, verify_resolution);
+    how = "solved (waypoints keep the path's vertices: uniform resampling cut a corner)";
+  }
+  result.collision_free = report.collision_free;
+  result.success = report.collision_free;
+  result.time_to_first_feasible_s = first_solution_s;
+  result.path_length = pathLength(result.trajectory);
+  result.iterations = static_cast<int>(path.getStateCount());
+  return finish(PlanStatus::Solved,
+                report.collision_free
+                    ? how
+                    : "solved, but the resampled path collides when re-checked at " +
+                          std::to_string(verify_resolution) + " rad (segment " +
+                          std::to_string(report.first_colliding_segment) + ")");
+}
+
+Result planFunctional(RobotModelPtr robot, ScenePtr scene, const Vector& start, const Vector& goal,
+                      const FunctionalOptions& options) {
+  return OmplPlanner(std::move(robot), std::move(scene)).plan(start, goal, options);
+}
+
+Result planFunctional(RobotModelPtr robot, ScenePtr scene, const Vector& start,
+                      const RowMatrix& goals, const FunctionalOptions& options) {
+  return OmplPlanner(std::move(robot), std::move(scene)).planToAny(start, goals, options);
+}
+
+}  // namespace legible

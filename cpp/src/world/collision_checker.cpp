@@ -1,0 +1,366 @@
+#include "legible/collision_checker.hpp"
+
+#include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/collision_object.h>
+#include <fcl/narrowphase/distance.h>
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace legible {
+
+using CollisionObject = fcl::CollisionObject<double>;
+
+struct CollisionChecker::Impl {
+  /// One collision shape of the robot, posed every check.
+  struct RobotObject {
+    int link;
+    Pose origin;
+    std::unique_ptr<CollisionObject> object;
+    bool mesh;
+  };
+  /// Broadphase callback state: stops at the first colliding pair.
+  struct ManagerQuery {
+    fcl::CollisionRequest<double> request;
+    fcl::CollisionResult<double> result;
+    bool hit = false;
+  };
+
+  KinematicsData kinematics;
+  std::vector<RobotObject> robot_objects;
+  std::vector<std::pair<int, int>> self_pairs;  // indices into robot_objects
+  // Scene cache, re-read when the scene's version changes; shared pointers keep objects alive
+  // even if the scene replaces them.
+  std::uint64_t scene_version = std::numeric_limits<std::uint64_t>::max();
+  std::vector<std::shared_ptr<CollisionObject>> scene_objects;
+  std::vector<bool> scene_mesh;
+  std::vector<std::string> scene_names;
+  std::vector<const Mesh*> scene_mesh_data;  // null for primitives
+  std::vector<Pose> scene_inverse_pose;
+  std::vector<std::shared_ptr<const Mesh>> scene_meshes;  // keeps mesh data alive
+  fcl::DynamicAABBTreeCollisionManager<double> manager;
+  Vector scratch;
+
+  fcl::CollisionRequest<double> collision_request;
+  fcl::CollisionResult<double> collision_result;
+  fcl::DistanceRequest<double> distance_request;
+  fcl::DistanceResult<double> distance_result;
+
+  explicit Impl(const RobotModel& robot) : kinematics(robot), scratch(robot.dof()) {
+    for (const auto& g : robot.collisionGeometry()) {
+      auto object = std::make_unique<CollisionObject>(makeFclGeometry(g.shape));
+      robot_objects.push_back({g.link, g.origin, std::move(object), g.shape.type == ShapeType::Mesh});
+    }
+    const int n = static_cast<int>(robot_objects.size());
+    for (int a = 0; a < n; ++a)
+      for (int b = a + 1; b < n; ++b) {
+        const int la = robot_objects[a].link, lb = robot_objects[b].link;
+        if (la != lb && !robot.selfCollisionDisabled(la, lb)) self_pairs.emplace_back(a, b);
+      }
+    distance_request.enable_signed_distance = true;
+    distance_request.enable_nearest_points = true;
+    distance_request.gjk_solver_type = fcl::GST_LIBCCD;
+  }
+
+  void refresh(const Scene& scene) {
+    if (scene.version() == scene_version) return;
+    manager.clear();
+    scene_objects.clear();
+    scene_mesh.clear();
+    scene_names.clear();
+    scene_mesh_data.clear();
+    scene_inverse_pose.clear();
+    scene_meshes.clear();
+    for (const auto& o : scene.objects()) {
+      scene_objects.push_back(o.fcl_object);
+      const bool mesh = o.shape.type == ShapeType::Mesh;
+      scene_mesh.push_back(mesh);
+      scene_names.push_back(o.name);
+      scene_meshes.push_back(mesh ? o.shape.mesh : nullptr);
+      scene_mesh_data.push_back(scene_meshes.back().get());
+      scene_inverse_pose.push_back(o.pose.inverse());
+    }
+    for (auto& o : scene_objects) manager.registerObject(o.get());
+    manager.setup();
+    scene_version = scene.version();
+  }
+
+  void pose(const RobotModel& robot, const Eigen::Ref<const Vector>& q) {
+    forwardKinematics(robot, kinematics, q);
+    for (auto& r : robot_objects) {
+      const Pose world = kinematics.link_poses[r.link] * r.origin;
+      r.object->setTransform(world.linear(), world.translation());
+      r.object->computeAABB();
+    }
+  }
+
+  /// FCL treats meshes as surfaces; a robot part wholly inside a closed scene mesh touches no
+  /// triangle. Its origin (inside the convex part) is then inside the mesh: ray parity tells.
+  bool insideSceneMesh(const CollisionObject* robot_object, int s) const {
+    const Mesh* mesh = scene_mesh_data[s];
+    if (!mesh || !robot_object->getAABB().overlap(scene_objects[s]->getAABB())) return false;
+    const Eigen::Vector3d p = scene_inverse_pose[s] * robot_object->getTranslation();
+    // A direction off every axis and diagonal keeps the ray clear of edges of regular meshes.
+    const Eigen::Vector3d dir = Eigen::Vector3d(0.5773502, 0.2113249, 0.7886751).normalized();
+    int hits = 0;
+    for (const auto& t : mesh->triangles) {
+      const Eigen::Vector3d& a = mesh->vertices[t[0]];
+      const Eigen::Vector3d e1 = mesh->vertices[t[1]] - a, e2 = mesh->vertices[t[2]] - a;
+      const Eigen::Vector3d pv = dir.cross(e2);
+      const double det = e1.dot(pv);
+      if (std::abs(det) < 1e-15) continue;
+      const Eigen::Vector3d tv = p - a;
+      const double u = tv.dot(pv) / det;
+      if (u < 0.0 || u > 1.0) continue;
+      const Eigen::Vector3d qv = tv.cross(e1);
+      const double v = dir.dot(qv) / det;
+      if (v < 0.0 || u + v > 1.0) continue;
+      if (e2.dot(qv) / det > 0.0) ++hits;
+    }
+    return hits % 2 == 1;
+  }
+
+  bool insideAnySceneMesh() const {
+    for (const auto& r : robot_objects)
+      for (int s = 0; s < static_cast<int>(scene_objects.size()); ++s)
+        if (insideSceneMesh(r.object.get(), s)) return true;
+    return false;
+  }
+
+  bool pairCollides(const CollisionObject* a, const CollisionObject* b) {
+    if (!a->getAABB().overlap(b->getAABB())) return false;
+    collision_result.clear();
+    return fcl::collide(a, b, collision_request, collision_result) > 0;
+  }
+
+  static bool managerCallback(CollisionObject* o1, CollisionObject* o2, void* data) {
+    auto* query = static_cast<ManagerQuery*>(data);
+    query->result.clear();
+    if (fcl::collide(o1, o2, query->request, query->result) > 0) query->hit = true;
+    return query->hit;  // true stops the traversal
+  }
+
+  bool sceneCollides(Broadphase broadphase) {
+    if (scene_objects.empty()) return false;
+    if (broadphase == Broadphase::Manager) {
+      ManagerQuery query;
+      for (auto& r : robot_objects) {
+        manager.collide(r.object.get(), &query, &Impl::managerCallback);
+        if (query.hit) return true;
+      }
+      return insideAnySceneMesh();
+    }
+    for (const auto& r : robot_objects)
+      for (int s = 0; s < static_cast<int>(scene_objects.size()); ++s)
+        if (pairCollides(r.object.get(), scene_objects[s].get()) || insideSceneMesh(r.object.get(), s))
+          return true;
+    return false;
+  }
+
+  bool selfCollides() {
+    for (const auto& [a, b] : self_pairs)
+      if (pairCollides(robot_objects[a].object.get(), robot_objects[b].object.get())) return true;
+    return false;
+  }
+
+  /// Signed distance of one pair. FCL computes no signed distance for meshes: a colliding mesh
+  /// pair reports minus the deepest contact depth FCL gives, and at least 1e-9 m below zero
+  /// (the sign is right; the magnitude is a lower bound of the penetration).
+  double pairDistance(const CollisionObject* a, const CollisionObject* b, bool mesh,
+                      Eigen::Vector3d& pa, Eigen::Vector3d& pb) {
+    if (mesh) {
+      fcl::CollisionRequest<double> request(16, true);
+      fcl::CollisionResult<double> result;
+      if (fcl::collide(a, b, request, result) > 0) {
+        double depth = 0.0;
+        for (std::size_t c = 0; c < result.numContacts(); ++c) {
+          const auto& contact = result.getContact(c);
+          if (contact.penetration_depth >= depth) {
+            depth = contact.penetration_depth;
+            pa = pb = contact.pos;
+          }
+        }
+        if (result.numContacts() > 0 && depth == 0.0) pa = pb = result.getContact(0).pos;
+        return -std::max(depth, 1e-9);
+      }
+    }
+    distance_result.clear();
+    fcl::distance(a, b, distance_request, distance_result);
+    pa = distance_result.nearest_points[0];
+    pb = distance_result.nearest_points[1];
+    return distance_result.min_distance;
+  }
+};
+
+CollisionChecker::CollisionChecker(RobotModelPtr robot, ScenePtr scene, CollisionCheckerOptions options)
+    : robot_(std::move(robot)), scene_(std::move(scene)), options_(options) {
+  if (!robot_) throw InvalidArgument("robot must not be null");
+  if (!scene_) throw InvalidArgument("scene must not be null");
+  impl_ = std::make_shared<Impl>(*robot_);
+}
+
+int CollisionChecker::numSelfPairs() const {
+  return options_.self_collision ? static_cast<int>(impl_->self_pairs.size()) : 0;
+}
+
+void CollisionChecker::checkQ(const Eigen::Ref<const Vector>& q, const char* arg) const {
+  if (q.size() != robot_->dof()) {
+    std::ostringstream os;
+    os << arg << " must have " << robot_->dof() << " entries (the robot's dof), got " << q.size();
+    throw InvalidArgument(os.str());
+  }
+  if (!q.allFinite()) throw InvalidArgument(std::string(arg) + " contains NaN or inf");
+}
+
+bool CollisionChecker::collides(const Eigen::Ref<const Vector>& q) {
+  ++checks_;
+  impl_->pose(*robot_, q);
+  if (impl_->sceneCollides(options_.broadphase)) return true;
+  return options_.self_collision && impl_->selfCollides();
+}
+
+bool CollisionChecker::inCollision(const Eigen::Ref<const Vector>& q) {
+  checkQ(q, "q");
+  impl_->refresh(*scene_);
+  return collides(q);
+}
+
+DistanceReport CollisionChecker::distance(const Eigen::Ref<const Vector>& q) {
+  checkQ(q, "q");
+  impl_->refresh(*scene_);
+  ++checks_;
+  Impl& im = *impl_;
+  im.pose(*robot_, q);
+  DistanceReport report;
+  report.distance = std::numeric_limits<double>::infinity();
+  int best_robot = -1, best_other = -1;
+  bool best_self = false;
+  Eigen::Vector3d pa = Eigen::Vector3d::Zero(), pb = Eigen::Vector3d::Zero();
+  auto consider = [&](int r, const CollisionObject* other, bool mesh, int other_index, bool self) {
+    const CollisionObject* robot_object = im.robot_objects[r].object.get();
+    // A positive AABB gap is a lower bound of the pair's distance: skip pairs that cannot
+    // win. Overlapping boxes bound nothing (the pair may penetrate deeply), so measure them.
+    const double gap = robot_object->getAABB().distance(other->getAABB());
+    if (gap > 0.0 && gap >= report.distance) return;
+    double d = im.pairDistance(robot_object, other, mesh, pa, pb);
+    // Wholly inside a scene mesh: FCL measured the gap to its surface; the pair penetrates.
+    if (!self && d > 0.0 && im.insideSceneMesh(robot_object, other_index)) d = -d;
+    if (d < report.distance) {
+      report.distance = d;
+      report.point_on_link = pa;
+      report.point_on_other = pb;
+      best_robot = r;
+      best_other = other_index;
+      best_self = self;
+    }
+  };
+  for (int r = 0; r < static_cast<int>(im.robot_objects.size()); ++r)
+    for (int s = 0; s < static_cast<int>(im.scene_objects.size()); ++s)
+      consider(r, im.scene_objects[s].get(), im.scene_mesh[s] || im.robot_objects[r].mesh, s, false);
+  if (options_.self_collision)
+    for (const auto& [a, b] : im.self_pairs)
+      consider(a, im.robot_objects[b].object.get(), im.robot_objects[a].mesh || im.robot_objects[b].mesh,
+               b, true);
+  if (best_robot >= 0) {
+    const auto& links = robot_->links();
+    report.link = links[im.robot_objects[best_robot].link].name;
+    report.self = best_self;
+    report.other = best_self ? links[im.robot_objects[best_other].link].name : im.scene_names[best_other];
+  }
+  return report;
+}
+
+std::vector<bool> CollisionChecker::inCollisionBatch(const Eigen::Ref<const RowMatrix>& configurations) {
+  if (configurations.cols() != robot_->dof()) {
+    std::ostringstream os;
+    os << "configurations must have " << robot_->dof() << " columns (the robot's dof), got "
+       << configurations.cols();
+    throw InvalidArgument(os.str());
+  }
+  requireFinite(configurations, "configurations");
+  impl_->refresh(*scene_);
+  std::vector<bool> out(configurations.rows());
+  for (Eigen::Index i = 0; i < configurations.rows(); ++i)
+    out[i] = collides(configurations.row(i).transpose());
+  return out;
+}
+
+namespace {
+void checkResolution(double resolution) {
+  if (!(resolution > 0.0) || !std::isfinite(resolution)) {
+    std::ostringstream os;
+    os << "resolution must be positive and finite (radians), got " << resolution;
+    throw InvalidArgument(os.str());
+  }
+}
+}  // namespace
+
+PathCheckReport CollisionChecker::checkSegment(const Eigen::Ref<const Vector>& q0,
+                                               const Eigen::Ref<const Vector>& q1, double resolution) {
+  checkQ(q0, "q0");
+  checkQ(q1, "q1");
+  checkResolution(resolution);
+  impl_->refresh(*scene_);
+  PathCheckReport report;
+  const double span = (q1 - q0).cwiseAbs().maxCoeff();
+  const int steps = std::max(1, static_cast<int>(std::ceil(span / resolution - 1e-12)));
+  Vector& q = impl_->scratch;
+  for (int k = 0; k <= steps; ++k) {
+    const double t = static_cast<double>(k) / steps;
+    q = q0 + t * (q1 - q0);
+    ++report.checks;
+    if (collides(q)) {
+      report.collision_free = false;
+      report.first_colliding_segment = 0;
+      report.first_colliding_fraction = t;
+      return report;
+    }
+  }
+  return report;
+}
+
+PathCheckReport CollisionChecker::checkPath(const Eigen::Ref<const RowMatrix>& trajectory, double resolution) {
+  if (trajectory.rows() < 1 || trajectory.cols() != robot_->dof()) {
+    std::ostringstream os;
+    os << "trajectory must have shape (N >= 1, " << robot_->dof() << "), got (" << trajectory.rows()
+       << ", " << trajectory.cols() << ")";
+    throw InvalidArgument(os.str());
+  }
+  requireFinite(trajectory, "trajectory");
+  checkResolution(resolution);
+  impl_->refresh(*scene_);
+  PathCheckReport report;
+  Vector& q = impl_->scratch;
+  if (trajectory.rows() == 1) {
+    ++report.checks;
+    if (collides(trajectory.row(0).transpose())) {
+      report.collision_free = false;
+      report.first_colliding_segment = 0;
+      report.first_colliding_fraction = 0.0;
+    }
+    return report;
+  }
+  for (Eigen::Index i = 0; i + 1 < trajectory.rows(); ++i) {
+    const auto a = trajectory.row(i).transpose();
+    const auto b = trajectory.row(i + 1).transpose();
+    const double span = (b - a).cwiseAbs().maxCoeff();
+    const int steps = std::max(1, static_cast<int>(std::ceil(span / resolution - 1e-12)));
+    // The first sample of a segment is the last of the previous one.
+    for (int k = i == 0 ? 0 : 1; k <= steps; ++k) {
+      const double t = static_cast<double>(k) / steps;
+      q = a + t * (b - a);
+      ++report.checks;
+      if (collides(q)) {
+        report.collision_free = false;
+        report.first_colliding_segment = static_cast<int>(i);
+        report.first_colliding_fraction = t;
+        return report;
+      }
+    }
+  }
+  return report;
+}
+
+}  // namespace legible

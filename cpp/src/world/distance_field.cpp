@@ -1,0 +1,285 @@
+#include "legible/distance_field.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <utility>
+
+#include "distance_transform.hpp"
+
+namespace legible {
+namespace {
+
+// Signed distance of each primitive in its own frame; inlined into the grid loops.
+struct SphereSdf {
+  double r;
+  double operator()(const Eigen::Vector3d& p) const { return p.norm() - r; }
+};
+struct BoxSdf {
+  Eigen::Vector3d half;
+  double operator()(const Eigen::Vector3d& p) const {
+    const Eigen::Vector3d q = p.cwiseAbs() - half;
+    return q.cwiseMax(0.0).norm() + std::min(q.maxCoeff(), 0.0);
+  }
+};
+struct CylinderSdf {
+  double r, half_length;
+  double operator()(const Eigen::Vector3d& p) const {
+    const double dr = std::sqrt(p.x() * p.x() + p.y() * p.y()) - r;
+    const double dz = std::abs(p.z()) - half_length;
+    const double ox = std::max(dr, 0.0), oz = std::max(dz, 0.0);
+    return std::sqrt(ox * ox + oz * oz) + std::min(std::max(dr, dz), 0.0);
+  }
+};
+struct CapsuleSdf {
+  double r, half_length;
+  double operator()(const Eigen::Vector3d& p) const {
+    const double z = p.z() - std::clamp(p.z(), -half_length, half_length);
+    return std::sqrt(p.x() * p.x() + p.y() * p.y() + z * z) - r;
+  }
+};
+
+/// Radius of a sphere about the shape's origin that contains it (for exact culling).
+double boundingRadius(const Shape& s) {
+  switch (s.type) {
+    case ShapeType::Sphere: return s.radius;
+    case ShapeType::Box: return 0.5 * s.size.norm();
+    case ShapeType::Cylinder: return std::hypot(s.radius, 0.5 * s.length);
+    case ShapeType::Capsule: return 0.5 * s.length + s.radius;
+    case ShapeType::Mesh: break;
+  }
+  return std::numeric_limits<double>::infinity();
+}
+
+}  // namespace
+
+double primitiveSignedDistance(const Shape& shape, const Eigen::Vector3d& p) {
+  switch (shape.type) {
+    case ShapeType::Sphere: return SphereSdf{shape.radius}(p);
+    case ShapeType::Box: return BoxSdf{0.5 * shape.size}(p);
+    case ShapeType::Cylinder: return CylinderSdf{shape.radius, 0.5 * shape.length}(p);
+    case ShapeType::Capsule: return CapsuleSdf{shape.radius, 0.5 * shape.length}(p);
+    case ShapeType::Mesh: break;
+  }
+  throw InvalidArgument("primitiveSignedDistance: meshes have no analytic signed distance");
+}
+
+DistanceField::DistanceField(const Scene& scene, const Eigen::AlignedBox3d& bounds,
+                             double resolution) {
+  const auto start = std::chrono::steady_clock::now();
+  if (!(resolution > 0.0) || !std::isfinite(resolution)) {
+    std::ostringstream os;
+    os << "resolution must be positive and finite, got " << resolution;
+    throw InvalidArgument(os.str());
+  }
+  if (!bounds.min().allFinite() || !bounds.max().allFinite() ||
+      !(bounds.max().array() > bounds.min().array()).all())
+    throw InvalidArgument("bounds must be finite with lower < upper on every axis");
+  const Eigen::Vector3d extent = bounds.max() - bounds.min();
+  double nodes = 1.0;
+  for (int a = 0; a < 3; ++a) {
+    // Round up so the grid covers the requested box (1e-9 absorbs representation error).
+    size_[a] = static_cast<int>(std::min(std::ceil(extent[a] / resolution - 1e-9), 2.0e9)) + 1;
+    nodes *= size_[a];
+  }
+  if (nodes > 2147483648.0) {
+    std::ostringstream os;
+    os << "bounds / resolution give " << nodes << " grid nodes, more than 2^31";
+    throw InvalidArgument(os.str());
+  }
+  resolution_ = resolution;
+  inv_resolution_ = 1.0 / resolution;
+  bounds_ = Eigen::AlignedBox3d(bounds.min(),
+                                bounds.min() + (size_.cast<double>().array() - 1.0).matrix() * resolution);
+  stride_y_ = static_cast<std::size_t>(size_[2]);
+  stride_x_ = static_cast<std::size_t>(size_[1]) * size_[2];
+  values_.assign(static_cast<std::size_t>(nodes), static_cast<float>(kFarDistance));
+  scene_version_ = scene.version();
+
+  std::vector<const SceneObject*> meshes;
+  for (const auto& object : scene.objects()) {
+    if (object.shape.type == ShapeType::Mesh) {
+      meshes.push_back(&object);
+    } else {
+      addPrimitive(object);
+    }
+  }
+  if (!meshes.empty()) addMeshes(meshes);
+  build_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+namespace {
+
+// Min-combines one primitive into the grid. Per z-row only the nodes whose bounding-sphere
+// lower bound |p - c| - R is below the row's current maximum can improve, so the others are
+// skipped without changing the result.
+template <typename Sdf>
+void rasterize(const Sdf& sdf, const Pose& pose, double bounding_radius,
+               const Eigen::AlignedBox3d& box, double h, const Eigen::Vector3i& n,
+               std::vector<float>& values) {
+  const Pose inv = pose.inverse();
+  const Eigen::Vector3d step_local = inv.linear().col(2) * h;  // local motion per z node
+  const Eigen::Vector3d c = pose.translation();
+  const Eigen::Vector3d lo = box.min();
+  for (int i = 0; i < n[0]; ++i) {
+    const double x = lo.x() + i * h;
+    for (int j = 0; j < n[1]; ++j) {
+      const double y = lo.y() + j * h;
+      float* row = values.data() + (static_cast<std::size_t>(i) * n[1] + j) * n[2];
+      const float row_max = *std::max_element(row, row + n[2]);
+      const double reach = row_max + bounding_radius;
+      const double dxy2 = (x - c.x()) * (x - c.x()) + (y - c.y()) * (y - c.y());
+      if (reach <= 0.0 || dxy2 >= reach * reach) continue;
+      const double half = std::sqrt(reach * reach - dxy2);
+      const int k0 = std::max(0, static_cast<int>(std::floor((c.z() - half - lo.z()) / h)));
+      const int k1 = std::min(n[2] - 1, static_cast<int>(std::ceil((c.z() + half - lo.z()) / h)));
+      if (k0 > k1) continue;
+      Eigen::Vector3d p = inv * Eigen::Vector3d(x, y, lo.z() + k0 * h);
+      for (int k = k0; k <= k1; ++k, p += step_local) {
+        const float d = static_cast<float>(sdf(p));
+        if (d < row[k]) row[k] = d;
+      }
+    }
+  }
+}
+
+}  // namespace
+
+void DistanceField::addPrimitive(const SceneObject& object) {
+  const Shape& s = object.shape;
+  const double r = boundingRadius(s);
+  switch (s.type) {
+    case ShapeType::Sphere:
+      rasterize(SphereSdf{s.radius}, object.pose, r, bounds_, resolution_, size_, values_);
+      break;
+    case ShapeType::Box:
+      rasterize(BoxSdf{0.5 * s.size}, object.pose, r, bounds_, resolution_, size_, values_);
+      break;
+    case ShapeType::Cylinder:
+      rasterize(CylinderSdf{s.radius, 0.5 * s.length}, object.pose, r, bounds_, resolution_,
+                size_, values_);
+      break;
+    case ShapeType::Capsule:
+      rasterize(CapsuleSdf{s.radius, 0.5 * s.length}, object.pose, r, bounds_, resolution_,
+                size_, values_);
+      break;
+    case ShapeType::Mesh: break;
+  }
+}
+
+void DistanceField::addMeshes(const std::vector<const SceneObject*>& meshes) {
+  const int nx = size_[0], ny = size_[1], nz = size_[2];
+  const Eigen::Vector3d lo = bounds_.min();
+  const double h = resolution_;
+  // Ray parity along +z through every (i, j) column: record crossings, then fill between
+  // pairs. A tiny irrational offset keeps rays off the edges and vertices of grid-aligned meshes.
+  const double ox = 1.234567e-7 * h, oy = 2.718281e-7 * h;
+  std::vector<std::pair<int, double>> crossings;  // (column, z)
+  for (const SceneObject* object : meshes) {
+    const Mesh& mesh = *object->shape.mesh;
+    std::vector<Eigen::Vector3d> w(mesh.vertices.size());
+    for (std::size_t v = 0; v < w.size(); ++v) w[v] = object->pose * mesh.vertices[v];
+    for (const auto& t : mesh.triangles) {
+      const Eigen::Vector3d &a = w[t[0]], &b = w[t[1]], &c = w[t[2]];
+      const double area = (b.x() - a.x()) * (c.y() - a.y()) - (c.x() - a.x()) * (b.y() - a.y());
+      if (std::abs(area) < 1e-300) continue;  // vertical triangle: no crossing in z
+      const double xmin = std::min({a.x(), b.x(), c.x()}), xmax = std::max({a.x(), b.x(), c.x()});
+      const double ymin = std::min({a.y(), b.y(), c.y()}), ymax = std::max({a.y(), b.y(), c.y()});
+      const int i0 = std::max(0, static_cast<int>(std::ceil((xmin - lo.x() - ox) / h)));
+      const int i1 = std::min(nx - 1, static_cast<int>(std::floor((xmax - lo.x() - ox) / h)));
+      const int j0 = std::max(0, static_cast<int>(std::ceil((ymin - lo.y() - oy) / h)));
+      const int j1 = std::min(ny - 1, static_cast<int>(std::floor((ymax - lo.y() - oy) / h)));
+      for (int i = i0; i <= i1; ++i) {
+        const double x = lo.x() + i * h + ox;
+        for (int j = j0; j <= j1; ++j) {
+          const double y = lo.y() + j * h + oy;
+          // Barycentric coordinates of (x, y) in the projected triangle.
+          const double l1 = ((x - a.x()) * (c.y() - a.y()) - (c.x() - a.x()) * (y - a.y())) / area;
+          const double l2 = ((b.x() - a.x()) * (y - a.y()) - (x - a.x()) * (b.y() - a.y())) / area;
+          const double l0 = 1.0 - l1 - l2;
+          if (l0 < 0.0 || l1 < 0.0 || l2 < 0.0) continue;
+          crossings.emplace_back(i * ny + j, l0 * a.z() + l1 * b.z() + l2 * c.z());
+        }
+      }
+    }
+  }
+  std::sort(crossings.begin(), crossings.end());
+  std::vector<double> outside(values_.size(), detail::kNoFeature);
+  std::vector<double> inside(values_.size(), 0.0);  // free nodes are the inside's features
+  std::size_t occupied = 0;
+  for (std::size_t c = 0; c + 1 < crossings.size();) {
+    const int column = crossings[c].first;
+    std::size_t end = c;
+    while (end < crossings.size() && crossings[end].first == column) ++end;
+    for (std::size_t e = c; e + 1 < end; e += 2) {
+      const int k0 = std::max(0, static_cast<int>(std::ceil((crossings[e].second - lo.z()) / h)));
+      const int k1 = std::min(nz - 1, static_cast<int>(std::floor((crossings[e + 1].second - lo.z()) / h)));
+      for (int k = k0; k <= k1; ++k) {
+        const std::size_t idx = static_cast<std::size_t>(column) * nz + k;
+        outside[idx] = 0.0;
+        inside[idx] = detail::kNoFeature;
+        ++occupied;
+      }
+    }
+    c = end;
+  }
+  if (occupied == 0) return;  // the meshes miss every node: nothing to add at this resolution
+  detail::squaredDistanceTransform(outside, size_);
+  detail::squaredDistanceTransform(inside, size_);
+  for (std::size_t idx = 0; idx < values_.size(); ++idx) {
+    const double d = outside[idx] > 0.0 ? (std::sqrt(outside[idx]) - 0.5) * h
+                                        : -(std::sqrt(inside[idx]) - 0.5) * h;
+    if (d < values_[idx]) values_[idx] = static_cast<float>(d);
+  }
+}
+
+double DistanceField::interpolate(const Eigen::Vector3d& p, Eigen::Vector3d* gradient) const {
+  // NaN would turn into an out-of-range cell index below.
+  if (!p.allFinite()) throw InvalidArgument("distance field query point must be finite");
+  // Clamp to the grid box; the remainder is added as a distance (see the header).
+  const Eigen::Vector3d lo = bounds_.min(), hi = bounds_.max();
+  const Eigen::Vector3d c = p.cwiseMax(lo).cwiseMin(hi);
+  const Eigen::Vector3d u = (c - lo) * inv_resolution_;
+  int idx[3];
+  double t[3];
+  for (int a = 0; a < 3; ++a) {
+    const int i = std::min(static_cast<int>(u[a]), size_[a] - 2);
+    idx[a] = i;
+    t[a] = u[a] - i;
+  }
+  const float* v = values_.data() + idx[0] * stride_x_ + idx[1] * stride_y_ + idx[2];
+  const std::size_t sx = stride_x_, sy = stride_y_;
+  const double v000 = v[0], v001 = v[1], v010 = v[sy], v011 = v[sy + 1];
+  const double v100 = v[sx], v101 = v[sx + 1], v110 = v[sx + sy], v111 = v[sx + sy + 1];
+  const double tx = t[0], ty = t[1], tz = t[2];
+  // Interpolate along z, then y, then x, keeping the partial derivatives.
+  const double c00 = v000 + tz * (v001 - v000), c01 = v010 + tz * (v011 - v010);
+  const double c10 = v100 + tz * (v101 - v100), c11 = v110 + tz * (v111 - v110);
+  const double c0 = c00 + ty * (c01 - c00), c1 = c10 + ty * (c11 - c10);
+  double value = c0 + tx * (c1 - c0);
+  const Eigen::Vector3d out = p - c;
+  const double outside = out.norm();
+  if (gradient) {
+    const double dz00 = v001 - v000, dz01 = v011 - v010, dz10 = v101 - v100, dz11 = v111 - v110;
+    const double dz0 = dz00 + ty * (dz01 - dz00), dz1 = dz10 + ty * (dz11 - dz10);
+    (*gradient)[0] = (c1 - c0) * inv_resolution_;
+    (*gradient)[1] = ((c01 - c00) + tx * ((c11 - c10) - (c01 - c00))) * inv_resolution_;
+    (*gradient)[2] = (dz0 + tx * (dz1 - dz0)) * inv_resolution_;
+    if (outside > 0.0) {
+      // Along clamped axes the interpolant is constant; the distance term supplies the slope.
+      for (int a = 0; a < 3; ++a)
+        if (out[a] != 0.0) (*gradient)[a] = out[a] / outside;
+    }
+  }
+  return value + outside;
+}
+
+double DistanceField::value(const Eigen::Vector3d& p) const { return interpolate(p, nullptr); }
+
+double DistanceField::valueAndGradient(const Eigen::Vector3d& p, Eigen::Vector3d& gradient) const {
+  return interpolate(p, &gradient);
+}
+
+}  // namespace legible

@@ -1,0 +1,140 @@
+// ObstacleCost (Eqs. 4.1-4.3): finite-difference gradient on the planar arm and the WAM, the
+// workspace cost of Eq. 4.1, arc-length weighting and re-timing invariance of Eq. 4.2.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+#include "legible/builtin_robots.hpp"
+#include "legible/obstacle_cost.hpp"
+#include "legible/trajectory_init.hpp"
+
+namespace legible {
+namespace {
+
+Pose at(double x, double y, double z) {
+  Pose p = Pose::Identity();
+  p.translation() << x, y, z;
+  return p;
+}
+
+std::shared_ptr<const DistanceField> field(const Scene& scene, double resolution = 0.01) {
+  Eigen::AlignedBox3d box = scene.bounds();
+  const Eigen::Vector3d pad = Eigen::Vector3d::Constant(0.3);
+  return std::make_shared<const DistanceField>(scene, Eigen::AlignedBox3d(box.min() - pad, box.max() + pad),
+                                               resolution);
+}
+
+double fdRelativeError(ObstacleCost& cost, const Trajectory& xi, double h = 1e-6) {
+  Trajectory g;
+  cost.valueAndGradient(xi, g);
+  Trajectory fd(xi.rows(), xi.cols());
+  for (int i = 0; i < xi.rows(); ++i)
+    for (int j = 0; j < xi.cols(); ++j) {
+      Trajectory p = xi, m = xi;
+      p(i, j) += h;
+      m(i, j) -= h;
+      fd(i, j) = (cost.value(p) - cost.value(m)) / (2 * h);
+    }
+  EXPECT_GT(g.norm(), 0.0);
+  return (g - fd).norm() / g.norm();
+}
+
+Trajectory wiggle(const Trajectory& base, double amplitude, unsigned seed) {
+  std::mt19937 gen(seed);
+  std::uniform_real_distribution<double> uni(-amplitude, amplitude);
+  Trajectory xi = base;
+  for (int i = 1; i + 1 < xi.rows(); ++i)
+    for (int j = 0; j < xi.cols(); ++j) xi(i, j) += uni(gen);
+  return xi;
+}
+
+TEST(ObstacleCost, GradientMatchesFiniteDifferencesPlanarArm) {
+  auto robot = robots::planarArm({0.5, 0.4, 0.3});
+  Scene scene;
+  scene.addBox(Eigen::Vector3d(0.2, 0.3, 0.4), at(0.7, 0.35, 0.0));
+  scene.addSphere(0.12, at(-0.2, 0.6, 0.0));
+  ObstacleCost cost(robot, field(scene), 0.1);
+  Vector s(3), e(3);
+  s << -0.3, 0.4, 0.2;
+  e << 2.0, -0.5, 0.6;
+  for (unsigned seed : {1u, 2u, 3u}) {
+    const Trajectory xi = wiggle(straightLine(s, e, 20), 0.15, seed);
+    EXPECT_GT(cost.value(xi), 0.0);
+    EXPECT_LT(fdRelativeError(cost, xi), 1e-5) << "seed " << seed;
+  }
+}
+
+TEST(ObstacleCost, GradientMatchesFiniteDifferencesWam) {
+  auto robot = robots::wam7();
+  Scene scene;
+  scene.addBox(Eigen::Vector3d(0.3, 0.3, 0.3), at(0.45, 0.0, 0.5));
+  scene.addCylinder(0.05, 0.3, at(0.3, 0.35, 0.4));
+  ObstacleCost cost(robot, field(scene, 0.02), 0.08);
+  Vector s(7), e(7);
+  s << -1.0, 0.6, 0.0, 1.2, 0.0, 0.3, 0.0;
+  e << 1.0, 0.8, 0.2, 1.0, 0.3, 0.2, 0.5;
+  const Trajectory xi = wiggle(straightLine(s, e, 10), 0.1, 4);
+  EXPECT_GT(cost.value(xi), 0.0);
+  EXPECT_LT(fdRelativeError(cost, xi), 1e-5);
+}
+
+TEST(ObstacleCost, WorkspaceCostOfEq41) {
+  // A point robot (sphere radius 0.05) resting at distance d from a wall: U_obs of a tiny
+  // segment is c(d) times its length.
+  auto robot = robots::pointRobot(2, 0.05);
+  Scene scene;
+  scene.addBox(Eigen::Vector3d(1.0, 1.0, 1.0), at(-0.5, 0.0, 0.0));  // face at x = 0
+  const double eps = 0.2;
+  ObstacleCost cost(robot, field(scene, 0.01), eps);
+  for (double clearance : {-0.04, 0.05, 0.15, 0.3}) {
+    const double x = clearance + 0.05;
+    Trajectory xi(3, 2);
+    xi << x, -0.01, x, 0.0, x, 0.01;  // length 0.02
+    const double c = clearance < 0 ? -clearance + eps / 2
+                                   : (clearance <= eps ? std::pow(clearance - eps, 2) / (2 * eps) : 0.0);
+    EXPECT_NEAR(cost.value(xi), c * 0.02, 2e-4) << "clearance " << clearance;
+  }
+}
+
+TEST(ObstacleCost, ArcLengthWeightingIsRetimingInvariant) {
+  // Eq. 4.2: the same path at a different speed profile accumulates the same cost.
+  auto robot = robots::pointRobot(2, 0.05);
+  Scene scene;
+  scene.addSphere(0.3, at(0.0, 0.1, 0.0));
+  ObstacleCost cost(robot, field(scene, 0.005), 0.2);
+  const int n = 400;
+  Trajectory uniform(n, 2), eased(n, 2);
+  for (int i = 0; i < n; ++i) {
+    const double t = static_cast<double>(i) / (n - 1);
+    const double s = t * t * (3 - 2 * t);  // slow at both ends
+    uniform.row(i) << -1.0 + 2.0 * t, 0.0;
+    eased.row(i) << -1.0 + 2.0 * s, 0.0;
+  }
+  const double a = cost.value(uniform), b = cost.value(eased);
+  EXPECT_GT(a, 0.1);
+  EXPECT_NEAR(a, b, 2e-3 * a);
+  // Doubling the path through the obstacle doubles the cost; halving N changes little.
+  Trajectory coarse(n / 4, 2);
+  for (int i = 0; i < n / 4; ++i) coarse.row(i) << -1.0 + 2.0 * i / (n / 4 - 1.0), 0.0;
+  EXPECT_NEAR(cost.value(coarse), a, 1e-2 * a);
+}
+
+TEST(ObstacleCost, BadInput) {
+  auto robot = robots::pointRobot(2);
+  Scene scene;
+  scene.addSphere(0.1, at(0, 0, 0));
+  auto sdf = field(scene, 0.02);
+  EXPECT_THROW(ObstacleCost(robot, nullptr, 0.1), InvalidArgument);
+  EXPECT_THROW(ObstacleCost(robot, sdf, 0.0), InvalidArgument);
+  EXPECT_THROW(ObstacleCost(nullptr, sdf, 0.1), InvalidArgument);
+  ObstacleCost cost(robot, sdf, 0.1);
+  EXPECT_THROW(cost.value(Trajectory::Zero(5, 3)), InvalidArgument);
+  Trajectory nan = Trajectory::Zero(5, 2);
+  nan(2, 1) = std::nan("");
+  EXPECT_THROW(cost.value(nan), InvalidArgument);
+}
+
+}  // namespace
+}  // namespace legible
