@@ -17,10 +17,13 @@ What it measures, in one process (planners interleaved problem by problem):
 * The microwave-in-a-corner problem (Fig. 4.7, 8 start/goal pairs): success and time.
 * Collision-check cost in the RRT runs (thesis: 444 µs per OpenRAVE check).
 
-Sizes: ``--quick`` (smoke), default (``make bench``, about 10 minutes on 2 cores: a subset of
-the test problems, 5 seeds, budgets 0.01 s .. 2 s, RRT* at budgets up to 1 s), ``--full``
-(the thesis size: every test problem, 20 seeds, budgets 0.01 s .. 20 s).
-Writes ``chomp_vs_rrt.json``, ``chomp_vs_rrt.md`` and ``chomp_vs_rrt*.png`` to ``--out``.
+Sizes: ``--quick`` (smoke), default (``make bench``, a few minutes on 2 cores: 12 of the 32
+test problems spread over the clutter levels, 4 training problems, 8 seeds, budgets
+0.01 s .. 5 s (not 10 and 20 s), RRT* at 0.1, 0.5 and 1 s, microwave with 5 seeds at 5 s),
+``--full`` (the thesis size: every problem, 20 seeds, budgets 0.01 s .. 20 s).
+H2 compares CHOMP with the RRT-Connect path as returned (shortcut within its budget).
+Writes ``chomp_vs_rrt.json``, ``chomp_vs_rrt.md``, ``chomp_vs_rrt.png`` (Table 4.1 against the
+budget) and ``chomp_vs_rrt_h2.png`` (H2 path lengths) to ``--out``.
 """
 
 import argparse
@@ -47,9 +50,9 @@ SIZES = {
     "quick": dict(n_test=2, n_train=1, seeds=2, budgets=[0.05, 0.5], star_budgets=[0.2],
                   random_seeds=1, microwave_pairs=2, microwave_seeds=1, microwave_budget=1.0,
                   tune_seeds=1, tune_budget=0.5),
-    "default": dict(n_test=6, n_train=3, seeds=5, budgets=FAST_BUDGETS + [1.0, 2.0],
+    "default": dict(n_test=12, n_train=4, seeds=8, budgets=FAST_BUDGETS + [1.0, 2.0, 5.0],
                     star_budgets=[0.1, 0.5, 1.0], random_seeds=2, microwave_pairs=8,
-                    microwave_seeds=3, microwave_budget=2.0, tune_seeds=2, tune_budget=1.0),
+                    microwave_seeds=5, microwave_budget=5.0, tune_seeds=2, tune_budget=1.0),
     "full": dict(n_test=None, n_train=None, seeds=20, budgets=FAST_BUDGETS + THESIS_BUDGETS,
                  star_budgets=FAST_BUDGETS + THESIS_BUDGETS, random_seeds=20, microwave_pairs=8,
                  microwave_seeds=20, microwave_budget=20.0, tune_seeds=5, tune_budget=5.0),
@@ -64,15 +67,17 @@ N_WAYPOINTS = 100
 
 
 def _problems(split, limit):
-    """Grasp-in-clutter problems of one split (thesis §4.1.4), at most `limit`."""
-    problems = [p for p in scenes.grasp_in_clutter() if p.split == split]
-    return problems if limit is None else problems[:limit]
+    """Grasp-in-clutter problems of one split (thesis §4.1.4); at most `limit`, evenly spaced
+    over the suite's order so that every clutter level is represented."""
+    problems = scenes.grasp_in_clutter(split=split)
+    if limit is None or limit >= len(problems):
+        return problems
+    return [problems[i] for i in np.linspace(0, len(problems) - 1, limit).round().astype(int)]
 
 
 def _microwave(limit):
     """The Fig. 4.7 microwave-in-a-corner start/goal pairs."""
-    problems = list(scenes.microwave_in_corner())
-    return problems[:limit]
+    return list(scenes.microwave_in_corner())[:limit]
 
 
 def run_rrt(problem, planner, budget, seed, params):
@@ -152,6 +157,9 @@ def main(argv=None):
 
     train, test = _problems("train", size["n_train"]), _problems("test", size["n_test"])
     microwave = _microwave(size["microwave_pairs"])
+    if not train or not test:
+        raise RuntimeError(f"the grasp-in-clutter suite gave {len(train)} training and {len(test)} "
+                           "test problems; both splits are needed")
     seeds, budgets, star_budgets = list(range(size["seeds"])), size["budgets"], size["star_budgets"]
     random_seeds = list(range(size["random_seeds"]))
     n_tune = (len(RRT_GRID) + len(STAR_GRID)) * len(train) * size["tune_seeds"] + len(CHOMP_GRID) * len(train)
@@ -207,7 +215,7 @@ def main(argv=None):
         tuned_parameters=params, tuning=tuning, table_4_1=table, time_to_first_feasible=first,
         h2=dict(rrt_successes=len(h2), chomp_feasible_pct=100.0 * len(feasible) / max(1, len(h2)),
                 chomp_shorter_pct_mean=100.0 * float(np.mean(shorter)) if shorter else None,
-                thesis=dict(chomp_feasible_pct=78.0, chomp_shorter_pct_mean=57.0)),
+                thesis=dict(chomp_feasible_pct=78.0, chomp_shorter_pct_mean=57.0), pairs=h2),
         microwave={name: dict(**_summary(v), time=_stats([r["time_s"] for r in v if r["success"]]))
                    for name, v in micro.items()},
         collision_checks=dict(total=total_checks, us_per_check=check_us, thesis_us_per_check=444.0),
@@ -298,6 +306,23 @@ def _plot(r, budgets, star_budgets, out):
     fig.suptitle("Grasping in clutter, test split (thesis Table 4.1)")
     fig.tight_layout()
     fig.savefig(os.path.join(out, "chomp_vs_rrt.png"), dpi=120)
+    plt.close(fig)
+
+    # H2: path lengths of CHOMP (given the RRT's time to first solution) against RRT-Connect.
+    pairs = r["h2"]["pairs"]
+    fig, ax = plt.subplots(figsize=(4.5, 4.5))
+    for feasible, style, label in [(True, "C2o", "CHOMP feasible"), (False, "C3x", "CHOMP infeasible")]:
+        pts = np.array([(p["rrt_length"], p["chomp_length"]) for p in pairs
+                        if p["chomp_feasible"] == feasible]).reshape(-1, 2)
+        ax.plot(pts[:, 0], pts[:, 1], style, ms=4, label=f"{label} ({len(pts)})")
+    top = max([1.0] + [max(p["rrt_length"], p["chomp_length"]) for p in pairs])
+    ax.plot([0, top], [0, top], "k--", lw=1)
+    ax.set_xlabel("RRT-Connect path length (rad)")
+    ax.set_ylabel("CHOMP path length at the RRT's time (rad)")
+    ax.set_title("H2 (thesis §4.1.4)")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "chomp_vs_rrt_h2.png"), dpi=120)
     plt.close(fig)
 
 

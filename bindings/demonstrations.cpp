@@ -2,7 +2,11 @@
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
+#include <memory>
+
 #include "bindings.hpp"
+#include "legible/adaptation_prior_cost.hpp"
+#include "legible/chomp_solver.hpp"
 #include "legible/dmp.hpp"
 #include "legible/hilbert_adaptation.hpp"
 #include "legible/trajectory_norm.hpp"
@@ -10,6 +14,29 @@
 namespace legible::python {
 
 namespace py = pybind11;
+
+namespace {
+
+/// §5.2.3: CHOMP from the obstacle-free adaptation with ||xi - xi_D||_M^2 as its prior.
+Result adaptWithObstacles(const std::shared_ptr<RobotModel>& robot,
+                          const std::shared_ptr<Scene>& scene, const Trajectory& demo,
+                          const Vector& start, const Vector& goal, const TrajectoryNorm& norm,
+                          const ChompOptions& options) {
+  if (!robot) throw InvalidArgument("robot must not be None");
+  if (demo.cols() != robot->dof())
+    throw InvalidArgument("demo must have " + std::to_string(robot->dof()) +
+                          " columns (the robot's dof), got " + std::to_string(demo.cols()));
+  ChompProblem problem;
+  problem.robot = robot;
+  problem.scene = scene;
+  problem.initial = adapt(demo, start, goal, norm);
+  auto prior = std::make_shared<AdaptationPriorCost>(norm, demo);
+  problem.metric = prior->stepMetric();
+  problem.prior = prior;
+  return solveChomp(problem, options);
+}
+
+}  // namespace
 
 void bindDemonstrations(py::module_& m) {
   using Norm = TrajectoryNorm;
@@ -53,6 +80,10 @@ void bindDemonstrations(py::module_& m) {
 
   m.def("_adapt", &adapt, py::arg("demo"), py::arg("start"), py::arg("goal"), py::arg("norm"),
         "Hilbert-norm adaptation of a demonstration to new endpoints (Eq. 5.1 / 5.8).");
+
+  m.def("_adapt_with_obstacles", &adaptWithObstacles, py::arg("robot"), py::arg("scene"),
+        py::arg("demo"), py::arg("start"), py::arg("goal"), py::arg("norm"), py::arg("options"),
+        Release(), "CHOMP with the adaptation norm as the prior (use adapt_with_obstacles).");
 
   py::class_<Dmp>(m, "Dmp", "A DMP fitted to one demonstration (Eqs. 5.9-5.14).")
       .def_static(

@@ -28,7 +28,7 @@ void bindFunctional(py::module_& m) {
       .def_readwrite("workspace_resolution", &FunctionalOptions::workspace_resolution,
                      "largest motion (m) of any robot point between checked states")
       .def_readwrite("verify_resolution", &FunctionalOptions::verify_resolution,
-                     "final re-check step (rad); 0 is a quarter of the validation step")
+                     "simplification and final re-check step (rad); 0 is half the validation step")
       .def_readwrite("range", &FunctionalOptions::range, "planner step size (rad); 0 is OMPL's default")
       .def_readwrite("goal_bias", &FunctionalOptions::goal_bias, "goal bias of RRT / RRT*")
       .def_readwrite("goal_tolerance", &FunctionalOptions::goal_tolerance,
@@ -57,6 +57,22 @@ void bindFunctional(py::module_& m) {
           py::arg("start"), py::arg("goals"), py::arg("options") = FunctionalOptions(),
           py::call_guard<py::gil_scoped_release>(),
           "Plans from start (dof,) to any row of goals (k, dof); returns a Result.")
+      .def(
+          "plan_to_region",
+          [](const OmplPlanner& p, const Vector& start, const GoalRegion& region,
+             const FunctionalOptions& options, int samples, int attempts, int tip) {
+            GoalSamplingOptions sampling;
+            sampling.samples = samples;
+            sampling.attempts = attempts;
+            sampling.tip = tip;
+            sampling.seed = options.seed;
+            return p.planToRegion(start, region, options, sampling);
+          },
+          py::arg("start"), py::arg("region"), py::arg("options") = FunctionalOptions(),
+          py::arg("samples") = 8, py::arg("attempts") = 64, py::arg("tip") = 0,
+          py::call_guard<py::gil_scoped_release>(),
+          "Plans from start to a GoalRegion: IK on up to `attempts` sampled region poses gives\n"
+          "up to `samples` goal configurations (a goal set); returns a Result.")
       .def("joint_resolution", &OmplPlanner::jointResolution, py::arg("workspace_step"),
            "Joint step (rad, max-norm) moving no robot point by more than workspace_step (m).")
       .def_property_readonly("lever_arms", &OmplPlanner::leverArms,

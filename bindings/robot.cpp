@@ -130,10 +130,14 @@ std::vector<std::pair<std::string, std::string>> pairsArg(const py::object& obj)
   }
 }
 
-RobotHolder fromUrdf(const std::string& path_or_xml, const std::string& base, const py::object& tip,
+RobotHolder fromUrdf(const py::object& source, const std::string& base, const py::object& tip,
                      const py::object& tips, const py::object& package_dirs,
                      const py::object& disabled_pairs, const py::object& body_spheres,
                      double sphere_spacing) {
+  // Paths may be str or os.PathLike; XML text is a str starting with '<'.
+  if (!py::isinstance<py::str>(source) && !py::hasattr(source, "__fspath__"))
+    throw InvalidArgument("path_or_xml must be a file path or URDF text (str)");
+  const std::string path_or_xml = py::str(py::module_::import("os").attr("fspath")(source));
   std::vector<std::string> tip_names;
   if (!tip.is_none() && !tips.is_none()) throw InvalidArgument("give tip or tips, not both");
   if (!tip.is_none()) tip_names = {tip.cast<std::string>()};
@@ -244,6 +248,8 @@ void bindRobot(py::module_& m) {
       .def_property_readonly("name", &RobotModel::name, "The URDF robot name.")
       .def_property_readonly("joint_names", &RobotModel::jointNames, "Joint names in configuration order.")
       .def_property_readonly("link_names", &RobotModel::linkNames, "Links of the model, parents first.")
+      .def("link_index", [](const RobotModel& r, const std::string& name) { return r.linkIndex(name); },
+           py::arg("name"), "Index of a link in link_names; raises ModelError listing known links.")
       .def_property_readonly("base_link", [](const RobotModel& r) { return r.links()[0].name; })
       .def_property_readonly("tip_links", [](const RobotModel& r) {
         std::vector<std::string> names;

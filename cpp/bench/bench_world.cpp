@@ -34,7 +34,6 @@ double seconds(Clock::time_point a, Clock::time_point b) {
 
 int main(int argc, char** argv) {
   const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
-  const int repeats = quick ? 5 : 21;
   auto robot = robots::wam7();
   auto scene = std::make_shared<Scene>(tableClutterScene(19, 2015));
 
@@ -51,20 +50,23 @@ int main(int argc, char** argv) {
   CollisionChecker tree(robot, scene, {Broadphase::Manager, true});
   int colliding = 0;
   for (int i = 0; i < n_q; ++i) colliding += loop.inCollision(qs.row(i).transpose());
+  // Small interleaved batches: the machine is shared, so both methods see the same load and
+  // the median over many batches is robust to bursts.
   std::vector<double> t_loop, t_tree, t_dist;
   volatile int sink = 0;
-  for (int r = 0; r < repeats; ++r) {
+  const int batch = 50, batches = quick ? 100 : 400;
+  for (int r = 0; r < batches; ++r) {
+    const int first = (r * batch) % n_q;
     auto a = Clock::now();
-    for (int i = 0; i < n_q; ++i) sink += loop.inCollision(qs.row(i).transpose());
+    for (int i = first; i < first + batch; ++i) sink += loop.inCollision(qs.row(i).transpose());
     auto b = Clock::now();
-    for (int i = 0; i < n_q; ++i) sink += tree.inCollision(qs.row(i).transpose());
+    for (int i = first; i < first + batch; ++i) sink += tree.inCollision(qs.row(i).transpose());
     auto c = Clock::now();
-    const int n_d = quick ? 100 : 200;
-    for (int i = 0; i < n_d; ++i) sink += loop.distance(qs.row(i).transpose()).distance > 0;
+    for (int i = first; i < first + 5; ++i) sink += loop.distance(qs.row(i).transpose()).distance > 0;
     auto d = Clock::now();
-    t_loop.push_back(seconds(a, b) / n_q * 1e6);
-    t_tree.push_back(seconds(b, c) / n_q * 1e6);
-    t_dist.push_back(seconds(c, d) / n_d * 1e6);
+    t_loop.push_back(seconds(a, b) / batch * 1e6);
+    t_tree.push_back(seconds(b, c) / batch * 1e6);
+    t_dist.push_back(seconds(c, d) / 5 * 1e6);
   }
 
   // SDF of the clutter scene over a 1.5 m cube at 1 cm.
@@ -77,13 +79,13 @@ int main(int argc, char** argv) {
     field = std::make_unique<DistanceField>(*scene, cube, 0.01);
     t_build.push_back(seconds(a, Clock::now()));
   }
-  const int n_p = quick ? 200000 : 1000000;
+  const int n_p = 20000, query_batches = quick ? 50 : 200;
   std::vector<Eigen::Vector3d> points(n_p);
   for (auto& p : points)
     p = cube.min() + (cube.max() - cube.min()).cwiseProduct(Eigen::Vector3d(u(rng), u(rng), u(rng)));
   std::vector<double> t_vg, t_v;
   double acc = 0.0;
-  for (int r = 0; r < repeats; ++r) {
+  for (int r = 0; r < query_batches; ++r) {
     Eigen::Vector3d g;
     auto a = Clock::now();
     for (const auto& p : points) acc += field->valueAndGradient(p, g) + g.x();
@@ -102,19 +104,19 @@ int main(int argc, char** argv) {
       "  \"configurations\": %d,\n"
       "  \"colliding_fraction\": %.4f,\n"
       "  \"collision_check_us\": %.4f,\n"
-      "  \"collision_check_manager_us\": %.4f,\n"
+      "  \"collision_check_loop_us\": %.4f,\n"
       "  \"manager_over_loop\": %.3f,\n"
       "  \"distance_query_us\": %.4f,\n"
       "  \"sdf_grid\": [%d, %d, %d],\n"
       "  \"sdf_build_s\": %.4f,\n"
       "  \"sdf_value_gradient_ns\": %.3f,\n"
       "  \"sdf_value_ns\": %.3f,\n"
-      "  \"repeats\": %d,\n"
+      "  \"batches\": %d,\n"
       "  \"checksum\": %.6g\n"
       "}\n",
       scene->size(), robot->collisionGeometry().size(), loop.numSelfPairs(), n_q,
-      double(colliding) / n_q, median(t_loop), median(t_tree), median(t_tree) / median(t_loop),
-      median(t_dist), n[0], n[1], n[2], median(t_build), median(t_vg), median(t_v), repeats,
+      double(colliding) / n_q, median(t_tree), median(t_loop), median(t_tree) / median(t_loop),
+      median(t_dist), n[0], n[1], n[2], median(t_build), median(t_vg), median(t_v), batches,
       acc + sink);
   return 0;
 }

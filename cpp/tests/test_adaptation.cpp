@@ -6,6 +6,7 @@
 
 #include <random>
 
+#include "legible/adaptation_prior_cost.hpp"
 #include "legible/hilbert_adaptation.hpp"
 #include "legible/trajectory_norm.hpp"
 
@@ -288,6 +289,41 @@ TEST(Fig5_6, CouplingTimePointsKeepsALoopClosed) {
   const Trajectory c = adapt(demo, s2, g2, coupled);
   EXPECT_LT((c.row(i) - c.row(j)).norm(), 0.1 * (a.row(i) - a.row(j)).norm());
   EXPECT_GT(coupled.bandwidth(), 10);
+}
+
+TEST(AdaptationPrior, GradientAndStepMetricMatchTheNorm) {
+  // §5.2.3's prior 1/2 ||xi - xi_D||_M^2: finite-difference gradient, and the CHOMP step
+  // metric is the free block M_ff (so eta = 1 is a Newton step onto the adaptation).
+  const int n = 10, dof = 2;
+  std::mt19937 rng(8);
+  for (const auto& norm : {TrajectoryNorm::jerk(n, true),
+                           TrajectoryNorm::velocity(n).withCoupledWaypoints(2, 7, 5.0)}) {
+    const Trajectory demo = randomTrajectory(n, dof, rng), x = randomTrajectory(n, dof, rng);
+    AdaptationPriorCost cost(norm, demo);
+    Trajectory grad;
+    const double value = cost.valueAndGradient(x, grad);
+    EXPECT_NEAR(value, cost.value(x), 1e-12 * value);
+    Trajectory fd(n, dof);
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < dof; ++j) {
+        Trajectory p = x, m = x;
+        p(i, j) += 1e-5;
+        m(i, j) -= 1e-5;
+        fd(i, j) = (cost.value(p) - cost.value(m)) / 2e-5;
+      }
+    EXPECT_LT((fd - grad).norm() / grad.norm(), 1e-5);
+    // A Newton step from any trajectory with the new endpoints lands on the adaptation.
+    const Vector s2 = randomVector(dof, rng), g2 = randomVector(dof, rng);
+    Trajectory start = x;
+    start.row(0) = s2.transpose();
+    start.row(n - 1) = g2.transpose();
+    cost.valueAndGradient(start, grad);
+    RowMatrix step = grad.middleRows(1, n - 2);
+    cost.stepMetric().solveInPlace(step);
+    Trajectory newton = start;
+    newton.middleRows(1, n - 2) -= step;
+    EXPECT_LT((newton - adapt(demo, s2, g2, norm)).cwiseAbs().maxCoeff(), 1e-9);
+  }
 }
 
 TEST(BadInput, TypedErrorsNameTheArgument) {

@@ -194,6 +194,34 @@ TEST(ChompSolver, ExtraCostsPlugInAndAreRecorded) {
   EXPECT_LT(r.cost_history.at("total").back(), r.cost_history.at("total").front());
 }
 
+TEST(ChompSolver, SeededRestartsAreReproducibleAndHelpShortRuns) {
+  // Two iterations cannot bend the straight line out of the disc; smooth random restarts
+  // (perturbation up to 0.8) start some runs in the free space beside it.
+  auto robot = robots::pointRobot(2, 0.05);
+  auto scene = std::make_shared<Scene>();
+  scene->addSphere(0.3, at(0.0, 0.0, 0.0));
+  ChompProblem problem;
+  problem.robot = robot;
+  problem.scene = scene;
+  problem.initial = straightLine(vec({-1.0, 0.0}), vec({1.0, 0.0}), 40);
+  ChompOptions options;
+  options.max_iterations = 2;
+  options.perturbation = 0.8;
+  const Result plain = solveChomp(problem, options);
+  EXPECT_FALSE(plain.success);
+  options.restarts = 8;
+  options.seed = 11;
+  const Result a = solveChomp(problem, options);
+  const Result b = solveChomp(problem, options);
+  EXPECT_TRUE(a.success) << a.message;
+  EXPECT_GT(a.iterations, plain.iterations);
+  EXPECT_TRUE(a.trajectory == b.trajectory);
+  options.seed = 12;
+  const Result c = solveChomp(problem, options);
+  EXPECT_TRUE(c.success);
+  EXPECT_FALSE(c.trajectory == a.trajectory);
+}
+
 TEST(ChompSolver, BadInputThrowsNamingTheArgument) {
   auto robot = robots::pointRobot(2, 0.05, 1.0);
   auto solve = [&](Trajectory initial, ChompOptions o = {}, std::optional<Metric> metric = {}) {

@@ -149,13 +149,13 @@ TEST(CollisionChecker, AgreesWithDirectFclOnRandomWamConfigurationsInClutter) {
 TEST(CollisionChecker, AgreesWithTheDistanceFieldSignAtTheBodySpheres) {
   auto robot = robots::wam7();
   auto scene = std::make_shared<Scene>(tableClutterScene(19, 7));
-  const double h = 0.01;
+  const double h = 0.02;
   const DistanceField field(*scene, Eigen::AlignedBox3d(Eigen::Vector3d(-1.2, -1.2, -1.0), Eigen::Vector3d(1.2, 1.2, 1.2)), h);
   CollisionChecker checker(robot, scene, {Broadphase::AabbLoop, false});
   KinematicsData kin(*robot);
   std::mt19937 rng(9);
   int clear = 0, deep = 0;
-  for (int n = 0; n < 300; ++n) {
+  for (int n = 0; n < 800; ++n) {
     const Vector q = randomConfiguration(*robot, rng);
     forwardKinematics(*robot, kin, q);
     double min_clearance = std::numeric_limits<double>::infinity();
@@ -174,7 +174,7 @@ TEST(CollisionChecker, AgreesWithTheDistanceFieldSignAtTheBodySpheres) {
       ++clear;
     }
   }
-  EXPECT_GT(clear, 30);
+  EXPECT_GT(clear, 80);
   EXPECT_GT(deep, 5);
 }
 
@@ -254,6 +254,11 @@ TEST(CollisionChecker, BatchMatchesSingleChecks) {
   const std::vector<bool> flags = checker.inCollisionBatch(batch);
   ASSERT_EQ(flags.size(), 50u);
   for (int i = 0; i < 50; ++i) EXPECT_EQ(flags[i], checker.inCollision(batch.row(i).transpose()));
+  EXPECT_EQ(checker.numChecks(), 100);
+  // A copy has its own workspace and counter and gives the same answers.
+  CollisionChecker copy = checker;
+  EXPECT_EQ(copy.numChecks(), 0);
+  EXPECT_EQ(copy.inCollisionBatch(batch), flags);
   EXPECT_EQ(checker.numChecks(), 100);
 }
 

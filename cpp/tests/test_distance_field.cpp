@@ -136,6 +136,27 @@ TEST(DistanceField, ValuesWithinOneVoxelOfFclOnAMixedScene) {
   EXPECT_GT(outside, 300);
 }
 
+TEST(DistanceField, MeshDistanceTransformMatchesTheSameBoxWithinAVoxel) {
+  // A rotated box given as a closed mesh goes through the parity fill and the two-way EDT;
+  // its field must agree with the analytic box inside and outside.
+  const Pose pose_box = pose(0.03, -0.02, 0.1, 0.6, {1, 2, 3});
+  Scene mesh_scene;
+  mesh_scene.addMesh(boxMesh({0.3, 0.2, 0.16}), pose_box, "crate");
+  const double h = 0.01;
+  const DistanceField field(mesh_scene, Eigen::AlignedBox3d(Eigen::Vector3d::Constant(-0.3), Eigen::Vector3d::Constant(0.4)), h);
+  const Shape box = Shape::box({0.3, 0.2, 0.16});
+  std::mt19937 rng(13);
+  const Eigen::AlignedBox3d near(Eigen::Vector3d::Constant(-0.25), Eigen::Vector3d::Constant(0.35));
+  int inside = 0;
+  for (int n = 0; n < 500; ++n) {
+    const Eigen::Vector3d p = randomPoint(rng, near);
+    const double exact = primitiveSignedDistance(box, pose_box.inverse() * p);
+    inside += exact < -h;
+    EXPECT_NEAR(field.value(p), exact, h) << p.transpose();
+  }
+  EXPECT_GT(inside, 10);
+}
+
 TEST(DistanceField, SignInsideEveryObjectAndPositiveFarAway) {
   const Scene s = mixedScene(true);
   const DistanceField field(s, kBounds, 0.01);

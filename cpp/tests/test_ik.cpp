@@ -105,16 +105,16 @@ TEST(InverseKinematics, PlanarArmAndSecondTip) {
 
 TEST(InverseKinematics, BadOptions) {
   const auto wam = robots::wam7();
-  IkOptions opt;
-  opt.tip = 1;
-  EXPECT_THROW(solveIk(*wam, Pose::Identity(), opt), InvalidArgument);
-  opt = {};
-  opt.initial_guess = Vector::Zero(3);
-  EXPECT_THROW(solveIk(*wam, Pose::Identity(), opt), InvalidArgument);
-  opt = {};
-  opt.max_restarts = -1;
-  EXPECT_THROW(solveIk(*wam, Pose::Identity(), opt), InvalidArgument);
+  IkOptions bad_tip;
+  bad_tip.tip = 1;
+  EXPECT_THROW(solveIk(*wam, Pose::Identity(), bad_tip), InvalidArgument);
+  IkOptions bad_guess;
+  bad_guess.initial_guess = Vector::Zero(3);
+  EXPECT_THROW(solveIk(*wam, Pose::Identity(), bad_guess), InvalidArgument);
+  IkOptions bad_restarts;
+  bad_restarts.max_restarts = -1;
+  EXPECT_THROW(solveIk(*wam, Pose::Identity(), bad_restarts), InvalidArgument);
   Pose nan = Pose::Identity();
   nan.translation().x() = std::nan("");
-  EXPECT_THROW(solveIk(*wam, nan, {}), InvalidArgument);
+  EXPECT_THROW(solveIk(*wam, nan, IkOptions{}), InvalidArgument);
 }

@@ -4,6 +4,7 @@
 #include <Eigen/Dense>
 #include <random>
 
+#include "legible/cost_bound_constraint.hpp"
 #include "legible/joint_limit_constraint.hpp"
 #include "legible/kkt_projection_step.hpp"
 #include "legible/linear_constraint.hpp"
@@ -240,6 +241,48 @@ TEST(KktProjection, NoConstraintsIsTheNaturalGradientStep) {
   RowMatrix expected = -g.middleRows(1, free.count()) / 2.0;
   metric.solveInPlace(expected);
   EXPECT_LT((delta.middleRows(1, free.count()) - expected).cwiseAbs().maxCoeff(), 1e-10);
+}
+
+
+// C = 1/2 |xi - 1|^2 over the whole trajectory: the cost bounded by the trust region.
+class OffsetCost : public Cost {
+ public:
+  std::string name() const override { return "offset"; }
+  double value(const Trajectory& t) override { return 0.5 * (t.array() - 1.0).square().sum(); }
+  double valueAndGradient(const Trajectory& t, Trajectory& g) override {
+    g = (t.array() - 1.0).matrix();
+    return value(t);
+  }
+};
+
+TEST(KktProjection, CostBoundIsTheTrustRegionOfEq620) {
+  std::mt19937 rng(7);
+  const int rows = 30, dof = 2;
+  Trajectory xi = Trajectory::Constant(rows, dof, 1.0);
+  xi += 0.05 * randomTrajectory(rows, dof, rng);
+  Trajectory g = randomTrajectory(rows, dof, rng, 50.0);
+  const FreeRows free = FreeRows::of(xi, false);
+  const Metric metric = Metric::velocity(free.count());
+  auto cost = std::make_shared<OffsetCost>();
+  const double c0 = cost->value(xi);
+  Trajectory cg;
+  cost->valueAndGradient(xi, cg);
+  // Loose bound: inactive, the plain natural-gradient step (Eq. 6.18).
+  KktProjectionStep loose({std::make_shared<CostBoundConstraint>(cost, c0 + 1e6)});
+  Trajectory delta;
+  loose.step(StepContext{xi, g, metric, 1.0, free.first, free.last}, delta);
+  RowMatrix plain = -g.middleRows(1, free.count());
+  metric.solveInPlace(plain);
+  EXPECT_LT((delta.middleRows(1, free.count()) - plain).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_EQ(loose.lastReport().active_rows, 0);
+  // Tight bound: active, the linearised cost meets beta exactly (Eq. 6.20).
+  const double beta = c0 + 1e-3;
+  const double linear_plain = c0 + freeVector(cg, free).dot(freeVector(delta, free));
+  ASSERT_GT(linear_plain, beta);
+  KktProjectionStep tight({std::make_shared<CostBoundConstraint>(cost, beta)});
+  tight.step(StepContext{xi, g, metric, 1.0, free.first, free.last}, delta);
+  EXPECT_NEAR(c0 + freeVector(cg, free).dot(freeVector(delta, free)), beta, 1e-9);
+  EXPECT_GT(tight.multipliers()[0], 0.0);
 }
 
 }  // namespace

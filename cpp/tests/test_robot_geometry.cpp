@@ -180,3 +180,19 @@ TEST(BodySpheres, UserSpheresReplaceDerivedOnes) {
   EXPECT_EQ(m.bodySpheres()[1].link, m.linkIndex("wam_hand"));
   EXPECT_DOUBLE_EQ(m.bodySpheres()[1].radius, 0.05);
 }
+
+// The WAM's home configuration must be free of self-collision; the covering spheres contain
+// the shapes, so spheres of checked link pairs that do not overlap prove the shapes do not.
+TEST(BodySpheres, WamHomeIsSelfCollisionFree) {
+  const auto wam = robots::wam7();
+  KinematicsData data(*wam);
+  forwardKinematics(*wam, data, Vector::Zero(7));
+  const auto& spheres = wam->bodySpheres();
+  for (std::size_t i = 0; i < spheres.size(); ++i)
+    for (std::size_t j = i + 1; j < spheres.size(); ++j) {
+      const auto &a = spheres[i], &b = spheres[j];
+      if (wam->selfCollisionDisabled(a.link, b.link)) continue;
+      const double d = (data.link_poses[a.link] * a.center - data.link_poses[b.link] * b.center).norm();
+      EXPECT_GT(d, a.radius + b.radius) << wam->links()[a.link].name << " vs " << wam->links()[b.link].name;
+    }
+}

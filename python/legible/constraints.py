@@ -1,1 +1,185 @@
-__all__ = []
+"""Trajectory-wide constraints and goal sets (thesis §4.2).
+
+Path constraints act on every free waypoint: :class:`OrientationConstraint` (keep an object
+upright, Fig. 4.13), :class:`PlaneConstraint`, :class:`LineConstraint`,
+:class:`RelativeTransformConstraint` (two hands holding a box), :class:`JointLimitConstraint`,
+:class:`LinearConstraint`. Goal sets free the last waypoint: a :class:`GoalRegion` (TSR-like tip
+region: pose, bounds on x y z roll pitch yaw, tip offset) or a configuration-space manifold
+(:class:`ConfigurationGoalConstraint`). ``legible.chomp(..., goal_set=, constraints=)`` projects
+every CHOMP step onto all of them at once with one sparse KKT solve (Eq. 4.16), inequalities
+and joint limits by an active set.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import _core
+from ._core import (
+    Constraint,
+    ConstraintKind,
+    ConfigurationGoalConstraint,
+    GoalRegion,
+    GoalRegionConstraint,
+    GoalSetStep,
+    JointLimitConstraint,
+    KktProjectionStep,
+    LinearConstraint,
+    LineConstraint,
+    OrientationConstraint,
+    PlaneConstraint,
+    RelativeTransformConstraint,
+)
+
+__all__ = [
+    "Constraint", "ConstraintKind", "ConfigurationGoalConstraint", "GoalRegion",
+    "GoalRegionConstraint", "GoalSetStep", "JointLimitConstraint", "KktProjectionStep",
+    "LinearConstraint", "LineConstraint", "OrientationConstraint", "PlaneConstraint",
+    "RelativeTransformConstraint", "joint_limit_constraint", "grasp_circle", "box_region",
+    "pose_matrix", "goal_constraints", "goal_configurations", "chomp_with_constraints",
+]
+
+
+def pose_matrix(position=(0.0, 0.0, 0.0), rotation=None):
+    """A (4, 4) homogeneous transform from a position and an optional (3, 3) rotation."""
+    T = np.eye(4)
+    if rotation is not None:
+        T[:3, :3] = np.asarray(rotation, dtype=float)
+    T[:3, 3] = np.asarray(position, dtype=float)
+    return T
+
+
+def joint_limit_constraint(robot):
+    """The robot's joint limits as a hard inequality constraint on every free waypoint."""
+    lower, upper = robot.joint_limits
+    return JointLimitConstraint(lower, upper)
+
+
+def grasp_circle(center, radius, height=0.0, approach=(1.0, 0.0, 0.0), axis_up=True):
+    """The circle of grasps around an upright, rotationally symmetric object (a bottle).
+
+    The tip sits ``radius`` metres from the vertical axis through ``center`` (optionally within
+    +-``height``/2 of it), its z axis pointing horizontally at the axis; yaw about the axis is
+    free (thesis Fig. 4.11). ``approach`` picks which horizontal direction yaw 0 comes from.
+    """
+    center = np.asarray(center, dtype=float)
+    a = np.asarray(approach, dtype=float)
+    a = a - a[2] * np.array([0.0, 0.0, 1.0])
+    if np.linalg.norm(a) < 1e-9 or radius < 0:
+        raise _core.InvalidArgumentError("approach must have a horizontal part; radius must be >= 0")
+    a /= np.linalg.norm(a)
+    yaw0 = np.arctan2(a[1], a[0])
+    c, s = np.cos(yaw0), np.sin(yaw0)
+    frame = pose_matrix(center, [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+    # Tip at -radius along the region x axis, z axis (approach) along +x, x axis down.
+    offset = pose_matrix((-radius, 0.0, 0.0), [[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]])
+    bounds = np.zeros((6, 2))
+    bounds[2] = (-height / 2.0, height / 2.0)
+    bounds[5] = (-np.pi, np.pi)
+    return GoalRegion(frame, bounds, offset)
+
+
+def box_region(center, half_extents, free_orientation=True, rotation=None):
+    """A rectangular prism of tip positions (e.g. over a recycling bin), orientation free."""
+    h = np.asarray(half_extents, dtype=float)
+    if h.shape != (3,) or np.any(h < 0):
+        raise _core.InvalidArgumentError("half_extents must be 3 non-negative numbers")
+    bounds = np.zeros((6, 2))
+    bounds[:3, 0], bounds[:3, 1] = -h, h
+    if free_orientation:
+        bounds[3:] = (-np.pi, np.pi)
+        bounds[4] = (-np.pi / 2 + 1e-3, np.pi / 2 - 1e-3)
+    return GoalRegion(pose_matrix(center, rotation), bounds)
+
+
+def goal_constraints(robot, goal_set, link=""):
+    """The list of goal Constraints a ``goal_set`` argument stands for: a GoalRegion (for the
+    robot's tip, or ``link``), a Constraint, or a list of them."""
+    items = goal_set if isinstance(goal_set, (list, tuple)) else [goal_set]
+    if len(items) == 0:
+        raise _core.InvalidArgumentError("goal_set must not be empty")
+    out = []
+    for item in items:
+        if isinstance(item, GoalRegion):
+            out.append(GoalRegionConstraint(robot, item, link=link or ""))
+        elif isinstance(item, Constraint):
+            out.append(item)
+        else:
+            raise _core.InvalidArgumentError(
+                f"goal_set entries must be GoalRegion or Constraint, got {type(item).__name__}")
+    return out
+
+
+def goal_configurations(robot, region, seeds, link="", tolerance=1e-8):
+    """Configurations whose tip lies in ``region``, one per seed that converges (IK by damped
+    least squares within the joint limits); shape (k, dof), possibly k = 0."""
+    c = GoalRegionConstraint(robot, region, link=link or "")
+    out = []
+    for seed in np.atleast_2d(np.asarray(seeds, dtype=float)):
+        q = c.ik(seed, tolerance=tolerance)
+        if q is not None:
+            out.append(q)
+    return np.ascontiguousarray(np.array(out).reshape(len(out), robot.dof))
+
+
+
+
+def _unreachable(start, n_waypoints, message):
+    result = _core.Result()
+    result.trajectory = np.repeat(np.asarray(start, dtype=float)[None, :], max(int(n_waypoints), 2), axis=0)
+    result.status = _core.PlanStatus.GOAL_UNREACHABLE
+    result.success = False
+    result.message = message
+    return result
+
+
+def chomp_with_constraints(robot, scene, start, goal, n_waypoints, init, options, goal_set,
+                           constraints, projection, straight_line):
+    """The goal-set / constrained branch of ``legible.chomp`` (see its docstring).
+
+    With a ``goal_set`` the last waypoint is free (Metric with free end, §4.2.3); if ``goal`` is
+    None the initial goal is found by IK into the first GoalRegion from ``start``. An empty or
+    unreachable region returns a Result with status ``goal_unreachable``. Joint limits are
+    projected together with the other constraints (§4.2.4). Constraints built for another
+    robot, or more equality rows than free variables, raise InvalidArgumentError.
+    """
+    dof = robot.dof
+    start = np.asarray(start, dtype=float)
+    if start.shape != (dof,) or not np.all(np.isfinite(start)):
+        raise _core.InvalidArgumentError(f"start must be a finite 1-D array of {dof} joint values")
+    path = list(constraints or [])
+    for i, c in enumerate(path):
+        if not isinstance(c, Constraint):
+            raise _core.InvalidArgumentError(
+                f"constraints[{i}] must be a legible Constraint, got {type(c).__name__}")
+    free_goal = goal_set is not None
+    goals = goal_constraints(robot, goal_set) if free_goal else []
+    if free_goal and goal is None and init is None:
+        regions = [c for c in goals if isinstance(c, GoalRegionConstraint)]
+        if not regions:
+            raise _core.InvalidArgumentError(
+                "goal is required unless goal_set contains a GoalRegion (its IK gives the initial goal)")
+        if regions[0].region.empty:
+            return _unreachable(start, n_waypoints, "the goal region is empty")
+        goal = regions[0].ik(start)
+        if goal is None:
+            return _unreachable(start, n_waypoints, "no configuration reaches the goal region (IK failed)")
+    elif free_goal:
+        for c in goals:
+            if isinstance(c, GoalRegionConstraint) and c.region.empty:
+                return _unreachable(start, n_waypoints, "the goal region is empty")
+    if init is None:
+        if goal is None:
+            raise _core.InvalidArgumentError("goal (or init) is required without a goal_set")
+        if int(n_waypoints) != n_waypoints or n_waypoints < 3:
+            raise _core.InvalidArgumentError(f"n_waypoints must be an integer >= 3, got {n_waypoints}")
+        initial = straight_line(start, goal, int(n_waypoints))
+    else:
+        initial = np.array(init, dtype=float, copy=True)
+        if initial.ndim != 2 or initial.shape[1] != dof or initial.shape[0] < 3:
+            raise _core.InvalidArgumentError(f"init must have shape (N >= 3, {dof}), got {initial.shape}")
+        if not np.allclose(initial[0], start):
+            raise _core.InvalidArgumentError("init must start at start")
+    return _core._chomp_constrained(robot, scene, initial, options, goals + path, free_goal,
+                                    True, projection)
+

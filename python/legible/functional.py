@@ -23,10 +23,8 @@ def functional_planners():
     return list(_core.OmplPlanner.planner_names())
 
 
-def _goal_rows(robot, goal, seed):
-    """Goal configurations as a (k, dof) float array; a GoalRegion is sampled with IK."""
-    if hasattr(goal, "sample_configurations"):
-        goal = goal.sample_configurations(robot, seed=seed)
+def _goal_rows(robot, goal):
+    """Goal configurations as a C-contiguous (k, dof) float array."""
     rows = np.asarray(goal, dtype=float)
     dof = robot.dof
     if rows.ndim == 1:
@@ -40,7 +38,7 @@ def _goal_rows(robot, goal, seed):
 def plan_functional(robot, scene, start, goal, planner="rrt_connect", time_limit=1.0, seed=0,
                     simplify=True, n_waypoints=100, resolution=None, verbose=False, *,
                     workspace_resolution=0.02, verify_resolution=None, range=None,
-                    goal_bias=0.05, goal_tolerance=1e-6,
+                    goal_bias=0.05, goal_tolerance=1e-6, goal_samples=8,
                     select_least_legible=None, observer=None, goal_index=None):
     """Plans functional (merely collision-free) motion with OMPL; returns a ``Result``.
 
@@ -50,8 +48,8 @@ def plan_functional(robot, scene, start, goal, planner="rrt_connect", time_limit
         ``None`` for an empty scene).
     start : (dof,) start configuration, inside the joint limits.
     goal : (dof,) goal configuration, or (k, dof) goal set (the planner may reach any of
-        them), or an object with ``sample_configurations(robot, seed=)`` (a workspace goal
-        region sampled with IK).
+        them), or a ``legible.GoalRegion`` (a workspace tip region: IK on sampled region poses
+        gives up to ``goal_samples`` goal configurations; IK time counts against the budget).
     planner : "rrt_connect" (bi-directional RRT, thesis §4.1.4), "rrt_star", ... see
         ``functional_planners()``; an unknown name raises ``InvalidArgumentError``.
     time_limit : wall-time budget (s) of planning plus simplification; RRT* uses all of it.
@@ -61,6 +59,9 @@ def plan_functional(robot, scene, start, goal, planner="rrt_connect", time_limit
     resolution : motion-validation step in joint space (rad, max-norm); ``None`` derives it
         from ``workspace_resolution`` (m, thesis: 2 cm) with a bound on the robot's lever arms.
     verbose : print OMPL's log.
+    workspace_resolution, verify_resolution, range, goal_bias, goal_tolerance : see
+        ``FunctionalOptions`` (``None`` / 0 derive the value).
+    goal_samples : goal configurations drawn from a ``GoalRegion``.
     select_least_legible : k >= 1 plans k paths (seeds ``seed .. seed+k-1``) and keeps the
         successful one with the smallest legibility for ``observer`` and ``goal_index`` (the
         §7.3.3 selection rule, which emphasises functional paths that mislead an observer).
@@ -90,15 +91,22 @@ def plan_functional(robot, scene, start, goal, planner="rrt_connect", time_limit
     start = np.ascontiguousarray(start, dtype=float)
     if start.ndim != 1:
         raise _core.InvalidArgumentError(f"start must have shape ({robot.dof},), got {start.shape}")
-    goals = _goal_rows(robot, goal, seed)
     engine = _core.OmplPlanner(robot, scene)
+    if isinstance(goal, _core.GoalRegion):
+        def plan(opts):
+            return engine.plan_to_region(start, goal, opts, samples=int(goal_samples),
+                                         attempts=8 * int(goal_samples))
+    else:
+        goals = _goal_rows(robot, goal)
+
+        def plan(opts):
+            return engine.plan_to_any(start, goals, opts)
     if select_least_legible is None:
-        return engine.plan_to_any(start, goals, options)
-    return _select_least_legible(engine, start, goals, options, int(select_least_legible),
-                                 observer, goal_index)
+        return plan(options)
+    return _select_least_legible(plan, options, int(select_least_legible), observer, goal_index)
 
 
-def _select_least_legible(engine, start, goals, options, k, observer, goal_index):
+def _select_least_legible(plan, options, k, observer, goal_index):
     """§7.3.3: plan k functional paths and keep the least legible successful one."""
     if k < 1:
         raise _core.InvalidArgumentError(f"select_least_legible must be >= 1, got {k}")
@@ -109,7 +117,7 @@ def _select_least_legible(engine, start, goals, options, k, observer, goal_index
     base_seed = options.seed
     for i in range(k):
         options.seed = base_seed + i
-        result = engine.plan_to_any(start, goals, options)
+        result = plan(options)
         first = first or result
         if not result.success:
             continue

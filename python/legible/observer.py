@@ -1,1 +1,30 @@
-__all__ = []
+"""The observer's model (thesis §3.2-3.3, §8.1): goal inference, predictability, legibility.
+
+``Observer(goals, prior=None, space="configuration", robot=None, weighting="linear",
+weights=None, camera=None, occluders=None, link=None, extra_joints=None, discount=3.0)``
+
+- ``goals``: (n_goals, dim) candidate goals. Configurations for ``space="configuration"``;
+  3-D tip positions (plus the values of ``extra_joints``, e.g. a hand aperture, Figs. 8.3-8.4)
+  for ``space="end_effector"`` and ``space="camera"`` (the camera projects them itself).
+- ``prior``: P(G), uniform by default. ``weights``: C_W, one positive weight per observed
+  dimension (Eq. 5.20).
+- ``weighting``: the f(t) of Eq. 3.19: ``"linear"`` (1 - t), ``"exponential"``
+  (exp(-discount t)), ``"constant"``, or an array of N weights.
+- ``camera``: a :class:`Camera` (``Camera.look_at(eye, target)``) for a viewpoint observer,
+  which assumes C(T(xi)) on its image plane (§8.1).
+- ``occluders``: a list of ``(lower, upper)`` box corners in the occlusion space (the
+  configuration for a configuration observer, the tip's world position otherwise). Hidden
+  waypoints are not observed; for the quadratic C the belief stays where the last visible
+  waypoint put it (§8.1).
+
+Discretisation: t_i = i/(N-1), C[xi] = 1/2 sum ||y_{i+1} - y_i||_W^2 (N-1), and the value
+function V_G(y, t) = ||G - y||_W^2 / (2 (1 - t)) is the cost of the optimal discrete path to
+G; at the last waypoint (t = 1) the belief is the limit, all mass on the nearest goal.
+"""
+
+from . import _core
+
+Observer = _core.Observer
+Camera = _core.Camera
+
+__all__ = ["Observer", "Camera"]

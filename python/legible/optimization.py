@@ -1,1 +1,160 @@
-__all__ = []
+"""CHOMP trajectory optimisation (thesis §4.1) and the shared result types.
+
+``chomp`` runs natural-gradient descent (Eq. 4.12) on ``U = U_prior + alpha * U_obs`` where the
+prior is the smoothness cost ``C = 1/2 * integral |xi'|^2 dt`` discretised with the finite
+differencing matrix of Eq. 4.7 (``dt = 1/(N-1)``, so ``Metric.velocity`` is that cost's Hessian)
+and ``U_obs`` the arc-length weighted obstacle functional of Eqs. 4.1-4.2 over the robot's body
+spheres. Feasibility is decided by FCL over the whole path; the best feasible iterate is kept.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import _core
+from ._core import Metric, PlanStatus, Result, path_length
+
+__all__ = ["chomp", "ChompOptions", "Result", "Metric", "PlanStatus", "path_length", "straight_line"]
+
+
+class ChompOptions(_core.ChompOptions):
+    """CHOMP settings. Keyword arguments set any of these (defaults in brackets):
+
+    - ``max_iterations`` [200]: iteration cap.
+    - ``eta`` [10.0]: step regulariser; the step is ``-(1/eta) A^-1 grad U`` (Eq. 4.12). With the
+      discretisation above ``eta = 1`` is a full Newton step on the smoothness prior.
+    - ``obstacle_weight`` [10.0]: alpha, the weight of the obstacle term.
+    - ``epsilon`` [0.05]: clearance band of the workspace cost, Eq. 4.1 (m).
+    - ``relative_tolerance`` [1e-5]: stop when the relative decrease of U falls below it.
+    - ``time_limit_s`` [10.0]: wall-time budget of the whole call (s).
+    - ``collision_check_resolution`` [0.01]: largest joint step between FCL checks (rad).
+    - ``check_interval`` [5]: after the first feasible iterate, FCL-check every k iterations.
+    - ``stop_when_feasible`` [False]: return the first collision-free iterate at once.
+    - ``restarts`` [0]: randomized restarts (smooth perturbations) after an infeasible run.
+    - ``seed`` [0]: seed of those perturbations (the default run is deterministic).
+    - ``perturbation`` [0.3]: largest joint offset of a restart perturbation (rad).
+    - ``verify_with_fcl`` [True]: False judges feasibility by the SDF body spheres alone.
+    - ``sdf_resolution`` [0.02]: voxel size of the scene's signed distance field (m).
+    - ``joint_limit_iterations`` [10]: smoothed joint-limit corrections per step.
+    """
+
+    def __init__(self, **kwargs):
+        super().__init__()
+        self.update(**kwargs)
+
+    def update(self, **kwargs):
+        """Sets the given options (unknown names raise TypeError); returns self."""
+        for name, value in kwargs.items():
+            if name.startswith("_") or not hasattr(_core.ChompOptions, name) or name == "validate":
+                raise TypeError(f"unknown CHOMP option {name!r}")
+            setattr(self, name, value)
+        return self
+
+    def copy(self):
+        """An independent copy."""
+        out = ChompOptions()
+        for name in _option_names():
+            setattr(out, name, getattr(self, name))
+        return out
+
+    def __copy__(self):
+        return self.copy()
+
+    def __deepcopy__(self, memo):
+        return self.copy()
+
+
+def _option_names():
+    return [n for n, v in vars(_core.ChompOptions).items()
+            if not n.startswith("_") and isinstance(v, property)]
+
+
+def _vector(x, name, dof):
+    arr = np.asarray(x, dtype=float)
+    if arr.ndim != 1 or arr.shape[0] != dof:
+        raise _core.InvalidArgumentError(
+            f"{name} must be a 1-D array of {dof} joint values, got shape {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise _core.InvalidArgumentError(f"{name} contains NaN or inf")
+    return arr
+
+
+def straight_line(start, goal, n_waypoints=100):
+    """The (n_waypoints, dof) straight line at constant speed from start to goal."""
+    start = np.asarray(start, dtype=float)
+    goal = _vector(goal, "goal", start.shape[0] if start.ndim == 1 else -1)
+    start = _vector(start, "start", goal.shape[0])
+    if int(n_waypoints) < 2:
+        raise _core.InvalidArgumentError(f"n_waypoints must be >= 2, got {n_waypoints}")
+    t = np.linspace(0.0, 1.0, int(n_waypoints))[:, None]
+    return np.ascontiguousarray((1.0 - t) * start + t * goal)
+
+
+def _resolve_options(options, overrides):
+    if options is None:
+        opts = ChompOptions()
+    elif isinstance(options, _core.ChompOptions):
+        opts = ChompOptions()
+        for name in _option_names():
+            setattr(opts, name, getattr(options, name))
+    elif isinstance(options, dict):
+        opts = ChompOptions(**options)
+    else:
+        raise TypeError("options must be a ChompOptions, a dict or None")
+    opts.update(**overrides)
+    opts.validate()
+    return opts
+
+
+def chomp(robot, scene, start, goal=None, n_waypoints=100, init=None, options=None, goal_set=None,
+          constraints=None, projection="kkt", **option_overrides):
+    """Plans a smooth collision-free trajectory from ``start`` to ``goal`` with CHOMP.
+
+    Parameters
+    ----------
+    robot : legible.Robot
+    scene : legible.Scene or None (None: no obstacles; self-collision is still checked)
+    start, goal : array-like (dof,)
+    n_waypoints : int, N >= 3 rows of the trajectory including both endpoints
+    init : optional (N, dof) initial trajectory (default: the straight line); its first and
+        last rows must be ``start`` and ``goal``
+    options : ChompOptions, dict or None; ``option_overrides`` (e.g. ``eta=5``) are applied on top
+    goal_set : optional GoalRegion, goal Constraint, or list of them (thesis §4.2.3): the last
+        waypoint becomes free and must end in the set; ``goal`` is then the initial goal (None:
+        found by IK into the region). Empty/unreachable regions give status 'goal_unreachable'.
+    constraints : optional list of Constraints on every waypoint (OrientationConstraint, ...),
+        projected with joint limits by one sparse KKT solve per step (Eq. 4.16); unmet
+        constraints give status 'constraints_infeasible'.
+    projection : 'kkt' (default, general) or 'goal_set' (Eq. 4.19, goal constraints only)
+
+    Returns
+    -------
+    Result with ``trajectory`` (N, dof), ``status``, ``success``, ``collision_free``,
+    ``iterations``, ``time_s``, ``time_to_first_feasible``, ``min_clearance``, ``path_length``
+    (rad), ``cost_history`` (dict of arrays per term: smoothness, obstacle, total) and ``message``.
+    Bad input raises InvalidArgumentError (a ValueError) naming the argument; a start in collision
+    is reported as ``status == 'start_in_collision'``. The GIL is released during the solve.
+    """
+    opts = _resolve_options(options, option_overrides)
+    if goal_set is not None or constraints:
+        # Goal sets and trajectory-wide constraints (thesis §4.2): see legible.constraints.
+        from .constraints import chomp_with_constraints
+        return chomp_with_constraints(robot, scene, start, goal, n_waypoints, init, opts, goal_set,
+                                      constraints, projection, straight_line)
+    dof = robot.dof
+    start = _vector(start, "start", dof)
+    goal = _vector(goal, "goal", dof)
+    if init is None:
+        if int(n_waypoints) != n_waypoints or n_waypoints < 3:
+            raise _core.InvalidArgumentError(f"n_waypoints must be an integer >= 3, got {n_waypoints}")
+        initial = straight_line(start, goal, int(n_waypoints))
+    else:
+        initial = np.array(init, dtype=float, copy=True)
+        if initial.ndim != 2 or initial.shape[1] != dof or initial.shape[0] < 3:
+            raise _core.InvalidArgumentError(
+                f"init must have shape (N >= 3, {dof}), got {initial.shape}")
+        if not (np.allclose(initial[0], start) and np.allclose(initial[-1], goal)):
+            raise _core.InvalidArgumentError("init must start at start and end at goal")
+        initial[0], initial[-1] = start, goal
+    return _core._chomp_solve(robot, scene, initial, opts)
+

@@ -142,3 +142,42 @@ def test_planner_names_and_resolution(point):
     engine = lg.OmplPlanner(point, lg.Scene())
     assert engine.joint_resolution(0.02) == pytest.approx(0.01)
     assert "OmplPlanner" in repr(engine)
+
+
+def test_select_least_legible_keeps_the_most_misleading_path(point):
+    """§7.3.3: of k functional paths, the one with the smallest legibility score is kept."""
+    scene = lg.Scene()
+    scene.add_box(size=(0.3, 0.6, 0.5), position=(0.0, 0.0, 0.0), name="block")
+    start, goals = np.array([-0.8, 0.0]), np.array([[0.8, 0.4], [0.8, -0.4]])
+    observer = lg.Observer(goals=goals)
+    k = 5
+    chosen = lg.plan_functional(point, scene, start, goals[0], seed=10, n_waypoints=40,
+                                select_least_legible=k, observer=observer, goal_index=0)
+    assert chosen.success
+    scores = []
+    for seed in range(10, 10 + k):
+        res = lg.plan_functional(point, scene, start, goals[0], seed=seed, n_waypoints=40)
+        scores.append(observer.legibility(res.trajectory, 0))
+    assert chosen.scores["legibility"] == pytest.approx(min(scores))
+    assert observer.legibility(chosen.trajectory, 0) == pytest.approx(min(scores))
+    assert max(scores) > min(scores)  # the k paths differ: the rule has something to choose
+    with pytest.raises(ValueError, match="observer"):
+        lg.plan_functional(point, scene, start, goals[0], select_least_legible=3)
+
+
+def test_goal_region_with_ik():
+    """A workspace goal region (grasp circle: yaw free) is reached through IK goal samples."""
+    robot = lg.robots.wam7()
+    scene = lg.Scene()
+    scene.add_box(size=(0.1, 0.1, 1.0), position=(0.55, 0.0, 0.5), name="post")
+    start = np.array([-0.8, 0.9, 0.0, 1.2, 0.0, 0.3, 0.0])
+    pose = robot.fk(np.array([0.8, 0.9, 0.0, 1.2, 0.0, 0.3, 0.0]))
+    bounds = np.zeros((6, 2))
+    bounds[2] = (-0.02, 0.02)
+    bounds[5] = (-np.pi, np.pi)
+    region = lg._core.GoalRegion(pose, bounds)  # exported as lg.GoalRegion by the constraints room
+    res = lg.plan_functional(robot, scene, start, region, time_limit=5.0, goal_samples=4)
+    assert res.success, res.message
+    tip = robot.fk(res.trajectory[-1])
+    assert region.contains(tip, 1e-4)
+    assert res.scores["goal_samples"] >= 1

@@ -3,6 +3,7 @@ differences and between calls, the built-in robots, IK, and bad input raising ty
 
 import math
 import os
+import pathlib
 
 import numpy as np
 import pytest
@@ -100,7 +101,8 @@ def test_dual_wam_two_tips():
 
 def test_from_urdf_file_xml_and_options():
     path = robots.data_path("wam7.urdf")
-    a = lg.Robot.from_urdf(path, base="wam_base", tip="wam_hand")
+    a = lg.Robot.from_urdf(pathlib.Path(path), base="wam_base", tip="wam_hand")
+    assert a.link_names[a.link_index("wam_link4")] == "wam_link4"
     with open(path) as f:
         b = lg.Robot.from_urdf(f.read(), base="wam_base", tip="wam_hand",
                                disabled_collision_pairs=[("wam_link1", "wam_link3")],
@@ -173,6 +175,7 @@ def test_ik_reaches_pose_and_position():
     (lambda: robots.wam7().ik(2 * np.eye(4)), ValueError, "rotation"),
     (lambda: robots.wam7().ik(np.eye(4), q0=np.zeros(3)), ValueError, "q0"),
     (lambda: lg.PointRobot(4), ValueError, "dim"),
+    (lambda: lg.Robot.from_urdf(3, base="a", tip="b"), ValueError, "path_or_xml"),
     (lambda: lg.PlanarArm([]), ValueError, "link_lengths"),
     (lambda: lg.PlanarArm([1.0, -0.2]), ValueError, "link_lengths\\[1\\]"),
     (lambda: robots.data_path("nothing.urdf"), FileNotFoundError, "nothing.urdf"),

@@ -1,5 +1,6 @@
 // Covering a collision shape with spheres, for the workspace obstacle cost of CHOMP (the body
-// points u of Eq. 4.3 become sphere centres; the obstacle cost subtracts their radii).
+// points u in B of Eq. 4.2 become sphere centres, whose Jacobians J enter Eq. 4.3; the obstacle
+// cost subtracts their radii).
 #pragma once
 
 #include <vector>

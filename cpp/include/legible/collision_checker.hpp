@@ -3,8 +3,10 @@
 // at once; create one per thread (construction is cheap).
 //
 // One check computes forward kinematics once, moves the robot's FCL objects, and tests
-// robot-scene pairs and the enabled self-collision pairs (RobotModel::selfCollisionDisabled)
-// with an AABB pre-test before FCL's narrow phase; no allocation per check. The scene is read
+// robot-scene pairs (through FCL's dynamic AABB tree over the scene, or a plain loop with AABB
+// pre-tests) and the enabled self-collision pairs (RobotModel::selfCollisionDisabled, AABB
+// pre-test) with FCL's narrow phase; no allocation per check. distance() measures every pair
+// whose AABB gap could beat the best so far, with FCL's signed distance (libccd). The scene is read
 // through its pointer: after any edit (Scene::version() changes) the checker re-reads it on
 // its next call, so do not edit a scene while another thread checks against it.
 #pragma once
@@ -38,13 +40,14 @@ struct PathCheckReport {
 };
 
 /// How robot-scene pairs are found.
+/// bench_world measures both on a 20-object clutter scene; the manager was faster there.
 enum class Broadphase {
-  AabbLoop,  ///< every robot object against every scene object, AABB test first (default)
-  Manager,   ///< FCL's DynamicAABBTreeCollisionManager over the scene objects
+  AabbLoop,  ///< every robot object against every scene object, AABB test first
+  Manager,   ///< FCL's DynamicAABBTreeCollisionManager over the scene objects (default)
 };
 
 struct CollisionCheckerOptions {
-  Broadphase broadphase = Broadphase::AabbLoop;
+  Broadphase broadphase = Broadphase::Manager;
   bool self_collision = true;  ///< also check the enabled robot-robot pairs
 };
 
@@ -52,6 +55,12 @@ class CollisionChecker {
  public:
   /// Throws InvalidArgument if robot or scene is null.
   CollisionChecker(RobotModelPtr robot, ScenePtr scene, CollisionCheckerOptions options = {});
+  /// A copy checks the same robot and scene with a workspace of its own (so copies may be used
+  /// by different threads); its check counter starts at zero.
+  CollisionChecker(const CollisionChecker& other);
+  CollisionChecker& operator=(const CollisionChecker& other);
+  CollisionChecker(CollisionChecker&&) = default;
+  CollisionChecker& operator=(CollisionChecker&&) = default;
 
   /// True if q collides with the scene or the robot itself (q is checked for size/finite;
   /// joint limits are not checked).

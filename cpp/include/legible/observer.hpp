@@ -56,6 +56,7 @@ struct ObserverWorkspace {
   RowMatrix log_p;                  ///< (N, n_goals) log P(G | xi_{0..i})
   RowMatrix p;                      ///< (N, n_goals) P(G | xi_{0..i})
   std::vector<int> source;          ///< waypoint whose observation sets the belief at i
+  RowMatrix d2;                     ///< (N, n_goals) ||G - y_i||_W^2
   RowMatrix ds;                     ///< (N, n_goals) adjoint of the unnormalised log-scores
   RowMatrix dy;                     ///< (N, observedDim) adjoint of the observed points
   Vector scores;                    ///< (n_goals) scratch

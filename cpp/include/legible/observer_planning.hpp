@@ -25,6 +25,8 @@ struct ObserverPlanOptions {
   std::optional<double> trust_region;  ///< beta: C[xi] <= beta (>= 0); none = unconstrained
   /// Initial (predictable) trajectory; empty = solve for it with `predictable`.
   Trajectory initial;
+  /// SDF of the scene shared by all solves of one call; built once per call when null.
+  std::shared_ptr<const DistanceField> sdf;
   int multi_start = 0;         ///< extra starts from seeded smooth perturbations (>= 0)
   std::uint64_t seed = 0;      ///< seed of the multi-start perturbations
   double perturbation = 0.2;   ///< peak offset of a perturbation, as a fraction of |goal - start|

@@ -41,6 +41,8 @@ class ObstacleCost : public Cost {
 
   /// Smallest sphere clearance d = D(x) - r over the trajectory of the last evaluation (m).
   double lastMinClearance() const { return last_min_clearance_; }
+  /// Smallest sphere clearance per waypoint of the last evaluation (m).
+  const std::vector<double>& lastWaypointClearance() const { return waypoint_clearance_; }
   double epsilon() const { return epsilon_; }
   const RobotModel& robot() const { return *robot_; }
 
@@ -63,7 +65,7 @@ class ObstacleCost : public Cost {
   // Scratch, sized on first use: per (waypoint, sphere) centre, cost, cost gradient, force.
   std::vector<KinematicsData> kinematics_;
   std::vector<Eigen::Vector3d> centers_, cost_grad_, force_;
-  std::vector<double> cost_;
+  std::vector<double> cost_, waypoint_clearance_;
   Eigen::Matrix<double, 3, Eigen::Dynamic> jacobian_;
   Vector joint_force_;
 };

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "legible/collision_checker.hpp"
+#include "legible/goal_sampler.hpp"
 #include "legible/result.hpp"
 #include "legible/robot_model.hpp"
 #include "legible/scene.hpp"
@@ -35,8 +36,10 @@ struct FunctionalOptions {
   double resolution = 0.0;
   /// Largest motion (m) of any point of the robot between two checked states (thesis: 2 cm).
   double workspace_resolution = 0.02;
-  /// Resolution (rad, max-norm) of the final re-verification with CollisionChecker::checkPath;
-  /// 0: a quarter of the motion-validation step.
+  /// Resolution (rad, max-norm) of path simplification and of the final re-verification with
+  /// CollisionChecker::checkPath; 0: half the motion-validation step. Edges of the raw
+  /// planner path were validated at the coarser step only: if one of them fails this check
+  /// the Result says Solved but not collision_free (and not success).
   double verify_resolution = 0.0;
   /// Planner step size (rad, OMPL's "range"); 0 keeps OMPL's default (20% of the space extent).
   double range = 0.0;
@@ -66,12 +69,16 @@ struct FunctionalOptions {
 ///
 /// Determinism: ompl::RNG::setSeed(seed + 1) runs, under a process-wide lock, before the OMPL
 /// objects are created; state samplers created later get local seeds derived from `seed`.
+/// The path is then reproducible bit for bit for planners that stop at their first solution
+/// (RRT-Connect, RRT) as long as simplification converges within the budget; planners cut by
+/// the clock (RRT*, PRM*) or multi-threaded ones (PRM) depend on timing.
 ///
 /// Result fields: status Solved / NoSolution / StartInCollision / GoalInCollision; trajectory
 /// (n_waypoints, dof) when Solved, (0, dof) otherwise; collision_free re-verified with
 /// CollisionChecker::checkPath at verify_resolution; success = Solved and collision_free;
 /// time_to_first_feasible_s when the planner first had an exact solution; time_s of the whole
-/// call; path_length (rad) of the returned trajectory; collision_checks and us_per_check of
+/// call; path_length (rad) of the returned trajectory; min_clearance (m), the smallest signed
+/// distance (CollisionChecker::distance) over its waypoints; collision_checks and us_per_check of
 /// planning and simplification (not the final re-verification); iterations = number of path
 /// vertices after simplification; scores["raw_path_length"], scores["simplified_path_length"]
 /// (rad) of the planner's path before and after simplification.
@@ -91,6 +98,13 @@ class OmplPlanner {
   /// Goals in collision are dropped; if all collide the status is GoalInCollision.
   Result planToAny(const Vector& start, const RowMatrix& goals,
                    const FunctionalOptions& options = {}) const;
+
+  /// Plans from `start` to a workspace goal region: sampleGoalConfigurations (IK from the
+  /// start) gives a goal set, then planToAny. No IK solution in the region that is free of
+  /// collision gives status GoalUnreachable.
+  Result planToRegion(const Vector& start, const GoalRegion& region,
+                      const FunctionalOptions& options = {},
+                      const GoalSamplingOptions& sampling = {}) const;
 
   /// Joint-space step (rad, max-norm) that moves no point of the robot by more than
   /// `workspace_step` metres. Bound: a max-norm step d moves any point by at most

@@ -83,6 +83,13 @@ class TrajectoryNorm {
   /// (resized to (N, dof)); returns the value.
   double halfSquaredDistanceGradient(const Trajectory& x, const Trajectory& ref,
                                      Trajectory& out) const;
+  /// The same with caller-owned scratch (no allocation once the buffers have their sizes).
+  double halfSquaredDistanceGradient(const Trajectory& x, const Trajectory& ref, Trajectory& out,
+                                     RowMatrix& scratch_difference,
+                                     RowMatrix& scratch_product) const;
+  /// Lower bands of the free block M_ff over waypoints 1..N-2 of a time-only norm:
+  /// bands(k, i) = M_ff(i + k, i), k = 0..bandwidth (the layout of Metric::fromBands).
+  RowMatrix freeBlockBands() const;
   /// Throws InvalidArgument naming `arg` unless `trajectory` is (N, dof) with N = waypoints(),
   /// dof matching a general norm, and finite.
   void requireTrajectory(const Trajectory& trajectory, const std::string& arg) const;
@@ -96,8 +103,8 @@ class TrajectoryNorm {
   /// Difference-operator norm of order k (1 velocity, 2 acceleration, 3 jerk).
   static TrajectoryNorm finiteDifference(int order, int n_waypoints, bool free_translations,
                                          const Vector* segment_weights, const std::string& kind);
-  /// The matrix over the differences d = a - b, in the norm's domain, as (n rows, columns).
-  RowMatrix domainDifference(const Trajectory& a, const Trajectory& b) const;
+  /// d = a - b in the norm's domain (n rows) written to `d`.
+  void domainDifference(const Trajectory& a, const Trajectory& b, RowMatrix& d) const;
 
   Sparse matrix_;
   int n_waypoints_ = 0;

@@ -7,7 +7,7 @@
 //            from the linearised constraint grad C^T delta + C[xi] = beta (Eq. 6.20: the
 //            projection onto grad C^T delta = 0 plus the offset correction).
 // The linearisation underestimates a convex C, so when C[xi + delta(lambda)] still exceeds
-// beta the rule increases lambda (doubling, then bisection on the exact C) until C <= beta
+// beta the rule increases lambda (doubling, then regula falsi on the exact C) until C <= beta
 // holds: the returned iterate never leaves the trust region once inside it. This is the
 // scalar case of the general KKT projection; it needs only one gradient of C per step.
 #pragma once

@@ -201,16 +201,31 @@ Result solveChomp(const ChompProblem& problem, const ChompOptions& options) {
 
   bool have_feasible = false;
   double best_cost = std::numeric_limits<double>::infinity();
-  int last_check = -options.check_interval;
+  int last_check = 0;
   bool converged = false, out_of_time = false;
   std::mt19937_64 rng(options.seed);
   std::normal_distribution<double> normal;
 
+  double check_seconds = 0.0;
+  // Whether the body spheres of the free rows clear the SDF, allowing the penetration the
+  // fixed rows already have.
+  auto sdfClear = [&]() {
+    if (!obstacle) return true;
+    const std::vector<double>& d = obstacle->lastWaypointClearance();
+    double fixed = 0.0, free_rows = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < n_points; ++i) {
+      if (i >= first && i <= last) free_rows = std::min(free_rows, d[i]);
+      else fixed = std::min(fixed, d[i]);
+    }
+    return free_rows >= fixed - 1e-9;
+  };
   // Feasibility of ws.xi: FCL over the whole path, unless disabled (SDF spheres then decide).
   auto feasible = [&]() {
     if (rule.violation(ws.xi) > 1e-6) return false;
     if (!options.verify_with_fcl) return !obstacle || obstacle->lastMinClearance() >= 0.0;
+    const Clock::time_point c0 = Clock::now();
     const PathCheckReport report = checker.checkPath(ws.xi, options.collision_check_resolution);
+    check_seconds += since(c0);
     result.collision_checks += report.checks;
     return report.collision_free;
   };
@@ -230,11 +245,13 @@ Result solveChomp(const ChompProblem& problem, const ChompOptions& options) {
     double u = evaluate(ws, true);
     converged = false;
     bool checked = false;  // whether the current iterate went through feasible()
+    last_check = 0;
     for (int it = 0;; ++it) {
-      // Check the current iterate: always until the first feasible one (when the spheres
-      // clear the SDF), then every check_interval iterations.
-      const bool sdf_clear = !obstacle || obstacle->lastMinClearance() >= 0.0;
-      const bool due = have_feasible ? it - last_check >= options.check_interval : sdf_clear;
+      // Check the current iterate with FCL: before the first feasible one whenever the free
+      // rows' spheres clear the SDF (as far as the fixed endpoints allow: a pre-grasp goal may
+      // touch its target) and at least every check_interval iterations; afterwards every
+      // check_interval iterations.
+      const bool due = it - last_check >= options.check_interval || (!have_feasible && sdfClear());
       if (due && u < best_cost) {
         last_check = it;
         checked = true;
@@ -276,6 +293,7 @@ Result solveChomp(const ChompProblem& problem, const ChompOptions& options) {
   result.status = out_of_time ? PlanStatus::TimeLimit
                               : (converged ? PlanStatus::Converged : PlanStatus::IterationLimit);
   result.path_length = pathLength(result.trajectory);
+  if (result.collision_checks > 0) result.us_per_check = 1e6 * check_seconds / result.collision_checks;
   result.constraint_violation = rule.violation(result.trajectory);
   for (Term& t : ws.terms) result.scores[t.cost->name()] = t.cost->value(result.trajectory);
   // Clearance: FCL signed distance at every waypoint (SDF body spheres without FCL).

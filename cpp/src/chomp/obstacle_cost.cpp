@@ -64,6 +64,7 @@ double ObstacleCost::evaluate(const Trajectory& xi, bool with_gradient) {
     force_.resize(total);
     cost_.resize(total);
   }
+  waypoint_clearance_.assign(n, std::numeric_limits<double>::infinity());
   Clock::time_point t0 = profiling_ ? Clock::now() : Clock::time_point{};
   for (int i = 0; i < n; ++i) {
     forwardKinematics(*robot_, kinematics_[i], xi.row(i).transpose());
@@ -75,6 +76,8 @@ double ObstacleCost::evaluate(const Trajectory& xi, bool with_gradient) {
   for (std::size_t k = 0; k < total; ++k) {
     const double d = sdf_->valueAndGradient(centers_[k], cost_grad_[k]) - spheres_[k % s].radius;
     min_clearance = std::min(min_clearance, d);
+    double& at_waypoint = waypoint_clearance_[k / s];
+    at_waypoint = std::min(at_waypoint, d);
     double slope = 0.0;
     cost_[k] = workspaceCost(d, &slope);
     cost_grad_[k] *= slope;

@@ -259,18 +259,20 @@ void TrajectoryNorm::requireTrajectory(const Trajectory& trajectory, const std::
   requireFinite(trajectory, arg);
 }
 
-RowMatrix TrajectoryNorm::domainDifference(const Trajectory& a, const Trajectory& b) const {
+void TrajectoryNorm::domainDifference(const Trajectory& a, const Trajectory& b,
+                                      RowMatrix& d) const {
   requireTrajectory(a, "trajectory");
   requireTrajectory(b, "reference");
   if (a.cols() != b.cols())
     throw InvalidArgument("trajectory and reference must have the same number of columns");
-  RowMatrix d = a - b;
   if (free_translations_) {
-    const Eigen::RowVectorXd first = d.row(0);
-    RowMatrix shifted = d.bottomRows(n_waypoints_ - 1).rowwise() - first;
-    return shifted;
+    d.resize(n_waypoints_ - 1, a.cols());
+    for (int i = 1; i < n_waypoints_; ++i)
+      d.row(i - 1) = (a.row(i) - b.row(i)) - (a.row(0) - b.row(0));
+  } else {
+    d.resize(a.rows(), a.cols());
+    d = a - b;
   }
-  return d;
 }
 
 double TrajectoryNorm::squaredDistance(const Trajectory& a, const Trajectory& b) const {
@@ -280,13 +282,20 @@ double TrajectoryNorm::squaredDistance(const Trajectory& a, const Trajectory& b)
 
 double TrajectoryNorm::halfSquaredDistanceGradient(const Trajectory& x, const Trajectory& ref,
                                                    Trajectory& out) const {
-  const RowMatrix d = domainDifference(x, ref);
-  RowMatrix md(d.rows(), d.cols());
+  RowMatrix d, md;
+  return halfSquaredDistanceGradient(x, ref, out, d, md);
+}
+
+double TrajectoryNorm::halfSquaredDistanceGradient(const Trajectory& x, const Trajectory& ref,
+                                                   Trajectory& out, RowMatrix& d,
+                                                   RowMatrix& md) const {
+  domainDifference(x, ref, d);
+  md.resize(d.rows(), d.cols());
   if (isGeneral()) {
     const Eigen::Map<const Vector> flat(d.data(), d.size());
-    Eigen::Map<Vector>(md.data(), md.size()) = matrix_ * flat;
+    Eigen::Map<Vector>(md.data(), md.size()).noalias() = matrix_ * flat;
   } else {
-    md = matrix_ * d;
+    md.noalias() = matrix_ * d;
   }
   const double value = 0.5 * (d.array() * md.array()).sum();
   out.resize(x.rows(), x.cols());
@@ -297,6 +306,20 @@ double TrajectoryNorm::halfSquaredDistanceGradient(const Trajectory& x, const Tr
     out = md;
   }
   return value;
+}
+
+RowMatrix TrajectoryNorm::freeBlockBands() const {
+  if (isGeneral()) throw InvalidArgument("freeBlockBands needs a time-only norm");
+  const int shift = free_translations_ ? 1 : 0;  // matrix row of waypoint w is w - shift
+  const int n_free = n_waypoints_ - 2;
+  RowMatrix bands = RowMatrix::Zero(bandwidth_ + 1, n_free);
+  for (int k = 0; k < matrix_.outerSize(); ++k)
+    for (Sparse::InnerIterator it(matrix_, k); it; ++it) {
+      const int r = static_cast<int>(it.row()) + shift - 1, c = static_cast<int>(it.col()) + shift - 1;
+      if (r < 0 || c < 0 || r >= n_free || c >= n_free || r < c) continue;
+      bands(r - c, c) = it.value();
+    }
+  return bands;
 }
 
 std::string TrajectoryNorm::describe() const {

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <limits>
 #include <mutex>
-#include <sstream>
 
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/SpaceInformation.h>
@@ -182,6 +181,34 @@ Result OmplPlanner::plan(const Vector& start, const Vector& goal,
   return planToAny(start, RowMatrix(goal.transpose()), options);
 }
 
+Result OmplPlanner::planToRegion(const Vector& start, const GoalRegion& region,
+                                 const FunctionalOptions& options,
+                                 const GoalSamplingOptions& sampling) const {
+  const auto t0 = Clock::now();
+  validateOptions(options);
+  robot_->checkConfiguration(start, "start", true);
+  CollisionChecker checker(robot_, scene_);
+  const RowMatrix goals = sampleGoalConfigurations(checker, region, start, sampling);
+  if (goals.rows() == 0) {
+    Result result;
+    result.status = PlanStatus::GoalUnreachable;
+    result.trajectory = Trajectory(0, robot_->dof());
+    result.message = "no collision-free IK solution in the goal region after " +
+                     std::to_string(sampling.attempts) + " sampled poses";
+    result.time_s = secondsSince(t0);
+    return result;
+  }
+  // The IK time counts against the budget.
+  const double sampling_s = secondsSince(t0);
+  FunctionalOptions rest = options;
+  rest.time_limit = std::max(1e-3, options.time_limit - sampling_s);
+  Result result = planToAny(start, goals, rest);
+  result.time_s = secondsSince(t0);
+  if (result.time_to_first_feasible_s >= 0) result.time_to_first_feasible_s += sampling_s;
+  result.scores["goal_samples"] = static_cast<double>(goals.rows());
+  return result;
+}
+
 Result OmplPlanner::planToAny(const Vector& start, const RowMatrix& goals,
                               const FunctionalOptions& options) const {
   const auto t0 = Clock::now();
@@ -218,7 +245,7 @@ Result OmplPlanner::planToAny(const Vector& start, const RowMatrix& goals,
   const double resolution =
       options.resolution > 0 ? options.resolution : jointResolution(options.workspace_resolution);
   const double verify_resolution =
-      options.verify_resolution > 0 ? options.verify_resolution : 0.25 * resolution;
+      options.verify_resolution > 0 ? options.verify_resolution : 0.5 * resolution;
 
   ompl::msg::setLogLevel(options.verbose ? ompl::msg::LOG_INFO : ompl::msg::LOG_NONE);
   CheckStats stats;
@@ -236,8 +263,9 @@ Result OmplPlanner::planToAny(const Vector& start, const RowMatrix& goals,
   auto si = std::make_shared<ob::SpaceInformation>(space.space());
   CheckerValidity validity(space, checker, stats);
   si->setStateValidityChecker(std::make_shared<functional::StateValidity>(si, validity));
-  si->setMotionValidator(
-      std::make_shared<functional::ResolutionMotionValidator>(si, validity, resolution));
+  auto motion_validator =
+      std::make_shared<functional::ResolutionMotionValidator>(si, validity, resolution);
+  si->setMotionValidator(motion_validator);
   si->setup();
 
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);
@@ -287,27 +315,45 @@ Result OmplPlanner::planToAny(const Vector& start, const RowMatrix& goals,
   auto& path = *pdef->getSolutionPath()->as<og::PathGeometric>();
   Trajectory raw = pathToRows(path, space, start);
   result.scores["raw_path_length"] = pathLength(raw);
+  result.scores["raw_vertices"] = static_cast<double>(raw.rows());
+  // Shortcuts graze obstacles; validating them at the re-verification step keeps the
+  // penetration allowed between coarse checks out of the returned path.
+  motion_validator->setResolution(verify_resolution);
   if (options.simplify) {
     const double remaining = budget - secondsSince(t0);
     if (remaining > 0)
       simplifier.simplify(path, ob::timedPlannerTerminationCondition(remaining), false);
   }
-  const Trajectory vertices = pathToRows(path, space, start);
-  result.scores["simplified_path_length"] = pathLength(vertices);
-  result.collision_checks = stats.checks;
-  result.us_per_check = stats.checks > 0 ? 1e6 * stats.seconds / stats.checks : 0.0;
+  Trajectory vertices = pathToRows(path, space, start);
 
   // Uniform resampling may cut a corner of the validated polyline; re-verify at a fine
-  // resolution and fall back to a resampling that keeps every vertex.
+  // resolution and fall back to a resampling that keeps every vertex. A path with more
+  // vertices than waypoints (e.g. RRT* had no time left to simplify) first loses the vertices
+  // that shortcutting can remove (outside the budget: needed to represent it in N rows).
   result.trajectory = resampleUniform(vertices, options.n_waypoints);
   PathCheckReport report = checker.checkPath(result.trajectory, verify_resolution);
   std::string how = "solved";
-  if (!report.collision_free && vertices.rows() <= options.n_waypoints) {
-    result.trajectory = functional::resampleKeepingVertices(vertices, options.n_waypoints);
-    report = checker.checkPath(result.trajectory, verify_resolution);
-    how = "solved (waypoints keep the path's vertices: uniform resampling cut a corner)";
+  if (!report.collision_free) {
+    while (vertices.rows() > options.n_waypoints && simplifier.reduceVertices(path))
+      vertices = pathToRows(path, space, start);
+    if (vertices.rows() > options.n_waypoints) {
+      simplifier.collapseCloseVertices(path);
+      vertices = pathToRows(path, space, start);
+    }
+    if (vertices.rows() <= options.n_waypoints) {
+      result.trajectory = functional::resampleKeepingVertices(vertices, options.n_waypoints);
+      report = checker.checkPath(result.trajectory, verify_resolution);
+      how = "solved (waypoints keep the path's vertices: uniform resampling cut a corner)";
+    }
   }
+  result.scores["simplified_path_length"] = pathLength(vertices);
+  result.collision_checks = stats.checks;
+  result.us_per_check = stats.checks > 0 ? 1e6 * stats.seconds / stats.checks : 0.0;
   result.collision_free = report.collision_free;
+  result.min_clearance = std::numeric_limits<double>::infinity();
+  for (Eigen::Index i = 0; i < result.trajectory.rows(); ++i)
+    result.min_clearance =
+        std::min(result.min_clearance, checker.distance(result.trajectory.row(i).transpose()).distance);
   result.success = report.collision_free;
   result.time_to_first_feasible_s = first_solution_s;
   result.path_length = pathLength(result.trajectory);

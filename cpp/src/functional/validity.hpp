@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <mutex>
 #include <utility>
 #include <vector>
 
@@ -21,9 +22,9 @@ struct CheckStats {
 };
 
 /// A configuration is valid if it lies within the joint limits and the CollisionChecker finds
-/// no scene or self collision. Holds the call's CollisionChecker and a scratch configuration,
-/// so it must be used by one thread at a time (OMPL's geometric planners used here call it from
-/// the planning thread only).
+/// no scene or self collision. The call's single CollisionChecker (not thread-safe) is guarded
+/// by a mutex: RRT-Connect and RRT* check from the planning thread only, but PRM and PRM* grow
+/// their roadmap in a second thread while the first one looks for solutions.
 class CheckerValidity {
  public:
   CheckerValidity(const JointSpace& space, CollisionChecker& checker, CheckStats& stats);
@@ -36,6 +37,7 @@ class CheckerValidity {
   CollisionChecker& checker_;
   CheckStats& stats_;
   Vector q_;
+  std::mutex mutex_;
 };
 
 /// OMPL adapter of CheckerValidity.
@@ -51,6 +53,7 @@ class StateValidity : public ompl::base::StateValidityChecker {
 /// A motion s1 -> s2 (s1 assumed valid) is valid if s2 and every interior state at a max-norm
 /// joint step of `resolution` is valid. Interior states are checked in bisection order (coarse
 /// to fine) so that collisions are found early; continuous joints go the short way round.
+/// Thread-safe: the scratch of a check lives on the caller's stack.
 class ResolutionMotionValidator : public ompl::base::MotionValidator {
  public:
   ResolutionMotionValidator(const ompl::base::SpaceInformationPtr& si, CheckerValidity& validity,
@@ -58,16 +61,15 @@ class ResolutionMotionValidator : public ompl::base::MotionValidator {
   bool checkMotion(const ompl::base::State* s1, const ompl::base::State* s2) const override;
   bool checkMotion(const ompl::base::State* s1, const ompl::base::State* s2,
                    std::pair<ompl::base::State*, double>& last_valid) const override;
+  /// Changes the step (between planning and simplification; not during a check).
+  void setResolution(double resolution) { resolution_ = resolution; }
 
  private:
-  /// Fills q0_, q1_ (q1_ unwrapped near q0_) and returns the number of steps.
-  int prepare(const ompl::base::State* s1, const ompl::base::State* s2) const;
+  /// Fills q0, q1 (q1 unwrapped near q0) and returns the number of steps.
+  int prepare(const ompl::base::State* s1, const ompl::base::State* s2, Vector& q0, Vector& q1) const;
 
   CheckerValidity& validity_;
   double resolution_;
-  // Scratch reused across calls (one planning thread; see CheckerValidity).
-  mutable Vector q0_, q1_, q_;
-  mutable std::vector<std::pair<int, int>> intervals_;
 };
 
 }  // namespace legible::functional

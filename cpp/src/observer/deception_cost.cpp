@@ -80,7 +80,8 @@ double DeceptionCost::evaluate(const Trajectory& trajectory, bool with_gradient)
   switch (strategy_) {
     case DeceptionStrategy::Decoy:
     case DeceptionStrategy::Switching: {
-      const std::vector<int> sigma = schedule(n);
+      const std::vector<int> sigma =
+          strategy_ == DeceptionStrategy::Decoy ? std::vector<int>(n, other_) : schedule(n);
       for (int i = 0; i < n; ++i) {
         const double p = ws_.p(i, sigma[i]);
         value -= w * p;

@@ -24,6 +24,7 @@ void observeAll(const Observer& obs, const std::vector<Occluder>& occluders,
     ws.log_p.resize(n, obs.numGoals());
     ws.p.resize(n, obs.numGoals());
     ws.ds.resize(n, obs.numGoals());
+    ws.d2.resize(n, obs.numGoals());
     ws.dy.resize(n, m);
     ws.scores.resize(obs.numGoals());
     ws.source.assign(n, 0);
@@ -33,11 +34,16 @@ void observeAll(const Observer& obs, const std::vector<Occluder>& occluders,
   if (!ws.scratch) ws.scratch = model.makeScratch();
   const bool need_jac = with_jacobians && !model.isIdentity();
   if (need_jac && static_cast<int>(ws.jacobian.size()) != n) ws.jacobian.assign(n, RowMatrix());
-  Vector y(m), world(w);
-  for (int i = 0; i < n; ++i) {
-    model.observe(traj.row(i).transpose(), *ws.scratch, y, world, need_jac ? &ws.jacobian[i] : nullptr);
-    ws.y.row(i) = y.transpose();
-    ws.world.row(i) = world.transpose();
+  if (model.isIdentity()) {
+    ws.y = traj;
+    ws.world = traj;
+  } else {
+    Vector y(m), world(w);
+    for (int i = 0; i < n; ++i) {
+      model.observe(traj.row(i).transpose(), *ws.scratch, y, world, need_jac ? &ws.jacobian[i] : nullptr);
+      ws.y.row(i) = y.transpose();
+      ws.world.row(i) = world.transpose();
+    }
   }
   ws.source[0] = 0;  // the observer knows where the robot starts
   for (int i = 1; i < n; ++i) {
@@ -123,42 +129,53 @@ void Observer::infer(const Trajectory& traj, ObserverWorkspace& ws, bool with_ja
   const int k = numGoals();
   const double inf = std::numeric_limits<double>::infinity();
   // a_G = log P(G) + V_G(S, 0): the goal-dependent part that does not move with the waypoint.
-  Vector a(k), d2(k);
+  Vector a(k);
   for (int g = 0; g < k; ++g)
     a(g) = log_prior_(g) + 0.5 * ((goals_.row(g) - ws.y.row(0)).array().square() * weights_.transpose().array()).sum();
-  for (int i = 0; i < n; ++i) {
+  // All waypoints at once (column-wise, vectorised): d2(i, g) = ||G - y_i||_W^2 and the
+  // unnormalised log-scores s(i, g) = a_G - d2(i, g) / (2 (1 - t_i)) of Eq. 3.18.
+  for (int g = 0; g < k; ++g)
+    ws.d2.col(g) = ((ws.y.rowwise() - goals_.row(g)).array().square().rowwise() * weights_.transpose().array())
+                       .rowwise().sum().matrix();
+  for (int i = 1; i < n - 1; ++i) {
+    const double half_inv_remaining = 0.5 * (n - 1) / static_cast<double>(n - 1 - i);
+    ws.log_p.row(i) = a.transpose() - half_inv_remaining * ws.d2.row(i);
+  }
+  // Row-wise logsumexp: after subtracting the row maximum the exponents are <= 0 and finite,
+  // so the vectorised exp is safe; the rows with -inf entries (t = 1) are set below.
+  if (n > 2) {
+    auto s = ws.log_p.middleRows(1, n - 2);
+    const Vector smax = s.rowwise().maxCoeff();
+    s.colwise() -= smax;
+    ws.p.middleRows(1, n - 2) = s.array().exp().matrix();
+    const Vector sum = ws.p.middleRows(1, n - 2).rowwise().sum();
+    ws.p.middleRows(1, n - 2).array().colwise() /= sum.array();
+    s.colwise() -= sum.array().log().matrix();
+  }
+  ws.log_p.row(0) = log_prior_.transpose();
+  ws.p.row(0) = prior_.transpose();
+  {
+    // Limit t -> 1: only the nearest goals keep mass, shared by their a_G.
+    const Vector d2 = ws.d2.row(n - 1).transpose();
+    const double dmin = d2.minCoeff();
+    double amax = -inf;
+    for (int g = 0; g < k; ++g)
+      if (d2(g) - dmin <= 1e-12 * (1.0 + dmin)) amax = std::max(amax, a(g));
+    double sum = 0.0;
+    for (int g = 0; g < k; ++g)
+      if (d2(g) - dmin <= 1e-12 * (1.0 + dmin)) sum += std::exp(a(g) - amax);
+    for (int g = 0; g < k; ++g) {
+      const bool kept = d2(g) - dmin <= 1e-12 * (1.0 + dmin);
+      ws.log_p(n - 1, g) = kept ? a(g) - amax - std::log(sum) : -inf;
+      ws.p(n - 1, g) = kept ? std::exp(ws.log_p(n - 1, g)) : 0.0;
+    }
+  }
+  // Occluded waypoints keep the belief of the last visible one (sources precede them).
+  for (int i = 1; i < n; ++i)
     if (ws.source[i] != i) {
       ws.log_p.row(i) = ws.log_p.row(ws.source[i]);
-      continue;
+      ws.p.row(i) = ws.p.row(ws.source[i]);
     }
-    if (i == 0) {
-      ws.log_p.row(0) = log_prior_.transpose();
-      continue;
-    }
-    for (int g = 0; g < k; ++g)
-      d2(g) = ((goals_.row(g) - ws.y.row(i)).array().square() * weights_.transpose().array()).sum();
-    if (i == n - 1) {
-      // Limit t -> 1: only the nearest goals keep mass, shared by their a_G.
-      const double dmin = d2.minCoeff();
-      double amax = -inf;
-      for (int g = 0; g < k; ++g)
-        if (d2(g) - dmin <= 1e-12 * (1.0 + dmin)) amax = std::max(amax, a(g));
-      double sum = 0.0;
-      for (int g = 0; g < k; ++g)
-        if (d2(g) - dmin <= 1e-12 * (1.0 + dmin)) sum += std::exp(a(g) - amax);
-      for (int g = 0; g < k; ++g)
-        ws.log_p(i, g) = d2(g) - dmin <= 1e-12 * (1.0 + dmin) ? a(g) - amax - std::log(sum) : -inf;
-      continue;
-    }
-    const double remaining = 1.0 - static_cast<double>(i) / (n - 1);
-    ws.scores = a - d2 / (2.0 * remaining);
-    const double smax = ws.scores.maxCoeff();
-    const double lse = smax + std::log((ws.scores.array() - smax).exp().sum());
-    ws.log_p.row(i) = (ws.scores.array() - lse).transpose();
-  }
-  // std::exp, not Eigen's vectorised exp, which maps -inf to a denormal rather than 0.
-  for (Eigen::Index i = 0; i < ws.p.rows(); ++i)
-    for (Eigen::Index g = 0; g < ws.p.cols(); ++g) ws.p(i, g) = std::exp(ws.log_p(i, g));
 }
 
 void Observer::backpropagate(const Trajectory& traj, ObserverWorkspace& ws, const RowMatrix& dlogp,

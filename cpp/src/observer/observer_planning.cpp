@@ -11,6 +11,14 @@
 namespace legible {
 namespace {
 
+// One SDF for every solve of a call (predictable, legible, each restart).
+std::shared_ptr<const DistanceField> sceneField(const ScenePtr& scene, const ObserverPlanOptions& o) {
+  if (o.sdf || !scene || scene->empty()) return o.sdf;
+  const double eps = std::max(o.predictable.epsilon, o.optimizer.epsilon);
+  return makeSceneDistanceField(*scene, std::max(2.0 * eps, 0.1),
+                                std::min(o.predictable.sdf_resolution, o.optimizer.sdf_resolution));
+}
+
 void checkCommon(const RobotModelPtr& robot, const Vector& start, const Vector& goal,
                  const ObserverPlanOptions& options) {
   if (!robot) throw InvalidArgument("robot must not be null");
@@ -45,7 +53,8 @@ Trajectory predictableTrajectory(const RobotModelPtr& robot, const ScenePtr& sce
 // keeping the feasible result of lowest objective.
 Result optimizeFromPredictable(const RobotModelPtr& robot, const ScenePtr& scene, const Vector& start,
                                const Vector& goal, const ObserverPtr& observer, int goal_index,
-                               CostPtr objective, const ObserverPlanOptions& options) {
+                               CostPtr objective, ObserverPlanOptions options) {
+  options.sdf = sceneField(scene, options);
   if (!observer) throw InvalidArgument("observer must not be null");
   if (observer->configurationDim() != robot->dof())
     throw InvalidArgument("observer watches " + std::to_string(observer->configurationDim()) +
@@ -71,6 +80,7 @@ Result optimizeFromPredictable(const RobotModelPtr& robot, const ScenePtr& scene
   ChompProblem problem;
   problem.robot = robot;
   problem.scene = scene;
+  problem.sdf = options.sdf;
   problem.prior = objective;  // U_prior = the observer functional (Eq. 6.11)
   problem.extra_costs.push_back({c_cost, 0.0});  // weight 0: records C per iteration
   if (options.trust_region) problem.step_rule = std::make_shared<TrustRegionStep>(c_cost, *options.trust_region);
@@ -128,6 +138,7 @@ Result planPredictable(RobotModelPtr robot, ScenePtr scene, const Vector& start,
   ChompProblem problem;
   problem.robot = robot;
   problem.scene = scene;
+  problem.sdf = sceneField(scene, options);
   problem.initial = straightLine(start, goal, options.n_waypoints);
   return solveChomp(problem, options.predictable);
 }

@@ -43,16 +43,35 @@ void TrustRegionStep::step(const StepContext& c, Trajectory& delta) {
   const double g_delta0 = (grad_c_.middleRows(c.first_free, n).array() * free.array()).sum();
   // Eq. 6.20: lambda making grad C^T delta(lambda) + C[xi] = beta.
   double lambda = std::max(0.0, c.eta * (g_delta0 + c0 - beta_) / gag);
-  if (costAt(lambda) > beta_) {
-    // The exact C is above its linearisation: bracket and bisect on lambda.
-    double lo = lambda, hi = std::max(lambda, c.eta * 1e-12) * 2.0 + 1e-12;
-    int guard = 0;
-    while (costAt(hi) > beta_ && guard++ < 60) { lo = hi; hi *= 2.0; }
-    for (int k = 0; k < 40 && hi - lo > 1e-12 * hi; ++k) {
-      const double mid = 0.5 * (lo + hi);
-      (costAt(mid) > beta_ ? lo : hi) = mid;
+  double c_lambda = costAt(lambda);
+  if (c_lambda > beta_) {
+    // The exact C is above its linearisation: bracket lambda, then regula falsi (Illinois) on
+    // C(lambda) - beta, stopping once C lies in [beta (1 - 1e-6), beta] (a few evaluations).
+    double lo = lambda, f_lo = c_lambda - beta_;
+    double hi = std::max(2.0 * lambda, c.eta * 1e-8), f_hi = costAt(hi) - beta_;
+    for (int guard = 0; f_hi > 0.0 && guard < 60; ++guard) {
+      lo = hi;
+      f_lo = f_hi;
+      hi *= 2.0;
+      f_hi = costAt(hi) - beta_;
     }
-    lambda = hi;
+    int side = 0;
+    for (int k = 0; k < 60 && f_hi < -1e-6 * std::max(beta_, 1e-12); ++k) {
+      const double mid = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
+      const double f_mid = costAt(mid) - beta_;
+      if (f_mid > 0.0) {
+        lo = mid;
+        f_lo = f_mid;
+        if (side == -1) f_hi *= 0.5;
+        side = -1;
+      } else {
+        hi = mid;
+        f_hi = f_mid;
+        if (side == 1) f_lo *= 0.5;
+        side = 1;
+      }
+    }
+    lambda = hi;  // the feasible end of the bracket
   }
   last_lambda_ = lambda;
   free -= (lambda / c.eta) * dir_c_.middleRows(c.first_free, n);

@@ -17,6 +17,10 @@ constexpr int kMaxBoxCells = 6;
 void coverSegment(double r, double half, bool capsule, double spacing, const Pose& frame,
                   std::vector<Sphere>& out) {
   const double length = 2.0 * half;
+  if (capsule && half <= 0.0) {  // a zero-length capsule is a sphere
+    out.push_back({frame.translation(), r});
+    return;
+  }
   const int n = std::max(1, static_cast<int>(std::ceil(length / (spacing * r) - 1e-12)));
   const double step = length / n;
   const double radius = std::sqrt(r * r + 0.25 * step * step);

@@ -12,6 +12,8 @@
 namespace legible {
 namespace {
 
+constexpr int kStallWindow = 25;  ///< iterations over which the residual must at least halve
+
 // Workspace of one solve, allocated once and reused by every iteration and restart.
 struct IkWorkspace {
   IkWorkspace(const RobotModel& model, int rows)
@@ -87,10 +89,16 @@ IkResult solveIk(const RobotModel& model, const Pose& target, const IkOptions& o
 
     double lambda = 1e-2;  // damping, adapted as in Levenberg-Marquardt
     Residual r = residual(model, ws, link, target, options.position_only, q);
+    double checkpoint = r.norm;
     for (int it = 0; it < options.max_iterations; ++it) {
       if (r.position < options.position_tolerance &&
           (options.position_only || r.orientation < options.orientation_tolerance))
         break;
+      // Crawling along a joint limit converges slowly; a fresh start is cheaper.
+      if (it > 0 && it % kStallWindow == 0) {
+        if (r.norm > 0.5 * checkpoint) break;
+        checkpoint = r.norm;
+      }
       ++best.iterations;
       frameJacobian(model, ws.data, link, ws.jacobian);
       ws.J = ws.jacobian.topRows(rows);

@@ -5,6 +5,7 @@
 #include <fcl/narrowphase/collision_object.h>
 #include <fcl/narrowphase/distance.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -42,6 +43,14 @@ struct CollisionChecker::Impl {
   std::vector<std::shared_ptr<const Mesh>> scene_meshes;  // keeps mesh data alive
   fcl::DynamicAABBTreeCollisionManager<double> manager;
   Vector scratch;
+  /// A pair for distance(): AABB gap, robot object, other (scene object or robot object).
+  struct Candidate {
+    double gap;
+    int robot;
+    int other;
+    bool self;
+  };
+  std::vector<Candidate> candidates;  // capacity kept across calls
 
   fcl::CollisionRequest<double> collision_request;
   fcl::CollisionResult<double> collision_result;
@@ -84,6 +93,7 @@ struct CollisionChecker::Impl {
     }
     for (auto& o : scene_objects) manager.registerObject(o.get());
     manager.setup();
+    candidates.reserve(robot_objects.size() * scene_objects.size() + self_pairs.size());
     scene_version = scene.version();
   }
 
@@ -201,6 +211,21 @@ CollisionChecker::CollisionChecker(RobotModelPtr robot, ScenePtr scene, Collisio
   impl_ = std::make_shared<Impl>(*robot_);
 }
 
+CollisionChecker::CollisionChecker(const CollisionChecker& other)
+    : robot_(other.robot_), scene_(other.scene_), options_(other.options_),
+      impl_(std::make_shared<Impl>(*other.robot_)) {}
+
+CollisionChecker& CollisionChecker::operator=(const CollisionChecker& other) {
+  if (this != &other) {
+    robot_ = other.robot_;
+    scene_ = other.scene_;
+    options_ = other.options_;
+    impl_ = std::make_shared<Impl>(*robot_);
+    checks_ = 0;
+  }
+  return *this;
+}
+
 int CollisionChecker::numSelfPairs() const {
   return options_.self_collision ? static_cast<int>(impl_->self_pairs.size()) : 0;
 }
@@ -238,31 +263,36 @@ DistanceReport CollisionChecker::distance(const Eigen::Ref<const Vector>& q) {
   int best_robot = -1, best_other = -1;
   bool best_self = false;
   Eigen::Vector3d pa = Eigen::Vector3d::Zero(), pb = Eigen::Vector3d::Zero();
-  auto consider = [&](int r, const CollisionObject* other, bool mesh, int other_index, bool self) {
-    const CollisionObject* robot_object = im.robot_objects[r].object.get();
-    // A positive AABB gap is a lower bound of the pair's distance: skip pairs that cannot
-    // win. Overlapping boxes bound nothing (the pair may penetrate deeply), so measure them.
-    const double gap = robot_object->getAABB().distance(other->getAABB());
-    if (gap > 0.0 && gap >= report.distance) return;
-    double d = im.pairDistance(robot_object, other, mesh, pa, pb);
+  // Candidate pairs nearest-AABB first, so the best distance drops fast and the positive AABB
+  // gaps (lower bounds of the pair distances) cut the rest. Overlapping boxes bound nothing
+  // (the pair may penetrate deeply), so all of them are measured.
+  auto& candidates = im.candidates;
+  candidates.clear();
+  for (int r = 0; r < static_cast<int>(im.robot_objects.size()); ++r)
+    for (int s = 0; s < static_cast<int>(im.scene_objects.size()); ++s)
+      candidates.push_back({im.robot_objects[r].object->getAABB().distance(im.scene_objects[s]->getAABB()), r, s, false});
+  if (options_.self_collision)
+    for (const auto& [a, b] : im.self_pairs)
+      candidates.push_back({im.robot_objects[a].object->getAABB().distance(im.robot_objects[b].object->getAABB()), a, b, true});
+  std::sort(candidates.begin(), candidates.end(),
+            [](const Impl::Candidate& x, const Impl::Candidate& y) { return x.gap < y.gap; });
+  for (const auto& c : candidates) {
+    if (c.gap > 0.0 && c.gap >= report.distance) break;
+    const Impl::RobotObject& robot_object = im.robot_objects[c.robot];
+    const CollisionObject* other = c.self ? im.robot_objects[c.other].object.get() : im.scene_objects[c.other].get();
+    const bool mesh = robot_object.mesh || (c.self ? im.robot_objects[c.other].mesh : bool(im.scene_mesh[c.other]));
+    double d = im.pairDistance(robot_object.object.get(), other, mesh, pa, pb);
     // Wholly inside a scene mesh: FCL measured the gap to its surface; the pair penetrates.
-    if (!self && d > 0.0 && im.insideSceneMesh(robot_object, other_index)) d = -d;
+    if (!c.self && d > 0.0 && im.insideSceneMesh(robot_object.object.get(), c.other)) d = -d;
     if (d < report.distance) {
       report.distance = d;
       report.point_on_link = pa;
       report.point_on_other = pb;
-      best_robot = r;
-      best_other = other_index;
-      best_self = self;
+      best_robot = c.robot;
+      best_other = c.other;
+      best_self = c.self;
     }
-  };
-  for (int r = 0; r < static_cast<int>(im.robot_objects.size()); ++r)
-    for (int s = 0; s < static_cast<int>(im.scene_objects.size()); ++s)
-      consider(r, im.scene_objects[s].get(), im.scene_mesh[s] || im.robot_objects[r].mesh, s, false);
-  if (options_.self_collision)
-    for (const auto& [a, b] : im.self_pairs)
-      consider(a, im.robot_objects[b].object.get(), im.robot_objects[a].mesh || im.robot_objects[b].mesh,
-               b, true);
+  }
   if (best_robot >= 0) {
     const auto& links = robot_->links();
     report.link = links[im.robot_objects[best_robot].link].name;

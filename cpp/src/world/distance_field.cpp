@@ -138,6 +138,10 @@ void rasterize(const Sdf& sdf, const Pose& pose, double bounding_radius,
       if (k0 > k1) continue;
       Eigen::Vector3d p = inv * Eigen::Vector3d(x, y, lo.z() + k0 * h);
       for (int k = k0; k <= k1; ++k, p += step_local) {
+        // The same bound per node is much cheaper than the signed distance itself.
+        const double node_reach = row[k] + bounding_radius;
+        const double dz = lo.z() + k * h - c.z();
+        if (node_reach <= 0.0 || dxy2 + dz * dz >= node_reach * node_reach) continue;
         const float d = static_cast<float>(sdf(p));
         if (d < row[k]) row[k] = d;
       }

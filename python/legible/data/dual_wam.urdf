@@ -19,8 +19,8 @@
   <!-- base mount below the shoulder housing -->
   <link name="left_wam_base">
     <collision>
-      <origin xyz="0 0 -0.246" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.12" length="0.2"/></geometry>
+      <origin xyz="0 0 -0.273" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.12" length="0.146"/></geometry>
     </collision>
   </link>
   <joint name="left_wam_joint1" type="revolute">
@@ -33,8 +33,8 @@
   <!-- shoulder housing (turns with joint 1) -->
   <link name="left_wam_link1">
     <collision>
-      <origin xyz="0 0 -0.075" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.12" length="0.14"/></geometry>
+      <origin xyz="0 0 -0.11" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.12" length="0.16"/></geometry>
     </collision>
   </link>
   <joint name="left_wam_joint2" type="revolute">
@@ -48,7 +48,7 @@
   <link name="left_wam_link2">
     <collision>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><sphere radius="0.11"/></geometry>
+      <geometry><sphere radius="0.1"/></geometry>
     </collision>
   </link>
   <joint name="left_wam_joint3" type="revolute">
@@ -154,8 +154,8 @@
   <!-- base mount below the shoulder housing -->
   <link name="right_wam_base">
     <collision>
-      <origin xyz="0 0 -0.246" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.12" length="0.2"/></geometry>
+      <origin xyz="0 0 -0.273" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.12" length="0.146"/></geometry>
     </collision>
   </link>
   <joint name="right_wam_joint1" type="revolute">
@@ -168,8 +168,8 @@
   <!-- shoulder housing (turns with joint 1) -->
   <link name="right_wam_link1">
     <collision>
-      <origin xyz="0 0 -0.075" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.12" length="0.14"/></geometry>
+      <origin xyz="0 0 -0.11" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.12" length="0.16"/></geometry>
     </collision>
   </link>
   <joint name="right_wam_joint2" type="revolute">
@@ -183,7 +183,7 @@
   <link name="right_wam_link2">
     <collision>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><sphere radius="0.11"/></geometry>
+      <geometry><sphere radius="0.1"/></geometry>
     </collision>
   </link>
   <joint name="right_wam_joint3" type="revolute">

@@ -12,8 +12,8 @@
   <!-- base mount below the shoulder housing -->
   <link name="wam_base">
     <collision>
-      <origin xyz="0 0 -0.246" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.12" length="0.2"/></geometry>
+      <origin xyz="0 0 -0.273" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.12" length="0.146"/></geometry>
     </collision>
   </link>
   <joint name="wam_joint1" type="revolute">
@@ -26,8 +26,8 @@
   <!-- shoulder housing (turns with joint 1) -->
   <link name="wam_link1">
     <collision>
-      <origin xyz="0 0 -0.075" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.12" length="0.14"/></geometry>
+      <origin xyz="0 0 -0.11" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.12" length="0.16"/></geometry>
     </collision>
   </link>
   <joint name="wam_joint2" type="revolute">
@@ -41,7 +41,7 @@
   <link name="wam_link2">
     <collision>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><sphere radius="0.11"/></geometry>
+      <geometry><sphere radius="0.1"/></geometry>
     </collision>
   </link>
   <joint name="wam_joint3" type="revolute">

@@ -17,6 +17,22 @@ def _tip_trace(robot, trajectory):
     return np.array([robot.fk(q)[:3, 3] for q in trajectory])
 
 
+def _extent(obj):
+    """Centre and half extents of the axis-aligned box around a scene object (dict)."""
+    pose = np.asarray(obj["pose"])
+    if obj["type"] == "box":
+        half = 0.5 * np.asarray(obj["size"])
+    elif obj["type"] in ("cylinder", "capsule"):
+        r = obj["radius"]
+        half = np.array([r, r, 0.5 * obj["length"] + (r if obj["type"] == "capsule" else 0.0)])
+    elif obj["type"] == "sphere":
+        half = np.full(3, obj["radius"])
+    else:
+        vertices = np.asarray(obj["vertices"])
+        half = 0.5 * (vertices.max(axis=0) - vertices.min(axis=0))
+    return pose[:3, 3], np.abs(pose[:3, :3]) @ half
+
+
 def run(out_dir):
     """Plans one clutter problem with RRT-Connect and CHOMP; writes
     ``out_dir/functional_vs_chomp.png`` and returns the numbers."""
@@ -25,7 +41,8 @@ def run(out_dir):
     import matplotlib.pyplot as plt
 
     os.makedirs(out_dir, exist_ok=True)
-    problem = next(p for p in scenes.grasp_in_clutter() if p.split == "test")
+    test = scenes.grasp_in_clutter(split="test")
+    problem = next((p for p in test if p.features.get("clutter") == "medium"), test[0])
     rrt = lg.plan_functional(problem.robot, problem.scene, problem.start, problem.goal,
                              planner="rrt_connect", time_limit=2.0, seed=0, n_waypoints=100)
     chomp = lg.chomp(problem.robot, problem.scene, problem.start, problem.goal, n_waypoints=100)
@@ -45,11 +62,11 @@ def run(out_dir):
     if rrt.success:
         numbers["rrt_collision_checks"] = int(rrt.collision_checks)
         numbers["rrt_us_per_check"] = float(rrt.us_per_check)
+    boxes = [_extent(obj) for obj in problem.scene.objects]
     for ax, (i, j), name in [(axes[0], (0, 1), "top view (x, y)"), (axes[1], (0, 2), "side view (x, z)")]:
-        for obj in problem.scene.objects() if callable(getattr(problem.scene, "objects", None)) else []:
-            pos = np.asarray(obj.pose)[:3, 3] if hasattr(obj, "pose") else None
-            if pos is not None:
-                ax.plot(pos[i], pos[j], "ks", ms=4, alpha=0.5)
+        for centre, half in boxes:
+            ax.add_patch(plt.Rectangle((centre[i] - half[i], centre[j] - half[j]), 2 * half[i],
+                                       2 * half[j], color="0.6", alpha=0.35, lw=0))
         ax.set_title(name)
         ax.set_aspect("equal", adjustable="datalim")
         ax.grid(alpha=0.3)
