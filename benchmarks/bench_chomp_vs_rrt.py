@@ -86,6 +86,7 @@ def run_rrt(problem, planner, budget, seed, params):
                              n_waypoints=N_WAYPOINTS, range=params.get("range"),
                              goal_bias=params.get("goal_bias", 0.05))
     return dict(success=bool(res.success), path_length=float(res.path_length),
+                raw_path_length=float(res.scores.get("raw_path_length", np.nan)),
                 time_s=float(res.time_s), first_feasible_s=float(res.time_to_first_feasible_s),
                 checks=int(res.collision_checks), us_per_check=float(res.us_per_check))
 
@@ -189,7 +190,8 @@ def main(argv=None):
         for r in runs["rrt_connect"][budgets[-1]][-len(seeds):]:
             if r["success"]:
                 c = run_chomp(problem, max(r["first_feasible_s"], 1e-3), params["chomp"])
-                h2.append(dict(rrt_length=r["path_length"], chomp_feasible=c["success"],
+                h2.append(dict(rrt_length=r["path_length"], rrt_raw_length=r["raw_path_length"],
+                               chomp_feasible=c["success"],
                                chomp_length=c["path_length"], budget=r["first_feasible_s"]))
             progress.update(1)
 
@@ -210,11 +212,15 @@ def main(argv=None):
     check_us = (sum(r["checks"] * r["us_per_check"] for r in rrt_runs) / total_checks) if total_checks else None
     feasible = [h for h in h2 if h["chomp_feasible"]]
     shorter = [1.0 - h["chomp_length"] / h["rrt_length"] for h in feasible if h["rrt_length"] > 0]
+    shorter_raw = [1.0 - h["chomp_length"] / h["rrt_raw_length"] for h in feasible
+                   if h["rrt_raw_length"] > 0]
     result = dict(
         size=size_name, size_settings=size, n_test_problems=len(test), n_train_problems=len(train),
         tuned_parameters=params, tuning=tuning, table_4_1=table, time_to_first_feasible=first,
         h2=dict(rrt_successes=len(h2), chomp_feasible_pct=100.0 * len(feasible) / max(1, len(h2)),
                 chomp_shorter_pct_mean=100.0 * float(np.mean(shorter)) if shorter else None,
+                chomp_shorter_than_unshortcut_pct_mean=(100.0 * float(np.mean(shorter_raw))
+                                                        if shorter_raw else None),
                 thesis=dict(chomp_feasible_pct=78.0, chomp_shorter_pct_mean=57.0), pairs=h2),
         microwave={name: dict(**_summary(v), time=_stats([r["time_s"] for r in v if r["success"]]))
                    for name, v in micro.items()},
@@ -268,7 +274,10 @@ def _markdown(r, budgets, star_budgets):
     lines += ["", "## H2: CHOMP at the time RRT-Connect returns its first solution", "",
               f"Over {h['rrt_successes']} successful RRT-Connect runs: CHOMP feasible in "
               f"{_fmt(h['chomp_feasible_pct'], 1)} % (thesis 78 %), on average "
-              f"{_fmt(h['chomp_shorter_pct_mean'], 1)} % shorter where feasible (thesis 57 %).", "",
+              f"{_fmt(h['chomp_shorter_pct_mean'], 1)} % shorter where feasible (thesis 57 %) than the "
+              "RRT path as returned (shortcut within its budget), and "
+              f"{_fmt(h['chomp_shorter_than_unshortcut_pct_mean'], 1)} % shorter than the RRT's "
+              "first solution before shortcutting.", "",
               "## Microwave in a corner (Fig. 4.7)", "",
               "| planner | runs | success % | median time (s) |", "|---|---|---|---|"]
     for name, m in r["microwave"].items():

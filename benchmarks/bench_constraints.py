@@ -2,7 +2,7 @@
 the cost of one projection step for the upright constraint against the thesis's dense
 B A^-1 B^T solve (§4.2.5), and the upright-bottle extraction from a microwave (Fig. 4.13).
 
-    python benchmarks/bench_constraints.py [--out DIR] [--quick]
+    python benchmarks/bench_constraints.py [--out DIR] [--quick | --full]
 
 Writes constraints.json and constraints.md to --out (default benchmarks/results).
 """
@@ -140,7 +140,7 @@ def _total(res, weight):
     return res.scores.get("smoothness", 0.0) + weight * res.scores.get("obstacle", 0.0)
 
 
-def _tasks(robot, quick):
+def _tasks(robot, quick, goals_per_scenario=None):
     """(task type, scenario name, scene, start, region, discretised goals)."""
     tasks = []
     # Easy starts: the hand already beside the table; hard: the arm folded back and twisted.
@@ -148,7 +148,7 @@ def _tasks(robot, quick):
                                          [0.0, 0.3, 0.0, 1.8, 0.0, 0.0, 0.0],
                                          [0.6, 0.3, 0.0, 1.8, 0.0, 0.0, 0.0])]
     hard = np.array([1.2, -0.4, 0.8, 2.4, -0.5, 0.9, 0.5])
-    k = 6 if quick else 12
+    k = goals_per_scenario or (6 if quick else 12)
     bottles = [(0.55, 0.3, 0.5), (0.5, -0.25, 0.45), (0.65, 0.0, 0.55)][: 1 if quick else 3]
     for b, (bx, by, bz) in enumerate(bottles):
         scene = lg.Scene()
@@ -216,10 +216,10 @@ def _goal_configuration(robot, goal_region, start, checker):
     return None
 
 
-def goal_set_experiment(robot, quick):
+def goal_set_experiment(robot, quick, goals_per_scenario=None):
     weight = lg.ChompOptions().obstacle_weight
     runs = []
-    for task, scenario, scene, start, region, goals in _tasks(robot, quick):
+    for task, scenario, scene, start, region, goals in _tasks(robot, quick, goals_per_scenario):
         checker = lg.CollisionChecker(robot, scene)
         if checker.in_collision(start):
             continue
@@ -305,13 +305,14 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", default=os.path.join(HERE, "results"))
     parser.add_argument("--quick", action="store_true", help="smoke-test size")
+    parser.add_argument("--full", action="store_true", help="finer goal discretisation (4x the runs)")
     args = parser.parse_args(argv)
     robot = lg.robots.wam7()
     sizes = [50, 100, 200] if args.quick else [50, 100, 200, 400, 800]
     reps = 3 if args.quick else 7
     result = {"projection": projection_scaling(robot, sizes, reps),
               "microwave": microwave(robot, 3 if args.quick else 7),
-              "goal_sets": goal_set_experiment(robot, args.quick)}
+              "goal_sets": goal_set_experiment(robot, args.quick, 24 if args.full else None)}
     os.makedirs(args.out, exist_ok=True)
     with open(os.path.join(args.out, "constraints.json"), "w") as f:
         json.dump(result, f, indent=1)

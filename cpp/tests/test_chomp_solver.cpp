@@ -222,6 +222,33 @@ TEST(ChompSolver, SeededRestartsAreReproducibleAndHelpShortRuns) {
   EXPECT_FALSE(c.trajectory == a.trajectory);
 }
 
+TEST(ChompSolver, StoppingRules) {
+  auto robot = robots::pointRobot(2, 0.05);
+  auto scene = std::make_shared<Scene>();
+  scene->addSphere(0.3, at(0.0, 0.04, 0.0));
+  ChompProblem problem;
+  problem.robot = robot;
+  problem.scene = scene;
+  problem.initial = straightLine(vec({-1.0, 0.0}), vec({1.0, 0.0}), 40);
+  for (int i = 1; i < 39; ++i) problem.initial(i, 1) = -0.25 * std::sin(M_PI * i / 39.0);
+  ChompOptions options;
+  options.time_limit_s = 1e-9;
+  EXPECT_EQ(solveChomp(problem, options).status, PlanStatus::TimeLimit);
+  options = ChompOptions{};
+  options.relative_tolerance = 0.0;
+  options.max_iterations = 7;
+  const Result capped = solveChomp(problem, options);
+  EXPECT_EQ(capped.status, PlanStatus::IterationLimit);
+  EXPECT_EQ(capped.iterations, 7);
+  options = ChompOptions{};
+  options.stop_when_feasible = true;
+  const Result first = solveChomp(problem, options);
+  const Result full = solveChomp(problem, ChompOptions{});
+  ASSERT_TRUE(first.success && full.success);
+  EXPECT_LT(first.iterations, full.iterations);
+  EXPECT_EQ(full.status, PlanStatus::Converged);
+}
+
 TEST(ChompSolver, BadInputThrowsNamingTheArgument) {
   auto robot = robots::pointRobot(2, 0.05, 1.0);
   auto solve = [&](Trajectory initial, ChompOptions o = {}, std::optional<Metric> metric = {}) {

@@ -136,6 +136,24 @@ TEST(DistanceField, ValuesWithinOneVoxelOfFclOnAMixedScene) {
   EXPECT_GT(outside, 300);
 }
 
+TEST(DistanceField, BlockPruningKeepsEveryNodeExact) {
+  // Every node equals the minimum over all primitives: the skipped objects never mattered.
+  const Scene s = mixedScene(false);
+  const DistanceField field(s, kBounds, 0.015);
+  const Eigen::Vector3i n = field.gridSize();
+  double worst = 0.0;
+  for (int i = 0; i < n[0]; ++i)
+    for (int j = 0; j < n[1]; ++j)
+      for (int k = 0; k < n[2]; ++k) {
+        const Eigen::Vector3d p = field.bounds().min() + 0.015 * Eigen::Vector3d(i, j, k);
+        double exact = std::numeric_limits<double>::infinity();
+        for (const auto& o : s.objects())
+          exact = std::min(exact, primitiveSignedDistance(o.shape, o.pose.inverse() * p));
+        worst = std::max(worst, std::abs(field.sample(i, j, k) - exact));
+      }
+  EXPECT_LT(worst, 1e-6);
+}
+
 TEST(DistanceField, MeshDistanceTransformMatchesTheSameBoxWithinAVoxel) {
   // A rotated box given as a closed mesh goes through the parity fill and the two-way EDT;
   // its field must agree with the analytic box inside and outside.

@@ -121,6 +121,54 @@ TEST(ObstacleCost, ArcLengthWeightingIsRetimingInvariant) {
   EXPECT_NEAR(cost.value(coarse), a, 1e-2 * a);
 }
 
+TEST(ObstacleCost, DiscreteGradientConvergesToEq43) {
+  // The exact gradient of the discrete U_obs, divided by dt, approaches the functional gradient
+  // of Eq. 4.3, |x'| [(I - x^ x^T) grad c - c kappa], as N grows (point robot: J = I).
+  auto robot = robots::pointRobot(2, 0.05);
+  Scene scene;
+  scene.addSphere(0.2, at(0.0, 0.0, 0.0));
+  const double eps = 0.6;  // the whole path lies in the smooth band 0 < d < eps
+  auto sdf = std::make_shared<const DistanceField>(
+      scene, Eigen::AlignedBox3d(Eigen::Vector3d(-0.8, -0.3, -0.02), Eigen::Vector3d(0.8, 0.8, 0.02)), 0.0025);
+  ObstacleCost cost(robot, sdf, eps);
+  double previous = std::numeric_limits<double>::infinity(), first = 0.0;
+  for (int n : {25, 50, 100, 200}) {
+    const double dt = 1.0 / (n - 1);
+    Trajectory xi(n, 2);
+    for (int i = 0; i < n; ++i) {
+      const double t = i * dt;
+      xi.row(i) << -0.6 + 1.2 * t, 0.32 + 0.1 * std::sin(M_PI * t);
+    }
+    Trajectory g;
+    cost.valueAndGradient(xi, g);
+    double err = 0.0, norm = 0.0;
+    for (int i = 2; i + 2 < n; ++i) {
+      const Eigen::Vector2d v = (xi.row(i + 1) - xi.row(i - 1)).transpose() / (2 * dt);
+      const Eigen::Vector2d a = (xi.row(i + 1) - 2 * xi.row(i) + xi.row(i - 1)).transpose() / (dt * dt);
+      Eigen::Vector3d grad3;
+      const double d = sdf->valueAndGradient(Eigen::Vector3d(xi(i, 0), xi(i, 1), 0.0), grad3) - 0.05;
+      ASSERT_GT(d, 0.0);
+      ASSERT_LT(d, eps);
+      const double c = 0.5 * (d - eps) * (d - eps) / eps;
+      const Eigen::Vector2d grad_c = ((d - eps) / eps) * grad3.head<2>();
+      const Eigen::Vector2d u = v.normalized();
+      const Eigen::Matrix2d project = Eigen::Matrix2d::Identity() - u * u.transpose();
+      const Eigen::Vector2d kappa = project * a / v.squaredNorm();
+      const Eigen::Vector2d continuous = v.norm() * (project * grad_c - c * kappa);
+      err += (g.row(i).transpose() / dt - continuous).squaredNorm();
+      norm += continuous.squaredNorm();
+    }
+    const double relative = std::sqrt(err / norm);
+    std::printf("N = %3d: relative difference to Eq. 4.3 = %.2e\n", n, relative);
+    // Falls with N down to the floor set by the SDF's voxel interpolation.
+    EXPECT_LT(relative, 1.02 * previous);
+    if (n == 25) first = relative;
+    previous = relative;
+  }
+  EXPECT_LT(previous, 0.5 * first);
+  EXPECT_LT(previous, 0.01);
+}
+
 TEST(ObstacleCost, BadInput) {
   auto robot = robots::pointRobot(2);
   Scene scene;

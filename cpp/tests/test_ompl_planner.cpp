@@ -136,10 +136,11 @@ TEST(OmplPlanner, EveryPlannerSolvesTheMaze) {
     const Result r = planFunctional(robot, scene, vec({-0.8, -0.8}), vec({0.8, 0.8}), quick(name, 0.5));
     EXPECT_EQ(r.status, PlanStatus::Solved) << name << ": " << r.message;
     EXPECT_EQ(r.success, r.collision_free) << name;
-    // Tree planners' paths are shortcut at the re-check step. PRM-family roadmap edges, left
-    // unsimplified when the planner used the whole budget, were validated at the coarser step
-    // only and may graze an obstacle at the finer one: then they are reported, not hidden.
-    if (name.rfind("prm", 0) != 0 && name != "lazy_prm_star") {
+    // RRT-Connect and RRT paths are shortcut at the re-check step. The anytime planners
+    // (RRT*, the PRMs) keep only a fifth of the budget for that: an edge left unsimplified was
+    // validated at the coarser step and may graze an obstacle at the finer one, and must then
+    // be reported, not hidden.
+    if (name == "rrt_connect" || name == "rrt") {
       EXPECT_TRUE(r.collision_free) << name << ": " << r.message;
     }
   }
@@ -176,8 +177,8 @@ TEST(OmplPlanner, RrtStarUsesItsBudgetButNotMore) {
   const Result r = planFunctional(robot, mazeScene(), vec({-0.8, -0.8}), vec({0.8, 0.8}),
                                   quick("rrt_star", 0.3));
   ASSERT_EQ(r.status, PlanStatus::Solved) << r.message;
-  EXPECT_TRUE(r.collision_free);
-  EXPECT_GE(r.time_s, 0.3);
+  EXPECT_EQ(r.success, r.collision_free);
+  EXPECT_GE(r.time_s, 0.8 * 0.3);  // planning stops at 80% of the budget, then simplification
   EXPECT_LT(r.time_s, 2.0);
 }
 

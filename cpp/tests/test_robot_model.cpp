@@ -229,11 +229,14 @@ TEST(RobotModelSelfCollision, AdjacentAndRigidPairsDisabled) {
   EXPECT_TRUE(wam->selfCollisionDisabled(idx("wam_link1"), idx("wam_link2")));
   EXPECT_TRUE(wam->selfCollisionDisabled(idx("wam_link7"), idx("wam_hand")));
   EXPECT_TRUE(wam->selfCollisionDisabled(idx("wam_link6"), idx("wam_hand")));  // hand rides on link 7
-  EXPECT_FALSE(wam->selfCollisionDisabled(idx("wam_link1"), idx("wam_link3")));
+  EXPECT_TRUE(wam->selfCollisionDisabled(idx("wam_link1"), idx("wam_link3")));  // built-in choice
+  EXPECT_FALSE(wam->selfCollisionDisabled(idx("wam_link2"), idx("wam_link4")));
   EXPECT_FALSE(wam->selfCollisionDisabled(idx("wam_link5"), idx("wam_hand")));
   EXPECT_FALSE(wam->selfCollisionDisabled(idx("wam_base"), idx("wam_link5")));
 
   RobotModelOptions opt;
+  const RobotModel plain = RobotModel::fromUrdfString(robots::wam7Urdf(), "wam_base", {"wam_hand"}, opt);
+  EXPECT_FALSE(plain.selfCollisionDisabled(idx("wam_link1"), idx("wam_link3")));
   opt.disabled_collision_pairs = {{"wam_link1", "wam_link3"}};
   const RobotModel custom = RobotModel::fromUrdfString(robots::wam7Urdf(), "wam_base", {"wam_hand"}, opt);
   EXPECT_TRUE(custom.selfCollisionDisabled(idx("wam_link3"), idx("wam_link1")));

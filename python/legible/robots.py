@@ -48,12 +48,17 @@ def PlanarArm(link_lengths: Sequence[float], link_radius: float = 0.03) -> Robot
 
 def wam7() -> Robot:
     """The project's 7-DOF Barrett WAM (``data/wam7.urdf``): base ``wam_base`` at the shoulder
-    centre, links ``wam_link1..7``, tip ``wam_hand`` 0.13 m beyond the flange."""
+    centre, links ``wam_link1..7``, tip ``wam_hand`` 0.13 m beyond the flange. Self-collision
+    between the shoulder housing (``wam_link1``) and the upper arm (``wam_link3``) is not checked:
+    the arm swings over the housing, but their primitive cylinders touch with the arm horizontal."""
     return _core.wam7()
 
 
 def dual_wam(**options) -> Robot:
     """Two WAMs on a torso (``data/dual_wam.urdf``): base ``torso``, tips ``left_wam_hand`` and
     ``right_wam_hand``, 14 joints (left arm first). ``options`` go to ``Robot.from_urdf``."""
+    # As in wam7(): each upper arm may pass over its shoulder housing.
+    options.setdefault("disabled_collision_pairs",
+                       [("left_wam_link1", "left_wam_link3"), ("right_wam_link1", "right_wam_link3")])
     return Robot.from_urdf(data_path("dual_wam.urdf"), base="torso",
                            tips=["left_wam_hand", "right_wam_hand"], **options)

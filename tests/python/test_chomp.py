@@ -137,3 +137,27 @@ def test_gil_is_released_during_solves():
     for t in threads:
         t.join()
     assert len(results) == 2 and np.array_equal(results[0].trajectory, results[1].trajectory)
+
+
+def test_planar_arm_bends_around_an_obstacle():
+    # The tip sweeps through a disc just beyond its reach; CHOMP folds the wrist past it.
+    # alpha balances rad^2 of smoothness against metres of swept arc; this arm needs 30.
+    robot = _core.planar_arm([0.5, 0.4, 0.3], 0.03)
+    scene = lg.Scene()
+    scene.add_sphere(radius=0.08, position=(1.25, 0.05, 0.0))
+    start, goal = np.array([0.0, 0.9, 0.6]), np.array([0.0, -0.9, -0.6])
+    checker = lg.CollisionChecker(robot, scene)
+    assert any(checker.in_collision(q) for q in lg.straight_line(start, goal, 50))
+    res = lg.chomp(robot, scene, start, goal, n_waypoints=50, obstacle_weight=30.0)
+    assert res.success, res.message
+    assert res.min_clearance > 0 and res.path_length > np.linalg.norm(goal - start)
+
+
+def test_infeasible_result_reports_no_first_feasible_time():
+    robot = _core.point_robot(2, 0.05, 10.0)
+    scene = lg.Scene()
+    scene.add_sphere(radius=0.3, position=(0.0, 0.0, 0.0))
+    res = lg.chomp(robot, scene, [-1.0, 0.0], [1.0, 0.0], n_waypoints=30, max_iterations=1)
+    assert not res.success and res.time_to_first_feasible is None
+    assert res.time_to_first_feasible_s == -1
+    assert res.min_clearance < 0

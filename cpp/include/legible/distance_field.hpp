@@ -5,9 +5,11 @@
 // grid that covers the requested bounds (the upper corner is rounded up to a whole number of
 // voxels; bounds() reports the grid's box).
 //  - Boxes, spheres, cylinders and capsules: the exact analytic signed distance of each
-//    primitive is evaluated at every node; the field is the minimum over objects. Outside all
+//    primitive is evaluated at the nodes; the field is the minimum over objects. Outside all
 //    objects this is the exact distance to the union; inside overlapping objects it is the
-//    depth in the deepest single object (a lower bound on the union's depth).
+//    depth in the deepest single object (a lower bound on the union's depth). Blocks of 8^3
+//    nodes skip the objects that their centre's distances prove cannot be the nearest
+//    anywhere in the block (distances are 1-Lipschitz), which keeps the result exact.
 //  - Meshes (closed triangle meshes): the nodes inside them are found by ray parity along z,
 //    then an exact linear-time Euclidean distance transform (Felzenszwalb & Huttenlocher 2012,
 //    separable 1-D lower-envelope passes) is run both ways, outside (distance to the nearest
@@ -63,7 +65,7 @@ class DistanceField {
   std::uint64_t sceneVersion() const { return scene_version_; }
 
  private:
-  void addPrimitive(const SceneObject& object);
+  void addPrimitives(const std::vector<const SceneObject*>& objects);
   void addMeshes(const std::vector<const SceneObject*>& meshes);
   double interpolate(const Eigen::Vector3d& p, Eigen::Vector3d* gradient) const;
 

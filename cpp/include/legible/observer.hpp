@@ -23,6 +23,11 @@
 // For the quadratic C, integrating over the unseen waypoints leaves the belief where the last
 // visible waypoint put it: P at an occluded waypoint equals P at the last visible one (the
 // start is always visible). The visibility mask is held fixed when differentiating.
+//
+// The Observer implements the quadratic C (its Laplace approximation is exact). For a general
+// C' = C + U in a 2-D observed space see laplace_inference.hpp (Eq. 3.17) and
+// soft_value_iteration.hpp (the exact Eq. 3.13), which are tested against each other; they
+// give probabilities only (no gradients) and are not yet wired into the planners.
 #pragma once
 
 #include <memory>

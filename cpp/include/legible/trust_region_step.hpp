@@ -3,13 +3,14 @@
 // the observer's cost C, the one scalar inequality constraint of Eq. 6.12.
 //
 //   inactive (Eq. 6.18): delta0 = -(1/eta) A^-1 grad U, taken when C[xi + delta0] <= beta;
-//   active   (Eqs. 6.19-6.20): delta(lambda) = delta0 - (lambda/eta) A^-1 grad C, with lambda
-//            from the linearised constraint grad C^T delta + C[xi] = beta (Eq. 6.20: the
-//            projection onto grad C^T delta = 0 plus the offset correction).
-// The linearisation underestimates a convex C, so when C[xi + delta(lambda)] still exceeds
-// beta the rule increases lambda (doubling, then regula falsi on the exact C) until C <= beta
-// holds: the returned iterate never leaves the trust region once inside it. This is the
-// scalar case of the general KKT projection; it needs only one gradient of C per step.
+//   active   (Eqs. 6.19-6.20): delta = delta0 - (lambda/eta) A^-1 grad C with the multiplier
+//            lambda >= 0 chosen so that C[xi + delta] = beta: first from the linearised
+//            offset correction of Eq. 6.20, then refined by regula falsi on the exact C.
+// grad C is taken at the trial point xi + delta0 rather than at xi_i: at the predictable
+// trajectory, where planning starts, grad C vanishes on the free rows and the linearisation at
+// xi_i gives no direction. For the quadratic C of Eq. 3.7 (Hessian A) lambda = eta reaches C's
+// minimiser, so a feasible lambda exists whenever beta >= min C: the returned iterate never
+// leaves the trust region. This is the scalar case of the general KKT projection.
 #pragma once
 
 #include "legible/cost.hpp"

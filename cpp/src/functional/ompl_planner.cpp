@@ -34,6 +34,9 @@ using functional::JointSpace;
 
 namespace {
 
+/// Share of the time budget an anytime planner may spend before path simplification.
+constexpr double kAnytimePlanningShare = 0.8;
+
 using Clock = std::chrono::steady_clock;
 
 double secondsSince(Clock::time_point t0) {
@@ -300,8 +303,12 @@ Result OmplPlanner::planToAny(const Vector& start, const RowMatrix& goals,
   seed_lock.unlock();
 
   const double budget = options.time_limit;
-  const ob::PlannerStatus status =
-      planner->solve(ob::timedPlannerTerminationCondition(std::max(0.0, budget - secondsSince(t0))));
+  // Anytime planners (RRT*, the PRMs) plan until their deadline; a fifth of the budget stays
+  // for shortcutting, which validates at the fine re-check step, so their edges get re-checked.
+  const bool anytime = options.planner != "rrt_connect" && options.planner != "rrt";
+  const double planning_budget = options.simplify && anytime ? kAnytimePlanningShare * budget : budget;
+  const ob::PlannerStatus status = planner->solve(
+      ob::timedPlannerTerminationCondition(std::max(0.0, planning_budget - secondsSince(t0))));
   const bool solved = status == ob::PlannerStatus::EXACT_SOLUTION && pdef->hasExactSolution();
   if (!solved) {
     result.collision_checks = stats.checks;

@@ -53,17 +53,31 @@ int ResolutionMotionValidator::prepare(const ob::State* s1, const ob::State* s2,
   return std::max(1, static_cast<int>(std::ceil(span / resolution_)));
 }
 
+namespace {
+/// Per-thread scratch of the motion checks: allocated once per thread, not per motion.
+struct MotionScratch {
+  Vector q0, q1, q;
+  std::vector<std::pair<int, int>> intervals;
+};
+MotionScratch& scratch() {
+  thread_local MotionScratch s;
+  return s;
+}
+}  // namespace
+
 bool ResolutionMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2) const {
-  Vector q0, q1;
+  MotionScratch& m = scratch();
+  Vector &q0 = m.q0, &q1 = m.q1, &q = m.q;
   const int n = prepare(s1, s2, q0, q1);
   if (!validity_.valid(q1)) {
     ++invalid_;
     return false;
   }
   // Interior states i = 1 .. n-1 at fraction i/n, midpoints first (a FIFO of index ranges).
-  std::vector<std::pair<int, int>> intervals;
+  std::vector<std::pair<int, int>>& intervals = m.intervals;
+  intervals.clear();
   if (n > 1) intervals.emplace_back(1, n - 1);
-  Vector q(q0.size());
+  q.resize(q0.size());
   for (std::size_t head = 0; head < intervals.size(); ++head) {
     const auto [lo, hi] = intervals[head];
     const int mid = (lo + hi) / 2;
@@ -81,9 +95,10 @@ bool ResolutionMotionValidator::checkMotion(const ob::State* s1, const ob::State
 
 bool ResolutionMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2,
                                             std::pair<ob::State*, double>& last_valid) const {
-  Vector q0, q1;
+  MotionScratch& m = scratch();
+  Vector &q0 = m.q0, &q1 = m.q1, &q = m.q;
   const int n = prepare(s1, s2, q0, q1);
-  Vector q(q0.size());
+  q.resize(q0.size());
   // Walk from s1 so that the last valid state is the one just before the first collision.
   for (int i = 1; i <= n; ++i) {
     q = q0 + (static_cast<double>(i) / n) * (q1 - q0);

@@ -53,7 +53,7 @@ class StateValidity : public ompl::base::StateValidityChecker {
 /// A motion s1 -> s2 (s1 assumed valid) is valid if s2 and every interior state at a max-norm
 /// joint step of `resolution` is valid. Interior states are checked in bisection order (coarse
 /// to fine) so that collisions are found early; continuous joints go the short way round.
-/// Thread-safe: the scratch of a check lives on the caller's stack.
+/// Thread-safe: the scratch of a check is per thread (thread_local, allocated once).
 class ResolutionMotionValidator : public ompl::base::MotionValidator {
  public:
   ResolutionMotionValidator(const ompl::base::SpaceInformationPtr& si, CheckerValidity& validity,

@@ -93,8 +93,12 @@ std::string wam7Urdf() { return detail::kWam7Urdf; }
 RobotModelPtr wam7() {
   if (std::string(detail::kWam7Urdf).empty())
     throw ModelError("the WAM URDF was not embedded: re-run CMake after python/legible/data/wam7.urdf exists");
+  // The upper arm swings over the shoulder housing: on the real arm the two cannot meet, but
+  // the primitive cylinders touch with the arm horizontal (joint 2 at +-pi/2), so the pair is off.
+  RobotModelOptions options;
+  options.disabled_collision_pairs = {{"wam_link1", "wam_link3"}};
   return std::make_shared<const RobotModel>(
-      RobotModel::fromUrdfString(detail::kWam7Urdf, "wam_base", {"wam_hand"}));
+      RobotModel::fromUrdfString(detail::kWam7Urdf, "wam_base", {"wam_hand"}, options));
 }
 
 }  // namespace legible::robots

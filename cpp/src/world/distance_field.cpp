@@ -41,18 +41,6 @@ struct CapsuleSdf {
   }
 };
 
-/// Radius of a sphere about the shape's origin that contains it (for exact culling).
-double boundingRadius(const Shape& s) {
-  switch (s.type) {
-    case ShapeType::Sphere: return s.radius;
-    case ShapeType::Box: return 0.5 * s.size.norm();
-    case ShapeType::Cylinder: return std::hypot(s.radius, 0.5 * s.length);
-    case ShapeType::Capsule: return 0.5 * s.length + s.radius;
-    case ShapeType::Mesh: break;
-  }
-  return std::numeric_limits<double>::infinity();
-}
-
 }  // namespace
 
 double primitiveSignedDistance(const Shape& shape, const Eigen::Vector3d& p) {
@@ -98,79 +86,100 @@ DistanceField::DistanceField(const Scene& scene, const Eigen::AlignedBox3d& boun
   values_.assign(static_cast<std::size_t>(nodes), static_cast<float>(kFarDistance));
   scene_version_ = scene.version();
 
-  std::vector<const SceneObject*> meshes;
-  for (const auto& object : scene.objects()) {
-    if (object.shape.type == ShapeType::Mesh) {
-      meshes.push_back(&object);
-    } else {
-      addPrimitive(object);
-    }
-  }
+  std::vector<const SceneObject*> primitives, meshes;
+  for (const auto& object : scene.objects())
+    (object.shape.type == ShapeType::Mesh ? meshes : primitives).push_back(&object);
+  if (!primitives.empty()) addPrimitives(primitives);
   if (!meshes.empty()) addMeshes(meshes);
   build_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 namespace {
 
-// Min-combines one primitive into the grid. Per z-row only the nodes whose bounding-sphere
-// lower bound |p - c| - R is below the row's current maximum can improve, so the others are
-// skipped without changing the result.
+/// Min-combines the signed distance of one primitive into the nodes [i0, i1) x [j0, j1) x
+/// [k0, k1), stepping the local point along z instead of transforming every node.
 template <typename Sdf>
-void rasterize(const Sdf& sdf, const Pose& pose, double bounding_radius,
-               const Eigen::AlignedBox3d& box, double h, const Eigen::Vector3i& n,
-               std::vector<float>& values) {
-  const Pose inv = pose.inverse();
-  const Eigen::Vector3d step_local = inv.linear().col(2) * h;  // local motion per z node
-  const Eigen::Vector3d c = pose.translation();
-  const Eigen::Vector3d lo = box.min();
-  for (int i = 0; i < n[0]; ++i) {
-    const double x = lo.x() + i * h;
-    for (int j = 0; j < n[1]; ++j) {
-      const double y = lo.y() + j * h;
-      float* row = values.data() + (static_cast<std::size_t>(i) * n[1] + j) * n[2];
-      const float row_max = *std::max_element(row, row + n[2]);
-      const double reach = row_max + bounding_radius;
-      const double dxy2 = (x - c.x()) * (x - c.x()) + (y - c.y()) * (y - c.y());
-      if (reach <= 0.0 || dxy2 >= reach * reach) continue;
-      const double half = std::sqrt(reach * reach - dxy2);
-      const int k0 = std::max(0, static_cast<int>(std::floor((c.z() - half - lo.z()) / h)));
-      const int k1 = std::min(n[2] - 1, static_cast<int>(std::ceil((c.z() + half - lo.z()) / h)));
-      if (k0 > k1) continue;
-      Eigen::Vector3d p = inv * Eigen::Vector3d(x, y, lo.z() + k0 * h);
-      for (int k = k0; k <= k1; ++k, p += step_local) {
-        // The same bound per node is much cheaper than the signed distance itself.
-        const double node_reach = row[k] + bounding_radius;
-        const double dz = lo.z() + k * h - c.z();
-        if (node_reach <= 0.0 || dxy2 + dz * dz >= node_reach * node_reach) continue;
+void fillBlock(const Sdf& sdf, const Pose& inverse, const int (&first)[3], const int (&last)[3],
+               const Eigen::Vector3d& lo, double h, const Eigen::Vector3i& n, float* values) {
+  const Eigen::Vector3d step = inverse.linear().col(2) * h;
+  for (int i = first[0]; i < last[0]; ++i)
+    for (int j = first[1]; j < last[1]; ++j) {
+      float* row = values + (static_cast<std::size_t>(i) * n[1] + j) * n[2];
+      Eigen::Vector3d p = inverse * Eigen::Vector3d(lo.x() + i * h, lo.y() + j * h, lo.z() + first[2] * h);
+      for (int k = first[2]; k < last[2]; ++k, p += step) {
         const float d = static_cast<float>(sdf(p));
         if (d < row[k]) row[k] = d;
       }
     }
-  }
 }
+
+/// A primitive ready for evaluation in world coordinates.
+struct Primitive {
+  ShapeType type;
+  Pose inverse;
+  double radius, half_length;
+  Eigen::Vector3d half_size;
+
+  double at(const Eigen::Vector3d& world) const {
+    const Eigen::Vector3d p = inverse * world;
+    switch (type) {
+      case ShapeType::Sphere: return SphereSdf{radius}(p);
+      case ShapeType::Box: return BoxSdf{half_size}(p);
+      case ShapeType::Cylinder: return CylinderSdf{radius, half_length}(p);
+      case ShapeType::Capsule: return CapsuleSdf{radius, half_length}(p);
+      case ShapeType::Mesh: break;
+    }
+    return DistanceField::kFarDistance;
+  }
+
+  void fill(const int (&first)[3], const int (&last)[3], const Eigen::Vector3d& lo, double h,
+            const Eigen::Vector3i& n, float* values) const {
+    switch (type) {
+      case ShapeType::Sphere: fillBlock(SphereSdf{radius}, inverse, first, last, lo, h, n, values); break;
+      case ShapeType::Box: fillBlock(BoxSdf{half_size}, inverse, first, last, lo, h, n, values); break;
+      case ShapeType::Cylinder:
+        fillBlock(CylinderSdf{radius, half_length}, inverse, first, last, lo, h, n, values);
+        break;
+      case ShapeType::Capsule:
+        fillBlock(CapsuleSdf{radius, half_length}, inverse, first, last, lo, h, n, values);
+        break;
+      case ShapeType::Mesh: break;
+    }
+  }
+};
 
 }  // namespace
 
-void DistanceField::addPrimitive(const SceneObject& object) {
-  const Shape& s = object.shape;
-  const double r = boundingRadius(s);
-  switch (s.type) {
-    case ShapeType::Sphere:
-      rasterize(SphereSdf{s.radius}, object.pose, r, bounds_, resolution_, size_, values_);
-      break;
-    case ShapeType::Box:
-      rasterize(BoxSdf{0.5 * s.size}, object.pose, r, bounds_, resolution_, size_, values_);
-      break;
-    case ShapeType::Cylinder:
-      rasterize(CylinderSdf{s.radius, 0.5 * s.length}, object.pose, r, bounds_, resolution_,
-                size_, values_);
-      break;
-    case ShapeType::Capsule:
-      rasterize(CapsuleSdf{s.radius, 0.5 * s.length}, object.pose, r, bounds_, resolution_,
-                size_, values_);
-      break;
-    case ShapeType::Mesh: break;
-  }
+void DistanceField::addPrimitives(const std::vector<const SceneObject*>& objects) {
+  std::vector<Primitive> primitives;
+  for (const SceneObject* o : objects)
+    primitives.push_back({o->shape.type, o->pose.inverse(), o->shape.radius, 0.5 * o->shape.length,
+                          0.5 * o->shape.size});
+  // Blocks of kBlock^3 nodes. Signed distances are 1-Lipschitz, so within a block of
+  // half-diagonal rho an object whose distance at the block centre exceeds the best
+  // centre distance by more than 2 rho is nowhere the nearest: only the others are sampled.
+  constexpr int kBlock = 8;
+  const Eigen::Vector3d lo = bounds_.min();
+  std::vector<double> centre_distance(primitives.size());
+  for (int bi = 0; bi < size_[0]; bi += kBlock)
+    for (int bj = 0; bj < size_[1]; bj += kBlock)
+      for (int bk = 0; bk < size_[2]; bk += kBlock) {
+        const int first[3] = {bi, bj, bk};
+        const int last[3] = {std::min(bi + kBlock, size_[0]), std::min(bj + kBlock, size_[1]),
+                             std::min(bk + kBlock, size_[2])};
+        const Eigen::Vector3d centre =
+            lo + 0.5 * resolution_ * Eigen::Vector3d(first[0] + last[0] - 1, first[1] + last[1] - 1, first[2] + last[2] - 1);
+        const double rho = 0.5 * resolution_ *
+                           Eigen::Vector3d(last[0] - 1 - first[0], last[1] - 1 - first[1], last[2] - 1 - first[2]).norm();
+        double best = std::numeric_limits<double>::infinity();
+        for (std::size_t o = 0; o < primitives.size(); ++o) {
+          centre_distance[o] = primitives[o].at(centre);
+          best = std::min(best, centre_distance[o]);
+        }
+        const double cutoff = best + 2.0 * rho + 1e-9;
+        for (std::size_t o = 0; o < primitives.size(); ++o)
+          if (centre_distance[o] <= cutoff) primitives[o].fill(first, last, lo, resolution_, size_, values_.data());
+      }
 }
 
 void DistanceField::addMeshes(const std::vector<const SceneObject*>& meshes) {

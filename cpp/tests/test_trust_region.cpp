@@ -1,0 +1,75 @@
+// TrustRegionStep (thesis Eqs. 6.12-6.20) on its own: inactive it is the natural-gradient step
+// (Eq. 6.18); active it lands on C = beta (Eq. 6.20 plus the exact-C correction).
+#include <gtest/gtest.h>
+
+#include "legible/legibility_cost.hpp"
+#include "legible/metric.hpp"
+#include "legible/natural_gradient_step.hpp"
+#include "legible/predictability.hpp"
+#include "legible/trajectory_init.hpp"
+#include "legible/trust_region_step.hpp"
+
+using namespace legible;
+
+namespace {
+
+struct Fixture {
+  ObserverPtr obs;
+  Trajectory xi, grad;
+  Metric metric = Metric::velocity(28);
+  std::shared_ptr<PredictabilityCost> c;
+};
+
+Fixture make() {
+  Fixture s;
+  RowMatrix g(2, 2);
+  g << 0.4, 1.0, -0.4, 1.0;
+  s.obs = std::make_shared<Observer>(g, std::make_shared<ConfigurationObservation>(2));
+  s.xi = straightLine(Vector::Zero(2), g.row(0).transpose(), 30);
+  LegibilityCost leg(s.obs, 0);
+  leg.valueAndGradient(s.xi, s.grad);
+  s.c = std::make_shared<PredictabilityCost>(s.obs);
+  return s;
+}
+
+}  // namespace
+
+TEST(TrustRegion, InactiveEqualsNaturalGradient) {
+  Fixture s = make();
+  StepContext ctx{s.xi, s.grad, s.metric, 1.0, 1, 28};
+  Trajectory a, b;
+  NaturalGradientStep().step(ctx, a);
+  TrustRegionStep wide(s.c, 100.0);
+  wide.step(ctx, b);
+  EXPECT_LT((a - b).cwiseAbs().maxCoeff(), 1e-15);
+  EXPECT_EQ(wide.activeSteps(), 0);
+  EXPECT_EQ(wide.lastLambda(), 0.0);
+}
+
+TEST(TrustRegion, ActiveStepLandsOnTheBoundary) {
+  Fixture s = make();
+  const double c0 = s.c->value(s.xi);
+  const double beta = 1.05 * c0;
+  StepContext ctx{s.xi, s.grad, s.metric, 0.05, 1, 28};  // a large step that would leave the region
+  Trajectory free_step, d;
+  NaturalGradientStep().step(ctx, free_step);
+  ASSERT_GT(s.c->value(s.xi + free_step), beta);
+  TrustRegionStep rule(s.c, beta);
+  rule.step(ctx, d);
+  const double c1 = s.c->value(s.xi + d);
+  EXPECT_LE(c1, beta);
+  EXPECT_GT(c1, beta * (1 - 1e-5));
+  EXPECT_GT(rule.lastLambda(), 0.0);
+  EXPECT_EQ(rule.violation(s.xi + d), 0.0);
+  // The endpoints do not move and legibility still improves.
+  EXPECT_EQ(d.row(0).norm() + d.row(29).norm(), 0.0);
+  LegibilityCost leg(s.obs, 0);
+  EXPECT_LT(leg.value(s.xi + d), leg.value(s.xi));
+}
+
+TEST(TrustRegion, BadBeta) {
+  Fixture s = make();
+  EXPECT_THROW(TrustRegionStep(s.c, -1.0), InvalidArgument);
+  EXPECT_THROW(TrustRegionStep(s.c, std::nan("")), InvalidArgument);
+  EXPECT_THROW(TrustRegionStep(nullptr, 1.0), InvalidArgument);
+}
