@@ -8,7 +8,8 @@ For each, plans the predictable trajectory (CHOMP on C, with obstacles) and the 
 (Eq. 6.11 inside the trust region C <= 1.3 C_pred, Eqs. 6.12-6.20), writes
 ``legibility_2d.png``, ``legibility_wam.png`` and ``p_correct.png`` and prints a table of
 predictability, legibility and the time at which P(correct goal) first exceeds 0.8.
-``extra`` adds labelled trajectories (e.g. a functional RRT plan) to the WAM comparison.
+For the WAM it also plans functional motion with RRT-Connect (the thesis's baseline, §7.1) to
+the same goal configuration. ``extra`` adds further labelled trajectories to the WAM comparison.
 """
 
 import os
@@ -84,9 +85,14 @@ def run(out_dir, extra=None, n_waypoints=100):
     pred = lg.plan_predictable(wam, WAM_START, goals, 0, scene=scene, n_waypoints=n_waypoints, space="end_effector")
     leg = lg.plan_legible(wam, WAM_START, goals, 0, scene=scene, trust_region=TRUST * obs.cost(pred.trajectory),
                           n_waypoints=n_waypoints, space="end_effector", initial=pred.trajectory)
-    trajs = [("predictable", pred.trajectory), ("legible", leg.trajectory)] + list(extra or [])
+    # Functional motion as the thesis produces it (a bi-directional RRT, §7.1), to the same goal.
+    rrt = lg.plan_functional(wam, scene, WAM_START, pred.trajectory[-1], planner="rrt_connect",
+                             time_limit=2.0, seed=0, n_waypoints=n_waypoints)
+    functional = [("functional (RRT-Connect)", rrt.trajectory)] if rrt.success else []
+    trajs = [("predictable", pred.trajectory), ("legible", leg.trajectory)] + functional + list(extra or [])
     out["wam"] = [_row(name, obs, xi, 0) for name, xi in trajs]
-    out["wam_collision_free"] = {"predictable": bool(pred.collision_free), "legible": bool(leg.collision_free)}
+    out["wam_collision_free"] = {"predictable": bool(pred.collision_free), "legible": bool(leg.collision_free),
+                                 "functional": bool(rrt.collision_free)}
     fig, axs = plt.subplots(1, 2, figsize=(11, 4.8))
     oplot.plot_end_effector_traces(wam, [xi for _, xi in trajs], goals, [n for n, _ in trajs], goal_index=0,
                                    dims=(0, 1), ax=axs[0])
