@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "bindings.hpp"
+#include "conversions.hpp"
 #include "legible/chomp_solver.hpp"
 #include "legible/distance_field_cache.hpp"
 #include "legible/metric.hpp"
@@ -17,29 +18,6 @@ namespace py = pybind11;
 
 namespace legible::python {
 namespace {
-
-using RobotHolder = std::shared_ptr<RobotModel>;
-using SceneHolder = std::shared_ptr<Scene>;
-
-/// A 2-D float64 array-like as a row-major matrix, validated before its memory is read.
-RowMatrix toMatrix(const py::object& obj, const char* arg) {
-  const auto arr = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(obj);
-  if (!arr) throw InvalidArgument(std::string(arg) + " must be an array of numbers");
-  if (arr.ndim() != 2)
-    throw InvalidArgument(std::string(arg) + " must be 2-D, got " + std::to_string(arr.ndim()) +
-                          " dimensions");
-  RowMatrix m = Eigen::Map<const RowMatrix>(arr.data(), arr.shape(0), arr.shape(1));
-  requireFinite(m, arg);
-  return m;
-}
-
-Vector toVector(const py::object& obj, const char* arg) {
-  const auto arr = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(obj);
-  if (!arr || arr.ndim() != 1) throw InvalidArgument(std::string(arg) + " must be a 1-D array of numbers");
-  Vector v = Eigen::Map<const Vector>(arr.data(), arr.shape(0));
-  requireFinite(v, arg);
-  return v;
-}
 
 DistanceFieldCache& fieldCache() {
   static DistanceFieldCache cache(16);

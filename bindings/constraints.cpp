@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "bindings.hpp"
+#include "conversions.hpp"
 #include "legible/chomp_solver.hpp"
 #include "legible/distance_field_cache.hpp"
 #include "legible/goal_region.hpp"
@@ -23,51 +24,13 @@ namespace py = pybind11;
 namespace legible::python {
 namespace {
 
-using RobotHolder = std::shared_ptr<RobotModel>;
-using SceneHolder = std::shared_ptr<Scene>;
-using Matrix4R = Eigen::Matrix<double, 4, 4, Eigen::RowMajor>;
-
-RowMatrix toMatrix(const py::object& obj, const char* arg) {
-  const auto arr = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(obj);
-  if (!arr) throw InvalidArgument(std::string(arg) + " must be an array of numbers");
-  if (arr.ndim() != 2)
-    throw InvalidArgument(std::string(arg) + " must be 2-D, got " + std::to_string(arr.ndim()) +
-                          " dimensions");
-  RowMatrix m = Eigen::Map<const RowMatrix>(arr.data(), arr.shape(0), arr.shape(1));
-  requireFinite(m, arg);
-  return m;
-}
-
-Vector toVector(const py::object& obj, const char* arg, Eigen::Index n = -1) {
-  const auto arr = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(obj);
-  if (!arr || arr.ndim() != 1)
-    throw InvalidArgument(std::string(arg) + " must be a 1-D array of numbers");
-  if (n >= 0 && arr.shape(0) != n)
-    throw InvalidArgument(std::string(arg) + " must have " + std::to_string(n) + " entries, got " +
-                          std::to_string(arr.shape(0)));
-  return Eigen::Map<const Vector>(arr.data(), arr.shape(0));
+/// A (4, 4) pose, or the identity for None.
+Pose poseArg(const py::object& obj, const char* arg) {
+  return obj.is_none() ? Pose::Identity() : toPose(obj, arg);
 }
 
 Eigen::Vector3d vec3(const py::object& obj, const char* arg) {
-  const Vector v = toVector(obj, arg, 3);
-  requireFinite(v, arg);
-  return v;
-}
-
-Pose poseArg(const py::object& obj, const char* arg) {
-  if (obj.is_none()) return Pose::Identity();
-  const auto arr = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(obj);
-  if (!arr || arr.ndim() != 2 || arr.shape(0) != 4 || arr.shape(1) != 4)
-    throw InvalidArgument(std::string(arg) + " must be a (4, 4) homogeneous transform");
-  const Eigen::Matrix4d M = Eigen::Map<const Matrix4R>(arr.data());
-  requireFinite(M, arg);
-  const Eigen::Matrix3d R = M.topLeftCorner<3, 3>();
-  if ((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > 1e-6 || R.determinant() < 0)
-    throw InvalidArgument(std::string(arg) + " must have a rotation (orthonormal, det +1) in its top-left 3x3");
-  Pose T = Pose::Identity();
-  T.linear() = Eigen::Quaterniond(R).normalized().toRotationMatrix();
-  T.translation() = M.block<3, 1>(0, 3);
-  return T;
+  return toVector(obj, arg, 3);
 }
 
 Pose tipOffsetArg(const py::object& obj) {
@@ -275,7 +238,7 @@ void bindConstraints(py::module_& m) {
   py::class_<JointLimitConstraint, Constraint, std::shared_ptr<JointLimitConstraint>>(
       m, "JointLimitConstraint", "Joint limits as hard inequalities on every free waypoint.")
       .def(py::init([](const py::object& lower, const py::object& upper) {
-             return std::make_shared<JointLimitConstraint>(toVector(lower, "lower"), toVector(upper, "upper"));
+             return std::make_shared<JointLimitConstraint>(toVector(lower, "lower", -1, true), toVector(upper, "upper", -1, true));
            }), py::arg("lower"), py::arg("upper"))
       .def_property_readonly("lower", &JointLimitConstraint::lower)
       .def_property_readonly("upper", &JointLimitConstraint::upper);

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "bindings.hpp"
+#include "conversions.hpp"
 #include "legible/builtin_robots.hpp"
 #include "legible/inverse_kinematics.hpp"
 #include "legible/robot_model.hpp"
@@ -15,9 +16,6 @@ namespace py = pybind11;
 
 namespace legible::python {
 namespace {
-
-using Matrix4R = Eigen::Matrix<double, 4, 4, Eigen::RowMajor>;
-using RobotHolder = std::shared_ptr<RobotModel>;
 
 RobotHolder hold(RobotModelPtr p) { return std::const_pointer_cast<RobotModel>(std::move(p)); }
 
@@ -51,21 +49,6 @@ int tipArg(const RobotModel& model, int tip) {
   if (tip < 0 || tip >= n)
     throw InvalidArgument("tip must lie in [0, " + std::to_string(n) + "), got " + std::to_string(tip));
   return model.tips()[tip];
-}
-
-Pose poseArg(const py::object& obj, const char* arg) {
-  const auto arr = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(obj);
-  if (!arr || arr.ndim() != 2 || arr.shape(0) != 4 || arr.shape(1) != 4)
-    throw InvalidArgument(std::string(arg) + " must be a (4, 4) homogeneous transform");
-  Eigen::Matrix4d M = Eigen::Map<const Matrix4R>(arr.data());
-  requireFinite(M, arg);
-  const Eigen::Matrix3d R = M.topLeftCorner<3, 3>();
-  if ((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > 1e-6 || R.determinant() < 0)
-    throw InvalidArgument(std::string(arg) + " must have a rotation (orthonormal, det +1) in its top-left 3x3");
-  Pose T = Pose::Identity();
-  T.linear() = Eigen::Quaterniond(R).normalized().toRotationMatrix();
-  T.translation() = M.block<3, 1>(0, 3);
-  return T;
 }
 
 Matrix4R toMatrix(const Pose& T) { return T.matrix(); }
@@ -330,7 +313,7 @@ void bindRobot(py::module_& m) {
           requireFinite(target.translation(), "pose");
           position_only = true;
         } else {
-          target = poseArg(pose, "pose");
+          target = toPose(pose, "pose");
         }
         opt.position_only = position_only;
         opt.seed = seed;

@@ -29,11 +29,10 @@ ObserverPtr observerFor(const RowMatrix& goals, ObserverOptions o = {}) {
 
 // Signed offset of each waypoint from the chord start -> end, positive toward `side`.
 Vector offsets(const Trajectory& xi, const Vector& side) {
-  const Vector s = xi.row(0).transpose(), e = xi.row(xi.rows() - 1).transpose();
-  Vector d = (e - s).normalized();
-  Vector nrm(2);
-  nrm << -d(1), d(0);
-  if (nrm.dot(side) < 0) nrm = -nrm;
+  const Eigen::Vector2d s = xi.row(0).transpose(), e = xi.row(xi.rows() - 1).transpose();
+  const Eigen::Vector2d d = (e - s).normalized();
+  Eigen::Vector2d nrm(-d(1), d(0));
+  if (nrm.dot(side.head<2>()) < 0) nrm = -nrm;
   Vector out(xi.rows());
   for (Eigen::Index i = 0; i < xi.rows(); ++i) out(i) = (xi.row(i).transpose() - s).dot(nrm);
   return out;
