@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "bindings.hpp"
+#include "conversions.hpp"
 #include "legible/deception_cost.hpp"
 #include "legible/legibility_cost.hpp"
 #include "legible/observer.hpp"
@@ -18,42 +19,21 @@ namespace py = pybind11;
 namespace legible::python {
 namespace {
 
-using RobotHolder = std::shared_ptr<RobotModel>;
-using SceneHolder = std::shared_ptr<Scene>;
 using ObserverHolder = std::shared_ptr<Observer>;
-using Matrix4R = Eigen::Matrix<double, 4, 4, Eigen::RowMajor>;
-
-RowMatrix matrixArg(const py::object& obj, const std::string& arg) {
-  const auto arr = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(obj);
-  if (!arr) throw InvalidArgument(arg + " must be an array of numbers");
-  if (arr.ndim() != 2)
-    throw InvalidArgument(arg + " must be 2-D, got " + std::to_string(arr.ndim()) + " dimensions");
-  RowMatrix m = Eigen::Map<const RowMatrix>(arr.data(), arr.shape(0), arr.shape(1));
-  requireFinite(m, arg);
-  return m;
-}
-
-Vector vectorArg(const py::object& obj, const std::string& arg) {
-  const auto arr = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(obj);
-  if (!arr || arr.ndim() != 1) throw InvalidArgument(arg + " must be a 1-D array of numbers");
-  Vector v = Eigen::Map<const Vector>(arr.data(), arr.shape(0));
-  requireFinite(v, arg);
-  return v;
-}
 
 // Goals: a 2-D array (n_goals, dim), or a 1-D array for a single goal.
 RowMatrix goalsArg(const py::object& obj) {
   const auto arr = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(obj);
   if (!arr) throw InvalidArgument("goals must be an array of numbers of shape (n_goals, dim)");
   if (arr.size() == 0) throw InvalidArgument("goals must contain at least one goal, got none");
-  if (arr.ndim() == 1) return matrixArg(py::reinterpret_borrow<py::object>(arr).attr("reshape")(1, -1), "goals");
-  return matrixArg(obj, "goals");
+  if (arr.ndim() == 1) return toMatrix(py::reinterpret_borrow<py::object>(arr).attr("reshape")(1, -1), "goals");
+  return toMatrix(obj, "goals");
 }
 
 TimeWeighting weightingArg(const py::object& obj, double discount) {
   if (obj.is_none()) return TimeWeighting::linear();
   if (py::isinstance<py::str>(obj)) return TimeWeighting::fromName(obj.cast<std::string>(), discount);
-  return TimeWeighting::custom(vectorArg(obj, "weighting"));
+  return TimeWeighting::custom(toVector(obj, "weighting"));
 }
 
 PinholeCamera cameraArg(const py::object& obj) {
@@ -67,14 +47,14 @@ ObserverHolder makeObserver(const py::object& goals, const py::object& prior, co
                             const py::object& occluders, const py::object& link,
                             const py::object& extra_joints, double discount) {
   ObserverOptions o;
-  if (!prior.is_none()) o.prior = vectorArg(prior, "prior");
-  if (!weights.is_none()) o.weights = vectorArg(weights, "weights");
+  if (!prior.is_none()) o.prior = toVector(prior, "prior");
+  if (!weights.is_none()) o.weights = toVector(weights, "weights");
   o.weighting = weightingArg(weighting, discount);
   if (!occluders.is_none()) {
     for (const py::handle& item : occluders) {
       const auto pair = py::reinterpret_borrow<py::sequence>(item);
       if (py::len(pair) != 2) throw InvalidArgument("occluders must be a list of (lower, upper) corner pairs");
-      o.occluders.push_back({vectorArg(pair[0], "occluder lower corner"), vectorArg(pair[1], "occluder upper corner")});
+      o.occluders.push_back({toVector(pair[0], "occluder lower corner"), toVector(pair[1], "occluder upper corner")});
     }
   }
   const RowMatrix g = goalsArg(goals);
@@ -125,7 +105,7 @@ ObserverPlanOptions planOptions(int n_waypoints, const py::object& trust_region,
   o.multi_start = multi_start;
   o.seed = seed;
   o.perturbation = perturbation;
-  if (!initial.is_none()) o.initial = matrixArg(initial, "initial");
+  if (!initial.is_none()) o.initial = toMatrix(initial, "initial");
   if (!predictable_options.is_none()) o.predictable = predictable_options.cast<ChompOptions>();
   if (!options.is_none()) o.optimizer = options.cast<ChompOptions>();
   validate(o.predictable);
@@ -155,7 +135,7 @@ void bindObserver(py::module_& m) {
       .def(py::init([](const py::object& pose, double focal_length) {
              PinholeCamera c;
              if (!pose.is_none()) {
-               const RowMatrix p = matrixArg(pose, "pose");
+               const RowMatrix p = toMatrix(pose, "pose");
                if (p.rows() != 4 || p.cols() != 4) throw InvalidArgument("pose must be a (4, 4) transform");
                c.pose.matrix() = p;
              }
@@ -166,7 +146,7 @@ void bindObserver(py::module_& m) {
            py::arg("pose") = py::none(), py::arg("focal_length") = 1.0)
       .def_static("look_at",
                   [](const py::object& eye, const py::object& target, const py::object& up, double f) {
-                    const Vector e = vectorArg(eye, "eye"), t = vectorArg(target, "target"), u = vectorArg(up, "up");
+                    const Vector e = toVector(eye, "eye"), t = toVector(target, "target"), u = toVector(up, "up");
                     requireVector(e, 3, "eye");
                     requireVector(t, 3, "target");
                     requireVector(u, 3, "up");
@@ -200,15 +180,15 @@ void bindObserver(py::module_& m) {
       .def_property_readonly("weights", &Observer::weights)
       .def_property_readonly("weighting", [](const Observer& o) { return o.weighting().name(); })
       .def("goal_probabilities",
-           [](const Observer& o, const py::object& t) { return o.goalProbabilities(matrixArg(t, "trajectory")); },
+           [](const Observer& o, const py::object& t) { return o.goalProbabilities(toMatrix(t, "trajectory")); },
            py::arg("trajectory"), "P(G | xi_{S->xi(t_i)}) at every waypoint, (N, n_goals) (Eqs. 3.11-3.18).")
       .def("log_goal_probabilities",
-           [](const Observer& o, const py::object& t) { return o.logGoalProbabilities(matrixArg(t, "trajectory")); },
+           [](const Observer& o, const py::object& t) { return o.logGoalProbabilities(toMatrix(t, "trajectory")); },
            py::arg("trajectory"), "log P(G | xi_{S->xi(t_i)}), (N, n_goals).")
       .def("legibility",
            [](const Observer& o, const py::object& t, int g, const py::object& w, double discount) {
              const TimeWeighting tw = w.is_none() ? o.weighting() : weightingArg(w, discount);
-             return legibilityScore(o, matrixArg(t, "trajectory"), g, tw);
+             return legibilityScore(o, toMatrix(t, "trajectory"), g, tw);
            },
            py::arg("trajectory"), py::arg("goal_index"), py::arg("weighting") = py::none(), py::arg("discount") = 3.0,
            "LEGIBILITY[xi] of Eq. 3.19 for goal `goal_index`.")
@@ -216,29 +196,29 @@ void bindObserver(py::module_& m) {
            [](const ObserverHolder& o, const py::object& t, int g) {
              LegibilityCost c(o, g);
              Trajectory grad;
-             c.valueAndGradient(matrixArg(t, "trajectory"), grad);
+             c.valueAndGradient(toMatrix(t, "trajectory"), grad);
              return Trajectory(-grad);
            },
            py::arg("trajectory"), py::arg("goal_index"), "d LEGIBILITY / d xi, (N, dof) (Eqs. 6.6-6.9).")
-      .def("predictability", [](const Observer& o, const py::object& t) { return predictability(o, matrixArg(t, "trajectory")); },
+      .def("predictability", [](const Observer& o, const py::object& t) { return predictability(o, toMatrix(t, "trajectory")); },
            py::arg("trajectory"), "PREDICTABILITY[xi] = exp(-C[xi]) (Eq. 3.9).")
       .def("log_predictability",
-           [](const Observer& o, const py::object& t) { return logPredictability(o, matrixArg(t, "trajectory")); },
+           [](const Observer& o, const py::object& t) { return logPredictability(o, toMatrix(t, "trajectory")); },
            py::arg("trajectory"), "-C[xi] (Eq. 3.9 in log space).")
-      .def("cost", [](const Observer& o, const py::object& t) { return o.cost(matrixArg(t, "trajectory")); },
+      .def("cost", [](const Observer& o, const py::object& t) { return o.cost(toMatrix(t, "trajectory")); },
            py::arg("trajectory"), "The observer's cost C[xi] = 1/2 sum ||y_{i+1} - y_i||_W^2 / dt (Eq. 3.7).")
       .def("cost_gradient",
            [](const Observer& o, const py::object& t) {
              ObserverWorkspace ws;
              Trajectory grad;
-             o.costAndGradient(matrixArg(t, "trajectory"), ws, grad);
+             o.costAndGradient(toMatrix(t, "trajectory"), ws, grad);
              return grad;
            },
            py::arg("trajectory"), "dC/dxi (§5.1).")
       .def("deception",
            [](const ObserverHolder& o, const py::object& t, int g, const std::string& s, int decoy) {
              DeceptionCost c(o, deceptionStrategyFromName(s), g, decoy);
-             return c.value(matrixArg(t, "trajectory"));
+             return c.value(toMatrix(t, "trajectory"));
            },
            py::arg("trajectory"), py::arg("goal_index"), py::arg("strategy") = "decoy", py::arg("decoy_index") = -1,
            "The deception functional the planner minimises (Eqs. 8.1-8.3; see deception_cost.hpp).")
@@ -246,24 +226,24 @@ void bindObserver(py::module_& m) {
            [](const ObserverHolder& o, const py::object& t, int g, const std::string& s, int decoy) {
              DeceptionCost c(o, deceptionStrategyFromName(s), g, decoy);
              Trajectory grad;
-             c.valueAndGradient(matrixArg(t, "trajectory"), grad);
+             c.valueAndGradient(toMatrix(t, "trajectory"), grad);
              return grad;
            },
            py::arg("trajectory"), py::arg("goal_index"), py::arg("strategy") = "decoy", py::arg("decoy_index") = -1)
       .def("value_function",
-           [](const Observer& o, const py::object& y, int g, double t) { return o.valueFunction(vectorArg(y, "y"), g, t); },
+           [](const Observer& o, const py::object& y, int g, double t) { return o.valueFunction(toVector(y, "y"), g, t); },
            py::arg("y"), py::arg("goal"), py::arg("t"), "V_G(y, t) = ||G - y||_W^2 / (2 (1 - t)) (Eq. 3.18).")
-      .def("visibility", [](const Observer& o, const py::object& t) { return o.visibility(matrixArg(t, "trajectory")); },
+      .def("visibility", [](const Observer& o, const py::object& t) { return o.visibility(toMatrix(t, "trajectory")); },
            py::arg("trajectory"), "Which waypoints the observer sees (occluders).")
       .def("first_confident_time",
            [](const Observer& o, const py::object& t, int g, double thr) {
-             return firstConfidentTime(o, matrixArg(t, "trajectory"), g, thr);
+             return firstConfidentTime(o, toMatrix(t, "trajectory"), g, thr);
            },
            py::arg("trajectory"), py::arg("goal_index"), py::arg("threshold") = 0.8,
            "First t at which P(goal) exceeds `threshold`, -1 if never.")
       .def("observe",
            [](const Observer& o, const py::object& t) {
-             const Trajectory xi = matrixArg(t, "trajectory");
+             const Trajectory xi = toMatrix(t, "trajectory");
              o.checkTrajectory(xi);
              ObserverWorkspace ws;
              o.infer(xi, ws, false);
@@ -278,7 +258,7 @@ void bindObserver(py::module_& m) {
           ObserverPlanOptions o = planOptions(n, py::none(), 0, 0, 0.0, py::none(), options, py::none());
           const RobotHolder r = robotArg(robot);
           const ScenePtr s = sceneArg(scene);
-          const Vector a = vectorArg(start, "start"), b = vectorArg(goal, "goal");
+          const Vector a = toVector(start, "start"), b = toVector(goal, "goal");
           py::gil_scoped_release release;
           return planPredictable(r, s, a, b, o);
         },
@@ -296,7 +276,7 @@ void bindObserver(py::module_& m) {
                                               predictable_options, options);
           const RobotHolder r = robotArg(robot);
           const ScenePtr s = sceneArg(scene);
-          const Vector a = vectorArg(start, "start"), b = vectorArg(goal, "goal");
+          const Vector a = toVector(start, "start"), b = toVector(goal, "goal");
           const bool legible = strategy == "legible";
           const DeceptionStrategy ds = legible ? DeceptionStrategy::Decoy : deceptionStrategyFromName(strategy);
           py::gil_scoped_release release;

@@ -14,6 +14,7 @@
 #pragma once
 
 #include "legible/cost.hpp"
+#include "legible/natural_gradient_step.hpp"
 #include "legible/step_rule.hpp"
 
 namespace legible {
@@ -35,6 +36,7 @@ class TrustRegionStep : public StepRule {
   double lastLambda() const { return last_lambda_; }
 
  private:
+  NaturalGradientStep unconstrained_;  ///< Eq. 4.12's step, taken first
   CostPtr cost_;
   double beta_;
   int active_steps_ = 0;

@@ -15,14 +15,8 @@ double TrustRegionStep::violation(const Trajectory& trajectory) const {
 }
 
 void TrustRegionStep::step(const StepContext& c, Trajectory& delta) {
+  unconstrained_.step(c, delta);
   const int n = c.last_free - c.first_free + 1;
-  if (n != c.metric.size())
-    throw InvalidArgument("metric size " + std::to_string(c.metric.size()) +
-                          " does not match the free rows " + std::to_string(n));
-  delta.setZero(c.trajectory.rows(), c.trajectory.cols());
-  auto free = delta.middleRows(c.first_free, n);
-  free = (-1.0 / c.eta) * c.gradient.middleRows(c.first_free, n);
-  c.metric.solveInPlace(free);
   last_lambda_ = 0.0;
 
   auto costAt = [&](double lambda) {
@@ -77,7 +71,7 @@ void TrustRegionStep::step(const StepContext& c, Trajectory& delta) {
     }
   }
   last_lambda_ = lambda;
-  free -= (lambda / c.eta) * dir_c_.middleRows(c.first_free, n);
+  delta.middleRows(c.first_free, n) -= (lambda / c.eta) * dir_c_.middleRows(c.first_free, n);
 }
 
 }  // namespace legible
