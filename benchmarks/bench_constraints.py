@@ -1,4 +1,5 @@
 """Constraints benchmark (thesis §4.2): Goal Set CHOMP vs CHOMP on four task types (§4.2.4),
+with the goal set as a workspace region and as the finite list of its discretised goals,
 the cost of one projection step for the upright constraint against the thesis's dense
 B A^-1 B^T solve (§4.2.5), and the upright-bottle extraction from a microwave (Fig. 4.13).
 
@@ -223,17 +224,31 @@ def goal_set_experiment(robot, quick, goals_per_scenario=None):
         checker = lg.CollisionChecker(robot, scene)
         if checker.in_collision(start):
             continue
-        for g, goal_region in enumerate(goals):
-            goal = _goal_configuration(robot, goal_region, start, checker)
-            if goal is None:
-                continue
+        configs = [(g, _goal_configuration(robot, goal_region, start, checker))
+                   for g, goal_region in enumerate(goals)]
+        configs = [(g, q) for g, q in configs if q is not None]
+        # The discretised goals as a finite configuration-space goal set (DiscreteGoalSet).
+        listed = np.array([q for _, q in configs]) if configs else None
+        if listed is not None and len(listed) > 1:
+            gaps = np.linalg.norm(listed[:, None] - listed[None], axis=2) + np.diag([np.inf] * len(listed))
+            spacing = float(np.median(gaps.min(axis=1)))
+        else:
+            spacing = None
+        for member, (g, goal) in enumerate(configs):
             fixed = lg.chomp(robot, scene, start, goal, n_waypoints=60)
             free = lg.chomp(robot, scene, start, goal, n_waypoints=60, goal_set=region)
+            discrete = lg.chomp(robot, scene, start, goal, n_waypoints=60, goal_set=listed)
             end_move = float(np.linalg.norm(free.trajectory[-1] - goal))
+            reached = int(np.argmin(np.linalg.norm(listed - discrete.trajectory[-1], axis=1)))
             runs.append({"task": task, "scenario": scenario, "goal": g,
                          "chomp_cost": _total(fixed, weight), "goal_set_cost": _total(free, weight),
+                         "discrete_cost": _total(discrete, weight),
                          "chomp_success": fixed.success, "goal_set_success": free.success,
+                         "discrete_success": discrete.success,
                          "goal_moved_rad": end_move,
+                         "discrete_set_size": len(configs), "discrete_set_spacing_rad": spacing,
+                         "discrete_moved_to_other_goal": reached != member,
+                         "discrete_end_distance": float(np.min(np.linalg.norm(listed - discrete.trajectory[-1], axis=1))),
                          "in_region": bool(region.contains(robot.fk(free.trajectory[-1]), 1e-5))})
     summary = {}
     for task in sorted({r["task"] for r in runs}) + ["overall"]:
@@ -249,6 +264,19 @@ def goal_set_experiment(robot, quick, goals_per_scenario=None):
                          "goal_set_worse": int(np.sum(b > a * (1 + 1e-4))),
                          "chomp_success": int(sum(r["chomp_success"] for r in sel)),
                          "goal_set_success": int(sum(r["goal_set_success"] for r in sel))}
+    for task in summary:
+        sel = [r for r in runs if task in ("overall", r["task"])]
+        a = np.array([r["chomp_cost"] for r in sel])
+        c = np.array([r["discrete_cost"] for r in sel])
+        p = float(stats.wilcoxon(a, c).pvalue) if len(sel) >= 6 and np.any(a != c) else None
+        summary[task].update({
+            "discrete_mean": float(c.mean()), "discrete_cost_ratio": float(c.mean() / a.mean()),
+            "discrete_median_paired_ratio": float(np.median(c / a)),
+            "discrete_improvement_pct": float(100 * (1 - c.mean() / a.mean())),
+            "discrete_wilcoxon_p": p,
+            "discrete_worse": int(np.sum(c > a * (1 + 1e-4))),
+            "discrete_moved": int(sum(r["discrete_moved_to_other_goal"] for r in sel)),
+            "discrete_success": int(sum(r["discrete_success"] for r in sel))})
     worse = []
     for r in runs:
         if r["goal_set_cost"] > r["chomp_cost"] * (1 + 1e-4):
@@ -278,6 +306,24 @@ def _markdown(result):
     for w in worse[:12]:
         lines.append(f"- {w['task']}/{w['scenario']} goal {w['goal']}: {w['goal_set_cost']:.4g} vs "
                      f"{w['chomp_cost']:.4g} — {w['why']}")
+    lines += ["", "## Discrete goal set: the same discretised goals as a (k, dof) list (DiscreteGoalSet)", "",
+              "Each run starts from the straight line to one listed goal; every step puts the endpoint on the "
+              "member nearest the end of the unconstrained step (Eq. 4.19 onto a finite set).", "",
+              "| task | runs | CHOMP mean cost | discrete mean cost | ratio | median paired ratio | Wilcoxon p | "
+              "discrete worse | moved to another goal | success CHOMP / discrete |",
+              "|---|---|---|---|---|---|---|---|---|---|"]
+    for task, s in gs.items():
+        p = f"{s['discrete_wilcoxon_p']:.2g}" if s["discrete_wilcoxon_p"] is not None else "n/a"
+        lines.append(f"| {task} | {s['runs']} | {s['chomp_mean']:.4g} | {s['discrete_mean']:.4g} | "
+                     f"{s['discrete_cost_ratio']:.3f} | {s['discrete_median_paired_ratio']:.3f} | {p} | "
+                     f"{s['discrete_worse']} | {s['discrete_moved']} | {s['chomp_success']} / {s['discrete_success']} |")
+    spacings = [r["discrete_set_spacing_rad"] for r in result["goal_sets"]["runs"]
+                if r["discrete_set_spacing_rad"] is not None]
+    if spacings:
+        lines += ["", f"Median distance from a listed goal to its nearest neighbour: {np.median(spacings):.2f} rad. "
+                  "The endpoint leaves its goal only when one unconstrained step (1/eta of the way to the "
+                  "unconstrained optimum) ends nearer another member, so coarse lists mostly keep the initial "
+                  "goal; the region version moves continuously."]
     ps = result["projection"]
     lines += ["", "## Projection step, upright constraint on the WAM (2 rows per waypoint)", "",
               "Per iteration (the rule reused as inside a solve); first step includes the AMD ordering.", "",

@@ -10,6 +10,7 @@
 #include "bindings.hpp"
 #include "conversions.hpp"
 #include "legible/chomp_solver.hpp"
+#include "legible/discrete_goal_set.hpp"
 #include "legible/distance_field_cache.hpp"
 #include "legible/goal_region.hpp"
 #include "legible/goal_set.hpp"
@@ -121,11 +122,30 @@ Result chompConstrained(const RobotHolder& robot, const py::object& scene_obj,
     throw InvalidArgument("constraints have " + std::to_string(equalities) +
                           " equality rows but the trajectory has only " +
                           std::to_string(free.variables()) + " free variables");
-  // Path constraints act on the free rows, so the fixed endpoints must already meet them.
+  // Path constraints act on the free rows, so the fixed endpoints must already meet them, and
+  // so must every member of a finite goal set (the free endpoint ends on one).
   for (const ConstraintPtr& c : constraints) {
     auto* path = dynamic_cast<PathConstraint*>(c.get());
     if (!path) continue;
     Vector value(path->rowsPerWaypoint());
+    for (const ConstraintPtr& g : constraints) {
+      const auto* set = dynamic_cast<const DiscreteGoalSet*>(g.get());
+      if (!set) continue;
+      for (int m = 0; m < set->count(); ++m) {
+        path->evaluateConfiguration(set->goals().row(m).transpose(), value, nullptr);
+        if (value.lpNorm<Eigen::Infinity>() > 1e-6) {
+          Result result;
+          result.trajectory = problem.initial;
+          result.status = PlanStatus::ConstraintsInfeasible;
+          std::ostringstream os;
+          os << "goal_set[" << m << "] violates constraint '" << c->name() << "' by "
+             << value.lpNorm<Eigen::Infinity>();
+          result.message = os.str();
+          result.constraint_violation = value.lpNorm<Eigen::Infinity>();
+          return result;
+        }
+      }
+    }
     for (int row : {0, static_cast<int>(problem.initial.rows()) - 1}) {
       if (row > 0 && free_goal) continue;
       path->evaluateConfiguration(problem.initial.row(row).transpose(), value, nullptr);
@@ -367,6 +387,29 @@ void bindConstraints(py::module_& m) {
       .def_static("linear", [](const py::object& G, const py::object& c) {
              return ConfigurationGoalConstraint::linear(toMatrix(G, "G"), toVector(c, "c"));
            }, py::arg("G"), py::arg("c"), "The goal set G q = c.");
+
+  py::class_<DiscreteGoalSet, Constraint, std::shared_ptr<DiscreteGoalSet>>(
+      m, "DiscreteGoalSet",
+      "A finite configuration-space goal set: (k, dof) goal configurations, one per row. Each "
+      "projection step moves the free endpoint exactly onto the member nearest the end of the "
+      "unconstrained step (the Euclidean projection of Eq. 4.19 onto a finite set).")
+      .def(py::init([](const py::object& goals) {
+             return std::make_shared<DiscreteGoalSet>(toMatrix(goals, "goal_set"));
+           }), py::arg("goals"))
+      .def_property_readonly("goals", &DiscreteGoalSet::goals, "The (k, dof) goal configurations.")
+      .def_property_readonly("dof", &DiscreteGoalSet::dof)
+      .def("__len__", &DiscreteGoalSet::count)
+      .def("nearest", [](const DiscreteGoalSet& s, const py::object& q) {
+             return s.nearest(toVector(q, "q", s.dof()));
+           }, py::arg("q"), "Index of the member nearest q (Euclidean).")
+      .def("distance", [](const DiscreteGoalSet& s, const py::object& q) {
+             return s.distance(toVector(q, "q", s.dof()));
+           }, py::arg("q"), "Euclidean distance from q to the set.")
+      .def_property_readonly("last_target", &DiscreteGoalSet::lastTarget,
+                             "Member the last evaluation linearised about (-1 before any).")
+      .def("__repr__", [](const DiscreteGoalSet& s) {
+             return "DiscreteGoalSet(k=" + std::to_string(s.count()) + ", dof=" + std::to_string(s.dof()) + ")";
+           });
 
   py::class_<KktProjectionStep, std::shared_ptr<KktProjectionStep>>(
       m, "KktProjectionStep",

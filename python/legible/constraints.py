@@ -4,8 +4,9 @@ Path constraints act on every free waypoint: :class:`OrientationConstraint` (kee
 upright, Fig. 4.13), :class:`PlaneConstraint`, :class:`LineConstraint`,
 :class:`RelativeTransformConstraint` (two hands holding a box), :class:`JointLimitConstraint`,
 :class:`LinearConstraint`. Goal sets free the last waypoint: a :class:`GoalRegion` (TSR-like tip
-region: pose, bounds on x y z roll pitch yaw, tip offset) or a configuration-space manifold
-(:class:`ConfigurationGoalConstraint`). ``legible.chomp(..., goal_set=, constraints=)`` projects
+region: pose, bounds on x y z roll pitch yaw, tip offset), a configuration-space manifold
+(:class:`ConfigurationGoalConstraint`) or a finite list of goal configurations
+(:class:`DiscreteGoalSet`, see :func:`discrete_goal_set`). ``legible.chomp(..., goal_set=, constraints=)`` projects
 every CHOMP step onto all of them at once with one sparse KKT solve (Eq. 4.16), inequalities
 and joint limits by an active set.
 """
@@ -19,6 +20,7 @@ from ._core import (
     Constraint,
     ConstraintKind,
     ConfigurationGoalConstraint,
+    DiscreteGoalSet,
     GoalRegion,
     GoalRegionConstraint,
     GoalSetStep,
@@ -32,7 +34,8 @@ from ._core import (
 )
 
 __all__ = [
-    "Constraint", "ConstraintKind", "ConfigurationGoalConstraint", "GoalRegion",
+    "Constraint", "ConstraintKind", "ConfigurationGoalConstraint", "DiscreteGoalSet",
+    "discrete_goal_set", "GoalRegion",
     "GoalRegionConstraint", "GoalSetStep", "JointLimitConstraint", "KktProjectionStep",
     "LinearConstraint", "LineConstraint", "OrientationConstraint", "PlaneConstraint",
     "RelativeTransformConstraint", "joint_limit_constraint", "grasp_circle", "box_region",
@@ -92,9 +95,48 @@ def box_region(center, half_extents, free_orientation=True, rotation=None):
     return GoalRegion(pose_matrix(center, rotation), bounds)
 
 
+def discrete_goal_set(robot, goals):
+    """A finite configuration-space goal set for ``robot``: ``goals`` is a (k, dof) array-like,
+    one goal configuration per row (a single (dof,) configuration counts as k = 1).
+
+    In Goal Set CHOMP each step puts the free endpoint exactly on the member nearest the end of
+    the unconstrained step (the Euclidean projection of Eq. 4.19 onto a finite set), with either
+    projection rule. Raises InvalidArgumentError for an empty set, a column count other than the
+    robot's dof, or non-finite entries.
+    """
+    dof = robot.dof
+    try:
+        g = np.array(goals, dtype=float)
+    except (TypeError, ValueError):
+        raise _core.InvalidArgumentError(
+            f"goal_set must be a (k, {dof}) array of goal configurations for the robot's {dof} joints")
+    if g.ndim == 1 and g.shape[0] == dof:
+        g = g[None, :]
+    if g.ndim != 2 or g.shape[0] == 0 or g.shape[1] != dof:
+        raise _core.InvalidArgumentError(
+            f"goal_set must be a (k >= 1, {dof}) array of goal configurations for the robot's "
+            f"{dof} joints, got shape {g.shape}")
+    if not np.all(np.isfinite(g)):
+        raise _core.InvalidArgumentError("goal_set must be finite (it contains NaN or inf)")
+    return DiscreteGoalSet(np.ascontiguousarray(g))
+
+
+def _is_configuration_list(goal_set):
+    """Whether a ``goal_set`` argument is an array-like of configurations (not regions or
+    constraints)."""
+    if isinstance(goal_set, np.ndarray):
+        return True
+    if isinstance(goal_set, (list, tuple)):
+        return len(goal_set) > 0 and not any(isinstance(i, (GoalRegion, Constraint)) for i in goal_set)
+    return False
+
+
 def goal_constraints(robot, goal_set, link=""):
     """The list of goal Constraints a ``goal_set`` argument stands for: a GoalRegion (for the
-    robot's tip, or ``link``), a Constraint, or a list of them."""
+    robot's tip, or ``link``), a Constraint, a list of them, or a (k, dof) array-like of goal
+    configurations (one :class:`DiscreteGoalSet`)."""
+    if _is_configuration_list(goal_set):
+        return [discrete_goal_set(robot, goal_set)]
     items = goal_set if isinstance(goal_set, (list, tuple)) else [goal_set]
     if len(items) == 0:
         raise _core.InvalidArgumentError("goal_set must not be empty")
@@ -138,7 +180,8 @@ def chomp_with_constraints(robot, scene, start, goal, n_waypoints, init, options
     """The goal-set / constrained branch of ``legible.chomp`` (see its docstring).
 
     With a ``goal_set`` the last waypoint is free (Metric with free end, §4.2.3); if ``goal`` is
-    None the initial goal is found by IK into the first GoalRegion from ``start``. An empty or
+    None the initial goal is the member of a DiscreteGoalSet nearest ``start``, else found by IK
+    into the first GoalRegion from ``start``. An empty or
     unreachable region returns a Result with status ``goal_unreachable``. Joint limits are
     projected together with the other constraints (§4.2.4). Constraints built for another
     robot, or more equality rows than free variables, raise InvalidArgumentError.
@@ -154,11 +197,14 @@ def chomp_with_constraints(robot, scene, start, goal, n_waypoints, init, options
                 f"constraints[{i}] must be a legible Constraint, got {type(c).__name__}")
     free_goal = goal_set is not None
     goals = goal_constraints(robot, goal_set) if free_goal else []
-    if free_goal and goal is None and init is None:
+    sets = [c for c in goals if isinstance(c, DiscreteGoalSet)]
+    if free_goal and goal is None and init is None and sets:
+        goal = sets[0].goals[sets[0].nearest(start)]
+    elif free_goal and goal is None and init is None:
         regions = [c for c in goals if isinstance(c, GoalRegionConstraint)]
         if not regions:
             raise _core.InvalidArgumentError(
-                "goal is required unless goal_set contains a GoalRegion (its IK gives the initial goal)")
+                "goal is required unless goal_set contains a GoalRegion (its IK gives the initial goal) or goal configurations")
         if regions[0].region.empty:
             return _unreachable(start, n_waypoints, "the goal region is empty")
         goal = regions[0].ik(start)

@@ -122,6 +122,11 @@ def chomp(robot, scene, start, goal=None, n_waypoints=100, init=None, options=No
     goal_set : optional GoalRegion, goal Constraint, or list of them (thesis §4.2.3): the last
         waypoint becomes free and must end in the set; ``goal`` is then the initial goal (None:
         found by IK into the region). Empty/unreachable regions give status 'goal_unreachable'.
+        A (k, dof) array-like of goal configurations is a finite goal set
+        (:class:`legible.DiscreteGoalSet`): every step puts the endpoint exactly on the member
+        nearest the end of the unconstrained step, so it may move from goal to goal; ``goal=None``
+        starts from the member nearest ``start``, and a given ``goal`` need not be a member (the
+        first step moves the endpoint onto the set).
     constraints : optional list of Constraints on every waypoint (OrientationConstraint, ...),
         projected with joint limits by one sparse KKT solve per step (Eq. 4.16); unmet
         constraints give status 'constraints_infeasible'.

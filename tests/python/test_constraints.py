@@ -187,3 +187,134 @@ def test_endpoint_off_the_path_constraint_is_a_status(wam):
     tilted[5] += 0.5
     res = lg.chomp(wam, None, START, tilted, n_waypoints=10, constraints=[upright])
     assert res.status == "constraints_infeasible" and not res.success
+
+
+# ---------------------------------------------------------------- finite goal sets (§4.2.3)
+LINE_GOALS = np.column_stack([np.full(21, 2.0), np.linspace(-1.0, 1.0, 21)])
+
+
+def _member_distance(q, goals):
+    return float(np.min(np.linalg.norm(np.asarray(goals) - q, axis=1)))
+
+
+def test_discrete_goal_set_object_from_numpy(wam):
+    s = lg.discrete_goal_set(wam, np.tile(START, (3, 1)).tolist())
+    assert isinstance(s, lg.DiscreteGoalSet) and isinstance(s, lg.Constraint)
+    assert len(s) == 3 and s.dof == 7 and s.goals.shape == (3, 7) and s.goals.flags.c_contiguous
+    assert s.nearest(START + 0.1) == 0 and abs(s.distance(START)) < 1e-15
+    assert "DiscreteGoalSet(k=3, dof=7)" in repr(s)
+    assert lg.discrete_goal_set(wam, START).goals.shape == (1, 7)
+    # Outside a step the constraint is the offset to the nearest member (violation = distance).
+    traj = np.tile(START, (5, 1))
+    traj[-1] += 0.2
+    assert np.isclose(s.violation(traj, free_goal=True), 0.2)
+
+
+def test_discrete_goal_set_moves_to_a_cheaper_goal():
+    # From the straight line to (2, 1) the endpoint walks down the listed goals towards (2, 0):
+    # every step puts it on the member nearest the end of the unconstrained step.
+    robot = lg.PointRobot(2)
+    start = np.zeros(2)
+    fixed = lg.chomp(robot, None, start, LINE_GOALS[-1], n_waypoints=30)
+    ends = []
+    for projection in ("kkt", "goal_set"):
+        res = lg.chomp(robot, None, start, LINE_GOALS[-1], n_waypoints=30, goal_set=LINE_GOALS,
+                       projection=projection)
+        assert res.success and res.constraint_violation < 1e-12
+        assert _member_distance(res.trajectory[-1], LINE_GOALS) < 1e-12
+        # Smoothness alone moves the trial endpoint 1/eta (eta = 10) of the way to the start;
+        # the walk stops once that is under half the 0.1 spacing: at y = 0.5.
+        assert abs(res.trajectory[-1, 1] - 0.5) < 1e-9
+        assert res.scores["smoothness"] < fixed.scores["smoothness"]
+        ends.append(res.trajectory)
+    assert np.allclose(ends[0], ends[1], atol=1e-6)
+    # goal=None starts from the member nearest the start: (2, 0), already the cheapest.
+    res = lg.chomp(robot, None, start, n_waypoints=30, goal_set=LINE_GOALS)
+    assert np.allclose(res.trajectory[-1], (2.0, 0.0), atol=1e-12)
+
+
+def test_one_listed_goal_equals_fixed_goal_chomp():
+    robot = lg.PointRobot(2)
+    scene = lg.Scene()
+    scene.add_sphere(0.2, (1.0, 0.08, 0.0))
+    goal = np.array([2.0, 0.0])
+    opts = dict(n_waypoints=40, max_iterations=50, relative_tolerance=0.0)
+    fixed = lg.chomp(robot, scene, np.zeros(2), goal, **opts)
+    assert fixed.success
+    for projection in ("kkt", "goal_set"):
+        res = lg.chomp(robot, scene, np.zeros(2), goal, goal_set=[goal], projection=projection, **opts)
+        assert res.iterations == fixed.iterations
+        assert np.abs(res.trajectory - fixed.trajectory).max() < 1e-8
+
+
+def test_wam_discrete_grasps_in_clutter(wam):
+    start = np.array([-0.6, 0.3, 0.0, 1.8, 0.0, 0.0, 0.0])
+    scene = lg.Scene()
+    scene.add_box(size=(0.3, 0.3, 0.02), position=(0.55, 0.3, 0.37))
+    scene.add_box(size=(0.05, 0.05, 0.25), position=(0.55, 0.15, 0.5))
+    checker = lg.CollisionChecker(wam, scene)
+    circle = lg.grasp_circle((0.55, 0.3, 0.5), 0.1)
+    goals, seed = [], start
+    for yaw in np.linspace(-np.pi, np.pi, 64, endpoint=False):  # fine enough to walk along
+        bounds = np.zeros((6, 2))
+        bounds[5] = yaw
+        q = lg.GoalRegionConstraint(wam, lg.GoalRegion(circle.pose, bounds, circle.offset)).ik(seed)
+        if q is not None and not checker.in_collision(q):
+            goals.append(q)
+            seed = q
+    goals = np.array(goals)
+    assert len(goals) >= 4
+    far = int(np.argmax(np.linalg.norm(goals - start, axis=1)))
+    weight = lg.ChompOptions().obstacle_weight
+    total = lambda r: r.scores["smoothness"] + weight * r.scores.get("obstacle", 0.0)
+    fixed = lg.chomp(wam, scene, start, goals[far], n_waypoints=40)
+    res = lg.chomp(wam, scene, start, goals[far], n_waypoints=40, goal_set=goals)
+    assert res.success and res.collision_free
+    assert _member_distance(res.trajectory[-1], goals) < 1e-9
+    assert np.linalg.norm(res.trajectory[-1] - goals[far]) > 1e-3
+    assert not any(checker.in_collision(q) for q in res.trajectory)
+    if fixed.success:
+        assert total(res) < total(fixed)
+
+
+def test_discrete_goal_set_with_upright_path_constraint(wam):
+    side = np.array([[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]])
+    ik = lambda p, seed: lg.GoalRegionConstraint(wam, lg.GoalRegion(lg.pose_matrix(p, side), np.zeros((6, 2)))).ik(seed)
+    q0 = ik((0.6, -0.1, 0.45), np.array([0, 0.9, 0, 1.6, 0, -0.9, 0.0]))
+    goals, seed = [], q0
+    for y in (0.15, 0.21, 0.27, 0.33):
+        q = ik((0.35, y, 0.5), seed)
+        if q is not None:
+            goals.append(q)
+            seed = q
+    assert len(goals) >= 3
+    upright = lg.OrientationConstraint(wam, tip_axis=(-1, 0, 0), world_axis=(0, 0, 1))
+    res = lg.chomp(wam, None, q0, goals[-1], n_waypoints=40, goal_set=np.array(goals), constraints=[upright])
+    assert res.success and res.constraint_violation < 1e-6
+    assert _member_distance(res.trajectory[-1], goals) < 1e-9
+    assert np.abs(upright.value(res.trajectory)).max() < 1e-6
+    for q in res.trajectory:
+        assert np.dot(wam.fk(q)[:3, :3] @ (-1, 0, 0), (0, 0, 1)) > 1 - 1e-6
+    # A listed goal that breaks the path constraint can never be reached: a status.
+    tilted = np.array(goals)
+    tilted[0, 5] += 0.5
+    res = lg.chomp(wam, None, q0, goals[-1], n_waypoints=20, goal_set=tilted, constraints=[upright])
+    assert res.status == "constraints_infeasible" and "goal_set[0]" in res.message
+
+
+def test_discrete_goal_set_bad_input(wam):
+    with pytest.raises(ValueError, match="goal_set"):
+        lg.chomp(wam, None, START, goal_set=np.zeros((0, 7)), n_waypoints=10)
+    with pytest.raises(ValueError, match=r"goal_set.*7"):
+        lg.chomp(wam, None, START, goal_set=np.zeros((3, 2)), n_waypoints=10)
+    bad = np.tile(START, (2, 1))
+    bad[1, 3] = np.nan
+    with pytest.raises(ValueError, match="goal_set"):
+        lg.chomp(wam, None, START, goal_set=bad, n_waypoints=10)
+    with pytest.raises(ValueError, match="goal_set"):
+        lg.DiscreteGoalSet(np.zeros((0, 7)))
+    with pytest.raises(ValueError, match="goal_set"):
+        lg.discrete_goal_set(wam, [["a"] * 7])
+    with pytest.raises(ValueError):
+        lg.chomp(lg.PointRobot(3), None, np.zeros(3), goal_set=lg.DiscreteGoalSet(np.zeros((2, 7))),
+                 n_waypoints=10)

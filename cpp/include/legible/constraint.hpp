@@ -67,6 +67,18 @@ class Constraint {
   /// Writes h(xi), the row kinds and the Jacobian triplets into `out` (value resized to k).
   virtual void evaluate(const Trajectory& trajectory, const FreeRows& free,
                         ConstraintBlock& out) = 0;
+  /// True if the constraint linearises about a target it picks from where the step is heading
+  /// (a finite goal set); projection rules then compute the unconstrained step first.
+  virtual bool usesTrial() const { return false; }
+  /// Linearisation used inside a projection step: h and B at `trajectory`, where `trial` is
+  /// `trajectory` plus the unconstrained natural-gradient step (Eq. 4.12). A constraint over a
+  /// finite set linearises about the member nearest the trial (the Euclidean projection onto
+  /// the set, Eq. 4.19); the default ignores `trial` and calls evaluate().
+  virtual void evaluateTowards(const Trajectory& trajectory, const Trajectory& trial,
+                               const FreeRows& free, ConstraintBlock& out) {
+    (void)trial;
+    evaluate(trajectory, free, out);
+  }
   /// The robot a kinematic constraint was built for (nullptr for configuration-space ones),
   /// so planners can reject constraints meant for another robot.
   virtual const RobotModel* robotModel() const { return nullptr; }

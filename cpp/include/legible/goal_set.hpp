@@ -51,7 +51,9 @@ class ConfigurationGoalConstraint : public Constraint {
 void requireFreeGoal(const FreeRows& free, const std::string& constraint_name);
 
 /// Eq. 4.19 as a StepRule, for equality and inequality constraints on the last waypoint only
-/// (inequalities by a small active set on the k x k endpoint system).
+/// (inequalities by a small active set on the k x k endpoint system). Constraints are
+/// linearised with Constraint::evaluateTowards at the unconstrained trial step, so a
+/// DiscreteGoalSet projects onto the member nearest the trial endpoint.
 class GoalSetStep : public StepRule {
  public:
   explicit GoalSetStep(std::vector<ConstraintPtr> goal_constraints, double regularization = 1e-12);
@@ -69,6 +71,7 @@ class GoalSetStep : public StepRule {
   double residual_ = 0.0;
   mutable std::vector<ConstraintBlock> blocks_;
   Vector smoothing_;  ///< a_i / a_n: last column of A^-1, normalised to 1 at the goal
+  Trajectory trial_;  ///< xi_i plus the unconstrained step (for Constraint::evaluateTowards)
 };
 
 }  // namespace legible

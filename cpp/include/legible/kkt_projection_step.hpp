@@ -15,6 +15,11 @@
 // least-squares step, never NaN, and `lastReport().feasible` is false (the caller maps that to
 // PlanStatus::ConstraintsInfeasible).
 //
+// Constraints that pick a target from where the step is heading (Constraint::usesTrial, e.g. a
+// DiscreteGoalSet) are linearised at xi about the target chosen from the unconstrained trial
+// step, so the goal-set projection onto a finite set also works here, with path constraints
+// and joint limits in the same KKT system.
+//
 // Inequalities (h <= 0) are handled by an active set (thesis §4.2.1 margin note), warm-started
 // from the previous iteration and updated every iteration: violated linearised rows are added,
 // the active row with the most negative multiplier is dropped, until the set is stable.
@@ -77,7 +82,7 @@ class KktProjectionStep : public StepRule {
 
  private:
   void extractBands(const Metric& metric, int n, int dof);
-  void evaluateAll(const Trajectory& trajectory, const FreeRows& free);
+  void evaluateAll(const Trajectory& trajectory, const Trajectory& trial, const FreeRows& free);
   void solveActive(double eta, int n_vars);
 
   std::vector<ConstraintPtr> constraints_;
@@ -102,6 +107,8 @@ class KktProjectionStep : public StepRule {
   std::vector<int> active_rows_;
   std::vector<int> pattern_outer_, pattern_inner_;  ///< KKT pattern of the last analysis
   Vector gradient_, rhs_, solution_, residual_, correction_, delta_vars_, lambda_all_;
+  RowMatrix trial_step_;  ///< unconstrained step over the free rows
+  Trajectory trial_;      ///< xi + trial_step_ (Constraint::evaluateTowards)
 };
 
 }  // namespace legible

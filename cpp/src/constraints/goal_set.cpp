@@ -103,10 +103,18 @@ void GoalSetStep::step(const StepContext& context, Trajectory& delta) {
   Vector weights = Vector::Ones(dof);
   if (context.metric.jointWeights().size() == dof) weights = context.metric.jointWeights();
 
-  // Endpoint system: rows of B~ (k x dof) and b, linearised at xi_i.
+  // Endpoint system: rows of B~ (k x dof) and b, linearised at xi_i; finite goal sets pick
+  // their member from the trial xi_i + step (the projection of the trial endpoint).
+  const bool needs_trial = std::any_of(constraints_.begin(), constraints_.end(),
+                                       [](const ConstraintPtr& c) { return c->usesTrial(); });
+  if (needs_trial) {
+    trial_ = context.trajectory;
+    trial_.middleRows(free.first, n) += step;
+  }
+  const Trajectory& trial = needs_trial ? trial_ : context.trajectory;
   int k = 0;
   for (std::size_t c = 0; c < constraints_.size(); ++c) {
-    constraints_[c]->evaluate(context.trajectory, free, blocks_[c]);
+    constraints_[c]->evaluateTowards(context.trajectory, trial, free, blocks_[c]);
     k += static_cast<int>(blocks_[c].value.size());
   }
   RowMatrix Bt = RowMatrix::Zero(k, dof);

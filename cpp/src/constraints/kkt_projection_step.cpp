@@ -38,10 +38,11 @@ void KktProjectionStep::extractBands(const Metric& metric, int n, int dof) {
   for (int j = 0; j < dof; ++j) bands_[j] = bands * (weights.size() ? weights[j] : 1.0);
 }
 
-void KktProjectionStep::evaluateAll(const Trajectory& trajectory, const FreeRows& free) {
+void KktProjectionStep::evaluateAll(const Trajectory& trajectory, const Trajectory& trial,
+                                    const FreeRows& free) {
   offsets_.assign(constraints_.size() + 1, 0);
   for (std::size_t c = 0; c < constraints_.size(); ++c) {
-    constraints_[c]->evaluate(trajectory, free, blocks_[c]);
+    constraints_[c]->evaluateTowards(trajectory, trial, free, blocks_[c]);
     const ConstraintBlock& block = blocks_[c];
     if (static_cast<Eigen::Index>(block.kind.size()) != block.value.size())
       throw InvalidArgument("constraint '" + constraints_[c]->name() +
@@ -177,7 +178,19 @@ void KktProjectionStep::step(const StepContext& context, Trajectory& delta) {
   free_ = free;
   const int n_vars = free.variables();
   extractBands(context.metric, free.count(), free.dof);
-  evaluateAll(context.trajectory, free);
+  // Trial = xi + the unconstrained step -1/eta A^-1 g (Eq. 4.12), for constraints that pick
+  // their target from where the step is heading (finite goal sets); others never see it.
+  const bool needs_trial = std::any_of(constraints_.begin(), constraints_.end(),
+                                       [](const ConstraintPtr& c) { return c->usesTrial(); });
+  if (needs_trial) {
+    if (!context.gradient.middleRows(free.first, free.count()).allFinite())
+      throw InvalidArgument("gradient must be finite");
+    trial_step_ = -context.gradient.middleRows(free.first, free.count()) / context.eta;
+    context.metric.solveInPlace(trial_step_);
+    trial_ = context.trajectory;
+    trial_.middleRows(free.first, free.count()) += trial_step_;
+  }
+  evaluateAll(context.trajectory, needs_trial ? trial_ : context.trajectory, free);
   const int m = static_cast<int>(b_.size());
 
   int equalities = 0;
