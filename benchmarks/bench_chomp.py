@@ -22,6 +22,11 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 TUNED = {"eta": 5.0, "obstacle_weight": 20.0, "epsilon": 0.05, "n_waypoints": 100}
 CANDIDATES = [{"eta": 10.0, "obstacle_weight": 10.0}, {"eta": 5.0, "obstacle_weight": 20.0},
               {"eta": 5.0, "obstacle_weight": 10.0}]
+#: Randomized CHOMP on the microwave pairs: restarts per run and the seeds tried per pair.
+MICROWAVE_RESTARTS = 5
+MICROWAVE_SEEDS = 10
+#: Restart perturbation sizes compared there (rad): the default of ChompOptions, and a larger one.
+MICROWAVE_PERTURBATIONS = (0.3, 0.8)
 
 
 def _warm_fields(problems, options):
@@ -41,6 +46,28 @@ def run_suite(problems, options, n_waypoints):
                      "time_to_first_feasible_s": r.time_to_first_feasible,
                      "path_length": r.path_length, "min_clearance": r.min_clearance,
                      "straight_line_free": not any(checker.in_collision(q) for q in line)})
+    return rows
+
+
+def microwave_restarts(problems, options, n_waypoints, seeds, restarts, perturbations):
+    """Per pair: deterministic CHOMP, then seeded randomized restarts (thesis §4.1.4: smooth
+    random perturbations of the initial line after an infeasible run), one run per seed and
+    perturbation size."""
+    rows = []
+    for p in problems:
+        plain = lg.chomp(p.robot, p.scene, p.start, p.goal, n_waypoints=n_waypoints, **options)
+        row = {"name": p.name, "plain_success": bool(plain.success),
+               "plain_min_clearance": plain.min_clearance, "randomized": {}}
+        for size in perturbations:
+            runs = [lg.chomp(p.robot, p.scene, p.start, p.goal, n_waypoints=n_waypoints,
+                             restarts=restarts, seed=s, perturbation=size, **options) for s in seeds]
+            ok = [r for r in runs if r.success]
+            row["randomized"][str(size)] = {
+                "runs": len(runs), "successes": len(ok),
+                "median_time_to_first_feasible_s":
+                    float(np.median([r.time_to_first_feasible for r in ok])) if ok else None,
+                "median_total_time_s": float(np.median([r.time_s for r in runs]))}
+        rows.append(row)
     return rows
 
 
@@ -86,8 +113,13 @@ def main(argv=None):
                 for level in lg.scenes.CLUTTER_LEVELS}
     microwave = lg.scenes.microwave_in_corner()
     mw = summarise(run_suite(microwave, options, n)) if microwave else None
+    seeds = range(2 if args.quick else MICROWAVE_SEEDS)
+    mw_pairs = microwave_restarts(microwave, options, n, seeds, MICROWAVE_RESTARTS, MICROWAVE_PERTURBATIONS)
     out = {"test": summary, "test_by_clutter": by_level, "training_tuning": tuning,
-           "microwave": mw, "wall_time_s": time.perf_counter() - start,
+           "microwave": mw,
+           "microwave_restarts": {"restarts": MICROWAVE_RESTARTS, "seeds": len(seeds),
+                                  "perturbations": list(MICROWAVE_PERTURBATIONS), "pairs": mw_pairs},
+           "wall_time_s": time.perf_counter() - start,
            "thesis": {"success_rate": 0.8, "mean_time_to_first_feasible_s": 0.34},
            "problems": test_rows}
     with open(os.path.join(args.out, "chomp.json"), "w") as f:
@@ -109,6 +141,18 @@ def main(argv=None):
         lines.append(row(f"test, {level} clutter", s))
     lines.append(row("microwave in a corner", mw))
     lines += ["", "Thesis (§4.1.4): about 80% success, mean 0.34 s to first feasible."]
+    lines += ["", f"Microwave pairs, deterministic CHOMP vs randomized restarts ({MICROWAVE_RESTARTS} "
+              f"restarts after an infeasible run, {len(seeds)} seeds per pair): successful seeds per "
+              "restart perturbation size (rad), median time to first feasible (ms) in brackets.", "",
+              "| pair | deterministic | " + " | ".join(f"perturbation {x}" for x in MICROWAVE_PERTURBATIONS) + " |",
+              "|---|---|" + "---|" * len(MICROWAVE_PERTURBATIONS)]
+    for r in mw_pairs:
+        cells = []
+        for x in MICROWAVE_PERTURBATIONS:
+            c = r["randomized"][str(x)]
+            t = c["median_time_to_first_feasible_s"]
+            cells.append(f"{c['successes']}/{c['runs']} ({'-' if t is None else f'{1e3 * t:.0f}'})")
+        lines.append(f"| {r['name']} | {'yes' if r['plain_success'] else 'no'} | " + " | ".join(cells) + " |")
     if tuning:
         lines += ["", "Training-split tuning:", "", "| options | success | median time to first feasible (ms) |", "|---|---|---|"]
         lines += [f"| `{t['options']}` | {100 * t['success_rate']:.0f}% | {1e3 * t['median_time_to_first_feasible_s']:.1f} |" for t in tuning]

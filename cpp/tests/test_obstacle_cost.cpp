@@ -80,6 +80,23 @@ TEST(ObstacleCost, GradientMatchesFiniteDifferencesWam) {
   EXPECT_LT(fdRelativeError(cost, xi), 1e-5);
 }
 
+TEST(ObstacleCost, GradientMatchesFiniteDifferencesPointRobot) {
+  // Prismatic joints: the J^T f accumulation takes its force-only branch.
+  auto robot = robots::pointRobot(3, 0.05);
+  Scene scene;
+  scene.addSphere(0.3, at(0.0, 0.05, 0.0));
+  scene.addBox(Eigen::Vector3d(0.2, 0.2, 0.2), at(0.5, -0.1, 0.05));
+  ObstacleCost cost(robot, field(scene), 0.1);
+  Vector s(3), e(3);
+  s << -0.8, 0.1, -0.05;
+  e << 0.9, -0.05, 0.1;
+  for (unsigned seed : {5u, 6u}) {
+    const Trajectory xi = wiggle(straightLine(s, e, 25), 0.05, seed);
+    EXPECT_GT(cost.value(xi), 0.0);
+    EXPECT_LT(fdRelativeError(cost, xi), 1e-5) << "seed " << seed;
+  }
+}
+
 TEST(ObstacleCost, WorkspaceCostOfEq41) {
   // A point robot (sphere radius 0.05) resting at distance d from a wall: U_obs of a tiny
   // segment is c(d) times its length.

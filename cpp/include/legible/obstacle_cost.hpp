@@ -66,8 +66,8 @@ class ObstacleCost : public Cost {
   std::vector<KinematicsData> kinematics_;
   std::vector<Eigen::Vector3d> centers_, cost_grad_, force_;
   std::vector<double> cost_, waypoint_clearance_;
-  Eigen::Matrix<double, 3, Eigen::Dynamic> jacobian_;
-  Vector joint_force_;
+  // Per link: force and moment about the world origin, accumulated over its subtree.
+  std::vector<Eigen::Vector3d> link_force_, link_moment_;
 };
 
 }  // namespace legible

@@ -31,8 +31,11 @@ ObstacleCost::ObstacleCost(RobotModelPtr robot, std::shared_ptr<const DistanceFi
     throw InvalidArgument("epsilon must be positive and finite (metres), got " + std::to_string(epsilon));
   spheres_ = robot_->bodySpheres();
   if (spheres_.empty()) throw InvalidArgument("robot '" + robot_->name() + "' has no body spheres");
-  jacobian_.resize(3, robot_->dof());
-  joint_force_.resize(robot_->dof());
+  for (const BodySphere& b : spheres_)
+    if (b.link < 0 || b.link >= robot_->numLinks())
+      throw ModelError("robot '" + robot_->name() + "' has a body sphere on a link index out of range");
+  link_force_.assign(robot_->numLinks(), Eigen::Vector3d::Zero());
+  link_moment_.assign(robot_->numLinks(), Eigen::Vector3d::Zero());
 }
 
 double ObstacleCost::workspaceCost(double d, double* slope) const {
@@ -73,14 +76,19 @@ double ObstacleCost::evaluate(const Trajectory& xi, bool with_gradient) {
   }
   Clock::time_point t1 = profiling_ ? Clock::now() : Clock::time_point{};
   double min_clearance = std::numeric_limits<double>::infinity();
-  for (std::size_t k = 0; k < total; ++k) {
-    const double d = sdf_->valueAndGradient(centers_[k], cost_grad_[k]) - spheres_[k % s].radius;
-    min_clearance = std::min(min_clearance, d);
-    double& at_waypoint = waypoint_clearance_[k / s];
-    at_waypoint = std::min(at_waypoint, d);
-    double slope = 0.0;
-    cost_[k] = workspaceCost(d, &slope);
-    cost_grad_[k] *= slope;
+  // Nested loops rather than k / s and k % s: integer division per sphere was a visible cost.
+  for (int i = 0; i < n; ++i) {
+    double at_waypoint = std::numeric_limits<double>::infinity();
+    for (int u = 0; u < s; ++u) {
+      const std::size_t k = static_cast<std::size_t>(i) * s + u;
+      const double d = sdf_->valueAndGradient(centers_[k], cost_grad_[k]) - spheres_[u].radius;
+      at_waypoint = std::min(at_waypoint, d);
+      double slope = 0.0;
+      cost_[k] = workspaceCost(d, &slope);
+      cost_grad_[k] *= slope;
+    }
+    waypoint_clearance_[i] = at_waypoint;
+    min_clearance = std::min(min_clearance, at_waypoint);
   }
   Clock::time_point t2 = profiling_ ? Clock::now() : Clock::time_point{};
   last_min_clearance_ = min_clearance;
@@ -120,13 +128,39 @@ double ObstacleCost::valueAndGradient(const Trajectory& xi, Trajectory& gradient
   const int s = static_cast<int>(spheres_.size());
   gradient.resize(n, xi.cols());
   gradient.setZero();
+  const std::vector<LinkInfo>& links = robot_->links();
+  const int n_links = static_cast<int>(links.size());
   for (int i = 0; i < n; ++i) {
+    // J^T f summed over the spheres, without forming J: per link the force F and its moment M
+    // about the world origin, summed over each subtree (parents precede children); a revolute
+    // joint with world axis w at o then gets w . (M - o x F), a prismatic one w . F.
+    bool any = false;
+    for (int a = 0; a < n_links; ++a) {
+      link_force_[a].setZero();
+      link_moment_[a].setZero();
+    }
     for (int u = 0; u < s; ++u) {
-      const Eigen::Vector3d& f = force_[static_cast<std::size_t>(i) * s + u];
+      const std::size_t k = static_cast<std::size_t>(i) * s + u;
+      const Eigen::Vector3d& f = force_[k];
       if (f.squaredNorm() == 0.0) continue;
-      pointJacobian(*robot_, kinematics_[i], spheres_[u].link, centers_[i * s + u], jacobian_);
-      joint_force_.noalias() = jacobian_.transpose() * f;
-      gradient.row(i) += joint_force_.transpose();
+      any = true;
+      link_force_[spheres_[u].link] += f;
+      link_moment_[spheres_[u].link] += centers_[k].cross(f);
+    }
+    if (!any) continue;
+    const std::vector<Pose>& poses = kinematics_[i].link_poses;
+    for (int a = n_links - 1; a >= 1; --a) {
+      const LinkInfo& l = links[a];
+      if (l.joint >= 0) {
+        const Eigen::Vector3d w = poses[a].linear() * l.axis;
+        gradient(i, l.joint) += l.joint_type == JointType::Prismatic
+                                    ? w.dot(link_force_[a])
+                                    : w.dot(link_moment_[a] - poses[a].translation().cross(link_force_[a]));
+      }
+      if (l.parent >= 0) {
+        link_force_[l.parent] += link_force_[a];
+        link_moment_[l.parent] += link_moment_[a];
+      }
     }
   }
   if (profiling_) {
