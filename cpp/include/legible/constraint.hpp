@@ -93,6 +93,12 @@ SparseMatrix constraintJacobian(Constraint& constraint, const Trajectory& trajec
 /// Largest violation: max |h| over equality rows and max(h, 0) over inequality rows.
 double constraintViolation(const ConstraintBlock& block);
 
+/// Largest violation over all `constraints` at `trajectory` (checked against `free`), each
+/// evaluated into its entry of `blocks` (one per constraint, reused as scratch).
+double worstViolation(const std::vector<ConstraintPtr>& constraints,
+                      const Trajectory& trajectory, const FreeRows& free,
+                      std::vector<ConstraintBlock>& blocks);
+
 /// Throws InvalidArgument naming `arg` unless the trajectory is a finite (free.rows, free.dof)
 /// matrix.
 void checkTrajectoryLayout(const Trajectory& trajectory, const FreeRows& free,

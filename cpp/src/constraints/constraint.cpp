@@ -43,6 +43,20 @@ double constraintViolation(const ConstraintBlock& block) {
   return worst;
 }
 
+double worstViolation(const std::vector<ConstraintPtr>& constraints,
+                      const Trajectory& trajectory, const FreeRows& free,
+                      std::vector<ConstraintBlock>& blocks) {
+  free.check();
+  checkTrajectoryLayout(trajectory, free, "trajectory");
+  blocks.resize(constraints.size());
+  double worst = 0.0;
+  for (std::size_t c = 0; c < constraints.size(); ++c) {
+    constraints[c]->evaluate(trajectory, free, blocks[c]);
+    worst = std::max(worst, constraintViolation(blocks[c]));
+  }
+  return worst;
+}
+
 void checkTrajectoryLayout(const Trajectory& trajectory, const FreeRows& free,
                            const std::string& arg) {
   if (trajectory.rows() != free.rows || trajectory.cols() != free.dof)

@@ -189,15 +189,7 @@ void GoalSetStep::step(const StepContext& context, Trajectory& delta) {
 }
 
 double GoalSetStep::violation(const Trajectory& trajectory) const {
-  const FreeRows free = FreeRows::of(trajectory, true);
-  free.check();
-  checkTrajectoryLayout(trajectory, free, "trajectory");
-  double worst = 0.0;
-  for (std::size_t c = 0; c < constraints_.size(); ++c) {
-    constraints_[c]->evaluate(trajectory, free, blocks_[c]);
-    worst = std::max(worst, constraintViolation(blocks_[c]));
-  }
-  return worst;
+  return worstViolation(constraints_, trajectory, FreeRows::of(trajectory, true), blocks_);
 }
 
 }  // namespace legible

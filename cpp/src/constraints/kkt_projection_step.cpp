@@ -261,14 +261,7 @@ double KktProjectionStep::violation(const Trajectory& trajectory) const {
   FreeRows free = free_;
   if (free.rows != trajectory.rows() || free.dof != trajectory.cols())
     free = FreeRows::of(trajectory, options_.free_goal);
-  free.check();
-  checkTrajectoryLayout(trajectory, free, "trajectory");
-  double worst = 0.0;
-  for (std::size_t c = 0; c < constraints_.size(); ++c) {
-    constraints_[c]->evaluate(trajectory, free, blocks_[c]);
-    worst = std::max(worst, constraintViolation(blocks_[c]));
-  }
-  return worst;
+  return worstViolation(constraints_, trajectory, free, blocks_);
 }
 
 }  // namespace legible
