@@ -90,10 +90,18 @@ void forwardKinematics(const RobotModel& model, KinematicsData& data,
     T = data.link_poses[l.parent] * l.origin;
     if (l.joint < 0) continue;
     const double v = q[l.joint];
-    if (l.joint_type == JointType::Prismatic)
+    if (l.joint_type == JointType::Prismatic) {
       T.translation() += T.linear() * (l.axis * v);
-    else
+    } else if (l.axis == Eigen::Vector3d::UnitZ()) {
+      // Most joints turn about their frame's z axis: R Rz(v) mixes only R's first two columns.
+      const double c = std::cos(v), s = std::sin(v);
+      auto R = T.linear();
+      const Eigen::Vector3d x = R.col(0), y = R.col(1);
+      R.col(0) = c * x + s * y;
+      R.col(1) = c * y - s * x;
+    } else {
       T.linear() = T.linear() * Eigen::AngleAxisd(v, l.axis).toRotationMatrix();
+    }
   }
 }
 
