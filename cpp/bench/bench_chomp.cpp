@@ -16,16 +16,14 @@
 #include "legible/obstacle_cost.hpp"
 #include "legible/smoothness_cost.hpp"
 #include "legible/trajectory_init.hpp"
+#include "bench_util.hpp"
 
 using namespace legible;
 using Clock = std::chrono::steady_clock;
 
 namespace {
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
+using legible::bench::median;
 
 Pose at(double x, double y, double z) {
   Pose p = Pose::Identity();

@@ -22,15 +22,13 @@
 #include "legible/hilbert_adaptation.hpp"
 #include "legible/metric.hpp"
 #include "legible/trajectory_norm.hpp"
+#include "bench_util.hpp"
 
 using namespace legible;
 
 namespace {
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
+using legible::bench::median;
 
 }  // namespace
 

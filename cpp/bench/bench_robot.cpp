@@ -9,17 +9,14 @@
 
 #include "legible/builtin_robots.hpp"
 #include "legible/inverse_kinematics.hpp"
+#include "bench_util.hpp"
 
 using namespace legible;
 using Clock = std::chrono::steady_clock;
 
 namespace {
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
+using legible::bench::median;
 
 Vector randomConfiguration(const RobotModel& m, std::mt19937_64& rng) {
   Vector q(m.dof());

@@ -14,17 +14,14 @@
 #include "legible/collision_checker.hpp"
 #include "legible/distance_field.hpp"
 #include "legible/world_scenes.hpp"
+#include "bench_util.hpp"
 
 using namespace legible;
 using Clock = std::chrono::steady_clock;
 
 namespace {
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
+using legible::bench::median;
 
 double seconds(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();

@@ -7,17 +7,12 @@
 #include "legible/goal_set.hpp"
 #include "legible/kkt_projection_step.hpp"
 #include "legible/metric.hpp"
+#include "test_util.hpp"
 
 namespace legible {
 namespace {
 
-Trajectory randomTrajectory(int rows, int dof, std::mt19937& rng, double scale = 1.0) {
-  std::normal_distribution<double> normal(0.0, scale);
-  Trajectory t(rows, dof);
-  for (int i = 0; i < rows; ++i)
-    for (int j = 0; j < dof; ++j) t(i, j) = normal(rng);
-  return t;
-}
+using test::randomTrajectory;
 
 // The sphere |q - center| = radius (one nonlinear row) as a goal manifold.
 ConstraintPtr sphereGoal(const Vector& center, double radius) {

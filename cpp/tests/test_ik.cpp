@@ -7,17 +7,13 @@
 
 #include "legible/builtin_robots.hpp"
 #include "legible/inverse_kinematics.hpp"
+#include "test_util.hpp"
 
 using namespace legible;
 
 namespace {
 
-Vector randomConfiguration(const RobotModel& m, std::mt19937_64& rng) {
-  Vector q(m.dof());
-  for (int i = 0; i < m.dof(); ++i)
-    q[i] = std::uniform_real_distribution<double>(m.joints()[i].lower, m.joints()[i].upper)(rng);
-  return q;
-}
+using test::randomConfiguration;
 
 Pose tipPose(const RobotModel& m, const Vector& q, int tip = 0) {
   KinematicsData data(m);

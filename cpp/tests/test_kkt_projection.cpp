@@ -9,17 +9,12 @@
 #include "legible/kkt_projection_step.hpp"
 #include "legible/linear_constraint.hpp"
 #include "legible/metric.hpp"
+#include "test_util.hpp"
 
 namespace legible {
 namespace {
 
-Trajectory randomTrajectory(int rows, int dof, std::mt19937& rng, double scale = 1.0) {
-  std::normal_distribution<double> normal(0.0, scale);
-  Trajectory t(rows, dof);
-  for (int i = 0; i < rows; ++i)
-    for (int j = 0; j < dof; ++j) t(i, j) = normal(rng);
-  return t;
-}
+using test::randomTrajectory;
 
 // Block-sparse random linear constraint: `per_row` rows coupling joints of waypoint i and i+1.
 std::shared_ptr<LinearConstraint> randomBandedConstraint(const FreeRows& free, int per_waypoint,

@@ -10,10 +10,13 @@
 
 #include "legible/builtin_robots.hpp"
 #include "legible/robot_model.hpp"
+#include "test_util.hpp"
 
 using namespace legible;
 
 namespace {
+
+using test::randomConfiguration;
 
 const std::string kData = LEGIBLE_TEST_DATA_DIR;
 const std::string kEveryJoint = kData + "/every_joint.urdf";
@@ -22,16 +25,6 @@ RobotModel everyJoint() {
   RobotModelOptions opt;
   opt.package_dirs = {kData};
   return RobotModel::fromUrdfFile(kEveryJoint, "base", {"l_hand", "r_tip"}, opt);
-}
-
-Vector randomConfiguration(const RobotModel& m, std::mt19937_64& rng) {
-  Vector q(m.dof());
-  for (int i = 0; i < m.dof(); ++i) {
-    const double lo = std::isfinite(m.joints()[i].lower) ? m.joints()[i].lower : -M_PI;
-    const double hi = std::isfinite(m.joints()[i].upper) ? m.joints()[i].upper : M_PI;
-    q[i] = std::uniform_real_distribution<double>(lo, hi)(rng);
-  }
-  return q;
 }
 
 // Standard DH (wam7.md): T_i = Rz(q_i) Tz(d_i) Tx(a_i) Rx(alpha_i); returns frames 0..7.

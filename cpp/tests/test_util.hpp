@@ -1,0 +1,32 @@
+// Random inputs shared by several GoogleTest suites.
+#pragma once
+
+#include <cmath>
+#include <random>
+
+#include "legible/robot_model.hpp"
+#include "legible/types.hpp"
+
+namespace legible::test {
+
+/// A (rows, dof) trajectory of independent normal entries with standard deviation `scale`.
+inline Trajectory randomTrajectory(int rows, int dof, std::mt19937& rng, double scale = 1.0) {
+  std::normal_distribution<double> normal(0.0, scale);
+  Trajectory t(rows, dof);
+  for (int i = 0; i < rows; ++i)
+    for (int j = 0; j < dof; ++j) t(i, j) = normal(rng);
+  return t;
+}
+
+/// A configuration uniform within the joint limits ([-pi, pi] for continuous joints).
+inline Vector randomConfiguration(const RobotModel& m, std::mt19937_64& rng) {
+  Vector q(m.dof());
+  for (int i = 0; i < m.dof(); ++i) {
+    const double lo = std::isfinite(m.joints()[i].lower) ? m.joints()[i].lower : -M_PI;
+    const double hi = std::isfinite(m.joints()[i].upper) ? m.joints()[i].upper : M_PI;
+    q[i] = std::uniform_real_distribution<double>(lo, hi)(rng);
+  }
+  return q;
+}
+
+}  // namespace legible::test
