@@ -10,6 +10,9 @@ PIP_PACKAGES := numpy scipy matplotlib tqdm pytest pybind11 scikit-build-core
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 export PYTHONPATH := $(CURDIR)/python:$(CURDIR)/$(BUILD_DIR)/python$(if $(PYTHONPATH),:$(PYTHONPATH))
 export MPLBACKEND ?= Agg
+# ccache, when present, makes rebuilds in several checkouts of the tree cheap.
+CCACHE := $(shell command -v ccache 2>/dev/null)
+export CCACHE_BASEDIR := $(CURDIR)
 
 .PHONY: all deps build test test-cpp test-python demo bench install clean
 
@@ -33,6 +36,7 @@ $(BUILD_DIR)/.deps-stamp:
 build: deps
 	@if [ ! -f $(BUILD_DIR)/build.ninja ]; then \
 	  cmake -S . -B $(BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=Release -DPython_EXECUTABLE=$$(command -v $(PYTHON)) \
+	    $(if $(CCACHE),-DCMAKE_CXX_COMPILER_LAUNCHER=$(CCACHE)) \
 	    -Dpybind11_DIR=$$($(PYTHON) -m pybind11 --cmakedir); \
 	fi
 	cmake --build $(BUILD_DIR) -j $(JOBS)
