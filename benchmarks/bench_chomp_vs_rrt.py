@@ -19,6 +19,14 @@ What it measures, in one process (planners interleaved problem by problem):
   CHOMP also with seeded randomized restarts (one run per seed).
 * Collision-check cost in the RRT runs (thesis: 444 µs per OpenRAVE check).
 
+* Equal work, not only equal seconds: each RRT run's collision checks charged at the thesis's
+  444 µs per OpenRAVE check, i.e. the success rate the same runs would have had on the thesis's
+  checker at its budgets (checks counted over the whole run, planning and shortcutting).
+* ``--suite hard`` runs all of it on ``scenes.grasp_in_clutter_hard`` (170 test problems at
+  ``--full``, clutter around the target and across the reach) instead of the round-1 suite, and
+  reports the suite's difficulty (``scenes.suite_difficulty``: straight-line penetration depth,
+  share of problems and of waypoints where the straight line collides) next to the results.
+
 Sizes: ``--quick`` (smoke), default (``make bench``, a few minutes on 2 cores: 12 of the 32
 test problems spread over the clutter levels, 4 training problems, 8 seeds, budgets
 0.01 s .. 5 s (not 10 and 20 s), RRT* at 0.1, 0.5 and 1 s, microwave with 5 seeds at 5 s),
@@ -45,6 +53,7 @@ sys.path.insert(0, HERE)
 from bench_chomp import CANDIDATES as CHOMP_CANDIDATES, TUNED as CHOMP_TUNED  # noqa: E402
 THESIS_BUDGETS = [1.0, 2.0, 3.0, 5.0, 10.0, 20.0]
 FAST_BUDGETS = [0.01, 0.02, 0.05, 0.1, 0.2, 0.5]
+THESIS_US_PER_CHECK = 444.0
 THESIS_TABLE_4_1 = {  # budget: (RRT success %, CHOMP success %, RRT length, CHOMP length)
     1.0: (16.5, 24.7, 4.37, 3.69), 2.0: (47.0, 68.2, 6.85, 4.89), 3.0: (57.1, 70.6, 6.64, 4.94),
     5.0: (66.3, 74.1, 6.69, 5.00), 10.0: (88.0, 74.7, 6.79, 5.03), 20.0: (90.2, 74.7, 6.58, 5.03),
@@ -77,10 +86,10 @@ MICROWAVE_RESTARTS = 5
 N_WAYPOINTS = 100
 
 
-def _problems(split, limit):
+def _problems(split, limit, suite="easy"):
     """Grasp-in-clutter problems of one split (thesis §4.1.4); at most `limit`, evenly spaced
     over the suite's order so that every clutter level is represented."""
-    problems = scenes.grasp_in_clutter(split=split)
+    problems = scenes.grasp_in_clutter(split=split) if suite == "easy" else scenes.grasp_in_clutter_hard(split=split)
     if limit is None or limit >= len(problems):
         return problems
     return [problems[i] for i in np.linspace(0, len(problems) - 1, limit).round().astype(int)]
@@ -161,13 +170,17 @@ def main(argv=None):
     parser.add_argument("--out", default=os.path.join(HERE, "results"))
     parser.add_argument("--quick", action="store_true", help="smoke-test size")
     parser.add_argument("--full", action="store_true", help="thesis size (hours)")
+    parser.add_argument("--suite", choices=("easy", "hard"), default="easy",
+                        help="round-1 grasp suite (easy) or grasp_in_clutter_hard (hard)")
     args = parser.parse_args(argv)
     size_name = "quick" if args.quick else ("full" if args.full else "default")
     size = SIZES[size_name]
     os.makedirs(args.out, exist_ok=True)
     started = time.perf_counter()
 
-    train, test = _problems("train", size["n_train"]), _problems("test", size["n_test"])
+    train = _problems("train", size["n_train"], args.suite)
+    test = _problems("test", size["n_test"], args.suite)
+    difficulty = scenes.suite_difficulty(test)
     microwave = _microwave(size["microwave_pairs"])
     if not train or not test:
         raise RuntimeError(f"the grasp-in-clutter suite gave {len(train)} training and {len(test)} "
@@ -223,6 +236,10 @@ def main(argv=None):
     rrt_runs = [r for name in ("rrt_connect", "rrt_star") for per in runs[name].values() for r in per]
     total_checks = sum(r["checks"] for r in rrt_runs)
     check_us = (sum(r["checks"] * r["us_per_check"] for r in rrt_runs) / total_checks) if total_checks else None
+    equal_work = {name: {str(b): 100.0 * float(np.mean([r["success"] and r["checks"] * THESIS_US_PER_CHECK * 1e-6 <= b
+                                                          for r in runs[name][max(runs[name])]]))
+                         for b in THESIS_BUDGETS}
+                  for name in ("rrt_connect", "rrt_star")}
     feasible = [h for h in h2 if h["chomp_feasible"]]
     shorter = [1.0 - h["chomp_length"] / h["rrt_length"] for h in feasible if h["rrt_length"] > 0]
     shorter_raw = [1.0 - h["chomp_length"] / h["rrt_raw_length"] for h in feasible
@@ -237,15 +254,18 @@ def main(argv=None):
                 thesis=dict(chomp_feasible_pct=78.0, chomp_shorter_pct_mean=57.0), pairs=h2),
         microwave={name: dict(**_summary(v), time=_stats([r["time_s"] for r in v if r["success"]]))
                    for name, v in micro.items()},
-        collision_checks=dict(total=total_checks, us_per_check=check_us, thesis_us_per_check=444.0),
+        collision_checks=dict(total=total_checks, us_per_check=check_us, thesis_us_per_check=THESIS_US_PER_CHECK),
+        equal_work_success_pct=equal_work, suite=args.suite,
+        difficulty={k: v for k, v in difficulty.items() if not isinstance(v, list)},
         thesis_table_4_1={str(k): v for k, v in THESIS_TABLE_4_1.items()},
         wall_time_s=time.perf_counter() - started,
     )
-    with open(os.path.join(args.out, "chomp_vs_rrt.json"), "w") as f:
+    stem = "chomp_vs_rrt" if args.suite == "easy" else "chomp_vs_rrt_hard"
+    with open(os.path.join(args.out, f"{stem}.json"), "w") as f:
         json.dump(result, f, indent=2, default=float)
-    with open(os.path.join(args.out, "chomp_vs_rrt.md"), "w") as f:
+    with open(os.path.join(args.out, f"{stem}.md"), "w") as f:
         f.write(_markdown(result, budgets, star_budgets))
-    _plot(result, budgets, star_budgets, args.out)
+    _plot(result, budgets, star_budgets, args.out, stem)
     return result
 
 
@@ -259,7 +279,16 @@ def _markdown(r, budgets, star_budgets):
         "# CHOMP vs RRT-Connect vs RRT* (thesis §4.1.4, Table 4.1)", "",
         f"Size `{r['size']}`: {r['n_test_problems']} test problems (parameters tuned on "
         f"{r['n_train_problems']} training problems), {r['size_settings']['seeds']} seeds per RRT "
-        f"run; wall time {r['wall_time_s']:.0f} s. Written by `benchmarks/bench_chomp_vs_rrt.py`.", "",
+        f"run; wall time {r['wall_time_s']:.0f} s. Written by `benchmarks/bench_chomp_vs_rrt.py"
+        f"{' --suite hard' if r['suite'] == 'hard' else ''}`.", "",
+        "Suite: " + ("`scenes.grasp_in_clutter_hard`" if r["suite"] == "hard" else "`scenes.grasp_in_clutter`")
+        + f"; its difficulty on the test problems: the straight joint line collides in "
+        f"{100 * r['difficulty']['fraction_colliding']:.0f} % of problems, median "
+        f"{100 * r['difficulty']['waypoints_in_collision_median']:.0f} % of its waypoints in collision, "
+        f"penetration depth median {100 * r['difficulty']['depth_median']:.1f} cm, p90 "
+        f"{100 * r['difficulty']['depth_p90']:.1f} cm, max {100 * r['difficulty']['depth_max']:.1f} cm. "
+        "The thesis's suite is not public, so its difficulty cannot be measured the same way; its "
+        "checker took 444 µs per check on 2011 hardware (see the equal-work table).", "",
         f"Tuned parameters: `{json.dumps(r['tuned_parameters'])}` (CHOMP: as tuned by "
         "`bench_chomp.py` on the whole training split).", "",
         "| budget (s) | RRT-Connect success % | CHOMP success % | CHOMP randomized success % | "
@@ -300,11 +329,21 @@ def _markdown(r, budgets, star_budgets):
     c = r["collision_checks"]
     lines += ["", "## Collision checks in the RRT runs", "",
               f"{c['total']} checks, {_fmt(c['us_per_check'], 1)} µs per check (FCL; thesis: 444 µs "
-              "per OpenRAVE check).", ""]
+              "per OpenRAVE check).", "",
+              "## Equal work: RRT success if every check cost the thesis's 444 µs", "",
+              "Runs at the largest budget; a run counts as solved within T if it succeeded and its "
+              "collision checks (planning and shortcutting) times 444 µs fit in T.", "",
+              "| thesis-equivalent budget (s) | RRT-Connect success % | RRT* success % | thesis RRT success % |",
+              "|---|---|---|---|"]
+    for b in THESIS_BUDGETS:
+        ew = r["equal_work_success_pct"]
+        lines.append(f"| {b:g} | {_fmt(ew['rrt_connect'][str(b)], 1)} | {_fmt(ew['rrt_star'][str(b)], 1)} | "
+                     f"{THESIS_TABLE_4_1[b][0]} |")
+    lines.append("")
     return "\n".join(lines)
 
 
-def _plot(r, budgets, star_budgets, out):
+def _plot(r, budgets, star_budgets, out, stem="chomp_vs_rrt"):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -327,9 +366,9 @@ def _plot(r, budgets, star_budgets, out):
         ax.set_ylabel(ylabel)
         ax.grid(alpha=0.3)
     axes[0].legend(fontsize=8)
-    fig.suptitle("Grasping in clutter, test split (thesis Table 4.1)")
+    fig.suptitle(f"Grasping in clutter ({r['suite']} suite), test split (thesis Table 4.1)")
     fig.tight_layout()
-    fig.savefig(os.path.join(out, "chomp_vs_rrt.png"), dpi=120)
+    fig.savefig(os.path.join(out, f"{stem}.png"), dpi=120)
     plt.close(fig)
 
     # H2: path lengths of CHOMP (given the RRT's time to first solution) against RRT-Connect.
@@ -346,7 +385,7 @@ def _plot(r, budgets, star_budgets, out):
     ax.set_title("H2 (thesis §4.1.4)")
     ax.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(os.path.join(out, "chomp_vs_rrt_h2.png"), dpi=120)
+    fig.savefig(os.path.join(out, f"{stem}_h2.png"), dpi=120)
     plt.close(fig)
 
 

@@ -22,8 +22,8 @@ import numpy as np
 
 from . import _core
 
-__all__ = ["Problem", "grasp_in_clutter", "two_basins", "microwave_in_corner", "CLUTTER_LEVELS",
-           "TABLE_HEIGHT"]
+__all__ = ["Problem", "grasp_in_clutter", "grasp_in_clutter_hard", "suite_difficulty", "two_basins",
+           "microwave_in_corner", "CLUTTER_LEVELS", "TABLE_HEIGHT"]
 
 #: Number of clutter objects per level.
 CLUTTER_LEVELS = {"none": 0, "low": 3, "medium": 6, "high": 10}
@@ -333,3 +333,158 @@ def _microwave_ik(key, pose):
         r = _wam().ik(pose, seed=0, restarts=6)
         _MW_CACHE[key] = tuple(r.q) if r.success else None
     return _MW_CACHE[key]
+
+
+# ---------------------------------------------------------------- the thesis-sized hard suite
+# Targets at the back of the table, where the arm is near the end of its reach.
+_HARD_TARGET_X, _HARD_TARGET_Y = (0.86, 1.0), (-0.45, 0.45)
+# Start hands low near the front edge and the sides of the table (train: first four, test: rest),
+# so that the reach crosses the clutter in the middle of the table.
+_HARD_START_HANDS = np.array([
+    [0.45, -0.5, -0.2], [0.5, 0.5, -0.18], [0.4, 0.3, -0.22], [0.55, -0.35, -0.2],
+    [0.42, -0.4, -0.2], [0.48, 0.42, -0.2], [0.6, -0.55, -0.18], [0.4, 0.05, -0.2],
+])
+_HARD_TRAIN_STARTS, _HARD_TEST_STARTS = (0, 1, 2, 3), (4, 5, 6, 7)
+_HARD_SIZES = {"train": 90, "test": 170}
+_HARD_CLUTTER = (6, 9, 12)
+
+
+def _hard_item(rng, kind, target_xy, start_xy):
+    """One clutter item near the reach: in a ring 0.09-0.2 m around the target ("ring"), on the
+    corridor from the robot's base towards the target ("corridor"), or on the way from the start
+    hand to the target ("crossing"); 0.15-0.4 m tall."""
+    target_xy = np.asarray(target_xy)
+    if kind == "ring":
+        angle, dist = rng.uniform(-np.pi, np.pi), rng.uniform(0.09, 0.2)
+        xy = target_xy + dist * np.array([np.cos(angle), np.sin(angle)])
+    else:
+        origin = np.array([0.35, 0.0]) if kind == "corridor" else np.asarray(start_xy)
+        s = rng.uniform(0.4, 0.85)
+        xy = origin + s * (target_xy - origin) + rng.normal(0.0, 0.04, 2)
+    height = rng.uniform(0.15, 0.4)
+    if rng.uniform() < 0.5:
+        size = (rng.uniform(0.04, 0.1), rng.uniform(0.04, 0.1), height)
+        return ("box", size, (xy[0], xy[1], TABLE_HEIGHT + 0.5 * height))
+    return ("cylinder", (rng.uniform(0.02, 0.045), height), (xy[0], xy[1], TABLE_HEIGHT + 0.5 * height))
+
+
+def _on_table(xy):
+    cx, cy = _TABLE_CENTER
+    return (abs(xy[0] - cx) < 0.5 * _TABLE_SIZE[0] - 0.04) and (abs(xy[1] - cy) < 0.5 * _TABLE_SIZE[1] - 0.04)
+
+
+def grasp_in_clutter_hard(split="test", n_problems=None, seed=0):
+    """A grasp-in-clutter suite at the thesis's size and difficulty (§4.1.4: 170 test problems).
+
+    Unlike :func:`grasp_in_clutter`, clutter is placed where it gets in the way: half of it in a
+    ring 9-20 cm around the bottle, a quarter on the corridor from the robot's base to the bottle
+    and a quarter on the way from the start hand to the bottle. Targets stand at the back of the
+    table (x in 0.86-1.0 m, near the end of the arm's reach) and starts are low near the front
+    and sides of the table, so the reach crosses the clutter. No clutter is dropped for touching
+    the straight line or the goal's neighbourhood: an item is only redrawn when it would put the
+    start in collision or leave no collision-free pre-grasp goal at all. The goal is the first
+    collision-free pre-grasp IK solution among the approach directions (horizontal first).
+
+    The train and test splits share no start (4 starts each), draw targets and clutter from
+    separate seeded streams, and have 90 and 170 problems by default. Each problem's features
+    give its start, target position and clutter count; :func:`suite_difficulty` measures how
+    hard the suite is (straight-line penetration depth).
+    """
+    if split not in _HARD_SIZES:
+        raise ValueError(f"split must be 'train' or 'test', got {split!r}")
+    count = _HARD_SIZES[split] if n_problems is None else int(n_problems)
+    if count < 0:
+        raise ValueError(f"n_problems must be non-negative, got {n_problems!r}")
+    robot = _wam()
+    starts = _HARD_TRAIN_STARTS if split == "train" else _HARD_TEST_STARTS
+    problems = []
+    index = 0
+    # Bounded: every problem index gets one attempt; an unusable target is skipped.
+    for attempt in range(4 * count):
+        if len(problems) == count:
+            break
+        rng = np.random.default_rng([seed, 2 if split == "train" else 3, attempt])
+        target_xy = np.array([rng.uniform(*_HARD_TARGET_X), rng.uniform(*_HARD_TARGET_Y)])
+        s = starts[attempt % len(starts)]
+        start = _start_hard(s)
+        candidates = _hard_goal_candidates(robot, target_xy)
+        if not candidates:
+            continue
+        n_items = _HARD_CLUTTER[attempt % len(_HARD_CLUTTER)]
+        kinds = ["ring"] * (n_items // 2) + ["corridor"] * (n_items // 4)
+        kinds += ["crossing"] * (n_items - len(kinds))
+        items, goal, redrawn = [], candidates[0], 0
+        for kind in kinds:
+            for _ in range(8):
+                item = _hard_item(rng, kind, target_xy, _HARD_START_HANDS[s][:2])
+                xy = np.asarray(item[2][:2])
+                if not _on_table(xy) or np.linalg.norm(xy - target_xy) < 0.085 or \
+                        any(np.linalg.norm(xy - np.asarray(o[2][:2])) < 0.08 for o in items):
+                    continue
+                scene = _build_scene(target_xy, items + [item])
+                checker = _checker(robot, scene)
+                if checker.in_collision(start):
+                    redrawn += 1
+                    continue
+                free = [q for q in candidates if not checker.in_collision(q)]
+                if not free:
+                    redrawn += 1
+                    continue
+                items.append(item)
+                goal = free[0]
+                break
+        scene = _build_scene(target_xy, items)
+        problems.append(Problem(
+            robot=robot, scene=scene, start=start.copy(), goal=np.array(goal),
+            name=f"hard-{split}-{index:03d}", split=split,
+            features={"start": int(s), "target": (float(target_xy[0]), float(target_xy[1])),
+                      "n_clutter": len(items), "redrawn": redrawn}))
+        index += 1
+    return problems
+
+
+def _start_hard(index):
+    return _configuration_at(tuple(_HARD_START_HANDS[index]))
+
+
+def _hard_goal_candidates(robot, target_xy):
+    """Collision-free (table and bottle only) pre-grasp configurations for a target, in the
+    order of _APPROACHES."""
+    checker = _checker(robot, _build_scene(target_xy, []))
+    out = []
+    for choice in range(len(_APPROACHES)):
+        q = _pregrasp_ik(float(target_xy[0]), float(target_xy[1]), choice)
+        if q is not None and not checker.in_collision(np.array(q)):
+            out.append(np.array(q))
+    return out
+
+
+def suite_difficulty(problems, n_waypoints=50):
+    """How hard a suite is: for each problem, the deepest penetration (m) of the robot into the
+    scene along the straight joint-space line from start to goal (0 when it is collision-free;
+    the exact FCL signed distance of the collision checker; bounded by the half-width of the
+    thinner of the two bodies, so a few centimetres for table clutter), the fraction of the
+    line's waypoints in collision, and whether the line collides at all.
+
+    Returns a dict with per-problem ``depth``, ``waypoints_in_collision`` and ``collides`` lists
+    and the summary ``fraction_colliding``, ``waypoints_in_collision_median``, ``depth_median``,
+    ``depth_p90`` and ``depth_max``.
+    """
+    if n_waypoints < 2:
+        raise ValueError(f"n_waypoints must be at least 2, got {n_waypoints!r}")
+    depths, collides, fractions = [], [], []
+    for problem in problems:
+        checker = _checker(problem.robot, problem.scene)
+        t = np.linspace(0.0, 1.0, int(n_waypoints))[:, None]
+        line = (1 - t) * problem.start + t * problem.goal
+        deepest = max(0.0, max(-checker.distance(q) for q in line))
+        hits = [checker.in_collision(q) for q in line]
+        depths.append(float(deepest))
+        fractions.append(float(np.mean(hits)))
+        collides.append(bool(deepest > 0.0 or any(hits)))
+    depths_arr = np.asarray(depths) if depths else np.zeros(1)
+    return {"depth": depths, "collides": collides, "waypoints_in_collision": fractions,
+            "fraction_colliding": float(np.mean(collides)) if collides else 0.0,
+            "waypoints_in_collision_median": float(np.median(fractions)) if fractions else 0.0,
+            "depth_median": float(np.median(depths_arr)), "depth_p90": float(np.quantile(depths_arr, 0.9)),
+            "depth_max": float(depths_arr.max())}
