@@ -171,11 +171,13 @@ class DistanceBoltzmannPerson(PersonModel):
 @dataclasses.dataclass(frozen=True)
 class HeadingPerson(PersonModel):
     """Leaky accumulation of kappa cos(heading error) per second of motion (``memory`` per
-    second); the heading is the hand's velocity over ``window`` s."""
+    second); the heading is the hand's velocity over ``window`` s; a hand within ``arrived`` of
+    a cup counts as pointing at it."""
 
     kappa: float = 3.0
     memory: float = 0.5
     window: float = 0.1
+    arrived: float = 0.02  # m: a hand this close to a cup points at it
 
     def beliefs(self, tips, cups, dt):
         lag = max(1, int(round(self.window / dt)))
@@ -187,7 +189,8 @@ class HeadingPerson(PersonModel):
             speed = np.linalg.norm(v)
             if speed > 1e-4 * lag:
                 to = cups - x
-                cos = (to @ v) / (np.linalg.norm(to, axis=1) * speed + 1e-12)
+                dist = np.linalg.norm(to, axis=1)
+                cos = np.where(dist < self.arrived, 1.0, (to @ v) / (dist * speed + 1e-12))
                 s = keep * s + self.kappa * cos * dt
             out[i] = s
         return _softmax_rows(out)
