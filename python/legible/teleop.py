@@ -41,7 +41,7 @@ __all__ = [
     "AmnesicGoalPredictor", "KnownGoalPredictor", "Arbitration", "TimidArbitration",
     "AggressiveArbitration", "ConstantArbitration", "FunctionArbitration", "blend",
     "distance_confidence", "make_arbitration", "make_predictor", "controller", "Episode",
-    "run_episode", "SimulatedUser", "UserSkill", "ReachLimit", "NoisyDelayedOperator",
+    "run_episode", "SimulatedUser", "UserSkill", "ReachLimit", "NoisyDelayedOperator", "LeadingOperator",
     "StudyLayout", "study_layouts", "assistance_study", "StudyResult",
 ]
 
@@ -293,6 +293,63 @@ class NoisyDelayedOperator(SimulatedUser):
         return out
 
 
+class LeadingOperator(SimulatedUser):
+    """An operator who commands *relative to the robot*: the input leads the robot they see
+    (``delay`` seconds ago) by a lead of ``speed * delay`` rad toward their goal, and while the
+    robot is not getting closer to the goal they push harder, growing the lead at ``speed``
+    rad/s (relaxing back when it progresses). Beyond the comfortable reach only ``strain`` of
+    the lead gets through; the input stays within the reach. Correlated jitter as
+    :class:`NoisyDelayedOperator`. A misled robot under aggressive assistance therefore costs
+    this user the time to push far enough to change the robot's mind."""
+
+    def __init__(self, goal, skill: UserSkill, reach: ReachLimit | None = None, seed: int = 0):
+        self.goal = np.asarray(goal, dtype=float)
+        self.skill = skill
+        self.reach = reach
+        self.seed = int(seed)
+
+    def reset(self, start, dt):
+        self.dt = float(dt)
+        self.rng = np.random.default_rng(self.seed)
+        self.start = np.asarray(start, dtype=float)
+        self.jitter = np.zeros_like(self.start)
+        self.delay_ticks = max(1, int(round(self.skill.delay / self.dt)))
+        self.seen = [self.start.copy()]
+        self.base_lead = self.skill.speed * max(self.skill.delay, self.dt)
+        self.lead = self.base_lead
+        self.tick = 0
+
+    def __call__(self, report):
+        s = self.skill
+        q = self.start if report is None else np.asarray(report["q"])
+        self.seen.append(q)
+        if len(self.seen) > self.delay_ticks + 1:
+            self.seen.pop(0)
+        q_seen, q_before = self.seen[0], self.seen[min(1, len(self.seen) - 1)]
+        self.tick += 1
+        u = q_seen.copy()
+        if self.tick > self.delay_ticks:
+            error = self.goal - q_seen
+            progressing = np.linalg.norm(error) < np.linalg.norm(self.goal - q_before) - 1e-9
+            if progressing:
+                self.lead = max(self.base_lead, self.lead - s.speed * self.dt)
+            else:
+                self.lead += s.speed * self.dt
+            largest = np.max(np.abs(error))
+            if largest > 0:
+                u = q_seen + error * min(1.0, self.lead / largest)
+            if self.reach is not None:
+                hi, lo = self.reach.comfort_upper, self.reach.comfort_lower
+                u = np.where(u > hi, np.maximum(hi, q_seen) + s.strain * (u - np.maximum(hi, q_seen)), u)
+                u = np.where(u < lo, np.minimum(lo, q_seen) + s.strain * (u - np.minimum(lo, q_seen)), u)
+        innovation = self.rng.standard_normal(u.shape) * s.noise * np.sqrt(1 - s.noise_memory ** 2)
+        self.jitter = s.noise_memory * self.jitter + innovation
+        out = u + self.jitter
+        if self.reach is not None:
+            out = np.clip(out, self.reach.lower, self.reach.upper)
+        return out
+
+
 # ----------------------------------------------------------------------------- the §8.4.3 study
 
 @dataclasses.dataclass(frozen=True)
@@ -368,14 +425,17 @@ def _contrast(times, weights):
 
 def assistance_study(n_users: int = 8, seed: int = 0, max_time: float = 40.0, rate_hz: float = 100.0,
                      tolerance: float = 0.03, timid=None, aggressive=None, users=None,
-                     confidence_distance: float = 0.6, robot_speed: float = 0.5) -> StudyResult:
+                     confidence_distance: float = 0.6, robot_speed: float = 0.5,
+                     operator=NoisyDelayedOperator) -> StudyResult:
     """The §8.4.3 design with simulated users: {easy, hard} x {prediction right, wrong} x
     {timid, aggressive}, ``n_users`` operators with seeded skills (``users`` may supply a list
     of ``(UserSkill, comfort_margin)``), time to grasp as the measure (an unreached goal counts
     as ``max_time``, a censored value; the trial table says which). Right: the robot is told the
     goal; wrong: the amnesic predictor, which picks the closer (other) object until the input
     comes closer to the intended one. Confidence is distance-based (D = ``confidence_distance`` m,
-    large enough that the robot assists toward the other object from the start)."""
+    large enough that the robot assists toward the other object from the start). ``operator``:
+    the simulated-user class (``NoisyDelayedOperator``, ``LeadingOperator`` or any
+    ``SimulatedUser`` subclass taking ``(goal, skill, reach, seed)``)."""
     from scipy import stats
 
     robot = _core.wam7()
@@ -395,7 +455,7 @@ def assistance_study(n_users: int = 8, seed: int = 0, max_time: float = 40.0, ra
                     ctrl = controller(robot, layout.goal_configurations, predictor=predictor, arbitration=arbitration,
                                       goal_positions=layout.goal_positions, rate_hz=rate_hz,
                                       max_joint_speed=robot_speed, confidence_distance=confidence_distance)
-                    user = NoisyDelayedOperator(layout.goal_configurations[0], skill, reach,
+                    user = operator(layout.goal_configurations[0], skill, reach,
                                                 seed=seed * 1000 + ui * 10 + (difficulty == "hard"))
                     ep = run_episode(ctrl, user, layout.start, 0, max_time=max_time, tolerance=tolerance)
                     t = ep.time_to_goal if ep.reached else max_time

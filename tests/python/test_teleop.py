@@ -160,12 +160,13 @@ def test_the_controller_never_traps_the_user(wam, seed, a0, a1, confidence):
 
 # ---------------------------------------------------------------- simulated users
 
-def test_simulated_users_are_deterministic_by_seed(wam):
+@pytest.mark.parametrize("operator", [T.NoisyDelayedOperator, T.LeadingOperator])
+def test_simulated_users_are_deterministic_by_seed(wam, operator):
     skill = T.UserSkill.sample(np.random.default_rng(3))
     assert skill == T.UserSkill.sample(np.random.default_rng(3))
 
     def inputs(seed):
-        user = T.NoisyDelayedOperator(GOALS[0], skill, seed=seed)
+        user = operator(GOALS[0], skill, seed=seed)
         user.reset(START, 0.01)
         q = START.copy()
         out = []
@@ -177,6 +178,7 @@ def test_simulated_users_are_deterministic_by_seed(wam):
 
     np.testing.assert_array_equal(inputs(5), inputs(5))
     assert np.abs(inputs(5) - inputs(6)).max() > 0
+    assert np.abs(inputs(5)[-1] - GOALS[0]).max() < np.abs(START - GOALS[0]).max()  # heading for the goal
     with pytest.raises(ValueError, match="speed"):
         T.UserSkill(speed=0.0)
 
