@@ -1,0 +1,80 @@
+"""The collaboration study of thesis Ch. 7 with SIMULATED people (issue 14). Not a user study.
+
+Seeded two-cup scenes on a table (the ambiguous situation of the thesis's order #3), the WAM
+reaching for one cup with functional (RRT-Connect, least legible of 4 seeded runs, §7.3.3),
+predictable and legible motion of the same 4 s duration; seeded simulated people of two models
+that are not the planner's observer (distance-Boltzmann, heading). Measures per motion type:
+coordination time, task time, wrong starts, near misses and collisions of the person's arm
+capsule with the robot's body spheres; means with 95% bootstrap CIs, and paired differences.
+
+Writes ``<out>/collaboration.json`` and ``<out>/collaboration.md``.
+"""
+
+import argparse
+import json
+import os
+
+import numpy as np
+
+import legible as lg
+
+C = lg.collaboration
+MEASURES = [("coordination_time", "coordination time", "{:.2f} s"), ("task_time", "task time", "{:.2f} s"),
+            ("wrong_starts", "wrong starts / trial", "{:.2f}"), ("near_miss", "near-miss rate", "{:.0%}"),
+            ("collision", "collision rate", "{:.0%}"), ("min_distance", "min arm distance", "{:.3f} m")]
+
+
+def _fmt(f, triple):
+    mean, lo, hi = triple
+    return f"{f.format(mean)} [{f.format(lo)}, {f.format(hi)}]"
+
+
+def main(argv=None):
+    """Runs the simulated study and writes collaboration.{json,md}; returns the summary."""
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--out", default=os.path.join("benchmarks", "results"))
+    ap.add_argument("--quick", action="store_true", help="3 scenes, 2 people per model")
+    ap.add_argument("--full", action="store_true", help="40 scenes, 8 people per model")
+    args = ap.parse_args(argv)
+    n_scenes, per_model = (3, 2) if args.quick else ((40, 8) if args.full else (12, 4))
+    people = C.sample_people(per_model, seed=0)
+    result = C.study(n_scenes=n_scenes, people=people, seed=0, progress=not args.quick)
+    by_model = {}
+    for model in sorted({t["model"] for t in result.trials}):
+        by_model[model] = {m: C.bootstrap_ci([t["coordination_time"] for t in result.trials
+                                              if t["model"] == model and t["motion"] == m])
+                           for m in C.MOTION_TYPES}
+    summary = dict(note="simulated people, not a user study", n_scenes=n_scenes, people=len(people),
+                   summary=result.summary, differences=result.differences, by_model=by_model,
+                   failures=result.failures, trials=result.trials)
+    os.makedirs(args.out, exist_ok=True)
+    with open(os.path.join(args.out, "collaboration.json"), "w") as fh:
+        json.dump(summary, fh, indent=2, default=float)
+    n_ok = n_scenes - len(result.failures)
+    lines = ["# Collaboration study (thesis Ch. 7) with SIMULATED people — not a user study", "",
+             f"{n_ok} seeded two-cup scenes ({len(result.failures)} skipped because a planner failed), "
+             f"{len(people)} simulated people ({per_model} distance-Boltzmann, {per_model} heading), 3 motions of 4 s.",
+             "Mean [95% bootstrap CI] over scene x person trials. Command: `python benchmarks/bench_collaboration.py`.", "",
+             "| measure | " + " | ".join(C.MOTION_TYPES) + " |", "|---|" + "---|" * len(C.MOTION_TYPES)]
+    for key, label, f in MEASURES:
+        lines.append(f"| {label} | " + " | ".join(_fmt(f, result.summary[m][key]) for m in C.MOTION_TYPES) + " |")
+    lines += ["", "Paired differences in coordination time (same scene and person):", "",
+              "| comparison | mean [95% CI] | share of pairs where the first is strictly faster |", "|---|---|---|"]
+    for name, (mean, lo, hi, share) in result.differences.items():
+        lines.append(f"| {name} | {mean:+.2f} s [{lo:+.2f}, {hi:+.2f}] | {share:.0%} |")
+    lines += ["", "Coordination time by person model:", "", "| model | " + " | ".join(C.MOTION_TYPES) + " |",
+              "|---|" + "---|" * len(C.MOTION_TYPES)]
+    for model, cells in by_model.items():
+        lines.append(f"| {model} | " + " | ".join(_fmt("{:.2f} s", cells[m]) for m in C.MOTION_TYPES) + " |")
+    lines += ["", "Thesis (18 people, §7.4.1): legible motion had lower coordination time than predictable,",
+              "which was lower than functional; legible vs predictable was the subtler difference. A simulated",
+              "person never hesitates or looks back at the robot (thesis participants did, which made their",
+              "legible task times longer than the coordination times suggest), so task times follow coordination."]
+    with open(os.path.join(args.out, "collaboration.md"), "w") as fh:
+        fh.write("\n".join(lines) + "\n")
+    print("\n".join(lines))
+    return summary
+
+
+if __name__ == "__main__":
+    main()
