@@ -34,16 +34,17 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", default=os.path.join("benchmarks", "results"))
     ap.add_argument("--quick", action="store_true", help="3 scenes, 2 people per model")
-    ap.add_argument("--full", action="store_true", help="40 scenes, 8 people per model")
+    ap.add_argument("--full", action="store_true", help="40 scenes, 8 people per model (default 20 and 6)")
     args = ap.parse_args(argv)
-    n_scenes, per_model = (3, 2) if args.quick else ((40, 8) if args.full else (12, 4))
+    n_scenes, per_model = (3, 2) if args.quick else ((40, 8) if args.full else (20, 6))
     people = C.sample_people(per_model, seed=0)
     result = C.study(n_scenes=n_scenes, people=people, seed=0, progress=not args.quick)
     by_model = {}
     for model in sorted({t["model"] for t in result.trials}):
-        by_model[model] = {m: C.bootstrap_ci([t["coordination_time"] for t in result.trials
-                                              if t["model"] == model and t["motion"] == m])
-                           for m in C.MOTION_TYPES}
+        by_model[model] = {}
+        for m in C.MOTION_TYPES:
+            rows = [t for t in result.trials if t["model"] == model and t["motion"] == m]
+            by_model[model][m] = C.bootstrap_ci([t["coordination_time"] for t in rows], groups=[t["scene"] for t in rows])
     summary = dict(note="simulated people, not a user study", n_scenes=n_scenes, people=len(people),
                    summary=result.summary, differences=result.differences, by_model=by_model,
                    failures=result.failures, trials=result.trials)
@@ -54,7 +55,8 @@ def main(argv=None):
     lines = ["# Collaboration study (thesis Ch. 7) with SIMULATED people — not a user study", "",
              f"{n_ok} seeded two-cup scenes ({len(result.failures)} skipped because a planner failed), "
              f"{len(people)} simulated people ({per_model} distance-Boltzmann, {per_model} heading), 3 motions of 4 s.",
-             "Mean [95% bootstrap CI] over scene x person trials. Command: `python benchmarks/bench_collaboration.py`.", "",
+             "Mean [95% CI, cluster bootstrap over scenes] of scene x person trials.",
+             "Command: `python benchmarks/bench_collaboration.py`.", "",
              "| measure | " + " | ".join(C.MOTION_TYPES) + " |", "|---|" + "---|" * len(C.MOTION_TYPES)]
     for key, label, f in MEASURES:
         lines.append(f"| {label} | " + " | ".join(_fmt(f, result.summary[m][key]) for m in C.MOTION_TYPES) + " |")

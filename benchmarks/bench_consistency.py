@@ -6,7 +6,7 @@ robot's path moved by 1 cm; ``lg.metrics.consistency`` reports how far the traje
 the A-norm (K of Eq. 4.7 over all waypoints), the largest waypoint displacement and the change
 of path length. Planners: CHOMP, legible (configuration observer over the goal and a mirrored
 second goal, trust region 1.3 x the predictable C), RRT-Connect and RRT* (OMPL, fixed seed, so
-the change is across problems, not across runs).
+the change is across problems, not across runs), and a control that re-plans the same problem.
 
 Writes ``<out>/consistency.json`` and ``<out>/consistency.md``.
 """
@@ -53,21 +53,24 @@ def main(argv=None):
     ap.add_argument("--quick", action="store_true", help="1 problem, short RRT* budget")
     ap.add_argument("--full", action="store_true", help="6 problems")
     args = ap.parse_args(argv)
-    n, budget = (1, 0.3) if args.quick else ((6, 1.0) if args.full else (3, 1.0))
+    n, budget = (1, 0.3) if args.quick else ((8, 1.0) if args.full else (4, 1.0))
     rows = []
     for name, problem in _problems(n):
         pred = lg.chomp(problem.robot, problem.scene, problem.start, problem.goal, n_waypoints=problem.n_waypoints)
         beta = 1.3 * lg.Observer(problem.goals).cost(pred.trajectory)
         perts = [M.move_goal(0.01, seed=s) for s in range(2)] + [M.move_start(0.01, seed=s) for s in range(2)]
         perts.append(M.move_obstacle(_nearest_object(problem), 0.01, seed=0))
+        perts.append(M.move_goal(np.zeros(7)))  # control: the same problem again (repeatability)
         for planner in PLANNERS:  # interleaved per problem
             for r in M.consistency(planner, problem, perts, time_limit=budget, seed=0, trust_region=beta):
+                if r["size"] == 0.0:
+                    r["kind"] = "repeat"
                 rows.append(dict(problem=name, planner=planner, **r))
     summary = {}
     for planner in PLANNERS:
         mine = [r for r in rows if r["planner"] == planner]
         summary[planner] = {}
-        for kind in ("goal", "start", "obstacle"):
+        for kind in ("goal", "start", "obstacle", "repeat"):
             sel = [r for r in mine if r["kind"] == kind and np.isfinite(r["a_norm"])]
             summary[planner][kind] = dict(
                 median_a_norm=float(np.median([r["a_norm"] for r in sel])) if sel else float("nan"),
@@ -83,14 +86,18 @@ def main(argv=None):
              f"directions. RRT* had a {budget:.1f} s budget. Command: `python benchmarks/bench_consistency.py`.", "",
              "| planner | perturbation | A-norm change | max waypoint change | path length change | both plans succeeded |",
              "|---|---|---|---|---|---|"]
-    labels = {"goal": "goal 0.01 rad", "start": "start 0.01 rad", "obstacle": "obstacle 1 cm"}
+    labels = {"goal": "goal 0.01 rad", "start": "start 0.01 rad", "obstacle": "obstacle 1 cm",
+              "repeat": "none (same problem again)"}
     for planner, kinds in summary.items():
         for kind, s in kinds.items():
             lines.append(f"| {planner} | {labels[kind]} | {s['median_a_norm']:.4f} | {s['median_max_deviation']:.4f} rad | "
                          f"{s['median_path_length_change']:.4f} rad | {s['success']:.0%} |")
     lines += ["", "A consistent planner (Eq. 3.2) moves its trajectory by about as much as the problem moved:",
               "for a straight line the A-norm change equals the goal's move. Sampling planners re-sample",
-              "the whole path when the problem changes even with a fixed seed."]
+              "the whole path when the problem changes even with a fixed seed. The control row re-plans the",
+              "same problem: RRT* is time-bound, so with a fixed seed its path still depends on how many",
+              "iterations fit in the budget on a loaded machine; its changes mix inconsistency across",
+              "problems with this run-to-run variation. The machine was shared with other jobs."]
     with open(os.path.join(args.out, "consistency.md"), "w") as fh:
         fh.write("\n".join(lines) + "\n")
     print("\n".join(lines))

@@ -290,23 +290,38 @@ def simulate_trial(cs: CollaborationScene, trajectory, person: PersonModel, dura
 
 # ----------------------------------------------------------------------------- the study
 
-def bootstrap_ci(values, n_resamples: int = 2000, level: float = 0.95, seed: int = 0):
-    """Mean and percentile bootstrap confidence interval (scipy.stats.bootstrap)."""
-    from scipy import stats
-
+def bootstrap_ci(values, n_resamples: int = 2000, level: float = 0.95, seed: int = 0, groups=None):
+    """Mean and percentile bootstrap confidence interval. Without ``groups``: scipy.stats.bootstrap
+    over the values. With ``groups`` (one label per value, e.g. the scene): a cluster bootstrap
+    that resamples whole groups, for values that are not independent within a group."""
     v = np.asarray(values, dtype=float)
     if v.size < 2 or np.all(v == v[0]):
         return float(np.mean(v)), float(np.mean(v)), float(np.mean(v))
-    res = stats.bootstrap((v,), np.mean, n_resamples=n_resamples, confidence_level=level, method="percentile",
-                          random_state=np.random.default_rng(seed))
-    return float(np.mean(v)), float(res.confidence_interval.low), float(res.confidence_interval.high)
+    alpha = (1 - level) / 2
+    if groups is None:
+        from scipy import stats
+
+        res = stats.bootstrap((v,), np.mean, n_resamples=n_resamples, confidence_level=level, method="percentile",
+                              random_state=np.random.default_rng(seed))
+        return float(np.mean(v)), float(res.confidence_interval.low), float(res.confidence_interval.high)
+    labels = np.asarray(groups)
+    if labels.shape != v.shape:
+        raise _core.InvalidArgumentError(f"groups must have one label per value, got {labels.shape} for {v.shape}")
+    keys = np.unique(labels)
+    sums = np.array([v[labels == k].sum() for k in keys])
+    counts = np.array([np.sum(labels == k) for k in keys])
+    pick = np.random.default_rng(seed).integers(len(keys), size=(n_resamples, len(keys)))
+    means = sums[pick].sum(axis=1) / counts[pick].sum(axis=1)
+    return float(np.mean(v)), float(np.quantile(means, alpha)), float(np.quantile(means, 1 - alpha))
 
 
 @dataclasses.dataclass
 class StudyResult:
     """``trials``: one dict per scene x person x motion; ``summary``: per motion type the mean
-    and 95% bootstrap CI of each measure; ``differences``: paired (same scene and person)
-    coordination-time differences with CIs; ``failures``: scenes a planner failed on."""
+    and 95% CI of each measure (a cluster bootstrap over scenes, since the trials of one scene
+    share its motions); ``differences``: paired (same scene and person) coordination-time
+    differences with CIs and the share of pairs where the first motion is strictly faster;
+    ``failures``: scenes a planner failed on."""
 
     trials: list
     summary: dict
@@ -342,13 +357,16 @@ def study(n_scenes: int = 6, people=None, seed: int = 0, n_cups: int = 2, motion
     summary = {}
     for m in motions:
         rows = [t for t in trials if t["motion"] == m]
-        summary[m] = {k: bootstrap_ci([float(t[k]) for t in rows], seed=seed) for k in measures}
+        scenes_of = [t["scene"] for t in rows]
+        summary[m] = {k: bootstrap_ci([float(t[k]) for t in rows], seed=seed, groups=scenes_of) for k in measures}
         summary[m]["n"] = len(rows)
     differences = {}
     key = lambda t: (t["scene"], t["person"])  # noqa: E731
     by = {m: {key(t): t["coordination_time"] for t in trials if t["motion"] == m} for m in motions}
     for a, b in (("legible", "predictable"), ("predictable", "functional"), ("legible", "functional")):
         if a in by and b in by:
-            d = [by[a][k] - by[b][k] for k in by[a] if k in by[b]]
-            differences[f"{a} - {b}"] = bootstrap_ci(d, seed=seed) + (float(np.mean(np.array(d) < 0)) if d else float("nan"),)
+            pairs = [k for k in by[a] if k in by[b]]
+            d = [by[a][k] - by[b][k] for k in pairs]
+            differences[f"{a} - {b}"] = bootstrap_ci(d, seed=seed, groups=[k[0] for k in pairs]) + (
+                float(np.mean(np.array(d) < 0)) if d else float("nan"),)
     return StudyResult(trials, summary, differences, failures)

@@ -21,8 +21,9 @@ simulated user, and the §8.4.3 study.
 - User input: a target configuration per tick (the skeleton-tracking interface of §8.4.3).
   Each blended step is clipped to the joint limits and collision-checked against ``scene``.
 
-Simulated users are explicit, seeded model classes (:class:`NoisyDelayedOperator` with a
-:class:`UserSkill` and a :class:`ReachLimit`). **A study with simulated users is not a user
+Simulated users are explicit, seeded, swappable model classes (:class:`NoisyDelayedOperator`,
+which aims its input at its goal, and :class:`LeadingOperator`, which commands relative to the
+robot it sees; both with a :class:`UserSkill` and a :class:`ReachLimit`). **A study with simulated users is not a user
 study**: it shows what the algorithm does to a model of a person, never what people prefer.
 """
 

@@ -61,3 +61,16 @@ def test_the_study_runs_and_is_deterministic():
     mean, lo, hi = a.summary["legible"]["coordination_time"]
     assert lo <= mean <= hi
     assert len(a.trials) == len(people) * 3
+
+
+def test_cluster_bootstrap_is_wider_for_clustered_values():
+    rng = np.random.default_rng(0)
+    cluster_means = rng.normal(size=10)
+    values = np.repeat(cluster_means, 20) + 0.01 * rng.normal(size=200)
+    groups = np.repeat(np.arange(10), 20)
+    m, lo, hi = C.bootstrap_ci(values)
+    mc, loc, hic = C.bootstrap_ci(values, groups=groups)
+    assert m == pytest.approx(mc) and lo <= m <= hi and loc <= mc <= hic
+    assert hic - loc > 2 * (hi - lo)
+    with pytest.raises(ValueError, match="groups"):
+        C.bootstrap_ci(values, groups=groups[:5])
