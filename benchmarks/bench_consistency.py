@@ -71,7 +71,7 @@ def main(argv=None):
         mine = [r for r in rows if r["planner"] == planner]
         summary[planner] = {}
         for kind in ("goal", "start", "obstacle", "repeat"):
-            sel = [r for r in mine if r["kind"] == kind and np.isfinite(r["a_norm"])]
+            sel = [r for r in mine if r["kind"] == kind and r["success"] and np.isfinite(r["a_norm"])]
             summary[planner][kind] = dict(
                 median_a_norm=float(np.median([r["a_norm"] for r in sel])) if sel else float("nan"),
                 median_max_deviation=float(np.median([r["max_deviation"] for r in sel])) if sel else float("nan"),
@@ -94,10 +94,10 @@ def main(argv=None):
                          f"{s['median_path_length_change']:.4f} rad | {s['success']:.0%} |")
     lines += ["", "A consistent planner (Eq. 3.2) moves its trajectory by about as much as the problem moved:",
               "for a straight line the A-norm change equals the goal's move. Sampling planners re-sample",
-              "the whole path when the problem changes even with a fixed seed. The control row re-plans the",
-              "same problem: RRT* is time-bound, so with a fixed seed its path still depends on how many",
-              "iterations fit in the budget on a loaded machine; its changes mix inconsistency across",
-              "problems with this run-to-run variation. The machine was shared with other jobs."]
+              "the whole path when the problem changes even with a fixed seed. Medians are over the runs in",
+              "which both plans succeeded. The control row re-plans the same problem; where it is 0 the",
+              "changes above are across problems, not run-to-run noise (RRT* is time-bound, so on a loaded",
+              "machine its control row need not be 0). The machine was shared with other jobs."]
     with open(os.path.join(args.out, "consistency.md"), "w") as fh:
         fh.write("\n".join(lines) + "\n")
     print("\n".join(lines))

@@ -65,7 +65,7 @@ struct TickReport {
   double confidence = 0.0;
   double alpha = 0.0;
   double time = 0.0;     ///< s since reset, at the end of the tick
-  bool blocked = false;  ///< the blended step collided (or would leave the joint limits entirely)
+  bool blocked = false;  ///< the blended step collided, so the robot held its configuration
 };
 
 class TeleopController {
