@@ -363,9 +363,11 @@ class StudyLayout:
     start: np.ndarray
     goal_configurations: np.ndarray  # row 0 intended, row 1 other
     goal_positions: np.ndarray
+    scene: object = None  # the table the objects stand on (each blended step is checked against it)
 
 
 _STUDY_START = np.array([0.0, -0.5, 0.0, 2.0, 0.0, 0.5, 0.0])
+_TABLE_TOP = -0.35  # m in the WAM base frame, as lg.scenes.TABLE_HEIGHT
 # Tip positions (m, WAM base frame) of the objects: (intended, other) per difficulty.
 # The other object sits off the way to the intended one, so that the amnesic prediction is
 # wrong for the first ~60% of a straight reach (the "wrong yet rectifiable" setup of §8.4.3).
@@ -376,6 +378,8 @@ _STUDY_OBJECTS = {"easy": ((0.55, 0.3, 0.05), (0.45, -0.05, 0.15)),
 @functools.lru_cache(maxsize=1)
 def _study_layouts_cached():
     robot = _core.wam7()
+    table = _core.Scene()
+    table.add_box(size=(0.8, 1.4, 0.05), position=(0.75, 0.0, _TABLE_TOP - 0.025), name="table")
     layouts = {}
     for name, objects in _STUDY_OBJECTS.items():
         qs = []
@@ -384,12 +388,13 @@ def _study_layouts_cached():
             if not ik.success:
                 raise _core.PlanningError(f"study layout {name}: no IK for object at {p}")
             qs.append(np.asarray(ik.q))
-        layouts[name] = StudyLayout(name, _STUDY_START.copy(), np.array(qs), np.array(objects, dtype=float))
+        layouts[name] = StudyLayout(name, _STUDY_START.copy(), np.array(qs), np.array(objects, dtype=float), table)
     return layouts
 
 
 def study_layouts() -> dict:
-    """The easy and hard layouts of the simulated §8.4.3 study (WAM, goals by position IK)."""
+    """The easy and hard layouts of the simulated §8.4.3 study (WAM over a table, goals by
+    position IK)."""
     return dict(_study_layouts_cached())
 
 
@@ -454,7 +459,7 @@ def assistance_study(n_users: int = 8, seed: int = 0, max_time: float = 40.0, ra
                 predictor = 0 if correctness == "right" else "amnesic"
                 for mode, arbitration in modes.items():
                     ctrl = controller(robot, layout.goal_configurations, predictor=predictor, arbitration=arbitration,
-                                      goal_positions=layout.goal_positions, rate_hz=rate_hz,
+                                      goal_positions=layout.goal_positions, rate_hz=rate_hz, scene=layout.scene,
                                       max_joint_speed=robot_speed, confidence_distance=confidence_distance)
                     user = operator(layout.goal_configurations[0], skill, reach,
                                                 seed=seed * 1000 + ui * 10 + (difficulty == "hard"))
@@ -462,7 +467,7 @@ def assistance_study(n_users: int = 8, seed: int = 0, max_time: float = 40.0, ra
                     t = ep.time_to_goal if ep.reached else max_time
                     per_user[(difficulty, correctness, mode)] = t
                     trials.append(dict(user=ui, difficulty=difficulty, correctness=correctness, mode=mode,
-                                       time=t, reached=ep.reached))
+                                       time=t, reached=ep.reached, blocked_ticks=int(np.sum(ep.blocked))))
         times.append(per_user)
     cells = list(times[0])
     cell_means = {c: float(np.mean([t[c] for t in times])) for c in cells}

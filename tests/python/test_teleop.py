@@ -211,3 +211,18 @@ def test_assistance_study_is_seeded_and_complete():
     assert a.effects["difficulty"]["difference_s"] > 0
     hard = {k[1:]: v for k, v in a.cell_means.items() if k[0] == "hard"}
     assert min(hard, key=hard.get) == ("right", "aggressive")
+
+
+@pytest.mark.parametrize("goal", [0, 1])
+def test_the_observer_prediction_finds_the_users_goal_during_a_reach(wam, goal):
+    """Eq. 3.18 run on the user's input: as a simulated operator reaches, the most probable goal
+    becomes theirs and the robot's assistance takes them there."""
+    layout = T.study_layouts()["easy"]
+    ctrl = T.controller(wam, layout.goal_configurations, predictor="observer", arbitration="aggressive",
+                        goal_positions=layout.goal_positions, scene=layout.scene, confidence="probability",
+                        max_joint_speed=0.5)
+    user = T.NoisyDelayedOperator(layout.goal_configurations[goal], T.UserSkill(noise=0.002), seed=0)
+    ep = T.run_episode(ctrl, user, layout.start, goal, max_time=20)
+    assert ep.reached
+    assert np.all(ep.predicted_goal[-20:] == goal)
+    assert ep.alpha[-1] > 0.5

@@ -24,7 +24,7 @@ def _teleop_episodes():
     skill = T.UserSkill()
     episodes = {}
     for mode in ("timid", "aggressive"):
-        ctrl = T.controller(robot, layout.goal_configurations, predictor="amnesic", arbitration=mode,
+        ctrl = T.controller(robot, layout.goal_configurations, predictor="amnesic", arbitration=mode, scene=layout.scene,
                             goal_positions=layout.goal_positions, max_joint_speed=0.5, confidence_distance=0.6)
         user = T.NoisyDelayedOperator(layout.goal_configurations[0], skill, reach, seed=0)
         ep = T.run_episode(ctrl, user, layout.start, 0, max_time=30.0)
