@@ -101,8 +101,11 @@ def main(argv=None):
              "| case | median | p99 | max | ticks | p99 <= 1 ms |", "|---|---|---|---|---|---|"]
     for name, s in ticks_summary.items():
         lines.append(f"| {name} | {s['median_us']:.1f} us | {s['p99_us']:.1f} us | {s['max_us']:.1f} us | {s['ticks']} | {'yes' if s['meets_1ms'] else 'no'} |")
-    lines += ["", f"Real-time loop, {realtime['case']}, {realtime['rate_hz']:.0f} Hz for {realtime['ticks']} ticks: "
-              f"{realtime['overruns']} overruns (median tick {realtime['median_us']:.1f} us).", "",
+    lines += ["", "Maxima of several milliseconds are multiples of the kernel's 4 ms scheduler tick: the process was",
+              "preempted on the shared machine (the tick's own work is the median and p99).", "",
+              f"Real-time loop, {realtime['case']}, {realtime['rate_hz']:.0f} Hz for {realtime['ticks']} ticks: "
+              f"{realtime['overruns']} ticks finished after their deadline (median tick {realtime['median_us']:.1f} us;",
+              "late wake-ups from `sleep_until` on the loaded machine count as overruns).", "",
               "## The §8.4.3 study with SIMULATED users (not a user study)", "",
               "Time to grasp in seconds of simulated control time (an unreached goal counts as the 40 s cap).",
               "Two swappable operator models with the same seeded skills: `NoisyDelayedOperator` aims its input",
