@@ -226,4 +226,10 @@ TEST(TeleopController, FixedRateLoopRunsAndStops) {
   EXPECT_EQ(log.q.rows(), log.ticks + 1);
   EXPECT_LT((log.q.bottomRows(1).transpose() - target).norm(), 1e-9);
   EXPECT_THROW(runFixedRate(c, nullptr, 10), InvalidArgument);
+  // Paced at the controller's rate: every tick runs and is logged (timing is the benchmark's job).
+  c.reset(wamStart());
+  const LoopLog paced = runFixedRate(c, [&](const TickReport* r) { return r ? r->q : wamStart(); }, 5, true);
+  EXPECT_EQ(paced.ticks, 5);
+  EXPECT_GE(paced.overruns, 0);
+  EXPECT_LT((paced.q.bottomRows(1).transpose() - wamStart()).norm(), 1e-12);
 }
