@@ -58,7 +58,7 @@ def main(argv=None):
                                                     groups=[t["scene"] for t in rows])
         scenes = len({t["scene"] for t in result.trials})
         summary["runs"][f"{n_cups}_cups"] = dict(n_scenes=scenes, summary=result.summary, differences=result.differences,
-                                                 by_model=by_model, failures=result.failures, trials=result.trials)
+                                                 by_model=by_model, failures=result.failures, n_trials=len(result.trials))
         lines += ["", f"## {n_cups} cups: {scenes} scenes ({len(result.failures)} skipped because a planner failed)", "",
                   "| measure | " + " | ".join(C.MOTION_TYPES) + " |", "|---|" + "---|" * len(C.MOTION_TYPES)]
         for key, label, f in MEASURES:
