@@ -26,6 +26,9 @@ find_package(urdfdom REQUIRED)
 find_package(fcl 0.7 REQUIRED)
 find_package(ompl REQUIRED)
 find_package(Threads REQUIRED)
+# TinyXML parses SRDF files (cpp/src/robot/srdf.cpp); urdfdom depends on it already.
+find_path(TINYXML_INCLUDE_DIR tinyxml.h REQUIRED)
+find_library(TINYXML_LIBRARY tinyxml REQUIRED)
 
 # ---------------------------------------------------------------- core library
 file(GLOB_RECURSE LEGIBLE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/*.cpp)
@@ -37,6 +40,8 @@ target_include_directories(legible SYSTEM PUBLIC ${orocos_kdl_INCLUDE_DIRS} ${OM
 target_link_libraries(legible PUBLIC Eigen3::Eigen fcl urdfdom::urdfdom_model
                                      ${orocos_kdl_LIBRARIES} ${OMPL_LIBRARIES} Threads::Threads)
 target_compile_options(legible PRIVATE -Wall -Wextra)
+target_include_directories(legible SYSTEM PRIVATE ${TINYXML_INCLUDE_DIR})
+target_link_libraries(legible PRIVATE ${TINYXML_LIBRARY})
 
 # The built-in WAM URDF lives once, in the Python package; C++ gets it embedded as a string.
 set(LEGIBLE_WAM_URDF ${CMAKE_CURRENT_SOURCE_DIR}/python/legible/data/wam7.urdf)

@@ -5,7 +5,7 @@ BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 APT_PACKAGES := libeigen3-dev libfcl-dev liborocos-kdl-dev liburdfdom-dev liburdfdom-headers-dev \
 	libompl-dev libgtest-dev pybind11-dev libboost-serialization-dev libboost-filesystem-dev \
-	libboost-system-dev ninja-build
+	libboost-system-dev ninja-build libtinyxml-dev
 PIP_PACKAGES := numpy scipy matplotlib tqdm pytest pybind11 scikit-build-core PyYAML
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 export PYTHONPATH := $(CURDIR)/python:$(CURDIR)/$(BUILD_DIR)/python$(if $(PYTHONPATH),:$(PYTHONPATH))

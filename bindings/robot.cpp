@@ -11,6 +11,7 @@
 #include "legible/builtin_robots.hpp"
 #include "legible/inverse_kinematics.hpp"
 #include "legible/robot_model.hpp"
+#include "legible/srdf.hpp"
 
 namespace py = pybind11;
 
@@ -113,30 +114,43 @@ std::vector<std::pair<std::string, std::string>> pairsArg(const py::object& obj)
   }
 }
 
-RobotHolder fromUrdf(const py::object& source, const std::string& base, const py::object& tip,
+RobotHolder fromUrdf(const py::object& source, const py::object& base, const py::object& tip,
                      const py::object& tips, const py::object& package_dirs,
                      const py::object& disabled_pairs, const py::object& body_spheres,
-                     double sphere_spacing) {
+                     double sphere_spacing, const py::object& srdf, const py::object& group) {
   // Paths may be str or os.PathLike; XML text is a str starting with '<'.
-  if (!py::isinstance<py::str>(source) && !py::hasattr(source, "__fspath__"))
-    throw InvalidArgument("path_or_xml must be a file path or URDF text (str)");
-  const std::string path_or_xml = py::str(py::module_::import("os").attr("fspath")(source));
+  const auto text = [](const py::object& obj, const char* arg) {
+    if (!py::isinstance<py::str>(obj) && !py::hasattr(obj, "__fspath__"))
+      throw InvalidArgument(std::string(arg) + " must be a file path or XML text (str)");
+    return py::str(py::module_::import("os").attr("fspath")(obj)).cast<std::string>();
+  };
+  const std::string path_or_xml = text(source, "path_or_xml");
   std::vector<std::string> tip_names;
   if (!tip.is_none() && !tips.is_none()) throw InvalidArgument("give tip or tips, not both");
   if (!tip.is_none()) tip_names = {tip.cast<std::string>()};
   if (!tips.is_none()) tip_names = stringList(tips, "tips");
-  if (tip_names.empty()) throw InvalidArgument("tip (a link name) or tips (a list of names) is required");
+  const std::string base_name = base.is_none() ? std::string() : base.cast<std::string>();
+  const std::string group_name = group.is_none() ? std::string() : group.cast<std::string>();
+  if (!group.is_none() && srdf.is_none()) throw InvalidArgument("group names an SRDF group: give srdf too");
+  if (group_name.empty() && base_name.empty()) throw InvalidArgument("base (a link name) is required, or an SRDF group");
+  if (group_name.empty() && tip_names.empty())
+    throw InvalidArgument("tip (a link name) or tips (a list of names) is required, or an SRDF group");
   RobotModelOptions opt;
   opt.package_dirs = stringList(package_dirs, "package_dirs");
   opt.disabled_collision_pairs = pairsArg(disabled_pairs);
   opt.body_spheres = bodySpheresArg(body_spheres);
   opt.sphere_spacing = sphere_spacing;
+  if (!srdf.is_none()) {
+    const std::string srdf_text = text(srdf, "srdf");
+    py::gil_scoped_release release;
+    return std::make_shared<RobotModel>(robotModelWithSrdf(path_or_xml, srdf_text, group_name, base_name, tip_names, opt));
+  }
   const bool is_xml = path_or_xml.find_first_not_of(" \t\r\n") != std::string::npos &&
                       path_or_xml[path_or_xml.find_first_not_of(" \t\r\n")] == '<';
   py::gil_scoped_release release;
   if (is_xml)
-    return std::make_shared<RobotModel>(RobotModel::fromUrdfString(path_or_xml, base, tip_names, opt));
-  return std::make_shared<RobotModel>(RobotModel::fromUrdfFile(path_or_xml, base, tip_names, opt));
+    return std::make_shared<RobotModel>(RobotModel::fromUrdfString(path_or_xml, base_name, tip_names, opt));
+  return std::make_shared<RobotModel>(RobotModel::fromUrdfFile(path_or_xml, base_name, tip_names, opt));
 }
 
 RowMatrix spheresAt(const RobotModel& model, const py::object& q) {
@@ -217,16 +231,18 @@ void bindRobot(py::module_& m) {
   py::class_<RobotModel, RobotHolder>(m, "Robot",
       "An immutable robot model: the chains of a URDF from a base link to one or more tip links,\n"
       "with joint limits, collision geometry and body spheres. Poses are in the base frame.")
-      .def_static("from_urdf", &fromUrdf, py::arg("path_or_xml"), py::arg("base"), py::arg("tip") = py::none(),
-                  py::arg("tips") = py::none(), py::arg("package_dirs") = py::none(),
+      .def_static("from_urdf", &fromUrdf, py::arg("path_or_xml"), py::arg("base") = py::none(),
+                  py::arg("tip") = py::none(), py::arg("tips") = py::none(), py::arg("package_dirs") = py::none(),
                   py::arg("disabled_collision_pairs") = py::none(), py::arg("body_spheres") = py::none(),
-                  py::arg("sphere_spacing") = 1.0,
+                  py::arg("sphere_spacing") = 1.0, py::arg("srdf") = py::none(), py::arg("group") = py::none(),
                   "Loads a URDF file, or URDF text when the string starts with '<'. `tip` names one\n"
                   "tip link, `tips` several (one tree, e.g. two arms). package_dirs resolve\n"
                   "package://NAME/... meshes; disabled_collision_pairs lists (link, link) pairs never\n"
                   "checked for self-collision; body_spheres ({link: (K,4) x,y,z,r} or [(link, center,\n"
-                  "radius)]) replaces the spheres derived from the collision shapes. Raises ModelError\n"
-                  "for malformed URDF or bad links, FileError for unreadable files.")
+                  "radius)]) replaces the spheres derived from the collision shapes. srdf (a path or\n"
+                  "SRDF text) adds its disabled collision pairs and its group states (named_states);\n"
+                  "group= picks the chains of an SRDF planning group instead of base/tip. Raises\n"
+                  "ModelError for malformed URDF/SRDF or bad links, FileError for unreadable files.")
       .def_property_readonly("dof", &RobotModel::dof, "Number of actuated joints.")
       .def_property_readonly("name", &RobotModel::name, "The URDF robot name.")
       .def_property_readonly("joint_names", &RobotModel::jointNames, "Joint names in configuration order.")
@@ -295,6 +311,11 @@ void bindRobot(py::module_& m) {
       .def_property_readonly("collision_geometry", &collisionGeometry,
            "Collision shapes: dicts with link, type (box/sphere/cylinder/mesh), size or radius\n"
            "and length (or vertices and triangles), and origin (4, 4) in the link frame.")
+      .def_property_readonly("named_states", [](const RobotModel& r) {
+        py::dict out;
+        for (const auto& [name, q] : r.namedStates()) out[py::str(name)] = q;
+        return out;
+      }, "Named configurations {name: (dof,) array} from the SRDF's group states (empty without SRDF).")
       .def("self_collision_disabled", [](const RobotModel& r, const py::object& a, const py::object& b) {
         return r.selfCollisionDisabled(linkArg(r, a), linkArg(r, b));
       }, py::arg("link_a"), py::arg("link_b"), "True if self-collision between two links is not checked.")

@@ -8,6 +8,8 @@
   a right basin of attraction.
 - ``microwave_in_corner()``: the narrow problem of Fig. 4.7, reaching into the back of a
   microwave placed in a corner, 8 start/goal pairs.
+- ``motion_bench_maker(robot="panda", scenario=, index=)``: the field's standard problems, from
+  the local data that ``make bench-data`` fetches (see ``legible.motion_bench_maker``).
 
 Every problem is a ``Problem`` with ``robot, scene, start, goal, name, split, features``.
 Generation is deterministic; IK results are cached in-process.
@@ -23,7 +25,7 @@ import numpy as np
 from . import _core
 
 __all__ = ["Problem", "grasp_in_clutter", "two_basins", "microwave_in_corner", "CLUTTER_LEVELS",
-           "TABLE_HEIGHT"]
+           "TABLE_HEIGHT", "motion_bench_maker", "motion_bench_maker_problems", "motion_bench_maker_scenarios"]
 
 #: Number of clutter objects per level.
 CLUTTER_LEVELS = {"none": 0, "low": 3, "medium": 6, "high": 10}
@@ -333,3 +335,7 @@ def _microwave_ik(key, pose):
         r = _wam().ik(pose, seed=0, restarts=6)
         _MW_CACHE[key] = tuple(r.q) if r.success else None
     return _MW_CACHE[key]
+
+
+from .motion_bench_maker import (  # noqa: E402  (the loader builds Problem objects of this module)
+    motion_bench_maker, motion_bench_maker_problems, motion_bench_maker_scenarios)

@@ -15,6 +15,10 @@
 
 namespace legible {
 
+struct Srdf;
+class RobotModel;
+RobotModel applySrdf(RobotModel model, const Srdf& srdf);
+
 enum class JointType { Revolute, Continuous, Prismatic };
 
 /// One actuated joint of the selected chains, in configuration order.
@@ -108,6 +112,9 @@ class RobotModel {
   /// The whole parsed tree, for KDL solvers.
   const KDL::Tree& kdlTree() const { return tree_; }
 
+  /// Named configurations (an SRDF's group states, see srdf.hpp), in configuration order.
+  const std::vector<std::pair<std::string, Vector>>& namedStates() const { return named_states_; }
+
  private:
   std::string name_;
   std::vector<JointInfo> joints_;
@@ -118,7 +125,9 @@ class RobotModel {
   std::vector<std::vector<bool>> self_collision_disabled_;
   std::vector<std::vector<int>> support_;  ///< per link: moving ancestors, base first
   KDL::Tree tree_;
+  std::vector<std::pair<std::string, Vector>> named_states_;
   friend class RobotModelBuilder;
+  friend RobotModel applySrdf(RobotModel model, const Srdf& srdf);
 };
 
 using RobotModelPtr = std::shared_ptr<const RobotModel>;
