@@ -20,5 +20,6 @@ from .functional import *  # noqa: F401,F403
 from .demonstrations import *  # noqa: F401,F403
 from . import norms, robots, scenes  # noqa: F401
 from . import io  # noqa: F401
+from .goals import *  # noqa: F401,F403
 
 __version__ = "0.1.0"

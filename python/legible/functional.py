@@ -9,6 +9,7 @@ resampled to ``n_waypoints`` uniform in arc length. The heavy work runs in C++ w
 import numpy as np
 
 from . import _core
+from .goals import as_goal_region
 
 __all__ = ["plan_functional", "OmplPlanner", "FunctionalOptions", "functional_planners",
            "resample_uniform"]
@@ -49,7 +50,9 @@ def plan_functional(robot, scene, start, goal, planner="rrt_connect", time_limit
     start : (dof,) start configuration, inside the joint limits.
     goal : (dof,) goal configuration, or (k, dof) goal set (the planner may reach any of
         them), or a ``legible.GoalRegion`` (a workspace tip region: IK on sampled region poses
-        gives up to ``goal_samples`` goal configurations; IK time counts against the budget).
+        gives up to ``goal_samples`` goal configurations; IK time counts against the budget),
+        or a tip pose (4, 4), the GoalRegion ``legible.pose_goal(pose)`` (for a 4-DOF robot a
+        (4, 4) array stays a goal set of 4 configurations: pass ``pose_goal(pose)``).
     planner : "rrt_connect" (bi-directional RRT, thesis §4.1.4), "rrt_star", ... see
         ``functional_planners()``; an unknown name raises ``InvalidArgumentError``.
     time_limit : wall-time budget (s) of planning plus simplification; RRT* uses all of it.
@@ -92,6 +95,8 @@ def plan_functional(robot, scene, start, goal, planner="rrt_connect", time_limit
     if start.ndim != 1:
         raise _core.InvalidArgumentError(f"start must have shape ({robot.dof},), got {start.shape}")
     engine = _core.OmplPlanner(robot, scene)
+    if robot.dof != 4:  # a tip pose (4, 4) is a tight GoalRegion; for 4 DOF it is a goal set of 4
+        goal = as_goal_region(goal) or goal
     if isinstance(goal, _core.GoalRegion):
         def plan(opts):
             return engine.plan_to_region(start, goal, opts, samples=int(goal_samples),

@@ -13,6 +13,7 @@ import numpy as np
 
 from . import _core
 from ._core import Metric, PlanStatus, Result, path_length
+from .goals import as_goal_region
 
 __all__ = ["chomp", "ChompOptions", "Result", "Metric", "PlanStatus", "path_length", "straight_line"]
 
@@ -114,7 +115,8 @@ def chomp(robot, scene, start, goal=None, n_waypoints=100, init=None, options=No
     ----------
     robot : legible.Robot
     scene : legible.Scene or None (None: no obstacles; self-collision is still checked)
-    start, goal : array-like (dof,)
+    start, goal : array-like (dof,); ``goal`` may also be a tip pose (4, 4) or a GoalRegion,
+        planned to as a goal set (see :mod:`legible.goals`)
     n_waypoints : int, N >= 3 rows of the trajectory including both endpoints
     init : optional (N, dof) initial trajectory (default: the straight line); its first and
         last rows must be ``start`` and ``goal``
@@ -141,6 +143,11 @@ def chomp(robot, scene, start, goal=None, n_waypoints=100, init=None, options=No
     is reported as ``status == 'start_in_collision'``. The GIL is released during the solve.
     """
     opts = _resolve_options(options, option_overrides)
+    region = as_goal_region(goal)
+    if region is not None:  # a tip pose or GoalRegion as the goal is a goal set (legible.goals)
+        if goal_set is not None:
+            raise _core.InvalidArgumentError("goal is a pose or GoalRegion: give it as goal or as goal_set, not both")
+        goal, goal_set = None, region
     if goal_set is not None or constraints:
         # Goal sets and trajectory-wide constraints (thesis §4.2): see legible.constraints.
         from .constraints import chomp_with_constraints

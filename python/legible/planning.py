@@ -15,6 +15,7 @@ objective ("legibility" = -LEGIBILITY or "deception") and the observer's C
 import numpy as np
 
 from . import _core
+from .goals import as_goal_region, observer_goals, region_configuration
 from .observer import Observer
 
 __all__ = ["plan_predictable", "plan_legible", "plan_deceptive", "goal_configuration"]
@@ -41,10 +42,14 @@ def _check_index(goal_index, n_goals):
     return int(goal_index)
 
 
-def goal_configuration(robot, goal, space="configuration", start=None, seed=0):
+def goal_configuration(robot, goal, space="configuration", start=None, seed=0, scene=None):
     """The configuration a planner ends at for ``goal``: the goal itself in configuration
     space; for a tip position (end-effector or camera observer) a position-only IK solution
-    seeded at ``start`` (``Robot.ik``). Raises PlanningError if IK fails."""
+    seeded at ``start`` (``Robot.ik``); for a tip pose (4, 4) or GoalRegion, in any space, 6-D
+    IK into it, collision-free in ``scene`` (``legible.goals.region_configuration``). Raises
+    PlanningError if IK fails."""
+    if as_goal_region(goal) is not None:
+        return region_configuration(robot, goal, start, scene, seed)
     goal = np.asarray(goal, dtype=float)
     if space == "configuration":
         return goal
@@ -71,10 +76,12 @@ def plan_predictable(robot, start, goals, goal_index=0, scene=None, n_waypoints=
     the scene's obstacles: the trajectory the observer expects. Returns a ``Result`` whose
     ``scores`` hold the observer's view of it (a configuration or end-effector observer over
     ``goals`` per ``space``)."""
+    start = np.asarray(start, dtype=float)
+    goals, targets = observer_goals(robot, goals, space, start, 0, scene)
     goals = _goals_array(goals)
     goal_index = _check_index(goal_index, goals.shape[0])
-    start = np.asarray(start, dtype=float)
-    q_goal = goal_configuration(robot, goals[goal_index], space, start)
+    q_goal = goal_configuration(robot, goals[goal_index] if targets is None else targets[goal_index], space, start,
+                                scene=scene)
     res = _core._plan_predictable(robot, scene, start, q_goal, int(n_waypoints), _options(options))
     obs = Observer(goals, space=space, robot=robot)
     _score(res, obs, goal_index)
@@ -94,6 +101,8 @@ def _score(res, obs, goal_index, threshold=0.8):
 
 def _plan(strategy, robot, start, goals, goal_index, scene, trust_region, n_waypoints, observer, space,
           weighting, multi_start, seed, decoy_index, perturbation, initial, options, predictable_options):
+    goals, targets = observer_goals(robot, goals, space if observer is None else observer.space,
+                                    np.asarray(start, dtype=float), seed, scene)
     goals = _goals_array(goals)
     goal_index = _check_index(goal_index, goals.shape[0])
     if observer is None:
@@ -108,7 +117,8 @@ def _plan(strategy, robot, start, goals, goal_index, scene, trust_region, n_wayp
         if not np.isfinite(trust_region) or trust_region < 0:
             raise _core.InvalidArgumentError(f"trust_region (beta) must be a finite number >= 0, got {trust_region}")
     start = np.asarray(start, dtype=float)
-    q_goal = goal_configuration(robot, goals[goal_index], observer.space, start, seed)
+    q_goal = goal_configuration(robot, goals[goal_index] if targets is None else targets[goal_index],
+                                observer.space, start, seed, scene)
     if initial is not None:
         initial = np.asarray(initial, dtype=float)
     return _core._plan_observer(robot, scene, start, q_goal, observer, goal_index, strategy,
