@@ -2,7 +2,9 @@
 
 1. A 2-D point robot and two candidate goals (Fig. 6.1).
 2. The WAM reaching for one of two bottles on a table, watched at its hand (end-effector
-   observer; the goal configurations come from IK of a pre-grasp hand position).
+   observer; the goal configurations come from IK of a pre-grasp hand position). A carton
+   stands where the direct joint path to the left bottle would sweep the arm, so functional
+   motion (RRT-Connect) differs from the straight line and from the predictable trajectory.
 
 For each, plans the predictable trajectory (CHOMP on C, with obstacles) and the legible one
 (Eq. 6.11 inside the trust region C <= 1.3 C_pred, Eqs. 6.12-6.20), writes
@@ -26,11 +28,14 @@ TRUST = 1.3
 
 
 def table_scene():
-    """A table with two bottles in front of the WAM (world = the WAM's base frame)."""
+    """A table with two bottles in front of the WAM (world = the WAM's base frame) and a carton
+    (0.08 x 0.08 x 0.4 m) near the table's front edge that the straight joint line from
+    ``WAM_START`` to the left bottle's pre-grasp runs into."""
     scene = lg.Scene()
     scene.add_box(size=(0.6, 1.2, 0.1), position=(0.9, 0.0, TABLE_TOP - 0.05), name="table")
     for k, (x, y) in enumerate(BOTTLE_XY):
         scene.add_cylinder(radius=0.035, length=0.22, position=(x, y, TABLE_TOP + 0.11), name=f"bottle{k}")
+    scene.add_box(size=(0.08, 0.08, 0.4), position=(0.64, 0.08, TABLE_TOP + 0.2), name="carton")
     return scene
 
 
@@ -93,6 +98,10 @@ def run(out_dir, extra=None, n_waypoints=100):
     out["wam"] = [_row(name, obs, xi, 0) for name, xi in trajs]
     out["wam_collision_free"] = {"predictable": bool(pred.collision_free), "legible": bool(leg.collision_free),
                                  "functional": bool(rrt.collision_free)}
+    line = lg.straight_line(WAM_START, pred.trajectory[-1], n_waypoints)
+    out["wam_straight_line_collision_free"] = bool(lg.CollisionChecker(wam, scene).check_path(line, 0.01)["collision_free"])
+    out["wam_functional_deviation_from_line_rad"] = (float(np.abs(rrt.trajectory - line).max())
+                                                     if rrt.success and rrt.trajectory.shape == line.shape else None)
     fig, axs = plt.subplots(1, 2, figsize=(11, 4.8))
     oplot.plot_end_effector_traces(wam, [xi for _, xi in trajs], goals, [n for n, _ in trajs], goal_index=0,
                                    dims=(0, 1), ax=axs[0])
