@@ -7,7 +7,9 @@ both into the project's types and writes them back:
 
 - ``load_moveit_scene(path) -> Scene``, ``save_moveit_scene(path, scene)``;
 - ``load_request(path, robot=None) -> MotionPlanRequest`` (unpacks as ``start, goal``),
-  ``save_request(path, start, goal, joint_names=...)``.
+  ``save_request(path, start, goal, joint_names=...)``. Goals are joint constraints, or a
+  position and/or orientation constraint on the tip, read into a ``GoalRegion`` (a pose goal
+  that ``chomp`` and ``plan_functional`` take directly).
 
 What is read, and how (MoveIt's message semantics):
 
@@ -352,23 +354,27 @@ def save_moveit_scene(path, scene: Scene, name: str = ""):
 
 @dataclasses.dataclass
 class MotionPlanRequest:
-    """A joint-space motion plan request. Unpacks as ``start, goal``.
+    """A motion plan request. Unpacks as ``start, goal``.
 
-    ``goals`` holds one row per goal constraint of the request (MoveIt accepts any of them, a
-    goal set); ``goal`` is the first. ``tolerances`` (n_goals, dof, 2) holds each joint's
-    (below, above) tolerance. ``joint_names`` is the order of every array.
+    Joint goals: ``goals`` holds one row per goal constraint of the request (MoveIt accepts
+    any of them, a goal set) and ``tolerances`` (n_goals, dof, 2) each joint's (below, above)
+    tolerance. Pose goals: ``goal_regions`` holds one ``GoalRegion`` per goal constraint (for
+    ``goal_link``) and ``goals`` is None. ``goal`` is the first goal of either kind, which
+    ``chomp`` and ``plan_functional`` take as it is. ``joint_names`` is the order of every array.
     """
 
     start: np.ndarray
-    goals: np.ndarray
+    goals: Optional[np.ndarray]
     joint_names: list
     group_name: str = ""
     tolerances: Optional[np.ndarray] = None
     allowed_planning_time: Optional[float] = None
+    goal_regions: list = dataclasses.field(default_factory=list)
+    goal_link: str = ""
 
     @property
-    def goal(self) -> np.ndarray:
-        return self.goals[0]
+    def goal(self):
+        return self.goals[0] if self.goals is not None else self.goal_regions[0]
 
     def __iter__(self):
         return iter((self.start, self.goal))
@@ -382,13 +388,97 @@ def _joint_values(where: _Where, names, positions) -> dict:
     return dict(zip((str(n) for n in names), values))
 
 
+def _single(where: _Where, mapping, key) -> Optional[dict]:
+    items = _list(where / key, _get(where, mapping, key, []) or [])
+    if len(items) > 1:
+        (where / key).fail(f"at most one entry per goal is supported, got {len(items)}")
+    return items[0] if items else None
+
+
+def _goal_region(where: _Where, constraints: dict, tip_link: Optional[str]):
+    """The GoalRegion of a goal's position and orientation constraints, and the link they
+    constrain. Exact for a box aligned with the target orientation (or with the orientation
+    free) and for orientation-only goals; a sphere becomes its inscribed cube (a subset, so a
+    solution of the region solves the request)."""
+    from ._core import GoalRegion
+    pc, oc = _single(where, constraints, "position_constraints"), _single(where, constraints, "orientation_constraints")
+    links = []
+    centre, box_rotation, half, sphere = None, None, None, False
+    if pc is not None:
+        wp = where / "position_constraints" / 0
+        links.append((wp / "link_name", str(_get(wp, pc, "link_name"))))
+        offset = _numbers(wp / "target_point_offset", _get(wp, pc, "target_point_offset", [0, 0, 0]), 3, ("x", "y", "z"))
+        if np.any(offset != 0.0):
+            (wp / "target_point_offset").fail("must be zero: the link's origin is what reaches the region")
+        wr = wp / "constraint_region"
+        region = _get(wp, pc, "constraint_region")
+        if _get(wr, region, "meshes", None):
+            (wr / "meshes").fail("mesh regions are not supported")
+        primitives = _list(wr / "primitives", _get(wr, region, "primitives"))
+        poses = _list(wr / "primitive_poses", _get(wr, region, "primitive_poses"))
+        if len(primitives) != 1 or len(poses) != 1:
+            wr.fail(f"exactly one primitive and one pose are supported, got {len(primitives)} and {len(poses)}")
+        T = _pose(wr / "primitive_poses" / 0, poses[0])
+        centre, box_rotation = T[:3, 3], T[:3, :3]
+        wq = wr / "primitives" / 0
+        kind = _get(wq, primitives[0], "type")
+        if kind == "box":
+            half = 0.5 * _numbers(wq / "dimensions", _get(wq, primitives[0], "dimensions"), 3)
+        elif kind == "sphere":
+            half = np.full(3, _numbers(wq / "dimensions", _get(wq, primitives[0], "dimensions"), 1)[0] / np.sqrt(3.0))
+            sphere = True
+        else:
+            (wq / "type").fail(f"unsupported region {kind!r}; supported: box, sphere")
+        if np.any(half < 0):
+            (wq / "dimensions").fail("dimensions must be non-negative")
+    target, tolerance = None, np.full(3, np.pi)
+    if oc is not None:
+        wo = where / "orientation_constraints" / 0
+        links.append((wo / "link_name", str(_get(wo, oc, "link_name"))))
+        target = _rotation(wo / "orientation", _get(wo, oc, "orientation"))
+        tolerance = np.array([_numbers(wo / f"absolute_{a}_axis_tolerance", [_get(wo, oc, f"absolute_{a}_axis_tolerance")], 1)[0]
+                              for a in "xyz"])
+        if np.any(tolerance < 0):
+            wo.fail(f"axis tolerances must be non-negative, got {tolerance.tolist()}")
+        if _get(wo, oc, "parameterization", 0) not in (0, "XYZ_EULER_ANGLES"):
+            (wo / "parameterization").fail("only XYZ Euler angle tolerances (0) are supported")
+        tolerance = np.minimum(tolerance, np.pi)
+    for w, link in links[1:]:
+        if link != links[0][1]:
+            w.fail(f"constrains {link!r} but the goal's other constraint constrains {links[0][1]!r}")
+    if tip_link is not None and links[0][1] != tip_link:
+        links[0][0].fail(f"constrains link {links[0][1]!r}; the robot's tip is {tip_link!r}")
+    pose, bounds = np.eye(4), np.zeros((6, 2))
+    if pc is None:
+        pose[:3, :3] = target
+        bounds[:3] = [-np.inf, np.inf]
+    elif oc is None or np.all(tolerance >= np.pi):
+        pose[:3, :3], pose[:3, 3] = box_rotation, centre
+        bounds[:3, 0], bounds[:3, 1] = -half, half
+    else:
+        # Bounds live in one frame: the target's. The box must be axis-aligned in it.
+        M = box_rotation.T @ target
+        P = np.round(M)
+        aligned = np.allclose(M, P, atol=1e-9) and np.all(np.abs(P).sum(axis=0) == 1)
+        if not (aligned or sphere):
+            (where / "position_constraints" / 0 / "constraint_region").fail(
+                "a box region must be aligned with the orientation constraint's target (or the orientation free)")
+        pose[:3, :3], pose[:3, 3] = target, centre
+        h = half if sphere else np.abs(P).T @ half
+        bounds[:3, 0], bounds[:3, 1] = -h, h
+    bounds[3:, 0], bounds[3:, 1] = -tolerance, tolerance
+    return GoalRegion(pose, bounds), links[0][1]
+
+
 def request_from_moveit(data: dict, joint_names: Optional[Sequence[str]] = None,
-                        source: str = "<motion plan request>") -> MotionPlanRequest:
+                        source: str = "<motion plan request>", tip_link: Optional[str] = None) -> MotionPlanRequest:
     """A ``MotionPlanRequest`` from a parsed MotionPlanRequest mapping.
 
-    Arrays follow ``joint_names`` (default: the joints of the first goal constraint, in file
-    order); joints of the file not in ``joint_names`` (fingers, say) are ignored. Only joint
-    goal constraints are read: position, orientation and visibility constraints raise.
+    Arrays follow ``joint_names`` (default: the joints of the first joint goal in file order,
+    or of the start state for pose goals); joints of the file not in ``joint_names`` (fingers,
+    say) are ignored. A goal constraint holds joint constraints or a position and/or an
+    orientation constraint (a pose goal, read into a GoalRegion; ``tip_link``, if given, must be
+    the constrained link). Visibility constraints raise.
     """
     root = _Where(source)
     if not isinstance(data, dict):
@@ -396,13 +486,19 @@ def request_from_moveit(data: dict, joint_names: Optional[Sequence[str]] = None,
     goals_in = _list(root / "goal_constraints", _get(root, data, "goal_constraints"))
     if not goals_in:
         (root / "goal_constraints").fail("the request has no goal constraint")
-    goal_values, goal_tolerances = [], []
+    joint_goals, regions, goal_links = [], [], []
     for k, constraints in enumerate(goals_in):
         w = root / "goal_constraints" / k
-        for other in ("position_constraints", "orientation_constraints", "visibility_constraints"):
-            if _get(w, constraints, other, None):
-                (w / other).fail("only joint constraints are supported")
-        joints = _list(w / "joint_constraints", _get(w, constraints, "joint_constraints"))
+        if _get(w, constraints, "visibility_constraints", None):
+            (w / "visibility_constraints").fail("visibility constraints are not supported")
+        joints = _list(w / "joint_constraints", _get(w, constraints, "joint_constraints", []) or [])
+        if _get(w, constraints, "position_constraints", None) or _get(w, constraints, "orientation_constraints", None):
+            if joints:
+                w.fail("a goal holds joint constraints or pose constraints, not both")
+            region, link = _goal_region(w, constraints, tip_link)
+            regions.append(region)
+            goal_links.append((w, link))
+            continue
         values, tolerances = {}, {}
         for i, jc in enumerate(joints):
             wj = w / "joint_constraints" / i
@@ -411,18 +507,25 @@ def request_from_moveit(data: dict, joint_names: Optional[Sequence[str]] = None,
             tolerances[name] = (float(_numbers(wj / "tolerance_below", [_get(wj, jc, "tolerance_below", 0.0)], 1)[0]),
                                 float(_numbers(wj / "tolerance_above", [_get(wj, jc, "tolerance_above", 0.0)], 1)[0]))
         if not values:
-            (w / "joint_constraints").fail("empty")
-        goal_values.append((w, values))
-        goal_tolerances.append(tolerances)
-    names = list(joint_names) if joint_names is not None else list(goal_values[0][1])
+            (w / "joint_constraints").fail("the goal has no constraint")
+        joint_goals.append((w, values, tolerances))
+    if joint_goals and regions:
+        (root / "goal_constraints").fail("joint goals and pose goals cannot be mixed in one request")
+    for w, link in goal_links[1:]:
+        if link != goal_links[0][1]:
+            w.fail(f"constrains {link!r}, the first goal constrains {goal_links[0][1]!r}")
     ws = root / "start_state" / "joint_state"
     state = _get(root / "start_state", _get(root, data, "start_state"), "joint_state")
     start_values = _joint_values(ws, _get(ws, state, "name"), _get(ws, state, "position"))
+    if joint_names is not None:
+        names = list(joint_names)
+    else:
+        names = list(joint_goals[0][1]) if joint_goals else list(start_values)
     missing = [n for n in names if n not in start_values]
     if missing:
         ws.fail(f"no position for joint(s) {missing}")
     goals, tols = [], []
-    for (w, values), tolerances in zip(goal_values, goal_tolerances):
+    for w, values, tolerances in joint_goals:
         missing = [n for n in names if n not in values]
         if missing:
             (w / "joint_constraints").fail(f"no constraint for joint(s) {missing}")
@@ -430,14 +533,17 @@ def request_from_moveit(data: dict, joint_names: Optional[Sequence[str]] = None,
         tols.append([tolerances[n] for n in names])
     time = _get(root, data, "allowed_planning_time", None)
     return MotionPlanRequest(
-        start=np.array([start_values[n] for n in names]), goals=np.array(goals), joint_names=names,
-        group_name=str(_get(root, data, "group_name", "") or ""), tolerances=np.array(tols),
-        allowed_planning_time=None if time is None else float(time))
+        start=np.array([start_values[n] for n in names]), goals=np.array(goals) if goals else None,
+        joint_names=names, group_name=str(_get(root, data, "group_name", "") or ""),
+        tolerances=np.array(tols) if tols else None,
+        allowed_planning_time=None if time is None else float(time), goal_regions=regions,
+        goal_link=goal_links[0][1] if goal_links else "")
 
 
 def load_request(path, robot=None, joint_names: Optional[Sequence[str]] = None) -> MotionPlanRequest:
-    """Reads a MoveIt MotionPlanRequest YAML file: the start state and the joint goal(s), in
-    ``robot.joint_names`` order (or ``joint_names``; default: the goal's joints in file order).
+    """Reads a MoveIt MotionPlanRequest YAML file: the start state and the joint goal(s) or
+    pose goal(s), in ``robot.joint_names`` order (or ``joint_names``; default: the goal's joints
+    in file order). With ``robot``, pose goals must constrain its first tip link.
 
     Raises ``legible.FileError`` naming the file and the field.
     """
@@ -445,7 +551,8 @@ def load_request(path, robot=None, joint_names: Optional[Sequence[str]] = None) 
         raise ValueError("give robot or joint_names, not both")
     names = list(robot.joint_names) if robot is not None else joint_names
     path = os.fspath(path)
-    return request_from_moveit(_read_yaml(path), names, source=path)
+    return request_from_moveit(_read_yaml(path), names, source=path,
+                               tip_link=robot.tip_links[0] if robot is not None else None)
 
 
 def _vector(value, name: str, n: Optional[int] = None) -> np.ndarray:
@@ -456,28 +563,70 @@ def _vector(value, name: str, n: Optional[int] = None) -> np.ndarray:
     return arr
 
 
+def _region_constraints(region, link_name: str) -> dict:
+    """Position and orientation constraints of a GoalRegion (the inverse of _goal_region)."""
+    if not link_name:
+        raise ValueError("a pose goal needs link_name (the constrained link; save_request(robot=) uses its tip)")
+    if not np.allclose(region.offset, np.eye(4), atol=1e-12):
+        raise ValueError("a GoalRegion with a tip offset has no MotionPlanRequest form")
+    pose, b = np.asarray(region.pose), np.asarray(region.bounds)
+    out = {}
+    position = b[:3]
+    if np.all(np.isinf(position)):
+        pass
+    elif np.all(np.isfinite(position)):
+        mid = 0.5 * (position[:, 0] + position[:, 1])
+        centre = pose[:3, :3] @ mid + pose[:3, 3]
+        out["position_constraints"] = [{
+            "link_name": link_name, "target_point_offset": [0.0, 0.0, 0.0], "weight": 1.0,
+            "constraint_region": {"primitives": [{"type": "box", "dimensions": [float(v) for v in position[:, 1] - position[:, 0]]}],
+                                  "primitive_poses": [_pose_yaml(np.block([[pose[:3, :3], centre[:, None]], [np.zeros((1, 3)), np.ones((1, 1))]]))]}}]
+    else:
+        raise ValueError("a GoalRegion with some position axes unbounded has no MotionPlanRequest form")
+    rotation = b[3:]
+    free = rotation[:, 1] - rotation[:, 0] >= 2 * np.pi - 1e-12
+    if not np.all(free):
+        if not np.allclose(rotation[:, 0], -rotation[:, 1]):
+            raise ValueError("a GoalRegion with asymmetric orientation bounds has no MotionPlanRequest form")
+        tolerance = np.where(free, np.pi, rotation[:, 1])
+        out["orientation_constraints"] = [{
+            "link_name": link_name, "orientation": _pose_yaml(pose)["orientation"], "parameterization": 0,
+            "absolute_x_axis_tolerance": float(tolerance[0]), "absolute_y_axis_tolerance": float(tolerance[1]),
+            "absolute_z_axis_tolerance": float(tolerance[2]), "weight": 1.0}]
+    if not out:
+        raise ValueError("the GoalRegion bounds nothing: all of space and every orientation")
+    return out
+
+
 def request_to_moveit(start, goal, joint_names: Sequence[str], group_name: str = "",
-                      tolerance: float = 0.0, allowed_planning_time: Optional[float] = None) -> dict:
+                      tolerance: float = 0.0, allowed_planning_time: Optional[float] = None,
+                      link_name: str = "") -> dict:
     """A MotionPlanRequest mapping: ``start`` (dof,) and ``goal`` (dof,) or a goal set
-    (n_goals, dof) as joint constraints with a symmetric ``tolerance``."""
+    (n_goals, dof) as joint constraints with a symmetric ``tolerance``; or ``goal`` a GoalRegion
+    / tip pose (4, 4) (or a list of them) as position and orientation constraints on
+    ``link_name`` (a box region and symmetric axis tolerances)."""
+    from .goals import as_goal_region
     names = [str(n) for n in joint_names]
     start = _vector(start, "start", len(names))
-    goals = np.asarray(goal, dtype=float)
-    goals = goals[None] if goals.ndim == 1 else goals
-    if goals.ndim != 2 or goals.shape[1] != len(names) or not len(goals) or not np.all(np.isfinite(goals)):
-        raise ValueError(f"goal must be finite, of shape ({len(names)},) or (n_goals, {len(names)}), "
-                         f"got shape {np.shape(goal)}")
-    if not (tolerance >= 0.0 and np.isfinite(tolerance)):
-        raise ValueError(f"tolerance must be finite and non-negative, got {tolerance}")
-    data = {
-        "group_name": group_name,
-        "start_state": {"joint_state": {"name": names, "position": [float(v) for v in start]}},
-        "goal_constraints": [
+    data = {"group_name": group_name,
+            "start_state": {"joint_state": {"name": names, "position": [float(v) for v in start]}}}
+    items = goal if isinstance(goal, (list, tuple)) else [goal]
+    regions = [as_goal_region(g) for g in items]
+    if all(r is not None for r in regions):
+        data["goal_constraints"] = [_region_constraints(r, link_name) for r in regions]
+    else:
+        goals = np.asarray(goal, dtype=float)
+        goals = goals[None] if goals.ndim == 1 else goals
+        if goals.ndim != 2 or goals.shape[1] != len(names) or not len(goals) or not np.all(np.isfinite(goals)):
+            raise ValueError(f"goal must be finite, of shape ({len(names)},) or (n_goals, {len(names)}), "
+                             f"or a GoalRegion / (4, 4) pose; got shape {np.shape(goal)}")
+        if not (tolerance >= 0.0 and np.isfinite(tolerance)):
+            raise ValueError(f"tolerance must be finite and non-negative, got {tolerance}")
+        data["goal_constraints"] = [
             {"joint_constraints": [
                 {"joint_name": n, "position": float(v), "tolerance_above": float(tolerance),
                  "tolerance_below": float(tolerance), "weight": 1.0} for n, v in zip(names, g)]}
-            for g in goals],
-    }
+            for g in goals]
     if allowed_planning_time is not None:
         data["allowed_planning_time"] = float(allowed_planning_time)
     return data
@@ -485,8 +634,11 @@ def request_to_moveit(start, goal, joint_names: Sequence[str], group_name: str =
 
 def save_request(path, start, goal, joint_names: Optional[Sequence[str]] = None, robot=None, **options):
     """Writes a MotionPlanRequest YAML file (see ``request_to_moveit``; joint names from
-    ``robot`` or ``joint_names``)."""
+    ``robot`` or ``joint_names``; a pose goal constrains ``robot``'s first tip unless
+    ``link_name`` is given)."""
     if (robot is None) == (joint_names is None):
         raise ValueError("give exactly one of robot or joint_names")
     names = list(robot.joint_names) if robot is not None else list(joint_names)
+    if robot is not None:
+        options.setdefault("link_name", robot.tip_links[0])
     _write_yaml(path, request_to_moveit(start, goal, names, **options))

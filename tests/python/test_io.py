@@ -214,3 +214,96 @@ def test_request_writer_checks_arguments(tmp_path):
         io.save_request(tmp_path / "r.yaml", [0.0, 0.0], [0.0], joint_names=["a", "b"])
     with pytest.raises(ValueError, match="exactly one"):
         io.save_request(tmp_path / "r.yaml", [0.0], [0.0])
+
+
+def _pose_request(position=None, orientation=None):
+    goal = {}
+    if position is not None:
+        goal["position_constraints"] = [position]
+    if orientation is not None:
+        goal["orientation_constraints"] = [orientation]
+    return {"start_state": {"joint_state": {"name": [f"wam_j{i}" for i in range(1, 8)], "position": [0.0] * 7}},
+            "goal_constraints": [goal]}
+
+
+def _box(center, quat, dims, link="wam_hand"):
+    return {"link_name": link, "constraint_region": {
+        "primitives": [{"type": "box", "dimensions": list(dims)}],
+        "primitive_poses": [{"position": list(center), "orientation": list(quat)}]}}
+
+
+def _orientation(quat, tol, link="wam_hand"):
+    return {"link_name": link, "orientation": list(quat), "absolute_x_axis_tolerance": tol[0],
+            "absolute_y_axis_tolerance": tol[1], "absolute_z_axis_tolerance": tol[2]}
+
+
+def test_pose_goal_request_round_trip(tmp_path):
+    robot = lg.robots.wam7()
+    pose = np.eye(4)
+    pose[:3, :3] = Rotation.from_euler("xyz", [0.2, -0.4, 1.0]).as_matrix()
+    pose[:3, 3] = [0.5, -0.2, 0.1]
+    bounds = np.array([[-0.01, 0.01], [-0.02, 0.02], [-0.03, 0.03], [-0.1, 0.1], [-0.2, 0.2], [-np.pi, np.pi]])
+    region = lg.GoalRegion(pose, bounds)
+    io.save_request(tmp_path / "r.yaml", np.zeros(7), region, robot=robot)
+    req = io.load_request(tmp_path / "r.yaml", robot=robot)
+    start, goal = req
+    assert req.goals is None and req.goal_link == "wam_hand" and isinstance(goal, lg.GoalRegion)
+    np.testing.assert_allclose(goal.pose, pose, atol=1e-12)
+    np.testing.assert_allclose(goal.bounds, bounds, atol=1e-12)
+    # A plain pose is the tight region of lg.pose_goal.
+    io.save_request(tmp_path / "p.yaml", np.zeros(7), pose, robot=robot)
+    np.testing.assert_allclose(io.load_request(tmp_path / "p.yaml", robot=robot).goal.bounds,
+                               lg.pose_goal(pose).bounds, atol=1e-15)
+
+
+def test_pose_goal_request_regions(tmp_path):
+    yaw = Rotation.from_euler("z", np.pi / 2).as_quat().tolist()
+    # A box aligned with the target up to an axis permutation: its sides map onto the target axes.
+    doc = _pose_request(_box([0.5, 0, 0.2], [0, 0, 0, 1], [0.1, 0.2, 0.3]), _orientation(yaw, [0.1, 0.1, 0.2]))
+    region = io.load_request(_write(tmp_path, "a.yaml", doc)).goal
+    np.testing.assert_allclose(region.bounds[:3, 1], [0.1, 0.05, 0.15])
+    np.testing.assert_allclose(region.bounds[3:, 1], [0.1, 0.1, 0.2])
+    # Position only: orientation free, bounds in the box frame.
+    region = io.load_request(_write(tmp_path, "b.yaml", _pose_request(_box([0.5, 0, 0.2], yaw, [0.1, 0.2, 0.3])))).goal
+    np.testing.assert_allclose(region.bounds[3:, 1], [np.pi] * 3)
+    # Orientation only: position unbounded. A sphere: its inscribed cube.
+    region = io.load_request(_write(tmp_path, "c.yaml", _pose_request(orientation=_orientation(yaw, [0.1] * 3)))).goal
+    assert np.all(np.isinf(region.bounds[:3]))
+    sphere = _box([0.5, 0, 0.2], [0, 0, 0, 1], [0.3])
+    sphere["constraint_region"]["primitives"][0]["type"] = "sphere"
+    region = io.load_request(_write(tmp_path, "d.yaml", _pose_request(sphere))).goal
+    np.testing.assert_allclose(region.bounds[:3, 1], [0.3 / np.sqrt(3)] * 3)
+
+
+def test_pose_goal_request_plans(tmp_path):
+    robot = lg.robots.wam7()
+    q = np.array([0.3, 0.9, 0.1, 1.5, 0.2, 0.4, 0.1])
+    io.save_request(tmp_path / "r.yaml", np.zeros(7), robot.fk(q), robot=robot)
+    start, goal = io.load_request(tmp_path / "r.yaml", robot=robot)
+    res = lg.chomp(robot, None, start, goal, n_waypoints=30)
+    assert res.success and goal.contains(robot.fk(res.trajectory[-1]), 1e-6)
+
+
+@pytest.mark.parametrize("doc, field, match", [
+    (_pose_request(_box([0, 0, 0], [0, 0, 0, 1], [0.1, 0.1, 0.1]),
+                   _orientation(Rotation.from_euler("z", 0.3).as_quat().tolist(), [0.1] * 3)),
+     "position_constraints[0].constraint_region", "aligned"),
+    (_pose_request(_box([0, 0, 0], [0, 0, 0, 1], [0.1, 0.1, 0.1], link="elbow")), "position_constraints[0].link_name",
+     "tip is 'wam_hand'"),
+    (_pose_request(_box([0, 0, 0], [0, 0, 0, 1], [0.1, 0.1, 0.1]), _orientation([0, 0, 0, 1], [0.1] * 3, link="wrist")),
+     "orientation_constraints[0].link_name", "constrains 'wrist'"),
+    (_pose_request(_box([0, 0, 0], [0, 0, 0, 1], [0.1, 0.1])), "primitives[0].dimensions", "3 numbers"),
+])
+def test_pose_goal_request_errors(tmp_path, doc, field, match):
+    with pytest.raises(lg.FileError) as err:
+        io.load_request(_write(tmp_path, "bad.yaml", doc), robot=lg.robots.wam7())
+    assert "bad.yaml" in str(err.value) and field in str(err.value) and match in str(err.value)
+
+
+def test_pose_goal_writer_errors():
+    pose = np.eye(4)
+    with pytest.raises(ValueError, match="link_name"):
+        io.request_to_moveit([0.0], pose, ["j"])
+    asymmetric = lg.GoalRegion(pose, np.array([[0, 0]] * 3 + [[-0.1, 0.2], [0, 0], [0, 0]]))
+    with pytest.raises(ValueError, match="asymmetric"):
+        io.request_to_moveit([0.0], asymmetric, ["j"], link_name="tip")
