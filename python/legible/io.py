@@ -160,16 +160,22 @@ def _write_yaml(path, data: dict):
 # ---------------------------------------------------------------- planning scenes
 
 def _frames(where: _Where, data: dict) -> dict:
-    """Fixed frames of the scene: frame id -> 4x4 pose in the planning frame."""
-    frames = {"": np.eye(4), _PLANNING_FRAME: np.eye(4), "/" + _PLANNING_FRAME: np.eye(4)}
+    """Fixed frames of the scene: frame id -> 4x4 pose in the planning frame. The planning
+    frame is the parent (header.frame_id) of the fixed frame transforms, ``world`` without."""
+    frames = {"": np.eye(4)}
+    planning = None
     fixed = _get(where, data, "fixed_frame_transforms", [])
     for k, tf in enumerate(_list(where / "fixed_frame_transforms", fixed or [])):
         w = where / "fixed_frame_transforms" / k
         child = _get(w, tf, "child_frame_id")
-        parent = _get(w / "header", _get(w, tf, "header", {}) or {}, "frame_id", "")
+        parent = str(_get(w / "header", _get(w, tf, "header", {}) or {}, "frame_id", "") or "").lstrip("/")
         if parent not in frames:
-            (w / "header" / "frame_id").fail(f"unknown frame {parent!r}; known: {sorted(frames)}")
-        frames[str(child)] = frames[parent] @ _transform(w / "transform", _get(w, tf, "transform"))
+            if planning is not None:
+                (w / "header" / "frame_id").fail(f"unknown frame {parent!r}; known: {sorted(f for f in frames if f)}")
+            planning = parent
+            frames[parent] = np.eye(4)
+        frames[str(child).lstrip("/")] = frames[parent] @ _transform(w / "transform", _get(w, tf, "transform"))
+    frames.setdefault(planning or _PLANNING_FRAME, np.eye(4))
     return frames
 
 
@@ -277,7 +283,7 @@ def scene_from_moveit(data: dict, source: str = "<planning scene>", base_dir: st
         for unsupported in ("planes", "plane_poses"):
             if _get(w, co, unsupported, None):
                 (w / unsupported).fail("planes are not supported")
-        frame = _get(w / "header", _get(w, co, "header", {}) or {}, "frame_id", "")
+        frame = str(_get(w / "header", _get(w, co, "header", {}) or {}, "frame_id", "") or "").lstrip("/")
         if frame not in frames:
             (w / "header" / "frame_id").fail(f"unknown frame {frame!r}; known: {sorted(f for f in frames if f)}")
         base = to_robot @ frames[frame] @ _pose(w / "pose", _get(w, co, "pose", None))

@@ -114,6 +114,19 @@ def test_frames_and_robot_root_are_divided_out(tmp_path):
     np.testing.assert_allclose(scene.object("thing")["pose"][:3, 3], [0.8, 0.0, 0.5], atol=1e-12)
 
 
+def test_planning_frame_is_the_parent_of_the_fixed_frames(tmp_path):
+    # As MotionBenchMaker's Fetch scenes: objects in "base_link", the planning frame.
+    identity = {"translation": [0, 0, 0], "rotation": [0, 0, 0, 1]}
+    doc = _scene_doc(_object(header={"frame_id": "base_link"}),
+                     fixed_frame_transforms=[{"child_frame_id": "base_link", "header": {"frame_id": "base_link"},
+                                              "transform": identity}])
+    scene = io.load_moveit_scene(_write(tmp_path, "s.yaml", doc))
+    np.testing.assert_allclose(scene.object("thing")["pose"][:3, 3], [1.0, 0.0, 0.0])
+    doc["world"]["collision_objects"][0]["header"]["frame_id"] = "world"
+    with pytest.raises(lg.FileError, match="unknown frame 'world'"):
+        io.load_moveit_scene(_write(tmp_path, "s.yaml", doc))
+
+
 def test_inline_mesh_with_ros_style_points(tmp_path):
     mesh = {"vertices": [{"x": 0, "y": 0, "z": 0}, {"x": 1, "y": 0, "z": 0}, [0, 1, 0], [0, 0, 1]],
             "triangles": [{"vertex_indices": [0, 2, 1]}, [0, 1, 3], [0, 3, 2], [1, 2, 3]]}

@@ -17,7 +17,7 @@ def _data():
     try:
         mbm.motion_bench_maker_dir()
     except lg.FileError as e:
-        pytest.skip(f"MotionBenchMaker data absent ({e}); run `make bench-data`")
+        pytest.skip(str(e))
 
 
 def test_listing_has_the_seven_panda_scenarios_of_100_problems():
@@ -49,6 +49,19 @@ def test_problem_loads_collision_free_and_matches_its_files(scenario, index):
     # MBM goals are grasps and placements: the hand ends next to an object (at most 3.0 cm away
     # over every third problem of the set), so a scene read in a wrong frame shows here.
     assert lg.CollisionChecker(robot, p.scene, self_collision=False).distance(p.goal) < 0.04
+
+
+@pytest.mark.parametrize("robot, scenario, dof, base, tips", [
+    ("ur5", "box", 6, "offset_link", ["ee_link"]), ("fetch", "cage", 8, "base_link", ["wrist_roll_link"]),
+    ("baxter", "bookshelf_tall_both_arms_easy", 14, "base", ["right_gripper", "left_gripper"])])
+def test_other_robots_load_with_their_srdf_groups(robot, scenario, dof, base, tips):
+    # (Baxter's problem 2 is invalid under the spheres: its forearms overlap by 2.2 cm at the
+    # goal, while the meshes keep 1.5 cm apart.) The UR5's base is the URDF root: its arm stands
+    # on a fixed 0.91 m pedestal link, and the scenes are written in the root frame.
+    p = lg.scenes.motion_bench_maker(robot=robot, scenario=scenario, index=3)
+    assert p.robot.dof == dof and p.robot.base_link == base and p.robot.tip_links == tips
+    checker = lg.CollisionChecker(p.robot, p.scene)
+    assert not checker.in_collision(p.start) and not checker.in_collision(p.goal)
 
 
 def test_problems_share_one_robot_and_its_srdf():

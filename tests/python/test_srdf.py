@@ -107,7 +107,7 @@ def _mbm_dir():
     try:
         return lg.motion_bench_maker.motion_bench_maker_dir()
     except lg.FileError as e:
-        pytest.skip(f"MotionBenchMaker data absent ({e}); run `make bench-data`")
+        pytest.skip(str(e))
 
 
 def test_spherized_panda_with_and_without_its_srdf():
@@ -147,3 +147,14 @@ def test_joint_list_and_subgroup_groups_of_real_srdfs():
                                 srdf=os.path.join(root, "baxter", "baxter.srdf"), group="both_arms")
     assert baxter.dof == 14 and len(baxter.tip_links) == 2
     assert {"both_ready", "both_neutral"} <= set(baxter.named_states)
+
+
+def test_group_base_climbs_fixed_joints_to_the_root():
+    urdf = _arm_urdf().replace('<link name="base"/>', '<link name="pedestal"/><joint name="mount" type="fixed">'
+                               '<parent link="pedestal"/><child link="base"/><origin xyz="0 0 0.9" rpy="0 0 1.57"/>'
+                               '</joint><link name="base"/>', 1)
+    robot = lg.Robot.from_urdf(urdf, srdf=ARM_SRDF, group="arm")
+    assert robot.base_link == "pedestal" and robot.dof == 4
+    assert robot.fk(np.zeros(4))[2, 3] == pytest.approx(0.9)
+    # A chain starting below a moving joint keeps its base.
+    assert lg.Robot.from_urdf(urdf, srdf=ARM_SRDF, group="forearm").base_link == "link2"

@@ -62,7 +62,9 @@ Srdf parseSrdf(const std::string& path_or_xml);
 /// ends. Joints and links (also through subgroups) give as base the deepest link that is an
 /// ancestor of every joint's parent link (and of every chain's base), and as tips the group's
 /// links (a joint contributes its child link) that have no other group link below them, in the
-/// order the group lists them. `urdf_path_or_xml` is the robot's URDF (file or text). Throws
+/// order the group lists them. The base then moves up across fixed joints as far as it can
+/// (to the URDF root when only fixed joints lie above it), so that link poses are in the frame
+/// MoveIt calls the model frame, the one planning scenes are written in. `urdf_path_or_xml` is the robot's URDF (file or text). Throws
 /// ModelError for an unknown group, links or joints missing from the URDF, or an empty group.
 std::pair<std::string, std::vector<std::string>> srdfGroupChains(const Srdf& srdf,
                                                                   const std::string& group,

@@ -163,6 +163,11 @@ GroupResolution resolveGroup(const Srdf& srdf, const std::string& name, const ur
       break;
     }
   }
+  // Up to the root across fixed joints: poses are then in the URDF's root frame, the model
+  // frame MoveIt plans in (MotionBenchMaker's UR5 stands on a fixed 0.91 m pedestal link).
+  for (auto l = urdf.getLink(r.base); l->getParent() && l->parent_joint->type == urdf::Joint::FIXED;
+       l = l->getParent())
+    r.base = l->getParent()->name;
   for (const auto& link : c.members) {
     if (link == r.base || std::find(r.tips.begin(), r.tips.end(), link) != r.tips.end()) continue;
     const bool has_member_below = std::any_of(c.members.begin(), c.members.end(), [&](const std::string& other) {
