@@ -7,8 +7,8 @@ shared by every planner:
   (1e-4 m per axis, 1e-3 rad per roll-pitch-yaw angle): ``pose_goal(T)``; ``pose_goal(T, 1e-3,
   1e-2)`` loosens them. Any other array is a joint configuration as before.
 - ``chomp`` treats a region goal as a goal set (thesis §4.2.3): the last waypoint is free inside
-  the region and starts at an IK solution near ``start``; an unreachable region returns status
-  ``goal_unreachable``.
+  the region and starts at the configuration of ``region_configuration`` (below); when IK finds
+  none, the call returns status ``goal_unreachable``.
 - ``plan_functional`` (OMPL) draws goal configurations in the region by IK from seeded restarts
   and plans to any of them (``GoalRegion`` support of ``legible.functional``).
 - The observer-aware planners (``plan_predictable/legible/deceptive``) need one goal
@@ -25,7 +25,7 @@ import numpy as np
 from . import _core
 from ._core import GoalRegion, GoalRegionConstraint
 
-__all__ = ["pose_goal", "as_goal_region", "region_configuration", "observer_goals"]
+__all__ = ["pose_goal", "as_goal_region", "region_configuration", "initial_goal", "observer_goals"]
 
 #: MoveIt's default goal tolerances (position in m, orientation in rad).
 POSITION_TOLERANCE, ORIENTATION_TOLERANCE = 1e-4, 1e-3
@@ -83,6 +83,15 @@ def region_configuration(robot, region, start=None, scene=None, seed=0, attempts
     if start is None:
         return solutions[0]
     return min(solutions, key=lambda q: float(np.linalg.norm(q - np.asarray(start, dtype=float))))
+
+
+def initial_goal(robot, region, start, scene=None, seed=0):
+    """``region_configuration``, or None when it finds no configuration (the planner then
+    reports the goal unreachable in its result)."""
+    try:
+        return region_configuration(robot, region, start, scene, seed)
+    except _core.PlanningError:
+        return None
 
 
 def observer_goals(robot, goals, space, start=None, seed=0, scene=None):

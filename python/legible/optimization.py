@@ -13,7 +13,7 @@ import numpy as np
 
 from . import _core
 from ._core import Metric, PlanStatus, Result, path_length
-from .goals import as_goal_region
+from .goals import as_goal_region, initial_goal
 
 __all__ = ["chomp", "ChompOptions", "Result", "Metric", "PlanStatus", "path_length", "straight_line"]
 
@@ -147,7 +147,8 @@ def chomp(robot, scene, start, goal=None, n_waypoints=100, init=None, options=No
     if region is not None:  # a tip pose or GoalRegion as the goal is a goal set (legible.goals)
         if goal_set is not None:
             raise _core.InvalidArgumentError("goal is a pose or GoalRegion: give it as goal or as goal_set, not both")
-        goal, goal_set = None, region
+        start = _vector(start, "start", robot.dof)
+        goal, goal_set = initial_goal(robot, region, start, scene), region
     if goal_set is not None or constraints:
         # Goal sets and trajectory-wide constraints (thesis §4.2): see legible.constraints.
         from .constraints import chomp_with_constraints

@@ -15,8 +15,9 @@ def _pose_error(robot, q, target):
 
 
 # The box bounds of pose_goal, 1e-4 m per axis and 1e-3 rad per roll-pitch-yaw angle, bound the
-# position error by sqrt(3) 1e-4 m and the rotation angle by the sum of the three, 3e-3 rad.
-POS_TOL, ANGLE_TOL = np.sqrt(3) * 1e-4 + 1e-9, 3e-3 + 1e-9
+# position error by sqrt(3) 1e-4 m and the rotation angle by the sum of the three, 3e-3 rad
+# (plus a constraint slack of 1e-6 per bound, the projection's tolerance).
+POS_TOL, ANGLE_TOL = np.sqrt(3) * (1e-4 + 1e-6), 3e-3 + 3e-6
 
 
 @pytest.fixture(scope="module")
@@ -31,8 +32,9 @@ def test_chomp_reaches_a_pose_goal_with_its_orientation(grasp):
     assert res.success and res.collision_free
     position, angle = _pose_error(robot, res.trajectory[-1], target)
     assert position <= POS_TOL and angle <= ANGLE_TOL
-    # The same as giving the region as a goal set.
-    same = lg.chomp(robot, grasp.scene, grasp.start, goal_set=lg.pose_goal(target), n_waypoints=40)
+    # The same as giving the region as a goal set, starting from region_configuration's goal.
+    q0 = lg.goals.region_configuration(robot, target, grasp.start, grasp.scene)
+    same = lg.chomp(robot, grasp.scene, grasp.start, q0, goal_set=lg.pose_goal(target), n_waypoints=40)
     np.testing.assert_array_equal(res.trajectory, same.trajectory)
     with pytest.raises(ValueError, match="not both"):
         lg.chomp(robot, grasp.scene, grasp.start, target, goal_set=lg.pose_goal(target))
@@ -46,6 +48,19 @@ def test_plan_functional_reaches_a_pose_goal(grasp):
     position, angle = _pose_error(robot, res.trajectory[-1], target)
     assert position <= POS_TOL and angle <= ANGLE_TOL
     assert lg.CollisionChecker(robot, grasp.scene).check_path(res.trajectory, 0.01) is not False
+
+
+def test_mbm_panda_pose_goal(tmp_path):
+    try:
+        p = lg.scenes.motion_bench_maker(robot="panda", scenario="bookshelf_small", index=1)
+    except lg.FileError as e:
+        pytest.skip(str(e))
+    # One IK from the start alone does not reach this shelf pose; the seeded restarts do.
+    target = p.robot.fk(p.goal)
+    res = lg.chomp(p.robot, p.scene, p.start, target)
+    assert res.success
+    position, angle = _pose_error(p.robot, res.trajectory[-1], target)
+    assert position <= POS_TOL and angle <= ANGLE_TOL
 
 
 def test_looser_tolerances_and_goal_regions():
