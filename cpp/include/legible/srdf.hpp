@@ -8,7 +8,9 @@
 // checks every non-adjacent pair, and spheres of neighbouring links that overlap by design make
 // ordinary configurations look self-colliding. The SRDF is applied to a RobotModel that was
 // built from the URDF: the decisions (which pairs are off, which states exist) end up in the
-// model, where every checker reads them.
+// model, where every checker reads them. The parser is C++ (TinyXML, which urdfdom already
+// links) rather than Python so that C++ code (gtests, the C++ benchmarks against VAMP) builds
+// the same robot with the same self-collision matrix as Robot.from_urdf(srdf=).
 #pragma once
 
 #include <string>
