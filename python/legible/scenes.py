@@ -8,6 +8,8 @@
   a right basin of attraction.
 - ``microwave_in_corner()``: the narrow problem of Fig. 4.7, reaching into the back of a
   microwave placed in a corner, 8 start/goal pairs.
+- ``motion_bench_maker(robot="panda", scenario=, index=)``: the field's standard problems, from
+  the local data that ``make bench-data`` fetches (see ``legible.motion_bench_maker``).
 
 Every problem is a ``Problem`` with ``robot, scene, start, goal, name, split, features``.
 Generation is deterministic; IK results are cached in-process.
@@ -23,7 +25,8 @@ import numpy as np
 from . import _core
 
 __all__ = ["Problem", "grasp_in_clutter", "grasp_in_clutter_hard", "suite_difficulty", "two_basins",
-           "microwave_in_corner", "CLUTTER_LEVELS", "TABLE_HEIGHT"]
+           "microwave_in_corner", "CLUTTER_LEVELS", "TABLE_HEIGHT", "motion_bench_maker",
+           "motion_bench_maker_problems", "motion_bench_maker_scenarios"]
 
 #: Number of clutter objects per level.
 CLUTTER_LEVELS = {"none": 0, "low": 3, "medium": 6, "high": 10}
@@ -488,3 +491,5 @@ def suite_difficulty(problems, n_waypoints=50):
             "waypoints_in_collision_median": float(np.median(fractions)) if fractions else 0.0,
             "depth_median": float(np.median(depths_arr)), "depth_p90": float(np.quantile(depths_arr, 0.9)),
             "depth_max": float(depths_arr.max())}
+from .motion_bench_maker import (  # noqa: E402  (the loader builds Problem objects of this module)
+    motion_bench_maker, motion_bench_maker_problems, motion_bench_maker_scenarios)
