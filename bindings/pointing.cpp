@@ -145,7 +145,8 @@ void bindPointing(py::module_& m) {
 
   m.def("_optimize_pointing",
         [](const ModelHolder& model, int goal, const std::string& objective, int samples, int approach_samples, int restarts, int max_evaluations,
-           int max_aim_evaluations, double initial_step, double min_step, std::uint64_t seed) {
+           int max_aim_evaluations, double initial_step, double min_step, std::uint64_t seed,
+           const py::object& initial) {
           if (!model) throw InvalidArgument("model must be a legible.pointing.PointingModel");
           PointingSearchOptions o;
           o.samples = samples;
@@ -156,12 +157,17 @@ void bindPointing(py::module_& m) {
           o.initial_step = initial_step;
           o.min_step = min_step;
           o.seed = seed;
+          if (!initial.is_none()) {
+            const RowMatrix init = toMatrix(initial, "initial");
+            for (Eigen::Index k = 0; k < init.rows(); ++k) o.initial.push_back(init.row(k).transpose());
+          }
           const PointingObjective obj = pointingObjectiveFromName(objective);
           py::gil_scoped_release release;
           return optimizePointing(*model, goal, obj, o);
         },
         py::arg("model"), py::arg("goal"), py::arg("objective"), py::arg("samples"), py::arg("approach_samples"), py::arg("restarts"), py::arg("max_evaluations"),
-        py::arg("max_aim_evaluations"), py::arg("initial_step"), py::arg("min_step"), py::arg("seed"));
+        py::arg("max_aim_evaluations"), py::arg("initial_step"), py::arg("min_step"), py::arg("seed"),
+        py::arg("initial") = py::none());
 }
 
 }  // namespace legible::python

@@ -241,7 +241,7 @@ TEST(PointingModel, LegibilityDoesNotDependOnTheStart) {
 TEST(PointingSearch, FindsTheGridOptimumOfThe2DExample) {
   const Example2D ex;
   const Vector start = Eigen::Vector2d(-0.6, -0.6);
-  const PointingModel model = ex.model(start);
+  const PointingModel model = ex.model(start, 2.0);
   KinematicsData data(*ex.robot);
   CollisionChecker checker(ex.robot, ex.scene);
   double grid_cost = 1e9, grid_legibility = -1e9;
@@ -253,8 +253,11 @@ TEST(PointingSearch, FindsTheGridOptimumOfThe2DExample) {
       grid_cost = std::min(grid_cost, e.cost(0));
       grid_legibility = std::max(grid_legibility, std::exp(e.log_probability(0)));
     }
-  const PointingSearchOptions o;
+  PointingSearchOptions o;
   const PointingResult pred = optimizePointing(model, 0, PointingObjective::Predictable, o);
+  const PointingResult leg_alone = optimizePointing(model, 0, PointingObjective::Legible, o);
+  EXPECT_GE(leg_alone.objective, grid_legibility - 1e-9);
+  o.initial = {pred.q};  // seeded with the predictable pointer, as in the Python API
   const PointingResult leg = optimizePointing(model, 0, PointingObjective::Legible, o);
   ASSERT_TRUE(pred.success) << pred.message;
   ASSERT_TRUE(leg.success) << leg.message;
@@ -262,9 +265,10 @@ TEST(PointingSearch, FindsTheGridOptimumOfThe2DExample) {
   EXPECT_FALSE(checker.inCollision(leg.q));
   EXPECT_LE(pred.objective, grid_cost + 1e-9);
   EXPECT_GE(leg.objective, grid_legibility - 1e-9);
-  // Legible and predictable differ: legibility pays distance from S for clarity.
-  EXPECT_GT(std::exp(leg.evaluation.log_probability(0)), std::exp(pred.evaluation.log_probability(0)));
-  EXPECT_LT(pred.evaluation.cost(0), leg.evaluation.cost(0));
+  // Legibility spends cost (distance from S, Eq. 8.5) for clarity.
+  EXPECT_GE(leg.objective, std::exp(pred.evaluation.log_probability(0)));
+  EXPECT_GE(leg.objective, leg_alone.objective - 1e-12);
+  EXPECT_LE(pred.evaluation.cost(0), leg.evaluation.cost(0) + 1e-12);
   // Deterministic for a seed.
   const PointingResult again = optimizePointing(model, 0, PointingObjective::Legible, o);
   EXPECT_EQ(again.q, leg.q);

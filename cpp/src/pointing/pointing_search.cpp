@@ -36,6 +36,7 @@ struct Point {
   Vector q;
   double f = kInf;    // objective (minimised)
   double aim = kInf;  // 1 - cos(angle between pointer axis and direction to the goal centre)
+  double ray_goal = 0.0;  // R_G at q (set by model evaluations)
 };
 
 // Lexicographic order: objective, then aim among ties (equal up to rounding).
@@ -100,6 +101,8 @@ PointingResult optimizePointing(const PointingModel& model, int goal, PointingOb
     throw InvalidArgument("min_step must be in (0, initial_step], got " + std::to_string(o.min_step));
 
   const RobotModel& robot = model.robot();
+  for (std::size_t k = 0; k < o.initial.size(); ++k)
+    robot.checkConfiguration(o.initial[k], "initial[" + std::to_string(k) + "]", false);
   KinematicsData data(robot);
   CollisionChecker checker(model.robotPtr(), model.scenePtr());
   const Eigen::Vector3d target = model.rayScene().center(model.candidateObject(goal));
@@ -122,6 +125,7 @@ PointingResult optimizePointing(const PointingModel& model, int goal, PointingOb
     const PointingEvaluation e = model.combine(model.rayValues(p), model.proximity(y.q));
     y.f = objective == PointingObjective::Predictable ? e.cost(goal) : -e.log_probability(goal);
     y.aim = aimOf(p);
+    y.ray_goal = e.ray_value(goal);
   };
   auto feasible = [&](const Vector& q) {
     ++res.collision_checks;
@@ -141,6 +145,16 @@ PointingResult optimizePointing(const PointingModel& model, int goal, PointingOb
   const double d_start = (model.pointer(data, model.start(), goal).origin - target).norm();
   std::normal_distribution<double> normal;
   const int n_samples = 1 + o.samples + o.approach_samples;
+  std::vector<Point> given;
+  for (const Vector& q0 : o.initial) {
+    Point x;
+    x.q = q0.cwiseMax(lo).cwiseMin(hi);
+    ++res.starts;
+    if (!feasible(x.q)) continue;
+    ++res.feasible_starts;
+    evalModel(x);
+    given.push_back(std::move(x));
+  }
   for (int s = 0; s < n_samples; ++s) {
     Point x;
     if (s == 0) {
@@ -170,13 +184,29 @@ PointingResult optimizePointing(const PointingModel& model, int goal, PointingOb
     evalModel(x);
     screened.push_back(std::move(x));
   }
-  // Refine: the aimed S (when it was feasible) and the best `restarts` of the other samples.
-  std::vector<Point> refine;
+  // Refine: the aimed S (when it was feasible), the best `restarts` other samples by the
+  // objective and the best `restarts` by R_G. The second ranking matters for predictable
+  // pointing: the proximity term ranks samples near S first, while the deeper minima of C_G
+  // lie near the goal where R_G is large.
+  std::vector<Point> refine = given;
   auto others = screened.begin();
   if (s_feasible) refine.push_back(*others++);
-  std::vector<Point> rest(others, screened.end());
-  std::stable_sort(rest.begin(), rest.end(), [](const Point& a, const Point& b) { return better(a, b); });
-  for (int k = 0; k < std::min(o.restarts, static_cast<int>(rest.size())); ++k) refine.push_back(rest[k]);
+  std::vector<Point> by_objective(others, screened.end());
+  std::vector<int> order(by_objective.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = static_cast<int>(k);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return better(by_objective[a], by_objective[b]); });
+  std::vector<int> by_ray = order;
+  std::stable_sort(by_ray.begin(), by_ray.end(),
+                   [&](int a, int b) { return by_objective[a].ray_goal > by_objective[b].ray_goal; });
+  std::vector<bool> taken(order.size(), false);
+  const int k_max = std::min(o.restarts, static_cast<int>(order.size()));
+  for (const std::vector<int>* ranking : {&order, &by_ray})
+    for (int k = 0; k < k_max; ++k)
+      if (!taken[(*ranking)[k]]) {
+        taken[(*ranking)[k]] = true;
+        refine.push_back(by_objective[(*ranking)[k]]);
+      }
   Point best;
   bool budget_hit = false;
   int budget_left = o.max_evaluations;

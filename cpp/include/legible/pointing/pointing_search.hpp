@@ -23,13 +23,16 @@
 // at the goal by the same compass search on the aim angle alone (forward kinematics only, no
 // rays, no collision checks); aimed samples that collide are dropped, the others are scored
 // once. R_G is non-zero only near silhouettes of the goal seen from close enough, so a purely
-// local search from S alone often stays on the R_G = 0 plateau: the aimed S and the best
-// `restarts` other samples are then refined, and the best feasible point is returned.
+// local search from S alone often stays on the R_G = 0 plateau: the aimed S, the best
+// `restarts` other samples by the objective and the best `restarts` by R_G are then refined
+// (the proximity term ranks samples near S first, while the deeper minima of C_G are near the
+// goal), and the best feasible point is returned.
 // Collision checks are lazy: a polled point is checked only when it would be accepted.
 #pragma once
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "legible/pointing/pointing_model.hpp"
 
@@ -55,12 +58,16 @@ std::string toString(PointingStatus status);
 struct PointingSearchOptions {
   int samples = 16;              ///< seeded uniform configurations screened besides S
   int approach_samples = 32;     ///< seeded configurations with the tip near the goal (IK)
-  int restarts = 4;              ///< samples refined besides the aimed S
+  int restarts = 4;              ///< samples refined per ranking (objective, R_G) besides S
   int max_evaluations = 1500;    ///< ray-model evaluations over all restarts
   int max_aim_evaluations = 400; ///< forward-kinematics evaluations per start while aiming
   double initial_step = 0.125;   ///< first poll step, as a fraction of each joint's range
   double min_step = 1e-3;        ///< stop when the step falls below this fraction
   std::uint64_t seed = 0;
+  /// Extra starts, screened like the samples and always refined (e.g. the predictable pointing
+  /// configuration as a start of the legible search, so that the legible result is at least
+  /// as legible). Each must have dof entries.
+  std::vector<Vector> initial;
 };
 
 struct PointingResult {
