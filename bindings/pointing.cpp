@@ -91,7 +91,7 @@ void bindPointing(py::module_& m) {
       .def(py::init([](const RobotHolder& robot, const SceneHolder& scene, const std::vector<std::string>& candidates,
                        const py::object& start, const std::string& link, const py::object& axis,
                        const py::object& offset, const std::string& aim, int n_rays, double half_angle,
-                       const std::string& weight, double concentration, std::uint64_t seed, double lam) {
+                       const std::string& weight, double concentration, std::uint64_t seed, double lam, double standoff) {
              if (!robot) throw InvalidArgument("robot must be a legible.Robot");
              PointingOptions o;
              o.link = link;
@@ -104,11 +104,12 @@ void bindPointing(py::module_& m) {
              o.rays.weight.concentration = concentration;
              o.rays.seed = seed;
              o.lambda = lam;
+             o.standoff = standoff;
              return std::make_shared<PointingModel>(robot, scene, candidates, toVector(start, "start", robot->dof()), o);
            }),
            py::arg("robot"), py::arg("scene"), py::arg("candidates"), py::arg("start"), py::arg("link") = "",
            py::arg("axis"), py::arg("offset"), py::arg("aim"), py::arg("n_rays"), py::arg("half_angle"),
-           py::arg("weight"), py::arg("concentration"), py::arg("seed"), py::arg("lam"))
+           py::arg("weight"), py::arg("concentration"), py::arg("seed"), py::arg("lam"), py::arg("standoff"))
       .def_property_readonly("candidates", &PointingModel::candidates)
       .def_property_readonly("normalizer", &PointingModel::normalizer, "M of Eq. 8.6")
       .def_property_readonly("start", &PointingModel::start)

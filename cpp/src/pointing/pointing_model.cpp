@@ -1,6 +1,7 @@
 #include "legible/pointing/pointing_model.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include "legible/log_normalize.hpp"
 
@@ -53,6 +54,8 @@ PointingModel::PointingModel(RobotModelPtr robot, ScenePtr scene, std::vector<st
   if (!options_.offset.allFinite()) throw InvalidArgument("pointer offset contains NaN or inf");
   if (!std::isfinite(options_.lambda) || options_.lambda < 0.0)
     throw InvalidArgument("lambda must be finite and >= 0, got " + std::to_string(options_.lambda));
+  if (!std::isfinite(options_.standoff) || options_.standoff < 0.0)
+    throw InvalidArgument("standoff must be finite and >= 0, got " + std::to_string(options_.standoff));
   options_.axis.normalize();
   link_ = options_.link.empty() ? robot_->tips().front() : robot_->linkIndex(options_.link);
   cone_in_link_ = frameAround(options_.axis);
@@ -107,6 +110,13 @@ PointingModel::RayCast PointingModel::castRays(const PointerFrame& pointer) cons
   for (Eigen::Index i = 0; i < c.directions.cols(); ++i)
     c.hits.push_back(ray_scene_.firstHit(pointer.origin, c.directions.col(i)));
   return c;
+}
+
+double PointingModel::standoffMargin(const PointerFrame& pointer) const {
+  double margin = std::numeric_limits<double>::infinity();
+  for (const int obj : candidate_objects_)
+    margin = std::min(margin, (pointer.origin - ray_scene_.center(obj)).norm() - ray_scene_.boundingRadius(obj));
+  return margin - options_.standoff;
 }
 
 double PointingModel::proximity(const Eigen::Ref<const Vector>& q) const {

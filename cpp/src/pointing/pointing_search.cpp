@@ -128,6 +128,7 @@ PointingResult optimizePointing(const PointingModel& model, int goal, PointingOb
     y.ray_goal = e.ray_value(goal);
   };
   auto feasible = [&](const Vector& q) {
+    if (model.options().standoff > 0.0 && model.standoffMargin(model.pointer(data, q, goal)) < 0.0) return false;
     ++res.collision_checks;
     return !checker.inCollision(q);
   };

@@ -43,6 +43,10 @@ struct PointingOptions {
   PointerAim aim = PointerAim::Axis;
   RaySetOptions rays;
   double lambda = 1.0;  ///< weight of the proximity term of Eq. 8.5, >= 0
+  /// Least distance (m) from the pointer origin to every candidate's bounding sphere for a
+  /// configuration to count as pointing: a pointer pressed against an object catches every
+  /// ray (R_G -> 1, the degenerate optimum noted in Section 8.3.1) but is a reach, not a point.
+  double standoff = 0.0;
 };
 
 /// The pointer's world frame: origin and a rotation whose third column is the pointing axis.
@@ -104,6 +108,9 @@ class PointingModel {
   /// Full evaluation of configuration q pointing for candidate `goal` (q is size- and
   /// finiteness-checked; joint limits are not).
   PointingEvaluation evaluate(KinematicsData& data, const Eigen::Ref<const Vector>& q, int goal) const;
+  /// Distance from the pointer origin to the nearest candidate's bounding sphere minus the
+  /// standoff: the configuration keeps the standoff when this is >= 0.
+  double standoffMargin(const PointerFrame& pointer) const;
   /// lambda / M ||S - q||^2.
   double proximity(const Eigen::Ref<const Vector>& q) const;
   /// Throws InvalidArgument naming `arg` unless 0 <= goal < numCandidates().

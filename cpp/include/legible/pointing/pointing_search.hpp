@@ -1,7 +1,8 @@
 // Predictable and legible pointing configurations (thesis Section 8.3):
 //   predictable  P* = argmin_P C_G(P)                                  (Eq. 8.5)
 //   legible      P* = argmax_P P(G | P)                                (Eq. 8.8)
-// over collision-free configurations within the joint limits.
+// over collision-free configurations within the joint limits whose pointer keeps the model's
+// standoff from every candidate (PointingOptions::standoff).
 //
 // Why derivative-free: with a fixed ray set R_G is piecewise constant in P (it changes only
 // when a ray crosses an object's silhouette), so its gradient is zero almost everywhere; a
@@ -49,7 +50,7 @@ PointingObjective pointingObjectiveFromName(const std::string& name, const std::
 enum class PointingStatus {
   Converged,                ///< every restart's step fell below min_step
   EvaluationLimit,          ///< the evaluation budget ran out first (best point so far returned)
-  NoFeasibleStart,          ///< no aimed start was collision-free: nothing was optimised
+  NoFeasibleStart,          ///< no aimed start was feasible (collision-free, standoff kept)
   GoalNotHit,               ///< the best feasible configuration has R_G = 0: it does not point at G
 };
 
@@ -73,7 +74,7 @@ struct PointingSearchOptions {
 struct PointingResult {
   Vector q;                    ///< best configuration (the start S when nothing was feasible)
   PointingStatus status = PointingStatus::NoFeasibleStart;
-  bool success = false;        ///< collision-free, within limits, and R_G > 0
+  bool success = false;        ///< collision-free, within limits, standoff kept, and R_G > 0
   PointingEvaluation evaluation;  ///< the model at q
   double objective = 0.0;      ///< C_G (predictable) or P(G | P) (legible) at q
   int evaluations = 0;         ///< ray-model evaluations (screening + refinement)
