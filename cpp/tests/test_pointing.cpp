@@ -136,6 +136,47 @@ TEST(RayScene, MeshBoxHitsLikeTheBoxPrimitiveAndFirstHitIsTheNearest) {
   EXPECT_THROW(lr.index("nope"), InvalidArgument);
 }
 
+TEST(RayScene, BundleCastingAgreesWithSingleRays) {
+  // firstHits culls objects outside the cone and rays missing bounding spheres: it must give
+  // the same first hit as firstHit for every ray, also from inside an object.
+  Scene scene;
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int k = 0; k < 12; ++k) {
+    const Eigen::Quaterniond r(Eigen::AngleAxisd(3 * u(rng), Eigen::Vector3d(u(rng), u(rng), 1).normalized()));
+    const Pose p = at(u(rng), u(rng), u(rng), r);
+    switch (k % 5) {
+      case 0: scene.addBox({0.1 + 0.1 * std::abs(u(rng)), 0.2, 0.1}, p); break;
+      case 1: scene.addSphere(0.1, p); break;
+      case 2: scene.addCylinder(0.05, 0.3, p); break;
+      case 3: scene.addCapsule(0.05, 0.2, p); break;
+      default: scene.addMesh(boxMesh({0.2, 0.1, 0.15}), p); break;
+    }
+  }
+  const RayScene rays(scene);
+  RaySetOptions ro;
+  ro.n_rays = 300;
+  ro.half_angle = 0.6;
+  const RaySet set = makeRaySet(ro);
+  std::vector<RayHit> hits;
+  int n_hits = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const Eigen::Vector3d origin = trial == 0 ? scene.objects()[1].pose.translation() : Eigen::Vector3d(u(rng), u(rng), u(rng));
+    const Eigen::Vector3d axis = Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized();
+    const Eigen::Matrix3Xd dirs = frameAround(axis) * set.directions;
+    rays.firstHits(origin, dirs, axis, std::cos(0.6), hits);
+    for (Eigen::Index i = 0; i < dirs.cols(); ++i) {
+      const RayHit h = rays.firstHit(origin, dirs.col(i));
+      ASSERT_EQ(h.object, hits[i].object) << "trial " << trial << " ray " << i;
+      if (h.object >= 0) {
+        EXPECT_DOUBLE_EQ(h.distance, hits[i].distance);
+        ++n_hits;
+      }
+    }
+  }
+  EXPECT_GT(n_hits, 500);
+}
+
 TEST(RaySet, FibonacciConeIsDeterministicEqualAreaAndWeightedByCosine) {
   RaySetOptions o;
   o.n_rays = 500;

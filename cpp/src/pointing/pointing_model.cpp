@@ -94,11 +94,10 @@ PointerFrame PointingModel::pointer(KinematicsData& data, const Eigen::Ref<const
 
 Vector PointingModel::rayValues(const PointerFrame& pointer) const {
   Vector r = Vector::Zero(numCandidates());
-  const Eigen::Matrix3Xd world = pointer.frame * rays_.directions;
-  for (Eigen::Index i = 0; i < world.cols(); ++i) {
-    const RayHit hit = ray_scene_.firstHit(pointer.origin, world.col(i));
-    if (hit.object >= 0 && candidate_of_object_[hit.object] >= 0)
-      r(candidate_of_object_[hit.object]) += rays_.weights(i);
+  const RayCast c = castRays(pointer);
+  for (std::size_t i = 0; i < c.hits.size(); ++i) {
+    const int obj = c.hits[i].object;
+    if (obj >= 0 && candidate_of_object_[obj] >= 0) r(candidate_of_object_[obj]) += rays_.weights(i);
   }
   return r;
 }
@@ -106,9 +105,7 @@ Vector PointingModel::rayValues(const PointerFrame& pointer) const {
 PointingModel::RayCast PointingModel::castRays(const PointerFrame& pointer) const {
   RayCast c;
   c.directions = pointer.frame * rays_.directions;
-  c.hits.reserve(c.directions.cols());
-  for (Eigen::Index i = 0; i < c.directions.cols(); ++i)
-    c.hits.push_back(ray_scene_.firstHit(pointer.origin, c.directions.col(i)));
+  ray_scene_.firstHits(pointer.origin, c.directions, pointer.axis(), std::cos(options_.rays.half_angle), c.hits);
   return c;
 }
 

@@ -100,12 +100,18 @@ RayScene::RayScene(const Scene& scene) {
       for (const auto& v : obj.shape.mesh->vertices) it.local_box.extend(v);
     items_.push_back(std::move(it));
   }
+  for (int i = 0; i < size(); ++i) {
+    radius_.push_back(boundingRadius(i));
+    center_.push_back(center(i));
+  }
 }
 
 double RayScene::intersect(int index, const Eigen::Vector3d& origin, const Eigen::Vector3d& dir) const {
   const Item& it = items_[index];
-  const Eigen::Vector3d o = it.local_from_world * origin;
-  const Eigen::Vector3d d = it.local_from_world.linear() * dir;
+  return intersectLocal(it, it.local_from_world * origin, it.local_from_world.linear() * dir);
+}
+
+double RayScene::intersectLocal(const Item& it, const Eigen::Vector3d& o, const Eigen::Vector3d& d) const {
   const Shape& s = it.shape;
   switch (s.type) {
     case ShapeType::Box:
@@ -141,6 +147,35 @@ RayHit RayScene::firstHit(const Eigen::Vector3d& origin, const Eigen::Vector3d& 
     if (t < hit.distance) hit = {i, t};
   }
   return hit;
+}
+
+void RayScene::firstHits(const Eigen::Vector3d& origin, const Eigen::Matrix3Xd& dirs, const Eigen::Vector3d& axis,
+                         double cos_half_angle, std::vector<RayHit>& hits) const {
+  hits.assign(dirs.cols(), RayHit{});
+  const double half = std::acos(std::max(-1.0, std::min(1.0, cos_half_angle)));
+  for (int k = 0; k < size(); ++k) {
+    const Eigen::Vector3d v = center_[k] - origin;
+    const double dist = v.norm();
+    const double r = radius_[k] * (1.0 + 1e-9) + 1e-12;
+    const bool inside = dist <= r;
+    // Cone culling: the bounding sphere is outside the cone when the angle from the axis to
+    // its centre exceeds the half-angle plus the sphere's angular radius.
+    if (!inside && std::acos(std::max(-1.0, std::min(1.0, axis.dot(v) / dist))) - std::asin(r / dist) > half + 1e-9)
+      continue;
+    const Item& it = items_[k];
+    const Eigen::Vector3d o = it.local_from_world * origin;
+    const Eigen::Matrix3d R = it.local_from_world.linear();
+    const double r2 = r * r, v2 = dist * dist;
+    for (Eigen::Index i = 0; i < dirs.cols(); ++i) {
+      if (!inside) {
+        const double tc = dirs.col(i).dot(v);
+        if (tc <= 0.0 || v2 - tc * tc > r2) continue;
+        if (tc - std::sqrt(std::max(0.0, r2 - (v2 - tc * tc))) >= hits[i].distance) continue;
+      }
+      const double t = intersectLocal(it, o, R * dirs.col(i));
+      if (t < hits[i].distance) hits[i] = {k, t};
+    }
+  }
 }
 
 int RayScene::index(const std::string& name, const std::string& arg) const {

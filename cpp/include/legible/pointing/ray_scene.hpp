@@ -29,6 +29,13 @@ class RayScene {
   double intersect(int index, const Eigen::Vector3d& origin, const Eigen::Vector3d& dir) const;
   /// The first object along the ray (nearest hit over all objects).
   RayHit firstHit(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir) const;
+  /// First hits of a bundle of unit directions from one origin, all within the cone of
+  /// half-angle acos(cos_half_angle) about the unit `axis` (same answers as firstHit per ray).
+  /// Objects whose bounding sphere lies outside the cone are skipped for the whole bundle, and
+  /// a ray is tested exactly only against objects whose bounding sphere it meets; the origin
+  /// is moved into each object's frame once per bundle. `hits` is resized to dirs.cols().
+  void firstHits(const Eigen::Vector3d& origin, const Eigen::Matrix3Xd& dirs, const Eigen::Vector3d& axis,
+                 double cos_half_angle, std::vector<RayHit>& hits) const;
 
   int size() const { return static_cast<int>(items_.size()); }
   /// Index of an object by name; throws InvalidArgument naming `arg` and listing the names.
@@ -47,7 +54,10 @@ class RayScene {
     Pose local_from_world;
     Eigen::AlignedBox3d local_box;  ///< meshes: bounding box of the vertices
   };
+  double intersectLocal(const Item& it, const Eigen::Vector3d& o, const Eigen::Vector3d& d) const;
   std::vector<Item> items_;
+  std::vector<double> radius_;              ///< bounding radius per object
+  std::vector<Eigen::Vector3d> center_;     ///< world centre per object
 };
 
 }  // namespace legible
