@@ -69,7 +69,7 @@ def bench_time(robot, n_scenes):
 
 
 def bench_gain(robot, n_scenes):
-    out = dict(scenes=n_scenes, model=[], independent=[], success=0)
+    out = dict(scenes=n_scenes, model=[], independent=[], success=0, failures=[])
     for s in range(n_scenes):
         rng = np.random.default_rng(s)
         n = int(rng.integers(2, 5))
@@ -80,6 +80,7 @@ def bench_gain(robot, n_scenes):
         pred = lp.predictable_pointing(model, goal)
         leg = lp.legible_pointing(model, goal)
         if not (pred.success and leg.success):
+            out["failures"].append(dict(scene=s, predictable=str(pred.status), legible=str(leg.status)))
             continue
         out["success"] += 1
         out["model"].append((float(np.exp(pred.evaluation.log_probability[goal])), float(leg.objective)))
@@ -93,7 +94,7 @@ def bench_gain(robot, n_scenes):
                             mean_gain=float(gain.mean()), median_gain=float(np.median(gain)),
                             win_rate=float(np.mean(gain > 1e-9)), tie_rate=float(np.mean(np.abs(gain) <= 1e-9)),
                             loss_rate=float(np.mean(gain < -1e-9)))
-    return dict(scenes=n_scenes, both_succeeded=out["success"], **summary)
+    return dict(scenes=n_scenes, both_succeeded=out["success"], failures=out["failures"], **summary)
 
 
 def _random_language_scene(rng):
@@ -136,7 +137,7 @@ def _markdown(res):
              "the two columns, measured interleaved on the same scenes.", "",
              "## Time to a legible pointing configuration (WAM, 256 rays)", "",
              "| candidates | scenes | legible search alone (ms, median) | predictable + legible (ms, median) | "
-             "model evaluations | us / evaluation | statuses |", "|---|---|---|---|---|---|---|"]
+             "model evaluations | search time / model evaluation (us) | statuses |", "|---|---|---|---|---|---|---|"]
     for r in res["time"]:
         lines.append(f"| {r['candidates']} | {r['scenes']} | {r['legible_alone_ms']:.1f} | {r['legible_full_ms']:.1f} | "
                      f"{r['evaluations']:.0f} | {r['us_per_evaluation']:.1f} | {r['statuses']} |")
@@ -150,6 +151,11 @@ def _markdown(res):
         s = g[key]
         lines.append(f"| {label} | {s['p_predictable']:.3f} | {s['p_legible']:.3f} | {s['mean_gain']:+.3f} | "
                      f"{s['median_gain']:+.3f} | {s['win_rate']:.0%} | {s['tie_rate']:.0%} | {s['loss_rate']:.0%} |")
+    if g["failures"]:
+        lines += ["", "Scenes where a search did not succeed (status): " +
+                  ", ".join(f"{f['scene']} (predictable {f['predictable']}, legible {f['legible']})" for f in g["failures"])]
+    lines += ["", "Win = legible P(goal | P) above the predictable one. The model bounds P(goal | P) by "
+              "1 / (1 + (n - 1) e^-1) (R_goal = 1, R_other = 0), 0.73 for two candidates."]
     la = res["language"]
     lines += ["", f"## Referring expressions ({la['scenes']} seeded scenes, {la['ambiguous_scenes']} with an "
               "ambiguous shortest expression)", "",
