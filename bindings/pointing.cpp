@@ -4,6 +4,8 @@
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
+#include <cmath>
+
 #include "bindings.hpp"
 #include "conversions.hpp"
 #include "legible/pointing/pointing_model.hpp"
@@ -68,7 +70,9 @@ void bindPointing(py::module_& m) {
       .def_readonly("cost", &PointingEvaluation::cost)
       .def_readonly("log_probability", &PointingEvaluation::log_probability)
       .def_property_readonly("probability",
-                             [](const PointingEvaluation& e) { return Vector(e.log_probability.array().exp()); })
+                             [](const PointingEvaluation& e) {
+                               return Vector(e.log_probability.unaryExpr([](double v) { return std::exp(v); }));
+                             })
       .def_readonly("proximity", &PointingEvaluation::proximity)
       .def_property_readonly("origin", [](const PointingEvaluation& e) { return e.pointer.origin; })
       .def_property_readonly("axis", [](const PointingEvaluation& e) { return e.pointer.axis(); });

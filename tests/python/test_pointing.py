@@ -192,3 +192,69 @@ def test_bad_input_is_rejected_with_the_argument_named():
         model.evaluate((0, np.nan))
     with pytest.raises(lg.InvalidArgumentError, match="strategy"):
         lp.plan_motion(model, 0, np.zeros(2), strategy="fast")
+
+
+def planar_case(weight, n_rays):
+    robot = lg.PlanarArm([0.5, 0.4, 0.3])
+    scene = lg.Scene()
+    scene.add_sphere(0.06, position=(0.9, 0.5, 0.0), name="goal")
+    scene.add_sphere(0.06, position=(0.7, 0.3, 0.0), name="other")
+    return lp.PointingModel(robot, scene, ["goal", "other"], np.array([0.3, 0.2, 0.1]), axis=(1, 0, 0),
+                            weight=weight, n_rays=n_rays, half_angle=0.4, concentration=4.0)
+
+
+def point3_case(weight, n_rays):
+    robot = lg.PointRobot(3, radius=0.05, bound=1.0)
+    scene = lg.Scene()
+    scene.add_box(size=(0.15, 0.15, 0.15), position=(0.5, 0.3, 0.1), name="goal")
+    scene.add_cylinder(0.06, 0.3, position=(0.5, 0.0, 0.1), name="other")
+    scene.add_box(size=(2.0, 2.0, 0.05), position=(0.0, 0.0, -0.1), name="floor")
+    return lp.PointingModel(robot, scene, ["goal", "other"], np.array([-0.5, -0.5, 0.4]), aim="goal",
+                            weight=weight, n_rays=n_rays, half_angle=0.6, concentration=4.0)
+
+
+def wam_case_model(weight, n_rays):
+    scene, names = lp.table_scene([(0.55, 0.05), (0.80, 0.12)])
+    # cos^4 ~ exp(-2 theta^2) and vMF kappa = 4 ~ exp(-2 theta^2): comparable torches.
+    opts = dict(lp.WAM_OPTIONS, weight=weight, n_rays=n_rays)
+    return lp.PointingModel(lg.robots.wam7(), scene, names, lp.WAM_START, **opts)
+
+
+@pytest.mark.parametrize("make", [planar_case, point3_case, wam_case_model], ids=["planar3", "point3d", "wam7"])
+@pytest.mark.parametrize("weight,n_rays", [("cos", 64), ("vmf", 256)])
+def test_pointing_matrix_robots_weights_rays(make, weight, n_rays):
+    model = make(weight, n_rays)
+    checker = lg.CollisionChecker(model.robot, model.scene)
+    lo, hi = model.robot.joint_limits
+    pred = lp.predictable_pointing(model, 0)
+    leg = lp.legible_pointing(model, 0)
+    for r in (pred, leg):
+        assert r.success, r.message
+        assert str(r.status) in ("converged", "evaluation_limit")
+        assert not checker.in_collision(r.q)
+        assert np.all(r.q >= lo - 1e-12) and np.all(r.q <= hi + 1e-12)
+        assert r.evaluation.ray_value[0] > 0
+        np.testing.assert_allclose(r.evaluation.probability.sum(), 1.0)
+    assert leg.objective >= np.exp(pred.evaluation.log_probability[0]) - 1e-12
+    assert pred.evaluation.cost[0] <= leg.evaluation.cost[0] + 1e-12
+    again = lp.legible_pointing(model, 0)
+    np.testing.assert_array_equal(again.q, leg.q)
+
+
+@pytest.mark.parametrize("scale", [0.01, 100.0])
+def test_the_ray_model_is_invariant_to_the_scale_of_the_world(scale):
+    # Rays see angles, and lambda / M ||S - P||^2 is a ratio of squared lengths: scaling the
+    # whole 2-D example (objects, robot, start, pointer) leaves C_G and P(G | P) unchanged.
+    def scaled(s):
+        robot = lg.PointRobot(2, radius=0.05 * s, bound=1.0 * s)
+        scene = lg.Scene()
+        scene.add_sphere(RADIUS * s, position=(*(GOAL * s), 0.0), name="goal")
+        scene.add_sphere(RADIUS * s, position=(*(OTHER * s), 0.0), name="other")
+        return lp.PointingModel(robot, scene, ["goal", "other"], START * s, aim="goal", half_angle=0.8,
+                                concentration=4.0)
+
+    base, big = scaled(1.0), scaled(scale)
+    for q in ([0.0, 0.0], [0.3, 0.25], [-0.5, 0.7], [0.8, -0.2]):
+        a, b = base.evaluate(q), big.evaluate(np.array(q) * scale)
+        np.testing.assert_allclose(b.cost, a.cost, atol=1e-9)
+        np.testing.assert_allclose(b.probability, a.probability, atol=1e-9)
