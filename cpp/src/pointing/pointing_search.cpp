@@ -226,7 +226,7 @@ PointingResult optimizePointing(const PointingModel& model, int goal, PointingOb
     res.evaluation = model.evaluate(data, res.q, goal);
     res.status = PointingStatus::NoFeasibleStart;
     res.message = "none of the " + std::to_string(res.starts) +
-                  " starts aimed at the goal was collision-free; nothing was optimised";
+                  " starts aimed at the goal was feasible (collision-free, standoff kept); nothing was optimised";
   } else {
     res.q = best.q;
     res.evaluation = model.evaluate(data, res.q, goal);
