@@ -115,3 +115,20 @@ def test_speaker_and_listener_are_normalised_and_the_factors_tunable():
         ll.describe(sc, "sofa")
     with pytest.raises(lg.InvalidArgumentError, match="attributes"):
         ll.describe(s, "white_leg")
+
+
+def test_size_and_direction_words_separate_when_they_are_what_differs():
+    ents = [ll.Entity("big", "cup", "red", (0.6, 0.0, 0.1), (0.1, 0.1, 0.1)),
+            ll.Entity("small", "cup", "red", (0.6, 0.4, 0.03), (0.03, 0.03, 0.03)),
+            ll.Entity("plate", "plate", "white", (0.9, -0.4, 0.01), (0.1, 0.1, 0.01))]
+    sc = ll.LanguageScene(ents)
+    assert ll.describe(sc, "big")["legible"] == "the big cup"
+    assert ll.describe(sc, "small")["legible"] == "the small cup"
+    assert ll.describe(sc, "plate")["legible"] == "the plate"
+    # Three equal red cups in a row away from the observer: only depth separates the nearest
+    # (the middle one is in front of the far one too, so the listener is not certain).
+    row = [ll.Entity(f"c{k}", "cup", "red", (0.5 + 0.3 * k, 0.0, 0.05), (0.05,) * 3) for k in range(3)]
+    d = ll.describe(ll.LanguageScene(row), "c0")
+    assert d["legible"] == "the cup in front of the cup"
+    assert d["p_target_predictable"] == pytest.approx(1 / 3)
+    assert d["p_target_legible"] > 0.6

@@ -2,7 +2,8 @@
 
 The WAM points at the far one of two bottles on a table, the near bottle partly in the way
 (Fig. 8.12). Predictable pointing minimises C_G (Eq. 8.5); legible pointing maximises
-P(G | P) (Eq. 8.8). Writes ``pointing_wam.png`` (both configurations from above and from the
+P(G | P) (Eq. 8.8). Writes ``pointing_surfaces_2d.png`` (the 2-D surfaces of Figs. 8.14-8.15)
+and ``pointing_wam.png`` (both configurations from above and from the
 side, with the rays coloured by the object they hit first) and prints P(goal | P) under the
 optimised model and under an independent one (10x the rays, von Mises-Fisher weights), the
 gestures' legibility from ``plan_motion``, and what the robot would say with
@@ -55,6 +56,34 @@ def _draw(ax, robot, model, q, goal, plane, title, max_rays=120):
     ax.set_ylabel("y (m)" if plane == "top" else "z (m)")
 
 
+def _surfaces(plt, out_dir):
+    """Figs. 8.14-8.15: C_G and P(G | P) for a point pointer on a grid, aimed at the goal."""
+    robot = lg.PointRobot(2, radius=0.05, bound=1.0)
+    scene = lg.Scene()
+    scene.add_sphere(0.08, position=(0.5, 0.3, 0.0), name="goal")
+    scene.add_sphere(0.08, position=(0.5, 0.0, 0.0), name="other")
+    start = np.array([-0.6, -0.6])
+    model = lp.PointingModel(robot, scene, ["goal", "other"], start, aim="goal", half_angle=0.8, concentration=4.0)
+    xs = np.linspace(-1.0, 1.0, 81)
+    cost, leg = lp.surface(model, "goal", xs, xs)
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4.2))
+    for ax, z, title in ((axes[0], cost, "C_G (Eq. 8.5)"), (axes[1], leg, "P(G | P) (Eq. 8.8)")):
+        im = ax.pcolormesh(xs, xs, z, shading="auto", cmap="viridis")
+        fig.colorbar(im, ax=ax)
+        ax.add_patch(plt.Circle((0.5, 0.3), 0.08, color="tab:green"))
+        ax.add_patch(plt.Circle((0.5, 0.0), 0.08, color="tab:red"))
+        ax.plot(*start, "w*", ms=10)
+        ax.set_aspect("equal")
+        ax.set_title(title + ": pointer on the grid, aimed at the green goal", fontsize=9)
+    fig.tight_layout()
+    path = os.path.join(out_dir, "pointing_surfaces_2d.png")
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    iy, ix = np.unravel_index(np.nanargmax(leg), leg.shape)
+    return dict(figure=path, max_legibility=float(np.nanmax(leg)), argmax=[float(xs[ix]), float(xs[iy])],
+                min_cost=float(np.nanmin(cost)))
+
+
 def run(out_dir):
     import matplotlib
 
@@ -87,6 +116,8 @@ def run(out_dir):
     path = os.path.join(out_dir, "pointing_wam.png")
     fig.savefig(path, dpi=110)
     plt.close(fig)
+
+    numbers["surfaces"] = _surfaces(plt, out_dir)
 
     # What the robot says about the same scene, with a second red bottle further away.
     words = lg.Scene()
