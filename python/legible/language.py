@@ -49,6 +49,7 @@ import math
 from typing import Optional, Sequence
 
 import numpy as np
+from scipy.special import softmax
 
 from . import _core
 
@@ -346,10 +347,7 @@ def candidate_expressions(scene: LanguageScene, target) -> list:
 
 def listener(scene: LanguageScene, expr: Expression) -> np.ndarray:
     """P(Gamma | Lambda) over the entities (normalised in log space)."""
-    s = np.log(scene.grounding_scores(expr))
-    s -= s.max()
-    p = np.exp(s)
-    return p / p.sum()
+    return softmax(np.log(scene.grounding_scores(expr)))
 
 
 def speaker(scene: LanguageScene, target, expressions=None) -> tuple:
@@ -357,10 +355,7 @@ def speaker(scene: LanguageScene, target, expressions=None) -> tuple:
     ``(expressions, probabilities)``."""
     k = scene.index(target)
     exprs = candidate_expressions(scene, k) if expressions is None else list(expressions)
-    s = np.log(np.array([scene.grounding_scores(x)[k] for x in exprs]))
-    s -= s.max()
-    p = np.exp(s)
-    return exprs, p / p.sum()
+    return exprs, softmax(np.log(np.array([scene.grounding_scores(x)[k] for x in exprs])))
 
 
 def describe(scene, target, attributes=None, model: Optional[GroundingModel] = None, legible=True) -> dict:

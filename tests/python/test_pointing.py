@@ -152,6 +152,12 @@ def test_wam_pointing_motion_ends_at_the_pointing_configuration(wam_case):
     np.testing.assert_allclose(res.trajectory[0], lp.WAM_START, atol=1e-12)
     np.testing.assert_allclose(res.trajectory[-1], leg.q, atol=1e-9)
     assert res.collision_free
+    # The legible gesture (Eq. 6.10 over the candidates' pointing configurations) ends at the
+    # same configuration and is at least as legible as the predictable gesture.
+    leg_motion = lp.plan_motion(model, "bottle_1", leg, strategy="legible", n_waypoints=30)
+    assert leg_motion.success and leg_motion.collision_free
+    np.testing.assert_allclose(leg_motion.trajectory[-1], leg.q, atol=1e-9)
+    assert leg_motion.scores["legibility"] >= res.scores["legibility"] - 1e-9
     goals = lp.pointing_goals(model, "bottle_1", leg)
     assert goals.shape == (2, robot.dof)
     np.testing.assert_allclose(goals[1], leg.q)
