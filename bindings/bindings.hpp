@@ -18,5 +18,6 @@ void bindObserver(pybind11::module_& m);
 void bindFunctional(pybind11::module_& m);
 void bindDemonstrations(pybind11::module_& m);
 void bindTeleop(pybind11::module_& m);
+void bindPointing(pybind11::module_& m);
 
 }  // namespace legible::python

@@ -13,4 +13,5 @@ PYBIND11_MODULE(_core, m) {
   bindFunctional(m);
   bindDemonstrations(m);
   bindTeleop(m);
+  bindPointing(m);
 }
