@@ -21,3 +21,4 @@ from .demonstrations import *  # noqa: F401,F403
 from . import norms, robots, scenes  # noqa: F401
 
 __version__ = "0.1.0"
+from . import familiarity  # noqa: F401
