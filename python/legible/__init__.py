@@ -22,3 +22,4 @@ from . import norms, robots, scenes  # noqa: F401
 
 __version__ = "0.1.0"
 from . import familiarity  # noqa: F401
+from . import sequences  # noqa: F401
