@@ -244,13 +244,13 @@ class Task:
 
 
 def random_tasks(n, seed=0, n_goals=3, start=(0.0, 0.0), low=(0.5, -0.6), high=(1.2, 0.6), min_separation=0.25):
-    """``n`` seeded reaching tasks for a point robot (or tip positions for an end-effector
-    observer, with 3-D ``start``/``low``/``high``): goals uniform in the box [low, high], at least
-    ``min_separation`` apart, the target chosen uniformly."""
+    """``n`` seeded reaching tasks from ``start`` (a configuration): goals uniform in the box
+    [low, high] (configurations for a point robot, tip positions for an end-effector observer),
+    at least ``min_separation`` apart, the target chosen uniformly."""
     rng = np.random.default_rng(seed)
     low, high, start = (np.asarray(v, dtype=float) for v in (low, high, start))
-    if low.shape != high.shape or low.shape != start.shape or np.any(high <= low):
-        raise _err("start, low and high must have one shape and low < high")
+    if low.ndim != 1 or low.shape != high.shape or np.any(high <= low) or start.ndim != 1:
+        raise _err("low and high must be vectors of one length with low < high, start a vector")
     if n_goals < 2:
         raise _err(f"n_goals must be >= 2, got {n_goals}")
     tasks = []
