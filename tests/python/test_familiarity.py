@@ -39,6 +39,22 @@ def test_features_reproduce_the_observers_belief():
         np.testing.assert_allclose(np.exp(a - np.logaddexp.reduce(a)), p[idx[k]], atol=1e-10)
 
 
+def test_features_reproduce_the_wam_end_effector_belief():
+    robot = lg.robots.wam7()
+    q0 = np.array([0.0, 0.5, 0.0, 1.5, 0.0, 0.0, 0.0])
+    p0 = robot.fk(q0)[:3, 3]
+    goals = p0 + np.array([[0.0, 0.3, -0.1], [0.1, -0.05, -0.1], [0.15, -0.2, -0.1]])
+    w = np.array([2.0, 5.0, 0.5])
+    obs = lg.Observer(goals, weights=w, space="end_effector", robot=robot)
+    xi = lg.plan_predictable(robot, q0, goals, 1, n_waypoints=30, space="end_effector").trajectory
+    data = fam.PredictionData(3)
+    data.add(obs, xi, TIMES, np.ones(TIMES.size, dtype=int))
+    p = obs.goal_probabilities(xi)
+    for k, i in enumerate(np.rint(TIMES * 29).astype(int)):
+        a = data.log_prior[k] - data.phi[k] @ w
+        np.testing.assert_allclose(np.exp(a - np.logaddexp.reduce(a)), p[i], atol=1e-9)
+
+
 @pytest.mark.parametrize("prior_strength", [0.0, 0.5])
 def test_log_likelihood_gradient_matches_central_differences(prior_strength):
     data = _data([0.5, 2.0], 6, seed=2)

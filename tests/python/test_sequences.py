@@ -44,6 +44,20 @@ def test_segment_legibility_is_the_observers_over_remaining_goals():
     np.testing.assert_allclose(p.segment_legibility[1], obs.legibility(p.trajectories[1], rem.index(p.order[1])))
 
 
+def test_sequence_in_a_scene_is_collision_free():
+    # The box sits where the free greedy plan's exaggerated A -> C segment passes.
+    robot = lg.PointRobot(2, radius=0.05)
+    scene = lg.Scene()
+    scene.add_box(size=(0.3, 0.4, 1.0), position=(1.2, 0.7, 0.0))
+    checker = lg.CollisionChecker(robot, scene)
+    free = sq.plan_sequence(robot, [0, 0], TRAP, method="greedy")
+    assert any(checker.in_collision(q) for xi in free.trajectories for q in xi)
+    p = sq.plan_sequence(robot, [0, 0], TRAP, method="greedy", scene=scene)
+    assert not p.fallbacks
+    for xi in p.trajectories:
+        assert not any(checker.in_collision(q) for q in xi)
+
+
 def test_wam_end_effector_sequence():
     robot = lg.robots.wam7()
     q0 = np.zeros(7)
