@@ -7,7 +7,7 @@ timings beyond the total run time):
   assumption W_R = (3, 3) (log W* = log W_R + N(0, 1) per dimension). Strategies of
   ``lg.familiarity.simulate``: fixed, adapt (the robot refits W from the observer's sampled goal
   reports, MAP under Eq. 3.18), familiarize (the observer refits its W ratios to the robot's
-  revealed goals), oracle (the robot plans with the true W). Per trial: mean LEGIBILITY under the
+  revealed goals), both (co-adaptation), oracle (the robot plans with the true W). Per trial: mean LEGIBILITY under the
   observer's current true C and mean confidence time (first t with P(correct goal) > 0.8; never =
   1) over held-out tasks; trials needed until that time is <= ``TARGET_TIME``. Point robot
   (2-D configuration observer) and the WAM with an end-effector observer.
@@ -94,7 +94,7 @@ def _summarise_familiarity(runs):
             ratio_err = []
             for r in rs:
                 w = np.log(r["robot_weights"][-1] if strategy == "adapt" else r["observer_weights"][-1])
-                ref = np.log(r["true_weights"] if strategy == "adapt" else W_ROBOT[0] * np.ones(w.size))
+                ref = np.log(r["true_weights"] if strategy == "adapt" else np.full(w.size, W_ROBOT[0]))
                 ratio_err.append(float(np.linalg.norm((w - w.mean()) - (ref - ref.mean()))))
             rows.append(dict(setting=setting, strategy=strategy, seeds=len(rs), trials=leg.shape[1],
                              legibility_first=float(leg[:, 0].mean()), legibility_last=float(leg[:, -1].mean()),
@@ -169,7 +169,7 @@ def _figures(out, runs, cases):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    colors = dict(fixed="0.5", adapt="tab:blue", familiarize="tab:orange", oracle="tab:green")
+    colors = dict(fixed="0.5", adapt="tab:blue", familiarize="tab:orange", both="tab:purple", oracle="tab:green")
     fig, axes = plt.subplots(1, 2, figsize=(10, 3.8))
     for setting, ls in (("point", "-"), ("wam_ee", "--")):
         for strategy in fam.STRATEGIES:
@@ -203,7 +203,7 @@ def _figures(out, runs, cases):
         axes[0].annotate("ABC"[i], g + [0.03, 0.05])
     axes[0].scatter([0], [0], marker="s", c="k")
     axes[0].set_aspect("equal")
-    axes[0].legend(fontsize=7, loc="lower right")
+    axes[0].legend(fontsize=7, loc="upper left")
     axes[0].set_title("constructed case: greedy takes the lone goal first")
     for setting, marker in (("point_4", "o"), ("point_5", "s"), ("wam_ee_3", "^")):
         cs = [c for c in cases if c["setting"] == setting]
@@ -238,8 +238,8 @@ def _markdown(fam_rows, seq_rows, elapsed, quick):
              f"C_own <= 1.5 C_own[pred] in the robot's own C. Target: mean confidence time <= {TARGET_TIME} "
              "on the held-out tasks; `trials` = first trial index (0 = before any update) reaching it, "
              "median over the seeds that do. `log-ratio dist.`: distance of the final log-W ratios to "
-             "the true W's (adapt) or to the robot's W_R (familiarize; the other rows: the observer's W "
-             "vs W_R).", "",
+             "the true W's (adapt: the robot's estimate) or, in the other rows, of the observer's final W "
+             "to the robot's W_R (fixed and oracle: the initial mismatch).", "",
              "| setting | strategy | seeds | trials | LEG first | LEG last | LEG mean | conf. t first | conf. t last "
              "| seeds reaching target | trials to target | log-ratio dist. |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|"]

@@ -33,7 +33,8 @@ Two directions of adaptation, simulated with seeded observers:
   not work in this model: the optimum of C_W is the straight line for every diagonal W, so W only
   enters through how far the motion deviates from it.)
 
-:func:`simulate` runs trials of both strategies (plus the fixed baseline) and reports, per trial,
+:func:`simulate` runs trials of either strategy, of both at once (co-adaptation), of a fixed
+baseline and of an oracle robot that knows the true W, and reports, per trial,
 LEGIBILITY (Eq. 3.19) under the observer's *true* current C and the confidence time (first t with
 P(correct goal) > 0.8) on held-out tasks.
 """
@@ -41,7 +42,6 @@ P(correct goal) > 0.8) on held-out tasks.
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.optimize import minimize
 
 from . import _core
 from .observer import Observer
@@ -50,7 +50,7 @@ from .optimization import ChompOptions
 __all__ = ["PredictionData", "WeightEstimate", "prediction_log_likelihood", "estimate_weights",
            "SimulatedObserver", "LearningObserver", "Task", "random_tasks", "simulate", "STRATEGIES"]
 
-STRATEGIES = ("fixed", "adapt", "familiarize", "oracle")
+STRATEGIES = ("fixed", "adapt", "familiarize", "both", "oracle")
 _LOG_W_BOUNDS = (-12.0, 12.0)
 
 
@@ -166,6 +166,8 @@ def estimate_weights(data, initial, prior_strength=0.1, fix_scale=False, max_ite
     w0 = _positive_weights(initial, data.dim, "initial")
     if not (np.isfinite(prior_strength) and prior_strength >= 0):
         raise _err(f"prior_strength must be finite and >= 0, got {prior_strength}")
+
+    from scipy.optimize import minimize  # imported on use: it costs half a second at `import legible`
 
     mean0 = float(np.mean(np.log(w0)))
 
@@ -328,7 +330,8 @@ def simulate(strategy, robot, tasks, eval_tasks, true_weights, robot_weights, sp
     Strategies: ``"fixed"`` (nobody adapts), ``"adapt"`` (the robot refits W from the observer's
     reports after each trial), ``"familiarize"`` (a :class:`LearningObserver` moves its W after
     each trial, the robot keeps ``robot_weights``), ``"oracle"`` (the robot plans with the true
-    W). Before trial k's update the robot's plans for ``eval_tasks`` are scored under the
+    W), ``"both"`` (co-adaptation: the robot refits from the reports of a person who is itself
+    familiarizing; the robot's fit pools every trial as if the person were stationary). Before trial k's update the robot's plans for ``eval_tasks`` are scored under the
     observer's current true W: ``legibility`` (mean LEGIBILITY, Eq. 3.19) and ``confident_time``
     (mean first t with P(correct goal) > 0.8; never = 1). Also returned: the weights each side
     held (``robot_weights``, ``observer_weights``) and the trial task's own scores."""
@@ -339,7 +342,7 @@ def simulate(strategy, robot, tasks, eval_tasks, true_weights, robot_weights, sp
     dim = np.asarray(true_weights).size
     w_true = _positive_weights(true_weights, dim, "true_weights")
     w_robot = _positive_weights(robot_weights, dim, "robot_weights")
-    if strategy == "familiarize":
+    if strategy in ("familiarize", "both"):
         person = LearningObserver(w_true, seed, rationality, familiarize_rate, prior_strength)
     else:
         person = SimulatedObserver(w_true, seed, rationality)
@@ -360,10 +363,10 @@ def simulate(strategy, robot, tasks, eval_tasks, true_weights, robot_weights, sp
         leg, ct = _score(person.weights, task, xi, space, robot)
         out["trial_legibility"].append(float(leg))
         out["trial_confident_time"].append(float(ct))
-        if strategy == "adapt":
+        if strategy in ("adapt", "both"):
             reports = person.report(task.goals, xi, times, space, rob)
             data.add(Observer(task.goals, space=space, robot=rob), xi, times, reports)
             belief = estimate_weights(data, w_robot, prior_strength).weights
-        elif strategy == "familiarize":
+        if strategy in ("familiarize", "both"):
             person.familiarize(task.goals, xi, task.goal_index, times, space, rob)
     return out

@@ -108,6 +108,9 @@ def test_familiarizing_observer_moves_and_robot_keeps_its_c():
     assert all(w == [1.0, 1.0] for w in out["robot_weights"])
     assert out["observer_weights"][-1] != out["observer_weights"][0]
     np.testing.assert_allclose(np.prod(out["observer_weights"][-1]), 0.9, rtol=1e-6)  # ratios only
+    both = fam.simulate("both", robot, fam.random_tasks(3, seed=1), fam.random_tasks(2, seed=100),
+                        [0.3, 3.0], [1.0, 1.0], seed=0)
+    assert both["robot_weights"][-1] != [1.0, 1.0] and both["observer_weights"][-1] != [0.3, 3.0]
 
 
 def test_bad_input():
