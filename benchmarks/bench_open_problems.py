@@ -7,7 +7,8 @@ timings beyond the total run time):
   assumption W_R = (3, 3) (log W* = log W_R + N(0, 1) per dimension). Strategies of
   ``lg.familiarity.simulate``: fixed, adapt (the robot refits W from the observer's sampled goal
   reports, MAP under Eq. 3.18), familiarize (the observer refits its W ratios to the robot's
-  revealed goals), both (co-adaptation), oracle (the robot plans with the true W). Per trial: mean LEGIBILITY under the
+  revealed goals), familiarize_c (the observer learns from samples of the robot's own model of
+  inference, so its W moves toward W_R), both (co-adaptation), oracle (the robot plans with the true W). Per trial: mean LEGIBILITY under the
   observer's current true C and mean confidence time (first t with P(correct goal) > 0.8; never =
   1) over held-out tasks; trials needed until that time is <= ``TARGET_TIME``. Point robot
   (2-D configuration observer) and the WAM with an end-effector observer.
@@ -169,7 +170,8 @@ def _figures(out, runs, cases):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    colors = dict(fixed="0.5", adapt="tab:blue", familiarize="tab:orange", both="tab:purple", oracle="tab:green")
+    colors = dict(fixed="0.5", adapt="tab:blue", familiarize="tab:orange", familiarize_c="tab:brown", both="tab:purple",
+                  oracle="tab:green")
     fig, axes = plt.subplots(1, 2, figsize=(10, 3.8))
     for setting, ls in (("point", "-"), ("wam_ee", "--")):
         for strategy in fam.STRATEGIES:

@@ -28,7 +28,10 @@ Two directions of adaptation, simulated with seeded observers:
   each trial the goal is revealed; the observer refits its W by the same MAP estimate with the
   *actual* goal as the label at every query time (it learns to predict this robot), centred on its
   initial W, and moves its W a fraction ``rate`` of the way there in log space. Whether its W
-  approaches the robot's C is an outcome of the experiment, not built in. (Learning W from the
+  approaches the robot's C is an outcome of the experiment, not built in. A second rule,
+  ``labels="robot_model"``, labels each query with a sample from the robot's own model
+  P_{W_R}(G | snippet): the person learns to infer as the robot's C says, and its W moves toward
+  W_R by construction (strategy ``"familiarize_c"``). (Learning W from the
   demonstrated trajectories themselves, by the trajectory density exp(-C_W[xi]) of Eq. 3.13, does
   not work in this model: the optimum of C_W is the straight line for every diagonal W, so W only
   enters through how far the motion deviates from it.)
@@ -50,7 +53,7 @@ from .optimization import ChompOptions
 __all__ = ["PredictionData", "WeightEstimate", "prediction_log_likelihood", "estimate_weights",
            "SimulatedObserver", "LearningObserver", "Task", "random_tasks", "simulate", "STRATEGIES"]
 
-STRATEGIES = ("fixed", "adapt", "familiarize", "both", "oracle")
+STRATEGIES = ("fixed", "adapt", "familiarize", "familiarize_c", "both", "oracle")
 _LOG_W_BOUNDS = (-12.0, 12.0)
 
 
@@ -215,24 +218,52 @@ class SimulatedObserver:
 
 class LearningObserver(SimulatedObserver):
     """A :class:`SimulatedObserver` that familiarizes itself with the robot (module doc): after
-    each trial it refits W (MAP centred on its initial W, strength ``prior_strength``) to the
-    actual goals and moves its log W a fraction ``rate`` toward that fit. With ``learn_scale``
-    False (default) it keeps the geometric mean of its W and learns only the ratios: fitting the
-    scale to a legible robot's revealed goals only makes the person ever more confident (every
-    label agrees with the most likely goal), which is a change of rationality, not of C."""
+    each trial it refits W (MAP centred on its initial W, strength ``prior_strength``) and moves
+    its log W a fraction ``rate`` toward that fit. The labels of the fit:
 
-    def __init__(self, weights, seed=0, rationality=1.0, rate=0.5, prior_strength=0.1, learn_scale=False):
+    - ``labels="goal"``: the revealed actual goal at every query time (the person learns to
+      predict this robot's goals);
+    - ``labels="robot_model"``: a sample from the robot's own model of inference,
+      P_{W_R}(G | snippet) (the person learns to infer as the robot's C says; the robot shows
+      what it expects to be understood). The fit is then consistent for W_R's ratios, so the
+      person's W moves toward the robot's C by construction.
+
+    ``learn_scale`` (default: False for ``"goal"``, True for ``"robot_model"``): False keeps the
+    geometric mean of W and learns only the ratios. Fitting the scale to a legible robot's
+    revealed goals only makes the person ever more confident (every label agrees with the most
+    likely goal), a change of rationality, not of C; the robot-model labels are samples of a
+    proper belief, whose scale is identifiable (and fixing a scale other than W_R's would bend
+    the fitted ratios away from W_R's)."""
+
+    def __init__(self, weights, seed=0, rationality=1.0, rate=0.5, prior_strength=0.1, learn_scale=None,
+                 labels="goal"):
         super().__init__(weights, seed, rationality)
         if not 0 < rate <= 1:
             raise _err(f"rate must be in (0, 1], got {rate}")
+        if labels not in ("goal", "robot_model"):
+            raise _err(f"labels must be 'goal' or 'robot_model', got {labels!r}")
+        if learn_scale is None:
+            learn_scale = labels == "robot_model"
         self.rate, self.prior_strength, self.learn_scale = float(rate), float(prior_strength), bool(learn_scale)
+        self.labels = labels
         self.initial = self.weights.copy()
         self.data = PredictionData(self.weights.size)
 
-    def familiarize(self, goals, trajectory, goal_index, times, space="configuration", robot=None):
+    def familiarize(self, goals, trajectory, goal_index, times, space="configuration", robot=None,
+                    robot_weights=None):
+        """Update W after watching ``trajectory`` toward ``goals[goal_index]``; ``robot_weights``
+        (the robot's C) is needed for ``labels="robot_model"``. Returns the fit."""
         obs = self.observer(goals, space, robot)
         idx = _query_indices(np.asarray(trajectory).shape[0], times)
-        self.data.add(obs, trajectory, times, np.full(idx.size, int(goal_index)))
+        if self.labels == "goal":
+            labels = np.full(idx.size, int(goal_index))
+        else:
+            if robot_weights is None:
+                raise _err("labels='robot_model' needs robot_weights (the robot's C)")
+            w_r = _positive_weights(robot_weights, self.weights.size, "robot_weights")
+            p = Observer(goals, weights=w_r, space=space, robot=robot).goal_probabilities(trajectory)
+            labels = np.array([_tempered_sample(self.rng, p[i], 1.0) for i in idx], dtype=int)
+        self.data.add(obs, trajectory, times, labels)
         fit = estimate_weights(self.data, self.initial, self.prior_strength, fix_scale=not self.learn_scale)
         self.weights = np.exp((1 - self.rate) * np.log(self.weights) + self.rate * np.log(fit.weights))
         return fit
@@ -329,7 +360,9 @@ def simulate(strategy, robot, tasks, eval_tasks, true_weights, robot_weights, sp
 
     Strategies: ``"fixed"`` (nobody adapts), ``"adapt"`` (the robot refits W from the observer's
     reports after each trial), ``"familiarize"`` (a :class:`LearningObserver` moves its W after
-    each trial, the robot keeps ``robot_weights``), ``"oracle"`` (the robot plans with the true
+    each trial from the revealed goals, the robot keeps ``robot_weights``), ``"familiarize_c"``
+    (the same person learning from samples of the robot's own model P_{W_R}, ``labels="robot_model"``),
+    ``"oracle"`` (the robot plans with the true
     W), ``"both"`` (co-adaptation: the robot refits from the reports of a person who is itself
     familiarizing; the robot's fit pools every trial as if the person were stationary). Before trial k's update the robot's plans for ``eval_tasks`` are scored under the
     observer's current true W: ``legibility`` (mean LEGIBILITY, Eq. 3.19) and ``confident_time``
@@ -342,8 +375,9 @@ def simulate(strategy, robot, tasks, eval_tasks, true_weights, robot_weights, sp
     dim = np.asarray(true_weights).size
     w_true = _positive_weights(true_weights, dim, "true_weights")
     w_robot = _positive_weights(robot_weights, dim, "robot_weights")
-    if strategy in ("familiarize", "both"):
-        person = LearningObserver(w_true, seed, rationality, familiarize_rate, prior_strength)
+    if strategy in ("familiarize", "familiarize_c", "both"):
+        person = LearningObserver(w_true, seed, rationality, familiarize_rate, prior_strength,
+                                  labels="robot_model" if strategy == "familiarize_c" else "goal")
     else:
         person = SimulatedObserver(w_true, seed, rationality)
     planner = _Planner(robot, space, w_robot, trust_ratio, n_waypoints)
@@ -367,6 +401,6 @@ def simulate(strategy, robot, tasks, eval_tasks, true_weights, robot_weights, sp
             reports = person.report(task.goals, xi, times, space, rob)
             data.add(Observer(task.goals, space=space, robot=rob), xi, times, reports)
             belief = estimate_weights(data, w_robot, prior_strength).weights
-        if strategy in ("familiarize", "both"):
-            person.familiarize(task.goals, xi, task.goal_index, times, space, rob)
+        if strategy in ("familiarize", "familiarize_c", "both"):
+            person.familiarize(task.goals, xi, task.goal_index, times, space, rob, robot_weights=w_robot)
     return out

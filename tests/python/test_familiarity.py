@@ -17,6 +17,10 @@ def _perturbed_lines(tasks, seed, n=30):
         yield task, task.start + s * (task.goals[task.goal_index] - task.start) + bump
 
 
+def xi_line():
+    return lg.straight_line([0, 0], [1, 0.5], 30)
+
+
 def _data(true_w, n_tasks, seed, rationality=1.0):
     person = fam.SimulatedObserver(true_w, seed=seed, rationality=rationality)
     data = fam.PredictionData(len(true_w))
@@ -108,6 +112,15 @@ def test_familiarizing_observer_moves_and_robot_keeps_its_c():
     assert all(w == [1.0, 1.0] for w in out["robot_weights"])
     assert out["observer_weights"][-1] != out["observer_weights"][0]
     np.testing.assert_allclose(np.prod(out["observer_weights"][-1]), 0.9, rtol=1e-6)  # ratios only
+    # The robot-model rule moves the person's ratios toward the robot's equal weights.
+    toc = fam.simulate("familiarize_c", robot, fam.random_tasks(4, seed=1), fam.random_tasks(2, seed=100),
+                       [0.3, 3.0], [1.0, 1.0], seed=0)
+    ratios = [abs(np.log(w[1] / w[0])) for w in toc["observer_weights"]]
+    assert ratios[-1] < 0.75 * ratios[0]
+    with pytest.raises(lg.InvalidArgumentError, match="robot_weights"):
+        fam.LearningObserver([1, 1], labels="robot_model").familiarize([[1, 0], [1, 1]], xi_line(), 0, TIMES)
+    with pytest.raises(lg.InvalidArgumentError, match="labels"):
+        fam.LearningObserver([1, 1], labels="teacher")
     both = fam.simulate("both", robot, fam.random_tasks(3, seed=1), fam.random_tasks(2, seed=100),
                         [0.3, 3.0], [1.0, 1.0], seed=0)
     assert both["robot_weights"][-1] != [1.0, 1.0] and both["observer_weights"][-1] != [0.3, 3.0]
