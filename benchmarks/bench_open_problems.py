@@ -266,6 +266,17 @@ def _markdown(fam_rows, seq_rows, elapsed, quick):
     return "\n".join(lines)
 
 
+def _rounded(v):
+    """Floats to 4 significant digits, to keep the committed JSON small."""
+    if isinstance(v, float):
+        return float(f"{v:.4g}")
+    if isinstance(v, dict):
+        return {k: _rounded(x) for k, x in v.items()}
+    if isinstance(v, (list, tuple)):
+        return [_rounded(x) for x in v]
+    return v
+
+
 def main(argv=None):
     """Runs both experiments and writes open_problems.{json,md} and two figures; returns the summary."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -283,7 +294,7 @@ def main(argv=None):
     summary = dict(target_time=TARGET_TIME, familiarity=fam_rows, sequences=seq_rows, quick=args.quick,
                    runs=runs, cases=cases, elapsed_s=elapsed)
     with open(os.path.join(args.out, "open_problems.json"), "w") as f:
-        json.dump(summary, f, indent=1)
+        json.dump(_rounded(summary), f, separators=(",", ":"))
     with open(os.path.join(args.out, "open_problems.md"), "w") as f:
         f.write(_markdown(fam_rows, seq_rows, elapsed, args.quick))
     return summary

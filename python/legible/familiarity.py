@@ -375,6 +375,8 @@ def simulate(strategy, robot, tasks, eval_tasks, true_weights, robot_weights, sp
     dim = np.asarray(true_weights).size
     w_true = _positive_weights(true_weights, dim, "true_weights")
     w_robot = _positive_weights(robot_weights, dim, "robot_weights")
+    if not (np.isfinite(trust_ratio) and trust_ratio >= 1):
+        raise _err(f"trust_ratio must be finite and >= 1, got {trust_ratio}")
     if strategy in ("familiarize", "familiarize_c", "both"):
         person = LearningObserver(w_true, seed, rationality, familiarize_rate, prior_strength,
                                   labels="robot_model" if strategy == "familiarize_c" else "goal")

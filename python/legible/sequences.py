@@ -142,8 +142,11 @@ def plan_sequence(robot, start, goals, method="optimal", scene=None, space="conf
                   levels=DEFAULT_LEVELS, n_waypoints=30, weights=None, table=None):
     """Order and plan a legible visit of every goal (module doc). ``goals``: (m, dim), 2 <= m <=
     ``MAX_GOALS`` for the enumerating methods; configurations, or tip positions for
-    ``space="end_effector"``. Pass a :class:`SegmentTable` as ``table`` to share solves between
-    methods. Returns a :class:`SequencePlan`."""
+    ``space="end_effector"``. ``weights``: the observer's C_W (Eq. 5.20); with non-uniform weights
+    this session's ``plan_legible`` trust-region solve may stop at the predictable segment (it then
+    reports ``iteration_limit``; see docs/open_problems/sequences.md). Pass a
+    :class:`SegmentTable` as ``table`` to share solves between methods. Returns a
+    :class:`SequencePlan`."""
     if method not in METHODS:
         raise _core.InvalidArgumentError(f"method must be one of {METHODS}, got {method!r}")
     g = np.asarray(goals, dtype=float)

@@ -24,7 +24,10 @@ def xi_line():
 def _data(true_w, n_tasks, seed, rationality=1.0):
     person = fam.SimulatedObserver(true_w, seed=seed, rationality=rationality)
     data = fam.PredictionData(len(true_w))
-    for task, xi in _perturbed_lines(fam.random_tasks(n_tasks, seed=seed), seed):
+    d = len(true_w)
+    tasks = fam.random_tasks(n_tasks, seed=seed, start=np.zeros(d), low=[0.5] + [-0.6] * (d - 1),
+                             high=[1.2] + [0.6] * (d - 1))
+    for task, xi in _perturbed_lines(tasks, seed):
         data.add(lg.Observer(task.goals), xi, TIMES, person.report(task.goals, xi, TIMES))
     return data
 
@@ -60,16 +63,18 @@ def test_features_reproduce_the_wam_end_effector_belief():
 
 
 @pytest.mark.parametrize("prior_strength", [0.0, 0.5])
-def test_log_likelihood_gradient_matches_central_differences(prior_strength):
-    data = _data([0.5, 2.0], 6, seed=2)
+@pytest.mark.parametrize("true_w", [[0.5, 2.0], [3.0, 0.2, 1.0]])
+def test_log_likelihood_gradient_matches_central_differences(prior_strength, true_w):
+    data = _data(true_w, 6, seed=2)
+    d = len(true_w)
     rng = np.random.default_rng(0)
     for _ in range(3):
-        lw = rng.normal(0, 1, 2)
-        _, g = fam.prediction_log_likelihood(lw, data, [1.0, 1.0], prior_strength)
+        lw = rng.normal(0, 1, d)
+        _, g = fam.prediction_log_likelihood(lw, data, np.ones(d), prior_strength)
         h = 1e-6
-        fd = [(fam.prediction_log_likelihood(lw + h * e, data, [1.0, 1.0], prior_strength)[0]
-               - fam.prediction_log_likelihood(lw - h * e, data, [1.0, 1.0], prior_strength)[0]) / (2 * h)
-              for e in np.eye(2)]
+        fd = [(fam.prediction_log_likelihood(lw + h * e, data, np.ones(d), prior_strength)[0]
+               - fam.prediction_log_likelihood(lw - h * e, data, np.ones(d), prior_strength)[0]) / (2 * h)
+              for e in np.eye(d)]
         np.testing.assert_allclose(g, fd, rtol=1e-5, atol=1e-6)
 
 
@@ -147,6 +152,8 @@ def test_bad_input():
         fam.estimate_weights([], [1, 1])
     with pytest.raises(lg.InvalidArgumentError, match="strategy"):
         fam.simulate("teach", lg.PointRobot(2), fam.random_tasks(1), fam.random_tasks(1), [1, 1], [1, 1])
+    with pytest.raises(lg.InvalidArgumentError, match="trust_ratio"):
+        fam.simulate("fixed", lg.PointRobot(2), fam.random_tasks(1), fam.random_tasks(1), [1, 1], [1, 1], trust_ratio=0.5)
     with pytest.raises(lg.InvalidArgumentError, match="rationality"):
         fam.SimulatedObserver([1, 1], rationality=0)
     occluded = lg.Observer([[1.0, 0.0], [1.0, 1.0]], occluders=[([0.3, -1.0], [0.6, 1.0])])
