@@ -30,8 +30,8 @@ Two directions of adaptation, simulated with seeded observers:
   initial W, and moves its W a fraction ``rate`` of the way there in log space. Whether its W
   approaches the robot's C is an outcome of the experiment, not built in. A second rule,
   ``labels="robot_model"``, labels each query with a sample from the robot's own model
-  P_{W_R}(G | snippet): the person learns to infer as the robot's C says, and its W moves toward
-  W_R by construction (strategy ``"familiarize_c"``). (Learning W from the
+  P_{W_R}(G | snippet): the person learns to infer as the robot's C says; the fit is consistent
+  for W_R, so with enough trials its W converges to the robot's C (strategy ``"familiarize_c"``). (Learning W from the
   demonstrated trajectories themselves, by the trajectory density exp(-C_W[xi]) of Eq. 3.13, does
   not work in this model: the optimum of C_W is the straight line for every diagonal W, so W only
   enters through how far the motion deviates from it.)
@@ -225,8 +225,8 @@ class LearningObserver(SimulatedObserver):
       predict this robot's goals);
     - ``labels="robot_model"``: a sample from the robot's own model of inference,
       P_{W_R}(G | snippet) (the person learns to infer as the robot's C says; the robot shows
-      what it expects to be understood). The fit is then consistent for W_R's ratios, so the
-      person's W moves toward the robot's C by construction.
+      what it expects to be understood). The fit is then consistent for W_R, so with enough
+      trials the person's W converges to the robot's C.
 
     ``learn_scale`` (default: False for ``"goal"``, True for ``"robot_model"``): False keeps the
     geometric mean of W and learns only the ratios. Fitting the scale to a legible robot's
