@@ -25,3 +25,5 @@ from . import io  # noqa: F401
 from .goals import *  # noqa: F401,F403
 
 __version__ = "0.1.0"
+from . import familiarity  # noqa: F401
+from . import sequences  # noqa: F401
