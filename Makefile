@@ -6,7 +6,7 @@ JOBS ?= $(shell nproc)
 APT_PACKAGES := libeigen3-dev libfcl-dev liborocos-kdl-dev liburdfdom-dev liburdfdom-headers-dev \
 	libompl-dev libgtest-dev pybind11-dev libboost-serialization-dev libboost-filesystem-dev \
 	libboost-system-dev ninja-build
-PIP_PACKAGES := numpy scipy matplotlib tqdm pytest pybind11 scikit-build-core scikit-learn pyarrow
+PIP_PACKAGES := numpy scipy matplotlib tqdm pytest pybind11 scikit-build-core scikit-learn pyarrow ray
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 export PYTHONPATH := $(CURDIR)/python:$(CURDIR)/$(BUILD_DIR)/python$(if $(PYTHONPATH),:$(PYTHONPATH))
 export MPLBACKEND ?= Agg

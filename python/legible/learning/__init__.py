@@ -13,6 +13,7 @@ previous situations.
   stored as Parquet rows.
 """
 
+from .attributes import *  # noqa: F401,F403
 from .features import *  # noqa: F401,F403
 from .learners import *  # noqa: F401,F403
 from .situations import *  # noqa: F401,F403
