@@ -10,7 +10,7 @@ import os
 import time
 
 #: Demo steps in the order they run; each is a module of this package.
-STEPS = ["foundation", "chomp", "legibility", "functional"]
+STEPS = ["foundation", "chomp", "legibility", "functional", "learning"]
 
 
 def run_all(out_dir="out", steps=None):

@@ -100,7 +100,7 @@ def _run_task(spec, index, goal_index):
     row = {"config": spec.config(), "situation": s.name, "situation_index": int(index),
            "goal_index": int(goal_index), "goal_param": float(s.goal_params[goal_index]),
            "goal": [float(v) for v in s.goals[goal_index]],
-           "descriptor": [float(v) for v in s.descriptor]}
+           "descriptor": [float(v) for v in s.descriptor], "info": json.dumps(s.info, sort_keys=True)}
     row.update({f"f_{name}": float(v) for name, v in zip(FEATURE_NAMES, f)})
     row.update({"cost": float(cost), "smoothness": float(scores.get("smoothness", np.nan)),
                 "obstacle": float(scores.get("obstacle", np.nan)), "status": str(r.status),
@@ -234,5 +234,6 @@ def load_situations(rows, failure_factor=2.0):
         out.append(Situation(
             features=np.array([[r[f"f_{n}"] for n in FEATURE_NAMES] for r in rs]),
             costs=np.array(costs), goals=np.array([r["goal"] for r in rs]),
-            descriptor=np.array(rs[0]["descriptor"]), name=rs[0]["situation"]))
+            descriptor=np.array(rs[0]["descriptor"]), name=rs[0]["situation"],
+            goal_params=np.array([r["goal_param"] for r in rs]), info=json.loads(rs[0]["info"])))
     return out

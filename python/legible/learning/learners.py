@@ -40,14 +40,17 @@ _Invalid = _core.InvalidArgumentError
 @dataclasses.dataclass
 class Situation:
     """Experience from one situation: ``features`` (k, 6) raw goal features, ``costs`` (k,) the
-    final cost of the goal-set CHOMP run started at each goal, optionally the ``goals`` (k, dof)
-    and a situation ``descriptor`` (for the nearest-neighbour baseline)."""
+    final cost of the goal-set CHOMP run started at each goal, optionally the ``goals`` (k, dof),
+    a situation ``descriptor`` (for the nearest-neighbour baseline), the goals' coordinates along
+    the region's free axis ``goal_params`` (k,) and the suite's labels ``info``."""
 
     features: np.ndarray
     costs: np.ndarray
     goals: np.ndarray = None
     descriptor: np.ndarray = None
     name: str = ""
+    goal_params: np.ndarray = None
+    info: dict = dataclasses.field(default_factory=dict)
 
     def __post_init__(self):
         self.features = _raw(self.features, f"situation {self.name!r} features")

@@ -1,0 +1,74 @@
+"""Demo step: learning which goal to start Goal Set CHOMP at (thesis §4.3, Fig. 4.18).
+
+Builds a small experience dataset on the fly (training grasp-in-clutter situations, one Goal Set
+CHOMP run per candidate grasp on the circle around the bottle), fits data-efficient
+maximum-margin IOC on it, then for one test scene runs Goal Set CHOMP from every candidate goal
+and draws ``learning_polar.png``: the final cost as a function of the initial grasp yaw (polar,
+Fig. 4.18 bottom) with the best goal (green *), the worst (red) and the learner's pick marked,
+and the best/worst/picked costs as bars.
+"""
+
+import os
+
+import numpy as np
+
+from legible import learning as L
+from legible.learning import dataset as D
+
+# The benchmark's CHOMP options (benchmarks/bench_learning.py: obstacle weight 50, so that most
+# runs end collision-free).
+_OPTIONS = (("obstacle_weight", 50.0),)
+_TRAIN = D.DatasetSpec(split="train", levels=("medium", "high"), n_goals=24, limit=14, n_waypoints=50,
+                       options=_OPTIONS)
+
+
+def run(out_dir):
+    """Fits, plans, draws ``out_dir/learning_polar.png`` and returns the costs and the pick."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    os.makedirs(out_dir, exist_ok=True)
+    train = D.load_situations(D.build_dataset(_TRAIN, None, backend="serial", progress=False))
+    learner = L.MaxMarginIOC(data_efficient=True).fit(train)
+    # The first test scene (of at most 4 tried) with >= 6 candidate grasps and mostly
+    # successful runs, so that the contour shows basins rather than failures.
+    for p in [s for s in L.grasp_situations("test", levels=("medium",), n_goals=24) if len(s.goals) >= 6][:4]:
+        costs, success = [], []
+        for g in range(len(p.goals)):
+            cost, _, r = D.run_goal(p, g, n_waypoints=50, options=_OPTIONS)
+            costs.append(cost)
+            success.append(bool(r.success))
+        if sum(success) >= 2 * len(success) / 3:
+            break
+    costs, success = np.array(costs), np.array(success)
+    # Unsuccessful runs are charged as in the datasets (legible.learning.load_situations).
+    charged = np.where(success, costs, np.maximum(costs, 2.0 * costs[success].max())) if success.any() else costs
+    pick = learner.choose_goal(p)
+    best, worst = int(np.argmin(charged)), int(np.argmax(charged))
+
+    fig = plt.figure(figsize=(10, 4.5))
+    ax = fig.add_subplot(1, 2, 1, projection="polar")
+    yaw = p.goal_params
+    order = np.argsort(yaw)
+    ax.plot(np.append(yaw[order], yaw[order][0]), np.append(charged[order], charged[order][0]), "k-", lw=1.5)
+    ax.plot(yaw, charged, "k.", ms=5)
+    ax.plot(yaw[best], charged[best], "g*", ms=16, label="best initial goal")
+    ax.plot(yaw[worst], charged[worst], "rs", ms=9, label="worst initial goal")
+    ax.plot(yaw[pick], charged[pick], "o", mfc="none", mec="tab:blue", mew=2, ms=14, label="learner's pick (IOC)")
+    ax.set_title("final cost vs initial grasp yaw (Fig. 4.18)", fontsize=9)
+    ax.legend(loc="lower left", bbox_to_anchor=(-0.15, -0.2), fontsize=8)
+    ax2 = fig.add_subplot(1, 2, 2)
+    ax2.bar(["best", "learner's pick", "worst"], [charged[best], charged[pick], charged[worst]],
+            color=["tab:green", "tab:blue", "tab:red"])
+    ax2.set_ylabel("final cost U of Goal Set CHOMP")
+    ax2.set_title(f"{p.name}: {len(p.goals)} candidate grasps; trained on {len(train)} situations", fontsize=9)
+    fig.tight_layout()
+    path = os.path.join(out_dir, "learning_polar.png")
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return {"scene": p.name, "n_goals": len(p.goals), "train_situations": len(train),
+            "best_cost": float(charged[best]), "worst_cost": float(charged[worst]),
+            "picked_cost": float(charged[pick]), "picked_index": int(pick), "best_index": best,
+            "picked_loss_percent": float(L.percent_loss(charged, pick)),
+            "unsuccessful_runs": int(len(success) - success.sum()), "figure": path}
