@@ -51,18 +51,19 @@ def run(out_dir):
     ax = fig.add_subplot(1, 2, 1, projection="polar")
     yaw = p.goal_params
     order = np.argsort(yaw)
-    ax.plot(np.append(yaw[order], yaw[order][0]), np.append(charged[order], charged[order][0]), "k-", lw=1.5)
+    # The contour covers only the reachable arc of the circle (unreachable grasps have no goal).
+    ax.plot(yaw[order], charged[order], "k-", lw=1.5)
     ax.plot(yaw, charged, "k.", ms=5)
     ax.plot(yaw[best], charged[best], "g*", ms=16, label="best initial goal")
     ax.plot(yaw[worst], charged[worst], "rs", ms=9, label="worst initial goal")
     ax.plot(yaw[pick], charged[pick], "o", mfc="none", mec="tab:blue", mew=2, ms=14, label="learner's pick (IOC)")
-    ax.set_title("final cost vs initial grasp yaw (Fig. 4.18)", fontsize=9)
+    ax.set_title("final cost vs initial grasp yaw (Fig. 4.18; yaw 0 faces the robot)", fontsize=9)
     ax.legend(loc="lower left", bbox_to_anchor=(-0.15, -0.2), fontsize=8)
     ax2 = fig.add_subplot(1, 2, 2)
     ax2.bar(["best", "learner's pick", "worst"], [charged[best], charged[pick], charged[worst]],
             color=["tab:green", "tab:blue", "tab:red"])
     ax2.set_ylabel("final cost U of Goal Set CHOMP")
-    ax2.set_title(f"{p.name}: {len(p.goals)} candidate grasps; trained on {len(train)} situations", fontsize=9)
+    ax2.set_title(f"{p.name}\n{len(p.goals)} candidate grasps; IOC trained on {len(train)} situations", fontsize=9)
     fig.tight_layout()
     path = os.path.join(out_dir, "learning_polar.png")
     fig.savefig(path, dpi=110)

@@ -9,8 +9,10 @@ so the endpoint may slide) and recording the final cost. The runs are independen
   local Ray instance, ``address="auto"`` or ``"ray://host:10001"`` joins a cluster;
 - ``backend="serial"``: in this process (debugging, tiny sets).
 
-A task carries only a :class:`DatasetSpec` and indices; workers rebuild the (deterministic)
-situations from the spec and cache them, so nothing unpicklable crosses process boundaries.
+Situations (with their IK) and goal features are built once, in the calling process; a task is
+a batch of goals of one situation with a plain payload (scene objects, start, goals, region
+arrays, features; the robot by its built-in name), so nothing unpicklable crosses process
+boundaries and workers only run CHOMP.
 Rows go to a Parquet file (pyarrow), one per run: situation, goal index and parameter, the six
 raw goal features, final cost and its terms, status, success, iterations, time, seed, the
 spec's configuration key and the library versions. An existing file is resumed (its rows for
@@ -66,12 +68,6 @@ def _situations(spec):
                             n_goals=spec.n_goals, seed=spec.seed, limit=spec.limit)
 
 
-@functools.lru_cache(maxsize=256)
-def _features(spec, index):
-    s = _situations(spec)[index]
-    return goal_features(s, s.goals)
-
-
 def _versions():
     import legible
 
@@ -93,24 +89,69 @@ def run_goal(problem, goal_index, n_waypoints=50, options=None):
     return cost, scores, r
 
 
-def _run_task(spec, index, goal_index):
-    s = _situations(spec)[index]
-    f = _features(spec, index)[goal_index]
-    cost, scores, r = run_goal(s, goal_index, spec.n_waypoints, spec.options)
-    row = {"config": spec.config(), "situation": s.name, "situation_index": int(index),
-           "goal_index": int(goal_index), "goal_param": float(s.goal_params[goal_index]),
-           "goal": [float(v) for v in s.goals[goal_index]],
-           "descriptor": [float(v) for v in s.descriptor], "info": json.dumps(s.info, sort_keys=True)}
-    row.update({f"f_{name}": float(v) for name, v in zip(FEATURE_NAMES, f)})
-    row.update({"cost": float(cost), "smoothness": float(scores.get("smoothness", np.nan)),
-                "obstacle": float(scores.get("obstacle", np.nan)), "status": str(r.status),
-                "success": bool(r.success), "iterations": int(r.iterations), "time_s": float(r.time_s),
-                "seed": int(spec.seed), "versions": _versions()})
-    return row
+def _payload(spec, index, situation):
+    """What a worker needs for the runs of one situation, as plain picklable values (the
+    situations are built, with their IK, once in the calling process)."""
+    if situation.robot.name != "wam7":
+        raise _core.InvalidArgumentError("parallel dataset backends rebuild the robot by name; only wam7 is supported")
+    region = situation.region
+    return {"spec": spec, "index": index, "name": situation.name, "robot": "wam7",
+            "scene": situation.scene.objects, "start": np.asarray(situation.start),
+            "goals": np.asarray(situation.goals), "goal_params": np.asarray(situation.goal_params),
+            "region": (np.asarray(region.pose), np.asarray(region.bounds), np.asarray(region.offset)),
+            "descriptor": np.asarray(situation.descriptor), "info": json.dumps(situation.info, sort_keys=True),
+            "features": goal_features(situation, situation.goals)}
 
 
-def _run_batch(spec, tasks):
-    return [_run_task(spec, i, g) for i, g in tasks]
+@functools.lru_cache(maxsize=1)
+def _robot(name):
+    from .. import robots
+
+    return getattr(robots, name)()
+
+
+def _scene(objects):
+    from ..world import Scene
+
+    scene = Scene()
+    for o in objects:
+        if o["type"] == "box":
+            scene.add_box(size=o["size"], pose=o["pose"], name=o["name"])
+        elif o["type"] == "sphere":
+            scene.add_sphere(radius=o["radius"], pose=o["pose"], name=o["name"])
+        elif o["type"] == "cylinder":
+            scene.add_cylinder(radius=o["radius"], length=o["length"], pose=o["pose"], name=o["name"])
+        elif o["type"] == "capsule":
+            scene.add_capsule(radius=o["radius"], length=o["length"], pose=o["pose"], name=o["name"])
+        else:
+            raise _core.InvalidArgumentError(f"parallel dataset backends cannot ship a {o['type']} object")
+    return scene
+
+
+def _run_batch(payload, goal_indices):
+    """Runs goals ``goal_indices`` of one situation payload; returns their rows."""
+    from ..constraints import GoalRegion
+    from .situations import GoalSetProblem
+
+    spec = payload["spec"]
+    pose, bounds, offset = payload["region"]
+    problem = GoalSetProblem(robot=_robot(payload["robot"]), scene=_scene(payload["scene"]), start=payload["start"],
+                             region=GoalRegion(pose, bounds, offset), goals=payload["goals"],
+                             goal_params=payload["goal_params"], name=payload["name"])
+    rows = []
+    for g in goal_indices:
+        cost, scores, r = run_goal(problem, g, spec.n_waypoints, spec.options)
+        row = {"config": spec.config(), "situation": payload["name"], "situation_index": int(payload["index"]),
+               "goal_index": int(g), "goal_param": float(payload["goal_params"][g]),
+               "goal": [float(v) for v in payload["goals"][g]],
+               "descriptor": [float(v) for v in payload["descriptor"]], "info": payload["info"]}
+        row.update({f"f_{name}": float(v) for name, v in zip(FEATURE_NAMES, payload["features"][g])})
+        row.update({"cost": float(cost), "smoothness": float(scores.get("smoothness", np.nan)),
+                    "obstacle": float(scores.get("obstacle", np.nan)), "status": str(r.status),
+                    "success": bool(r.success), "iterations": int(r.iterations), "time_s": float(r.time_s),
+                    "seed": int(spec.seed), "versions": _versions()})
+        rows.append(row)
+    return rows
 
 
 def read_dataset(path):
@@ -157,14 +198,19 @@ def build_dataset(spec, path=None, backend="process", workers=None, address=None
     existing = read_dataset(path) if path else []
     done = {(r["situation_index"], r["goal_index"]) for r in existing if r["config"] == config}
     situations = _situations(spec)
-    todo = [(i, g) for i, s in enumerate(situations) for g in range(len(s.goals)) if (i, g) not in done]
-    batches = [todo[k:k + int(batch)] for k in range(0, len(todo), int(batch))]
+    batches = []
+    for i, s in enumerate(situations):
+        todo = [g for g in range(len(s.goals)) if (i, g) not in done]
+        if todo:
+            payload = _payload(spec, i, s)
+            batches += [(payload, todo[k:k + int(batch)]) for k in range(0, len(todo), int(batch))]
+    n_todo = sum(len(b[1]) for b in batches)
     rows = list(existing)
     bar = None
-    if progress and todo:
+    if progress and n_todo:
         from tqdm.auto import tqdm
 
-        bar = tqdm(total=len(todo), desc=f"goal-set CHOMP runs ({backend})", unit="run")
+        bar = tqdm(total=n_todo, desc=f"goal-set CHOMP runs ({backend})", unit="run")
 
     def collect(new):
         rows.extend(new)
@@ -176,17 +222,17 @@ def build_dataset(spec, path=None, backend="process", workers=None, address=None
     try:
         if backend == "serial":
             for b in batches:
-                collect(_run_batch(spec, b))
+                collect(_run_batch(*b))
         elif backend == "process":
             import concurrent.futures as cf
             import multiprocessing as mp
 
             with cf.ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn")) as pool:
-                futures = [pool.submit(_run_batch, spec, b) for b in batches]
+                futures = [pool.submit(_run_batch, *b) for b in batches]
                 for f in cf.as_completed(futures):
                     collect(f.result())
         else:
-            _run_ray(spec, batches, workers, address, collect)
+            _run_ray(batches, workers, address, collect)
     finally:
         if bar is not None:
             bar.close()
@@ -194,7 +240,7 @@ def build_dataset(spec, path=None, backend="process", workers=None, address=None
     return sorted(out, key=lambda r: (r["situation_index"], r["goal_index"]))
 
 
-def _run_ray(spec, batches, workers, address, collect):
+def _run_ray(batches, workers, address, collect):
     try:
         import ray
     except ImportError as e:
@@ -205,7 +251,7 @@ def _run_ray(spec, batches, workers, address, collect):
         ray.init(include_dashboard=False, log_to_driver=False, **kwargs)
     try:
         remote = ray.remote(_run_batch)
-        pending = [remote.remote(spec, b) for b in batches]
+        pending = [remote.remote(*b) for b in batches]
         while pending:
             ready, pending = ray.wait(pending, num_returns=1)
             collect(ray.get(ready[0]))
