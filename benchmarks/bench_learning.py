@@ -47,7 +47,7 @@ def _sizes(args):
         return dict(train_layouts=2, test_layouts=5, n_goals=32)
     if args.quick:
         return dict(train_layouts=1, test_layouts=1, n_goals=16)
-    return dict(train_layouts=2, test_layouts=1, n_goals=24)
+    return dict(train_layouts=2, test_layouts=2, n_goals=24)
 
 
 def _datasets(args):
@@ -67,6 +67,8 @@ def _datasets(args):
 
 
 def _loss(learner, situations):
+    if not situations:
+        return float("nan")
     return float(np.mean([L.expected_percent_loss(s.costs, learner.choice_probabilities(s.features, s.goals, s.descriptor))
                           for s in situations]))
 
@@ -316,6 +318,25 @@ def _markdown(r, table, base):
     for row in r["fig_4_25"]:
         if row["n_train"]:
             lines.append(f"| {row['setting']} | {row['n_train']} | {row['gp']:.1f} | {row['mlp']:.1f} | {row['nn']:.1f} | {row['random']:.1f} |")
+    better = [n for n in LEARNERS if table[(n, True)][0] < table[(n, False)][0]]
+    worse = [n for n in LEARNERS if n not in better]
+    best_name, best_loss = min(((f"{n}{' data-efficient' if e else ''}", v[0]) for (n, e), v in table.items()),
+                               key=lambda t: t[1])
+    lines += ["", "## Against the thesis (§4.3.3)", "",
+              f"- Random collision-free goal: thesis about 62% loss; here {base['random']:.1f}%.",
+              f"- Learners on far transfer: thesis about 8% (Fig. 4.25, wide training; Fig. 4.26 similar); here the "
+              f"best learner is {best_name} with {best_loss:.1f}% (Fig. 4.26) and every learner beats random "
+              f"by {min(base['random'] - v[0] for v in table.values()):.1f} points or more"
+              if all(v[0] < base['random'] for v in table.values()) else
+              f"- Learners on far transfer: thesis about 8%; here the best learner is {best_name} with {best_loss:.1f}%, "
+              f"and not every learner beats random.",
+              f"- Data-efficient better than vanilla: thesis always; here for {', '.join(better) or 'none'}"
+              f"{' but not for ' + ', '.join(worse) if worse else ''}.",
+              "- What differs: far fewer candidate goals per situation (only the reachable arc of the grasp circle has "
+              "collision-free IK, about 7 of 24 yaws, the thesis about 13), a small test set, about a quarter of the runs "
+              "unsuccessful (collision or goal set unmet at convergence) and charged a penalty cost, our own scene "
+              "generator and WAM model, and CHOMP with obstacle weight 50; the losses are therefore noisy and the "
+              "ordering between learners is not stable between dataset sizes."]
     f = r["fig_4_24"]
     lines += ["", "## Fig. 4.24: generalisation from two training scenes", "",
               f"Training: {f['train']} (best yaws {np.round(f['train_best_yaw'], 2).tolist()}); tested on the {f['n_test']} "
