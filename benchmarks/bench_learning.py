@@ -40,6 +40,12 @@ LEVELS = ("low", "medium", "high")
 # (1 of 18 runs succeeded on three test scenes, 13 of 18 with 50), which would make the dataset
 # a record of failures; the thesis's runs mostly succeed.
 CHOMP_OPTIONS = (("obstacle_weight", 50.0),)
+# Costs of unsuccessful runs: the primary figures use the final U as the optimizer reports it
+# (an infeasible trajectory's U carries its obstacle term); the second variant charges them twice
+# their situation's worst successful cost (legible.learning.load_situations). The share of
+# chosen runs that succeeded is reported beside the losses.
+FAILURE_FACTORS = {"as_is": 0.0, "charged": 2.0}
+_SUCCESS = {}
 
 
 def _sizes(args):
@@ -61,8 +67,10 @@ def _datasets(args):
         rows = D.build_dataset(spec, os.path.join(args.data, f"learning_{split}.parquet"), backend=args.backend,
                                workers=args.workers, address=args.address)
         timing[split] = time.perf_counter() - t0
-        out[split] = D.load_situations(rows)
+        out[split] = D.load_situations(rows, failure_factor=FAILURE_FACTORS["as_is"])
+        out[split + "_charged"] = D.load_situations(rows, failure_factor=FAILURE_FACTORS["charged"])
         out[split + "_rows"] = rows
+        _SUCCESS.update({(r["situation"], r["goal_index"]): r["success"] for r in rows})
     return out, timing
 
 
@@ -71,6 +79,16 @@ def _loss(learner, situations):
         return float("nan")
     return float(np.mean([L.expected_percent_loss(s.costs, learner.choice_probabilities(s.features, s.goals, s.descriptor))
                           for s in situations]))
+
+
+def _success(learner, situations):
+    """Percent of chosen runs that ended collision-free with the goal set met (expected value)."""
+    rates = []
+    for s in situations:
+        p = learner.choice_probabilities(s.features, s.goals, s.descriptor)
+        ok = np.array([_SUCCESS[(s.name, g)] for g in range(len(s.costs))], dtype=float)
+        rates.append(float(p @ ok))
+    return 100.0 * float(np.mean(rates))
 
 
 def _subset(situations, starts=None, targets=None, layouts=None):
@@ -144,7 +162,7 @@ def fig_4_25(train, test):
 
 
 # ------------------------------------------------------------------ Fig. 4.26
-def fig_4_26(train, test, test_rows):
+def fig_4_26(train, test, train_charged, test_charged):
     table = {}
     timings = {}
     for name in LEARNERS:
@@ -152,9 +170,19 @@ def fig_4_26(train, test, test_rows):
             t0 = time.perf_counter()
             learner = L.make_learner(name, data_efficient=efficient).fit(train)
             timings[f"{name}{'+' if efficient else ''}"] = time.perf_counter() - t0
-            table[(name, efficient)] = (_loss(learner, test), learner)
-    base = {"random": _loss(L.RandomGoal().fit(train), test),
-            "nearest_neighbor": _loss(L.NearestNeighborSituation().fit(train), test)}
+            charged = _loss(L.make_learner(name, data_efficient=efficient).fit(train_charged), test_charged)
+            table[(name, efficient)] = (_loss(learner, test), learner, _success(learner, test), charged)
+    base = {}
+    for name, cls in (("random", L.RandomGoal), ("nearest_neighbor", L.NearestNeighborSituation)):
+        learner = cls().fit(train)
+        base[name] = _loss(learner, test)
+        base[name + "_success"] = _success(learner, test)
+        base[name + "_charged"] = _loss(cls().fit(train_charged), test_charged)
+    # Not a learner: the candidate nearest to the start in configuration space (feature 0 alone).
+    nearest = [int(np.argmin(s.features[:, 0])) for s in test]
+    base["nearest_goal"] = float(np.mean([L.percent_loss(s.costs, i) for s, i in zip(test, nearest)]))
+    base["nearest_goal_success"] = 100.0 * float(np.mean([_SUCCESS[(s.name, i)] for s, i in zip(test, nearest)]))
+    base["nearest_goal_charged"] = float(np.mean([L.percent_loss(s.costs, i) for s, i in zip(test_charged, nearest)]))
     # Loss against the number of candidate goals: k evenly spaced members of each test goal set.
     ioc = table[("ioc", True)][1]
     by_k = []
@@ -264,7 +292,7 @@ def main(argv=None):
     train, test = data["train"], data["test"]
     f24 = fig_4_24(train, test)
     f25 = fig_4_25(train, test)
-    table, base, by_k, fit_s = fig_4_26(train, test, data["test_rows"])
+    table, base, by_k, fit_s = fig_4_26(train, test, data["train_charged"], data["test_charged"])
     size = _sizes(args)
     from legible.learning.situations import grasp_situations
     test_problems = grasp_situations("test", levels=LEVELS, layouts=size["test_layouts"], n_goals=size["n_goals"])
@@ -278,7 +306,9 @@ def main(argv=None):
         "sizes": size, "situations": {"train": len(train), "test": len(test)}, "runs": n_runs,
         "failed_runs": failed, "dataset_build_s": build_s, "backend": args.backend,
         "fig_4_24": f24, "fig_4_25": f25,
-        "fig_4_26": {"learners": {f"{n}{' data-efficient' if e else ' vanilla'}": v[0] for (n, e), v in table.items()},
+        "fig_4_26": {"learners": {f"{n}{' data-efficient' if e else ' vanilla'}":
+                                  {"loss": v[0], "chosen_success_percent": v[2], "loss_failures_charged": v[3]}
+                                  for (n, e), v in table.items()},
                      "baselines": base, "by_k": by_k, "fit_s": fit_s},
         "one_learned_vs_five_random": speed,
         "total_s": time.perf_counter() - t_start,
@@ -296,15 +326,22 @@ def _markdown(r, table, base):
              f"Machine: {r['machine']}. Command: `python benchmarks/bench_learning.py` "
              f"(sizes {r['sizes']}). Situations: {r['situations']['train']} train, {r['situations']['test']} test; "
              f"Goal Set CHOMP runs: {r['runs']['train']} + {r['runs']['test']} "
-             f"(unsuccessful: {r['failed_runs']['train']} + {r['failed_runs']['test']}, charged twice their situation's "
-             "worst successful cost). Loss = 100 (cost of the chosen initial goal's final trajectory - best over the goal "
-             "set) / best; random and the classifiers' ties are expected values.", "",
+             f"(unsuccessful, i.e. not collision-free or goal set unmet: {r['failed_runs']['train']} + "
+             f"{r['failed_runs']['test']}). Loss = 100 (final cost U of the run from the chosen initial goal - best over "
+             "the goal set) / best; random and the classifiers' ties are expected values. Costs of unsuccessful runs: "
+             "the final U as reported (first columns), or charged twice the situation's worst successful cost "
+             "(last columns, learners refitted on those costs).", "",
              "## Fig. 4.26: main experiment (test situations differ in start, target and clutter)", "",
-             "| learner | vanilla % loss | data-efficient % loss |", "|---|---|---|"]
+             "| learner | vanilla % loss | data-efficient % loss | chosen runs successful (vanilla / data-eff.) "
+             "| failures charged: vanilla / data-eff. % loss |", "|---|---|---|---|---|"]
     for n in LEARNERS:
-        lines.append(f"| {n} | {table[(n, False)][0]:.1f} | {table[(n, True)][0]:.1f} |")
-    lines += [f"| random collision-free goal | {base['random']:.1f} | |",
-              f"| nearest-neighbour situation | {base['nearest_neighbor']:.1f} | |", "",
+        v, e = table[(n, False)], table[(n, True)]
+        lines.append(f"| {n} | {v[0]:.1f} | {e[0]:.1f} | {v[2]:.0f}% / {e[2]:.0f}% | {v[3]:.1f} / {e[3]:.1f} |")
+    lines += [f"| random collision-free goal | {base['random']:.1f} | | {base['random_success']:.0f}% | {base['random_charged']:.1f} |",
+              f"| nearest-neighbour situation | {base['nearest_neighbor']:.1f} | | {base['nearest_neighbor_success']:.0f}% "
+              f"| {base['nearest_neighbor_charged']:.1f} |",
+              f"| nearest goal to the start (feature 0 alone, no learning) | {base['nearest_goal']:.1f} | | "
+              f"{base['nearest_goal_success']:.0f}% | {base['nearest_goal_charged']:.1f} |", "",
               "Loss against the number k of candidate goals (k evenly spaced members of each goal set):", "",
               "| k | best of k | data-efficient IOC's pick | random among k |", "|---|---|---|---|"]
     for row in r["fig_4_26"]["by_k"]:
@@ -332,11 +369,13 @@ def _markdown(r, table, base):
               f"and not every learner beats random.",
               f"- Data-efficient better than vanilla: thesis always; here for {', '.join(better) or 'none'}"
               f"{' but not for ' + ', '.join(worse) if worse else ''}.",
-              "- What differs: far fewer candidate goals per situation (only the reachable arc of the grasp circle has "
-              "collision-free IK, about 7 of 24 yaws, the thesis about 13), a small test set, about a quarter of the runs "
-              "unsuccessful (collision or goal set unmet at convergence) and charged a penalty cost, our own scene "
-              "generator and WAM model, and CHOMP with obstacle weight 50; the losses are therefore noisy and the "
-              "ordering between learners is not stable between dataset sizes."]
+              f"- With unsuccessful runs charged a penalty the losses grow (random {base['random_charged']:.1f}%, best "
+              f"learner {min(v[3] for v in table.values()):.1f}%): the penalty, not the optimizer's cost, then "
+              "dominates the loss.",
+              "- What differs: fewer candidate goals per situation (only the reachable arc of the grasp circle has "
+              "collision-free IK, about 7 of 24 yaws; the thesis about 13), a smaller test set, about a quarter of the "
+              "runs unsuccessful, our own scene generator and WAM model, and CHOMP with obstacle weight 50; with test "
+              "sets this small the ordering between learners changes between dataset sizes."]
     f = r["fig_4_24"]
     lines += ["", "## Fig. 4.24: generalisation from two training scenes", "",
               f"Training: {f['train']} (best yaws {np.round(f['train_best_yaw'], 2).tolist()}); tested on the {f['n_test']} "

@@ -265,7 +265,8 @@ def load_situations(rows, failure_factor=2.0):
     index order). A run that did not succeed (collision or unmet goal set) is charged
     ``failure_factor`` times the largest successful cost of its situation when that is higher
     than its own cost, as the thesis charges unsuccessful runs the high cost of their last
-    feasible trajectory. Situations without any successful run are dropped."""
+    feasible trajectory; ``failure_factor=0`` keeps every final cost as reported. Situations
+    without any successful run are dropped."""
     by = {}
     for r in rows:
         by.setdefault((r["config"], r["situation_index"]), []).append(r)
