@@ -357,6 +357,8 @@ def _markdown(r, table, base):
             lines.append(f"| {row['setting']} | {row['n_train']} | {row['gp']:.1f} | {row['mlp']:.1f} | {row['nn']:.1f} | {row['random']:.1f} |")
     better = [n for n in LEARNERS if table[(n, True)][0] < table[(n, False)][0]]
     worse = [n for n in LEARNERS if n not in better]
+    beats_nearest = [f"{n}{' data-efficient' if e else ' vanilla'}" for (n, e), v in sorted(table.items())
+                     if v[0] < base["nearest_goal"]]
     best_name, best_loss = min(((f"{n}{' data-efficient' if e else ''}", v[0]) for (n, e), v in table.items()),
                                key=lambda t: t[1])
     lines += ["", "## Against the thesis (§4.3.3)", "",
@@ -369,6 +371,9 @@ def _markdown(r, table, base):
               f"and not every learner beats random.",
               f"- Data-efficient better than vanilla: thesis always; here for {', '.join(better) or 'none'}"
               f"{' but not for ' + ', '.join(worse) if worse else ''}.",
+              f"- A strong trivial baseline the thesis does not report: the candidate nearest to the start gives "
+              f"{base['nearest_goal']:.1f}% ({base['nearest_goal_success']:.0f}% of its runs successful); learners below "
+              f"it here: {', '.join(beats_nearest) or 'none'}.",
               f"- With unsuccessful runs charged a penalty the losses grow (random {base['random_charged']:.1f}%, best "
               f"learner {min(v[3] for v in table.values()):.1f}%): the penalty, not the optimizer's cost, then "
               "dominates the loss.",
