@@ -5,7 +5,8 @@ CHOMP run per candidate grasp on the circle around the bottle), fits data-effici
 maximum-margin IOC on it, then for one test scene runs Goal Set CHOMP from every candidate goal
 and draws ``learning_polar.png``: the final cost as a function of the initial grasp yaw (polar,
 Fig. 4.18 bottom) with the best goal (green *), the worst (red) and the learner's pick marked,
-and the best/worst/picked costs as bars.
+and the best/worst/picked costs as bars. Costs are the final U as reported; runs that did
+not end collision-free are drawn as crosses.
 """
 
 import os
@@ -29,7 +30,8 @@ def run(out_dir):
     import matplotlib.pyplot as plt
 
     os.makedirs(out_dir, exist_ok=True)
-    train = D.load_situations(D.build_dataset(_TRAIN, None, backend="serial", progress=False))
+    # Final costs as reported, also for unsuccessful runs (the benchmark's primary variant).
+    train = D.load_situations(D.build_dataset(_TRAIN, None, backend="serial", progress=False), failure_factor=0.0)
     learner = L.MaxMarginIOC(data_efficient=True).fit(train)
     # The first test scene (of at most 4 tried) with >= 6 candidate grasps and mostly
     # successful runs, so that the contour shows basins rather than failures.
@@ -42,25 +44,24 @@ def run(out_dir):
         if sum(success) >= 2 * len(success) / 3:
             break
     costs, success = np.array(costs), np.array(success)
-    # Unsuccessful runs are charged as in the datasets (legible.learning.load_situations).
-    charged = np.where(success, costs, np.maximum(costs, 2.0 * costs[success].max())) if success.any() else costs
     pick = learner.choose_goal(p)
-    best, worst = int(np.argmin(charged)), int(np.argmax(charged))
+    best, worst = int(np.argmin(costs)), int(np.argmax(costs))
 
     fig = plt.figure(figsize=(10, 4.5))
     ax = fig.add_subplot(1, 2, 1, projection="polar")
     yaw = p.goal_params
     order = np.argsort(yaw)
     # The contour covers only the reachable arc of the circle (unreachable grasps have no goal).
-    ax.plot(yaw[order], charged[order], "k-", lw=1.5)
-    ax.plot(yaw, charged, "k.", ms=5)
-    ax.plot(yaw[best], charged[best], "g*", ms=16, label="best initial goal")
-    ax.plot(yaw[worst], charged[worst], "rs", ms=9, label="worst initial goal")
-    ax.plot(yaw[pick], charged[pick], "o", mfc="none", mec="tab:blue", mew=2, ms=14, label="learner's pick (IOC)")
+    ax.plot(yaw[order], costs[order], "k-", lw=1.5)
+    ax.plot(yaw[success], costs[success], "k.", ms=5)
+    ax.plot(yaw[~success], costs[~success], "kx", ms=7, label="run not collision-free")
+    ax.plot(yaw[best], costs[best], "g*", ms=16, label="best initial goal")
+    ax.plot(yaw[worst], costs[worst], "rs", ms=9, label="worst initial goal")
+    ax.plot(yaw[pick], costs[pick], "o", mfc="none", mec="tab:blue", mew=2, ms=14, label="learner's pick (IOC)")
     ax.set_title("final cost vs initial grasp yaw (Fig. 4.18; yaw 0 faces the robot)", fontsize=9)
     ax.legend(loc="lower left", bbox_to_anchor=(-0.15, -0.2), fontsize=8)
     ax2 = fig.add_subplot(1, 2, 2)
-    ax2.bar(["best", "learner's pick", "worst"], [charged[best], charged[pick], charged[worst]],
+    ax2.bar(["best", "learner's pick", "worst"], [costs[best], costs[pick], costs[worst]],
             color=["tab:green", "tab:blue", "tab:red"])
     ax2.set_ylabel("final cost U of Goal Set CHOMP")
     ax2.set_title(f"{p.name}\n{len(p.goals)} candidate grasps; IOC trained on {len(train)} situations", fontsize=9)
@@ -69,7 +70,7 @@ def run(out_dir):
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return {"scene": p.name, "n_goals": len(p.goals), "train_situations": len(train),
-            "best_cost": float(charged[best]), "worst_cost": float(charged[worst]),
-            "picked_cost": float(charged[pick]), "picked_index": int(pick), "best_index": best,
-            "picked_loss_percent": float(L.percent_loss(charged, pick)),
+            "best_cost": float(costs[best]), "worst_cost": float(costs[worst]),
+            "picked_cost": float(costs[pick]), "picked_index": int(pick), "best_index": best,
+            "picked_loss_percent": float(L.percent_loss(costs, pick)), "picked_run_success": bool(success[pick]),
             "unsuccessful_runs": int(len(success) - success.sum()), "figure": path}
