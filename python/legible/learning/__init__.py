@@ -17,3 +17,4 @@ from .attributes import *  # noqa: F401,F403
 from .features import *  # noqa: F401,F403
 from .learners import *  # noqa: F401,F403
 from .situations import *  # noqa: F401,F403
+from .dataset import *  # noqa: F401,F403
