@@ -303,6 +303,7 @@ def main(argv=None):
     failed = {k: sum(not r["success"] for r in data[k + "_rows"]) for k in ("train", "test")}
     result = {
         "machine": "2 cores shared with other jobs (loaded); times are indicative, ratios from one run",
+        "flags": " --full" if args.full else (" --quick" if args.quick else ""),
         "sizes": size, "situations": {"train": len(train), "test": len(test)}, "runs": n_runs,
         "failed_runs": failed, "dataset_build_s": build_s, "backend": args.backend,
         "fig_4_24": f24, "fig_4_25": f25,
@@ -323,7 +324,7 @@ def main(argv=None):
 
 def _markdown(r, table, base):
     lines = ["# Learning from experience (thesis §4.3.3)", "",
-             f"Machine: {r['machine']}. Command: `python benchmarks/bench_learning.py` "
+             f"Machine: {r['machine']}. Command: `python benchmarks/bench_learning.py{r['flags']}` "
              f"(sizes {r['sizes']}). Situations: {r['situations']['train']} train, {r['situations']['test']} test; "
              f"Goal Set CHOMP runs: {r['runs']['train']} + {r['runs']['test']} "
              f"(unsuccessful, i.e. not collision-free or goal set unmet: {r['failed_runs']['train']} + "
@@ -355,6 +356,8 @@ def _markdown(r, table, base):
     for row in r["fig_4_25"]:
         if row["n_train"]:
             lines.append(f"| {row['setting']} | {row['n_train']} | {row['gp']:.1f} | {row['mlp']:.1f} | {row['nn']:.1f} | {row['random']:.1f} |")
+    per_situation = (r["runs"]["train"] + r["runs"]["test"]) / (r["situations"]["train"] + r["situations"]["test"])
+    unsuccessful = (r["failed_runs"]["train"] + r["failed_runs"]["test"]) / (r["runs"]["train"] + r["runs"]["test"])
     better = [n for n in LEARNERS if table[(n, True)][0] < table[(n, False)][0]]
     worse = [n for n in LEARNERS if n not in better]
     beats_nearest = [f"{n}{' data-efficient' if e else ' vanilla'}" for (n, e), v in sorted(table.items())
@@ -377,10 +380,11 @@ def _markdown(r, table, base):
               f"- With unsuccessful runs charged a penalty the losses grow (random {base['random_charged']:.1f}%, best "
               f"learner {min(v[3] for v in table.values()):.1f}%): the penalty, not the optimizer's cost, then "
               "dominates the loss.",
-              "- What differs: fewer candidate goals per situation (only the reachable arc of the grasp circle has "
-              "collision-free IK, about 7 of 24 yaws; the thesis about 13), a smaller test set, about a quarter of the "
-              "runs unsuccessful, our own scene generator and WAM model, and CHOMP with obstacle weight 50; with test "
-              "sets this small the ordering between learners changes between dataset sizes."]
+              f"- What differs: fewer candidate goals per situation (only the reachable arc of the grasp circle has "
+              f"collision-free IK: {per_situation:.1f} of {r['sizes']['n_goals']} yaws on average; the thesis about 13), "
+              f"{r['situations']['test']} test situations (thesis 108), {100 * unsuccessful:.0f}% of the runs unsuccessful, "
+              "our own scene generator and WAM model, and CHOMP with obstacle weight 50; the ordering between learners "
+              "changes between dataset sizes (compare learning.md and learning_full.md)."]
     f = r["fig_4_24"]
     lines += ["", "## Fig. 4.24: generalisation from two training scenes", "",
               f"Training: {f['train']} (best yaws {np.round(f['train_best_yaw'], 2).tolist()}); tested on the {f['n_test']} "
