@@ -7,7 +7,8 @@ APT_PACKAGES := libeigen3-dev libfcl-dev liborocos-kdl-dev liburdfdom-dev liburd
 	libompl-dev libgtest-dev pybind11-dev libboost-serialization-dev libboost-filesystem-dev \
 	libboost-system-dev ninja-build libtinyxml-dev
 # Python packages as NAME or NAME=MODULE when the import name differs from the distribution's.
-PIP_PACKAGES := numpy scipy matplotlib tqdm pytest pybind11 scikit-build-core hypothesis PyYAML=yaml
+PIP_PACKAGES := numpy scipy matplotlib tqdm pytest pybind11 scikit-build-core hypothesis PyYAML=yaml \
+	scikit-learn=sklearn pyarrow ray
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 export PYTHONPATH := $(CURDIR)/python:$(CURDIR)/$(BUILD_DIR)/python$(if $(PYTHONPATH),:$(PYTHONPATH))
 export MPLBACKEND ?= Agg

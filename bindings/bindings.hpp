@@ -19,5 +19,6 @@ void bindFunctional(pybind11::module_& m);
 void bindDemonstrations(pybind11::module_& m);
 void bindTeleop(pybind11::module_& m);
 void bindPointing(pybind11::module_& m);
+void bindLearning(pybind11::module_& m);
 
 }  // namespace legible::python

@@ -14,4 +14,5 @@ PYBIND11_MODULE(_core, m) {
   bindDemonstrations(m);
   bindTeleop(m);
   bindPointing(m);
+  bindLearning(m);
 }

@@ -18,12 +18,11 @@ from .observer import *  # noqa: F401,F403
 from .planning import *  # noqa: F401,F403
 from .functional import *  # noqa: F401,F403
 from .demonstrations import *  # noqa: F401,F403
-from . import language, pointing  # noqa: F401
-from . import norms, robots, scenes  # noqa: F401
-from . import collaboration, metrics, teleop  # noqa: F401
-from . import io  # noqa: F401
 from .goals import *  # noqa: F401,F403
+from . import norms, robots, scenes  # noqa: F401
+from . import io, language, pointing  # noqa: F401
+from . import collaboration, metrics, teleop  # noqa: F401
+from . import learning  # noqa: F401
+from . import familiarity, sequences  # noqa: F401
 
 __version__ = "0.1.0"
-from . import familiarity  # noqa: F401
-from . import sequences  # noqa: F401
