@@ -7,6 +7,7 @@ APT_PACKAGES := libeigen3-dev libfcl-dev liborocos-kdl-dev liburdfdom-dev liburd
 	libompl-dev libgtest-dev pybind11-dev libboost-serialization-dev libboost-filesystem-dev \
 	libboost-system-dev ninja-build
 PIP_PACKAGES := numpy scipy matplotlib tqdm pytest pybind11 scikit-build-core
+PIP_PACKAGES += toppra pyyaml
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 export PYTHONPATH := $(CURDIR)/python:$(CURDIR)/$(BUILD_DIR)/python$(if $(PYTHONPATH),:$(PYTHONPATH))
 export MPLBACKEND ?= Agg

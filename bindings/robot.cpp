@@ -242,6 +242,16 @@ void bindRobot(py::module_& m) {
       .def_property_readonly("joint_limits", [](const RobotModel& r) {
         return py::make_tuple(r.lowerLimits(), r.upperLimits());
       }, "(lower, upper) arrays; continuous joints have -inf / inf.")
+      .def_property_readonly("velocity_limits", [](const RobotModel& r) {
+        Vector v(r.dof());
+        for (int i = 0; i < r.dof(); ++i) v[i] = r.joints()[i].velocity;
+        return v;
+      }, "Per-joint velocity limits from the URDF (rad/s or m/s); inf where the URDF gives none.")
+      .def_property_readonly("effort_limits", [](const RobotModel& r) {
+        Vector v(r.dof());
+        for (int i = 0; i < r.dof(); ++i) v[i] = r.joints()[i].effort;
+        return v;
+      }, "Per-joint effort limits from the URDF (N m or N); inf where the URDF gives none.")
       .def("fk", [](const RobotModel& r, const py::object& q, int tip) {
         KinematicsData data(r);
         forwardKinematics(r, data, toConfiguration(r, q, "q"));

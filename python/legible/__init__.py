@@ -19,5 +19,6 @@ from .planning import *  # noqa: F401,F403
 from .functional import *  # noqa: F401,F403
 from .demonstrations import *  # noqa: F401,F403
 from . import norms, robots, scenes  # noqa: F401
+from . import timing, trajectory_io  # noqa: F401
 
 __version__ = "0.1.0"

@@ -3,6 +3,7 @@
 // spheres the CHOMP obstacle cost uses. Mutable per-call state lives in KinematicsData.
 #pragma once
 
+#include <limits>
 #include <memory>
 #include <string>
 #include <utility>
@@ -23,6 +24,9 @@ struct JointInfo {
   JointType type = JointType::Revolute;
   double lower = 0.0;  ///< -inf for continuous joints
   double upper = 0.0;  ///< +inf for continuous joints
+  /// URDF <limit velocity=, effort=>; +inf when the URDF gives none (or 0, urdfdom's default).
+  double velocity = std::numeric_limits<double>::infinity();
+  double effort = std::numeric_limits<double>::infinity();
 };
 
 /// A link of the selected subtree, in topological order (parents before children). The base

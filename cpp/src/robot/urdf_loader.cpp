@@ -136,6 +136,8 @@ class RobotModelBuilder {
             throw ModelError("joint '" + j.name + "' has lower limit " + std::to_string(joint.lower) +
                              " above its upper limit " + std::to_string(joint.upper));
         }
+        if (j.limits && j.limits->velocity > 0.0) joint.velocity = j.limits->velocity;
+        if (j.limits && j.limits->effort > 0.0) joint.effort = j.limits->effort;
         model.joints_.push_back(joint);
       }
     }
