@@ -6,12 +6,8 @@ JOBS ?= $(shell nproc)
 APT_PACKAGES := libeigen3-dev libfcl-dev liborocos-kdl-dev liburdfdom-dev liburdfdom-headers-dev \
 	libompl-dev libgtest-dev pybind11-dev libboost-serialization-dev libboost-filesystem-dev \
 	libboost-system-dev ninja-build
-<<<<<<< HEAD
-PIP_PACKAGES := numpy scipy matplotlib tqdm pytest pybind11 scikit-build-core
-PIP_PACKAGES += toppra pyyaml
-=======
 PIP_PACKAGES := numpy scipy matplotlib tqdm pytest pybind11 scikit-build-core PyYAML
->>>>>>> realio
+PIP_PACKAGES += toppra viser
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 export PYTHONPATH := $(CURDIR)/python:$(CURDIR)/$(BUILD_DIR)/python$(if $(PYTHONPATH),:$(PYTHONPATH))
 export MPLBACKEND ?= Agg
@@ -19,7 +15,7 @@ export MPLBACKEND ?= Agg
 CCACHE := $(shell command -v ccache 2>/dev/null)
 export CCACHE_BASEDIR := $(CURDIR)
 
-.PHONY: all deps build test test-cpp test-python demo bench install clean bench-data
+.PHONY: all deps build test test-cpp test-python demo bench install clean bench-data deps-viz
 
 all: build
 
@@ -49,6 +45,15 @@ build: deps
 test: build
 	@$(MAKE) --no-print-directory bench-data || echo "MotionBenchMaker data not fetched (offline?): the tests that need it skip"
 	$(MAKE) --no-print-directory test-cpp test-python
+
+# The viewer's browser test (tests/python/test_viz.py) needs Debian's chromium; it skips without.
+deps-viz:
+	@dpkg-query -W -f='$${Status}\n' chromium 2>/dev/null | grep -q "install ok installed" || \
+	  { echo "installing chromium for the viewer test"; $(SUDO) apt-get update -qq && \
+	    DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq chromium; } || \
+	  echo "chromium not installed: the viewer test skips"
+
+test-python: deps-viz
 
 test-cpp:
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)

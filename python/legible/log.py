@@ -1,0 +1,68 @@
+"""Logging and progress: the ``legible`` logger, a ``verbose`` shortcut, progress bars.
+
+The package logs under ``logging.getLogger("legible")`` (children such as ``legible.viz``) and
+is silent by default (a ``NullHandler``; OMPL's own output is off in the core). Turn it on with
+the standard library (``logging.basicConfig(level=logging.INFO)``) or with
+:func:`set_verbose` (``legible -v`` / ``-vv`` on the command line): 1 = INFO (what is planned,
+files written, the viewer's address), 2 = DEBUG (per-iteration records where a loop reports
+them, e.g. :func:`log_history`).
+
+:func:`progress` wraps an iterable in a tqdm bar on stderr when tqdm is installed and the loop
+is long (``total`` above ``min_items``), and returns the iterable unchanged otherwise.
+"""
+
+from __future__ import annotations
+
+import logging
+from typing import Iterable, Optional, TypeVar
+
+__all__ = ["logger", "set_verbose", "progress", "log_history"]
+
+logger = logging.getLogger("legible")
+logger.addHandler(logging.NullHandler())
+
+T = TypeVar("T")
+
+
+def set_verbose(level=1) -> None:
+    """Sends the ``legible`` logger to stderr: ``level`` 0 (or False) = WARNING, 1 (or True) =
+    INFO, 2 or more = DEBUG."""
+    level = int(level)
+    logger.setLevel(logging.WARNING if level <= 0 else logging.INFO if level == 1 else logging.DEBUG)
+    if not any(getattr(h, "_legible_verbose", False) for h in logger.handlers):
+        handler = logging.StreamHandler()
+        handler.setFormatter(logging.Formatter("%(name)s %(levelname)s: %(message)s"))
+        handler._legible_verbose = True  # type: ignore[attr-defined]
+        logger.addHandler(handler)
+
+
+def progress(iterable: Iterable[T], total: Optional[int] = None, desc: str = "", min_items: int = 20,
+             disable: Optional[bool] = None) -> Iterable[T]:
+    """``tqdm(iterable)`` for loops of more than ``min_items`` items (when tqdm is installed);
+    ``disable=True`` never shows a bar, ``None`` leaves tqdm's own choice (no bar off a terminal)."""
+    if total is None:
+        try:
+            total = len(iterable)  # type: ignore[arg-type]
+        except TypeError:
+            total = None
+    if disable is True or (total is not None and total <= min_items):
+        return iterable
+    try:
+        from tqdm.auto import tqdm
+    except ImportError:
+        return iterable
+    return tqdm(iterable, total=total, desc=desc, disable=disable, leave=False)
+
+
+def log_history(result, name: str = "solve") -> None:
+    """DEBUG records of a planner ``Result``'s per-iteration cost history (the cores solve in C++
+    with the GIL released and report their iterations in ``cost_history``), then one INFO
+    summary line."""
+    if logger.isEnabledFor(logging.DEBUG):
+        history = {k: list(v) for k, v in dict(result.cost_history).items()}
+        n = max((len(v) for v in history.values()), default=0)
+        for i in range(n):
+            terms = " ".join(f"{k}={v[i]:.6g}" for k, v in history.items() if i < len(v))
+            logger.debug("%s iteration %d: %s", name, i, terms)
+    logger.info("%s: %s, success=%s, %d iterations, %.3f s", name, result.status, result.success,
+                result.iterations, result.time_s)
