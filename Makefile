@@ -7,7 +7,7 @@ APT_PACKAGES := libeigen3-dev libfcl-dev liborocos-kdl-dev liburdfdom-dev liburd
 	libompl-dev libgtest-dev pybind11-dev libboost-serialization-dev libboost-filesystem-dev \
 	libboost-system-dev ninja-build
 PIP_PACKAGES := numpy scipy matplotlib tqdm pytest pybind11 scikit-build-core PyYAML
-PIP_PACKAGES += toppra viser
+PIP_PACKAGES += toppra viser pybind11-stubgen mypy
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 export PYTHONPATH := $(CURDIR)/python:$(CURDIR)/$(BUILD_DIR)/python$(if $(PYTHONPATH),:$(PYTHONPATH))
 export MPLBACKEND ?= Agg
@@ -15,7 +15,7 @@ export MPLBACKEND ?= Agg
 CCACHE := $(shell command -v ccache 2>/dev/null)
 export CCACHE_BASEDIR := $(CURDIR)
 
-.PHONY: all deps build test test-cpp test-python demo bench install clean bench-data deps-viz
+.PHONY: all deps build test test-cpp test-python demo bench install clean bench-data deps-viz stubs
 
 all: build
 
@@ -41,10 +41,19 @@ build: deps
 	    -Dpybind11_DIR=$$($(PYTHON) -m pybind11 --cmakedir); \
 	fi
 	cmake --build $(BUILD_DIR) -j $(JOBS)
+	@$(MAKE) --no-print-directory stubs
 
 test: build
 	@$(MAKE) --no-print-directory bench-data || echo "MotionBenchMaker data not fetched (offline?): the tests that need it skip"
 	$(MAKE) --no-print-directory test-cpp test-python
+
+# Type stubs of the compiled module (python/legible/_core.pyi, next to py.typed), regenerated
+# from the freshly built module by pybind11-stubgen; skipped with a note when it is missing.
+stubs:
+	@if $(PYTHON) -c "import pybind11_stubgen" 2>/dev/null; then \
+	  tmp=$$(mktemp -d) && $(PYTHON) -m pybind11_stubgen legible._core -o "$$tmp" >/dev/null && \
+	  cp "$$tmp"/legible/_core.pyi python/legible/_core.pyi && rm -rf "$$tmp"; \
+	else echo "pybind11-stubgen not installed: no type stubs for legible._core"; fi
 
 # The viewer's browser test (tests/python/test_viz.py) needs Debian's chromium; it skips without.
 deps-viz:

@@ -19,7 +19,7 @@ from .planning import *  # noqa: F401,F403
 from .functional import *  # noqa: F401,F403
 from .demonstrations import *  # noqa: F401,F403
 from . import norms, robots, scenes  # noqa: F401
-from . import timing, trajectory_io  # noqa: F401
+from . import log, timing, trajectory_io, viz  # noqa: F401
 from . import io  # noqa: F401
 
 __version__ = "0.1.0"
