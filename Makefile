@@ -7,7 +7,7 @@ APT_PACKAGES := libeigen3-dev libfcl-dev liborocos-kdl-dev liburdfdom-dev liburd
 	libompl-dev libgtest-dev pybind11-dev libboost-serialization-dev libboost-filesystem-dev \
 	libboost-system-dev ninja-build
 PIP_PACKAGES := numpy scipy matplotlib tqdm pytest pybind11 scikit-build-core PyYAML
-PIP_PACKAGES += toppra viser pybind11-stubgen mypy
+PIP_PACKAGES += toppra viser pybind11-stubgen mypy sphinx furo myst-parser
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 export PYTHONPATH := $(CURDIR)/python:$(CURDIR)/$(BUILD_DIR)/python$(if $(PYTHONPATH),:$(PYTHONPATH))
 export MPLBACKEND ?= Agg
@@ -15,7 +15,7 @@ export MPLBACKEND ?= Agg
 CCACHE := $(shell command -v ccache 2>/dev/null)
 export CCACHE_BASEDIR := $(CURDIR)
 
-.PHONY: all deps build test test-cpp test-python demo bench install clean bench-data deps-viz stubs
+.PHONY: all deps build test test-cpp test-python demo bench install clean bench-data deps-viz stubs docs
 
 all: build
 
@@ -54,6 +54,14 @@ stubs:
 	  tmp=$$(mktemp -d) && $(PYTHON) -m pybind11_stubgen legible._core -o "$$tmp" >/dev/null && \
 	  cp "$$tmp"/legible/_core.pyi python/legible/_core.pyi && rm -rf "$$tmp"; \
 	else echo "pybind11-stubgen not installed: no type stubs for legible._core"; fi
+
+# The documentation site (Sphinx + MyST + furo), warnings as errors; about 10 s, so make test
+# builds it too.
+docs: build
+	$(PYTHON) -m sphinx -W --keep-going -q -b html docs $(BUILD_DIR)/docs
+	@echo "documentation in $(BUILD_DIR)/docs/index.html"
+
+test: docs
 
 # The viewer's browser test (tests/python/test_viz.py) needs Debian's chromium; it skips without.
 deps-viz:

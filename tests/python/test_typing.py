@@ -33,21 +33,12 @@ def test_mypy_on_readme_example_and_examples(tmp_path):
     examples = sorted(os.path.join(ROOT, "examples", f) for f in os.listdir(os.path.join(ROOT, "examples"))
                       if f.endswith(".py"))
     assert len(examples) >= 5
-    env = dict(os.environ, MYPYPATH=os.path.join(ROOT, "python"))
-    r = subprocess.run([sys.executable, "-m", "mypy", "--config-file", os.path.join(ROOT, "tests", "python", "mypy.ini"),
-                        "--cache-dir", str(tmp_path / "cache"), str(example), *examples],
-                       capture_output=True, text=True, timeout=300, env=env)
-    assert r.returncode == 0, r.stdout + r.stderr
-
-
-def test_mypy_catches_a_type_error(tmp_path):
-    # The check is not vacuous: a wrong call into the stubbed core is an error.
-    if not os.path.isfile(STUB):
-        pytest.skip("no python/legible/_core.pyi")
+    # One run (mypy's start-up dominates) with a file that must fail: the check is not vacuous.
     bad = tmp_path / "bad.py"
     bad.write_text("import legible as lg\nrobot = lg.robots.wam7()\nn: str = robot.dof\n")
     env = dict(os.environ, MYPYPATH=os.path.join(ROOT, "python"))
     r = subprocess.run([sys.executable, "-m", "mypy", "--config-file", os.path.join(ROOT, "tests", "python", "mypy.ini"),
-                        "--cache-dir", str(tmp_path / "cache"), str(bad)], capture_output=True, text=True,
-                       timeout=300, env=env)
-    assert r.returncode == 1 and "bad.py:3" in r.stdout, r.stdout
+                        "--cache-dir", str(tmp_path / "cache"), str(example), *examples, str(bad)],
+                       capture_output=True, text=True, timeout=300, env=env)
+    errors = [line for line in r.stdout.splitlines() if ": error:" in line]
+    assert len(errors) == 1 and "bad.py:3" in errors[0], r.stdout + r.stderr
