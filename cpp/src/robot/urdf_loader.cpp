@@ -15,6 +15,7 @@
 #include "legible/errors.hpp"
 #include "legible/mesh_io.hpp"
 #include "legible/robot_model.hpp"
+#include "legible/urdf_messages.hpp"
 
 namespace legible {
 
@@ -284,9 +285,10 @@ RobotModel RobotModel::fromUrdfString(const std::string& urdf_xml, const std::st
   if (!(options.sphere_spacing > 0.0) || !std::isfinite(options.sphere_spacing))
     throw InvalidArgument("sphere_spacing must be positive and finite, got " +
                           std::to_string(options.sphere_spacing));
+  UrdfMessageCapture messages;
   const urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDF(urdf_xml);
   if (!urdf || !urdf->getRoot())
-    throw ModelError("malformed URDF: urdfdom could not parse it (see its message on stderr)");
+    throw ModelError("malformed URDF: urdfdom could not parse it:\n" + messages.text());
   return RobotModelBuilder(*urdf, options).build(base, tips);
 }
 

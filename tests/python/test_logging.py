@@ -1,0 +1,56 @@
+"""Logging and progress (legible.log) and urdfdom's messages captured into ModelError."""
+
+import logging
+
+import numpy as np
+import pytest
+
+import legible as lg
+from legible import log
+
+BAD_URDF = ('<robot name="x"><link name="a"/><joint name="j" type="revolute"><parent link="a"/>'
+            '<child link="b"/></joint></robot>')
+
+
+def test_urdfdom_message_goes_into_the_error_not_onto_stderr(capfd):
+    with pytest.raises(lg.ModelError, match="does not specify limits"):
+        lg.Robot.from_urdf(BAD_URDF, base="a", tip="b")
+    out, err = capfd.readouterr()
+    assert "REVOLUTE" not in err and "REVOLUTE" not in out
+    # A later good parse is unaffected (the handler is restored).
+    assert lg.Robot.from_urdf(lg._core.planar_arm_urdf([0.5, 0.4]), base="base", tip="tip").dof == 2
+
+
+def test_verbose_levels():
+    try:
+        log.set_verbose(0)
+        assert log.logger.level == logging.WARNING
+        log.set_verbose(True)
+        assert log.logger.level == logging.INFO
+        log.set_verbose(2)
+        assert log.logger.level == logging.DEBUG
+        log.set_verbose(2)
+        assert sum(getattr(h, "_legible_verbose", False) for h in log.logger.handlers) == 1
+    finally:
+        log.set_verbose(0)
+
+
+def test_log_history_writes_one_debug_record_per_iteration(caplog):
+    goals = np.array([[0.4, 1.0], [-0.4, 1.0]])
+    pred = lg.plan_predictable(lg.PointRobot(2), [0, 0], goals, 0)
+    res = lg.plan_legible(lg.PointRobot(2), [0, 0], goals, 0, trust_region=1.3 * pred.scores["cost"])
+    with caplog.at_level(logging.DEBUG, logger="legible"):
+        log.log_history(res, "legible")
+    iterations = [r for r in caplog.records if r.levelno == logging.DEBUG and "iteration" in r.getMessage()]
+    n = max(len(v) for v in dict(res.cost_history).values())
+    assert len(iterations) == n and n > 1
+    assert any(r.levelno == logging.INFO and res.status in r.getMessage() for r in caplog.records)
+
+
+def test_progress_only_for_long_loops():
+    short = [1, 2, 3]
+    assert log.progress(short) is short
+    assert log.progress(range(100), disable=True) == range(100)
+    pytest.importorskip("tqdm")
+    bar = log.progress(range(100))
+    assert list(bar) == list(range(100)) and hasattr(bar, "close")
