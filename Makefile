@@ -48,11 +48,14 @@ test: build
 	$(MAKE) --no-print-directory test-cpp test-python
 
 # Type stubs of the compiled module (python/legible/_core.pyi, next to py.typed), regenerated
-# from the freshly built module by pybind11-stubgen; skipped with a note when it is missing.
+# from the freshly built module by pybind11-stubgen; a failure is reported, not fatal.
 stubs:
 	@if $(PYTHON) -c "import pybind11_stubgen" 2>/dev/null; then \
-	  tmp=$$(mktemp -d) && $(PYTHON) -m pybind11_stubgen legible._core -o "$$tmp" >/dev/null && \
-	  cp "$$tmp"/legible/_core.pyi python/legible/_core.pyi && rm -rf "$$tmp"; \
+	  tmp=$$(mktemp -d); \
+	  if $(PYTHON) -m pybind11_stubgen legible._core -o "$$tmp" --ignore-all-errors >"$$tmp/log" 2>&1; then \
+	    cp "$$tmp"/legible/_core.pyi python/legible/_core.pyi; \
+	  else echo "pybind11-stubgen failed, no type stubs for legible._core:"; cat "$$tmp/log"; fi; \
+	  rm -rf "$$tmp"; \
 	else echo "pybind11-stubgen not installed: no type stubs for legible._core"; fi
 
 # The documentation site (Sphinx + MyST + furo), warnings as errors; about 10 s, so make test
