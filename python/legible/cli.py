@@ -3,7 +3,7 @@
 Subcommands::
 
     legible plan   --robot ROBOT --goal ... [--scene SCENE.yaml] --out result.json   plan and save
-    legible view   result.json [--port P]          3-D viewer in the browser (lg.viz, viser)
+    legible view   result.json [--port P | --html F]  3-D viewer in the browser (lg.viz, viser)
     legible scenes [--write NAME FILE]             built-in and MotionBenchMaker problems
     legible bench  NAME [ARGS ...]                 run benchmarks/bench_NAME.py (source tree)
     legible demo   [--out DIR]                     the main job on the built-in scenes
@@ -286,7 +286,7 @@ def load_result(path):
     return data, robot, scene_from_dict(data.get("scene"), path)
 
 
-def _serve(data, path, port, host, timeout):
+def _serve(data, path, port, host, timeout, html=None):
     try:
         from . import viz
     except ImportError as err:
@@ -300,13 +300,20 @@ def _serve(data, path, port, host, timeout):
     observer = lg.Observer(goals, space=space, robot=None if space == "configuration" else robot)
     trajectories = {e["label"]: np.array(e["trajectory"]) for e in data["results"]}
     urdf = data["robot"]["spec"] if data["robot"]["spec"] not in BUILTIN_ROBOTS else None
-    viewer = viz.show(robot, scene, trajectories, goals=goals, observer=observer, goal_index=data.get("goal_index", 0),
-                      port=port, host=host, urdf=urdf, package_dirs=data["robot"].get("package_dirs") or ())
-    viewer.wait(timeout)
+    options = dict(goals=goals, observer=observer, goal_index=data.get("goal_index", 0), urdf=urdf,
+                   package_dirs=data["robot"].get("package_dirs") or ())
+    if html:
+        viz.export_html(html, robot, scene, trajectories, **options)
+        return
+    viz.show(robot, scene, trajectories, port=port, host=host, **options).wait(timeout)
 
 
 def _view(args):
     data, _robot, _scene = load_result(args.result)
+    if args.html:
+        _serve(data, args.result, args.port, args.host, args.timeout, html=args.html)
+        print(f"wrote {args.html}")
+        return EXIT_OK
     _serve(data, args.result, args.port, args.host, args.timeout)
     return EXIT_OK
 
@@ -449,12 +456,13 @@ def build_parser():
     plan.set_defaults(func=_plan)
 
     view = sub.add_parser("view", help="show a result file in the 3-D viewer (browser)",
-                          epilog="example:\n  legible view wam.json --port 8080",
+                          epilog="examples:\n  legible view wam.json --port 8080\n  legible view wam.json --html wam.html",
                           formatter_class=argparse.RawDescriptionHelpFormatter)
     view.add_argument("result", help="a result file written by legible plan")
     view.add_argument("--port", type=int, default=0, help="port (default: a free one)")
     view.add_argument("--host", default="127.0.0.1", help="address (default 127.0.0.1)")
     view.add_argument("--timeout", type=float, default=None, help="stop after this many seconds (default: Ctrl-C)")
+    view.add_argument("--html", help="instead of serving, write a self-contained HTML page of the motion")
     view.set_defaults(func=_view)
 
     scenes = sub.add_parser("scenes", help="list built-in and MotionBenchMaker problems",

@@ -18,8 +18,9 @@ A time slider (normalised time t in [0, 1], or seconds for timed trajectories), 
 checkbox and a speed slider in the side panel drive every copy at once. ``Viewer.set_time``
 moves the slider from Python; ``Viewer.wait(timeout)`` serves until Ctrl-C or the timeout.
 
-Viser renders in the browser only: there is no self-contained HTML export (its recordings
-need viser's client build served beside them), so this module offers none.
+``export_html(path, robot, scene, *trajectories, ...)`` writes the same scene as one
+self-contained HTML file (viser's client with the recording inlined, no server needed): the
+motion is recorded frame by frame and plays with the page's own timeline controls.
 """
 
 from __future__ import annotations
@@ -37,7 +38,7 @@ from scipy.spatial.transform import Rotation
 
 from . import _core
 
-__all__ = ["show", "Viewer", "COLORS"]
+__all__ = ["show", "export_html", "Viewer", "COLORS"]
 
 log = logging.getLogger("legible.viz")
 
@@ -132,7 +133,7 @@ class Viewer:
     :meth:`set_time`, :meth:`wait`, :meth:`close`."""
 
     def __init__(self, robot, scene, trajectories, labels, goals, observer, goal_index, host, port, urdf,
-                 package_dirs, spacing):
+                 package_dirs, spacing, announce=True):
         import viser
 
         self.robot = robot
@@ -170,7 +171,8 @@ class Viewer:
         self._build_gui()
         self._set_camera(scene)
         self.set_time(0.0)
-        print(f"legible viewer at {self.url}", flush=True)
+        if announce:
+            print(f"legible viewer at {self.url}", flush=True)
         log.info("viewer serving %d trajectories at %s", len(self.paths), self.url)
 
     # ---- geometry ------------------------------------------------------------------------------
@@ -396,16 +398,8 @@ class Viewer:
         self.close()
 
 
-def show(robot, scene=None, *trajectories, labels: Optional[Sequence[str]] = None, goals=None, observer=None,
-         goal_index: int = 0, port: int = 0, host: str = "127.0.0.1", urdf: Optional[str] = None,
-         package_dirs: Sequence[str] = (), spacing: Optional[float] = None) -> Viewer:
-    """Starts the viewer for ``trajectories`` (Results, arrays, TimedTrajectory, or one dict
-    label -> trajectory) and returns the running :class:`Viewer`; see the module doc.
-
-    ``goals`` with ``observer`` (a :class:`legible.Observer` over those goals) adds the goal
-    markers and the P(goal | snippet) bars; ``goals`` alone only the markers. ``urdf`` (and
-    ``package_dirs``) draw the URDF's visual meshes. ``spacing`` (m) separates the copies.
-    """
+def _viewer(robot, scene, trajectories, labels, goals, observer, goal_index, port, host, urdf, package_dirs,
+            spacing, announce):
     if len(trajectories) == 1 and isinstance(trajectories[0], dict):
         labels = list(trajectories[0].keys()) if labels is None else labels
         trajectories = tuple(trajectories[0].values())
@@ -419,5 +413,53 @@ def show(robot, scene=None, *trajectories, labels: Optional[Sequence[str]] = Non
     if not 0 <= int(goal_index) < (len(goals) if goals is not None else 1):
         raise _core.InvalidArgumentError(f"goal_index {goal_index} out of range")
     return Viewer(robot, scene, list(trajectories), labels, goals, observer, goal_index, host, port, urdf,
-                  package_dirs, spacing)
+                  package_dirs, spacing, announce)
 
+
+def export_html(path, robot, scene=None, *trajectories, frames: int = 120, seconds: Optional[float] = None,
+                labels: Optional[Sequence[str]] = None, goals=None, observer=None, goal_index: int = 0,
+                urdf: Optional[str] = None, package_dirs: Sequence[str] = (), spacing: Optional[float] = None,
+                dark_mode: bool = False) -> str:
+    """Writes a self-contained HTML page of the scene and its motion (arguments as :func:`show`).
+
+    The motion is recorded as ``frames`` frames over ``seconds`` (the timed trajectories'
+    duration, else 4 s); a temporary viser server on 127.0.0.1 renders the recording and is
+    stopped before returning. Returns ``path``.
+    """
+    frames = int(frames)
+    if frames < 2:
+        raise _core.InvalidArgumentError(f"frames must be >= 2, got {frames}")
+    viewer = _viewer(robot, scene, trajectories, labels, goals, observer, goal_index, 0, "127.0.0.1", urdf,
+                     package_dirs, spacing, announce=False)
+    try:
+        total = float(seconds) if seconds is not None else (viewer.duration or 4.0)
+        if not (np.isfinite(total) and total > 0):
+            raise _core.InvalidArgumentError(f"seconds must be > 0, got {seconds}")
+        serializer = viewer.server.get_scene_serializer()
+        for f in range(frames):
+            s = f / (frames - 1)
+            with viewer._lock:
+                for k in range(len(viewer.paths)):
+                    viewer._update(k, s)
+            serializer.insert_sleep(total / (frames - 1))
+        html = serializer.as_html(dark_mode=dark_mode)
+    finally:
+        viewer.close()
+    with open(path, "w") as f:
+        f.write(html)
+    log.info("wrote %s (%d frames, %.1f s)", path, frames, total)
+    return path
+
+
+def show(robot, scene=None, *trajectories, labels: Optional[Sequence[str]] = None, goals=None, observer=None,
+         goal_index: int = 0, port: int = 0, host: str = "127.0.0.1", urdf: Optional[str] = None,
+         package_dirs: Sequence[str] = (), spacing: Optional[float] = None) -> Viewer:
+    """Starts the viewer for ``trajectories`` (Results, arrays, TimedTrajectory, or one dict
+    label -> trajectory) and returns the running :class:`Viewer`; see the module doc.
+
+    ``goals`` with ``observer`` (a :class:`legible.Observer` over those goals) adds the goal
+    markers and the P(goal | snippet) bars; ``goals`` alone only the markers. ``urdf`` (and
+    ``package_dirs``) draw the URDF's visual meshes. ``spacing`` (m) separates the copies.
+    """
+    return _viewer(robot, scene, trajectories, labels, goals, observer, goal_index, port, host, urdf, package_dirs,
+                   spacing, announce=True)

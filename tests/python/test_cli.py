@@ -56,6 +56,9 @@ def test_plan_wam_over_a_scene_file(tmp_path):
     assert {o["id"] for o in data["scene"]["world"]["collision_objects"]} >= {"table", "bottle0", "bottle1"}
     view = run("view", str(out), "--timeout", "1")
     assert view.returncode == 0 and "http://127.0.0.1:" in view.stdout, view.stderr
+    page = tmp_path / "wam.html"
+    assert run("view", str(out), "--html", str(page)).returncode == 0
+    assert "__VISER_EMBED_DATA__" in page.read_text()
 
 
 def _mbm_panda():

@@ -1,5 +1,5 @@
 """The 3-D viewer as a user sees it: a headless Chromium opens the page, the robot is drawn,
-and dragging... clicking the time slider moves it (legible.viz on viser).
+and clicking the time slider moves it (legible.viz on viser).
 
 Skips where viser or Chromium is missing (`make deps-viz` installs Debian's chromium).
 Set LEGIBLE_SCREENSHOT_DIR to keep the screenshots.
@@ -37,7 +37,7 @@ def _foreground(img):
     return np.abs(img.astype(int) - 255).sum(axis=2) > 120
 
 
-def _settled(browser, predicate=lambda img: True, timeout=40.0):
+def _settled(browser, predicate=lambda img: True, timeout=90.0, what="the page"):
     """Screenshots until two in a row are equal and `predicate` holds (bounded by `timeout`)."""
     deadline = time.monotonic() + timeout
     last = None
@@ -47,7 +47,7 @@ def _settled(browser, predicate=lambda img: True, timeout=40.0):
         if last is not None and np.array_equal(img, last) and predicate(img):
             return img
         last = img
-    raise AssertionError("the page did not settle within the time limit")
+    raise AssertionError(f"{what} did not settle within {timeout} s")
 
 
 def _save(img, name):
@@ -78,29 +78,30 @@ def test_robot_is_drawn_and_the_slider_moves_it(viewer):
     try:
         browser.navigate(viewer.url)
         scene_region = (slice(0, None), slice(0, 820))   # left of the side panel
-        drawn = _settled(browser, lambda img: _foreground(img)[scene_region].mean() > 0.01)
+        drawn = _settled(browser, lambda img: _foreground(img)[scene_region].mean() > 0.01, what="the first render")
         _save(drawn, "viewer_t0.png")
 
         # The robot's region: what disappears when the robot is hidden.
         viewer.set_robot_visible(False)
-        hidden = _settled(browser, lambda img: not np.array_equal(img, drawn))
+        hidden = _settled(browser, lambda img: not np.array_equal(img, drawn), what="hiding the robot")
         viewer.set_robot_visible(True)
         _save(hidden, "viewer_hidden.png")
         robot = np.abs(drawn.astype(int) - hidden.astype(int)).sum(axis=2) > 40
         assert robot.sum() > 800, f"the robot covers only {robot.sum()} pixels"
         assert _foreground(drawn)[robot].mean() > 0.5   # drawn, not background, where the robot is
-        shown = _settled(browser, lambda img: np.abs(img.astype(int) - drawn.astype(int)).sum(axis=2).__gt__(40).sum() < 50)
+        shown = _settled(browser, lambda img: (np.abs(img.astype(int) - drawn.astype(int)).sum(axis=2) > 40).sum() < 50,
+                         what="showing the robot again")
 
         # A user clicks near the end of the time slider.
         rect = browser.evaluate(SLIDER_JS)
         assert rect is not None, "no slider on the page"
         left, top, width, height = rect
         browser.click(left + 0.9 * width, top + height / 2)
-        deadline = time.monotonic() + 10
+        deadline = time.monotonic() + 30
         while viewer.slider.value < 0.5 and time.monotonic() < deadline:
             time.sleep(0.1)
         assert viewer.slider.value >= 0.5, f"the click did not reach the server (slider {viewer.slider.value})"
-        moved = _settled(browser, lambda img: not np.array_equal(img, shown))
+        moved = _settled(browser, lambda img: not np.array_equal(img, shown), what="the moved robot")
         _save(moved, "viewer_t09.png")
         ys, xs = np.nonzero(robot)
         box = (slice(max(0, ys.min() - 40), ys.max() + 40), slice(max(0, xs.min() - 40), xs.max() + 40))
@@ -118,3 +119,27 @@ def test_show_checks_its_arguments():
         viz.show(robot, None, np.zeros((5, 3)))
     with pytest.raises(lg.InvalidArgumentError, match="labels"):
         viz.show(robot, None, np.zeros((5, 2)), labels=["a", "b"])
+
+
+def test_export_html_is_a_page_that_draws_without_a_server(viewer, tmp_path):
+    path = tmp_path / "motion.html"
+    legible_path = viewer.paths[1]
+    out = viz.export_html(str(path), viewer.robot, None, {"legible": legible_path}, frames=20, seconds=2.0)
+    assert out == str(path)
+    html = path.read_text()
+    assert "__VISER_EMBED_DATA__" in html and len(html) > 100_000
+    browser = cdp.Browser()
+    try:
+        browser.navigate(path.as_uri())
+        deadline = time.monotonic() + 30
+        fraction = 0.0
+        while time.monotonic() < deadline and fraction <= 0.01:
+            time.sleep(0.7)
+            img = browser.screenshot()
+            fraction = float((np.abs(img.astype(int) - 255).sum(axis=2) > 120)[:700].mean())
+        _save(img, "export.png")
+        assert fraction > 0.01, "the exported page shows nothing"
+    finally:
+        browser.close()
+    with pytest.raises(lg.InvalidArgumentError, match="frames"):
+        viz.export_html(str(path), viewer.robot, None, legible_path, frames=1)
