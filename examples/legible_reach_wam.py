@@ -10,8 +10,6 @@ import argparse
 import os
 import tempfile
 
-import numpy as np
-
 import legible as lg
 from legible.demos.legibility import WAM_START, hand_goals, table_scene
 

@@ -135,20 +135,38 @@ def scene_from_dict(data, source):
 
 # ---- plan -----------------------------------------------------------------------------------------
 
-def _plan_one(lg, mode, robot, scene, start, goals, goal_index, space, trust_factor, n_waypoints, time_limit, seed):
-    observer = lg.Observer(goals, space=space, robot=None if space == "configuration" else robot)
+def make_observer(goals, space, robot, camera=None):
+    """The observer of a plan: configuration, end-effector, or camera (``{"eye", "target"}``)."""
+    import legible as lg
+
+    if space == "camera":
+        if camera is None:
+            raise CliError("--observer camera needs --camera EYE TARGET (e.g. --camera 2,0,1 0.6,0,0)")
+        cam = lg.Camera.look_at(np.asarray(camera["eye"], dtype=float), np.asarray(camera["target"], dtype=float))
+        return lg.Observer(goals, space="camera", robot=robot, camera=cam)
+    return lg.Observer(goals, space=space, robot=None if space == "configuration" else robot)
+
+
+def _plan_one(lg, mode, robot, scene, start, goals, goal_index, observer, trust_factor, n_waypoints, time_limit,
+              seed):
+    space = observer.space
+    # The goal configuration comes from the goal's position for tip observers (IK), and the
+    # predictable trajectory does not depend on where the observer stands.
+    tip_space = "configuration" if space == "configuration" else "end_effector"
     if mode == "functional":
-        q_goal = lg.goal_configuration(robot, goals[goal_index], space, start)
+        q_goal = lg.goal_configuration(robot, goals[goal_index], tip_space, start)
         res = lg.plan_functional(robot, scene, start, q_goal, time_limit=time_limit, seed=seed,
                                  n_waypoints=n_waypoints)
     elif mode == "predictable":
-        res = lg.plan_predictable(robot, start, goals, goal_index, scene=scene, n_waypoints=n_waypoints, space=space)
+        res = lg.plan_predictable(robot, start, goals, goal_index, scene=scene, n_waypoints=n_waypoints,
+                                  space=tip_space)
     else:
-        pred = lg.plan_predictable(robot, start, goals, goal_index, scene=scene, n_waypoints=n_waypoints, space=space)
+        pred = lg.plan_predictable(robot, start, goals, goal_index, scene=scene, n_waypoints=n_waypoints,
+                                   space=tip_space)
         beta = None if trust_factor is None else trust_factor * observer.cost(pred.trajectory)
         plan = lg.plan_legible if mode == "legible" else lg.plan_deceptive
         res = plan(robot, start, goals, goal_index, scene=scene, trust_region=beta, n_waypoints=n_waypoints,
-                   space=space, initial=pred.trajectory)
+                   observer=observer, initial=pred.trajectory)
     from .log import log_history
     log_history(res, mode)
     xi = res.trajectory
@@ -199,9 +217,16 @@ def _plan(args):
         raise CliError(f"--goals: a {args.observer} goal has {want} values, got {goals.shape[1]}")
     if start.shape != (robot.dof,):
         raise CliError(f"--start: the robot has {robot.dof} joints, got {start.size} values")
+    camera = None
+    if args.camera:
+        camera = {"eye": _numbers(args.camera[0], "--camera").tolist(),
+                  "target": _numbers(args.camera[1], "--camera").tolist()}
+        if len(camera["eye"]) != 3 or len(camera["target"]) != 3:
+            raise CliError("--camera: EYE and TARGET are x,y,z positions")
+    observer = make_observer(goals, args.observer, robot, camera)
     entries, all_ok = [], True
     for mode in args.mode:
-        res, scores = _plan_one(lg, mode, robot, scene, start, goals, args.goal_index, args.observer,
+        res, scores = _plan_one(lg, mode, robot, scene, start, goals, args.goal_index, observer,
                                 args.trust_region, args.waypoints, args.time_limit, args.seed)
         timed = None
         if args.retime != "none" and res.success:
@@ -217,7 +242,7 @@ def _plan(args):
                       "package_dirs": [os.path.abspath(d) for d in args.package_dir]},
             "joint_names": list(robot.joint_names), "scene": scene_to_dict(scene),
             "start": start.tolist(), "goals": goals.tolist(), "goal_index": args.goal_index,
-            "observer": args.observer, "results": entries}
+            "observer": args.observer, "camera": camera, "results": entries}
     with open(args.out, "w") as f:
         json.dump(data, f)
     print(f"wrote {args.out}")
@@ -237,13 +262,12 @@ def _plot(robot, scene, data, path):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    import legible as lg
     from .plotting import observer as oplot
 
     goals, gi, space = np.array(data["goals"]), data["goal_index"], data["observer"]
     trajs = [np.array(e["trajectory"]) for e in data["results"]]
     labels = [e["label"] for e in data["results"]]
-    obs = lg.Observer(goals, space=space, robot=None if space == "configuration" else robot)
+    obs = make_observer(goals, space, robot, data.get("camera"))
     fig, axs = plt.subplots(1, 2, figsize=(11, 4.5))
     if space == "configuration" and goals.shape[1] == 2:
         oplot.plot_traces_2d(trajs, goals, labels, goal_index=gi, start=data["start"], ax=axs[0])
@@ -291,13 +315,11 @@ def _serve(data, path, port, host, timeout, html=None):
         from . import viz
     except ImportError as err:
         raise CliError(f"the viewer needs viser (pip install viser): {err}", EXIT_DEPENDENCY) from None
-    import legible as lg
-
     robot = load_robot(data["robot"]["spec"], data["robot"].get("base"), data["robot"].get("tip"),
                        data["robot"].get("package_dirs") or (), data["robot"].get("srdf"))
     scene = scene_from_dict(data.get("scene"), path)
     goals, space = np.array(data["goals"]), data["observer"]
-    observer = lg.Observer(goals, space=space, robot=None if space == "configuration" else robot)
+    observer = make_observer(goals, space, robot, data.get("camera"))
     trajectories = {e["label"]: np.array(e["trajectory"]) for e in data["results"]}
     urdf = data["robot"]["spec"] if data["robot"]["spec"] not in BUILTIN_ROBOTS else None
     options = dict(goals=goals, observer=observer, goal_index=data.get("goal_index", 0), urdf=urdf,
@@ -436,6 +458,8 @@ def build_parser():
     plan.add_argument("--goal-index", type=int, default=0, help="which of --goals the robot reaches (default 0)")
     plan.add_argument("--observer", choices=("configuration", "end_effector", "camera"), default="configuration",
                       help="the space the observer watches (default configuration)")
+    plan.add_argument("--camera", nargs=2, metavar=("EYE", "TARGET"),
+                      help="where a camera observer stands and looks (x,y,z each); needs --observer camera")
     plan.add_argument("--mode", nargs="+", choices=MODES, default=["legible"],
                       help="one or more kinds of motion, planned side by side (default legible)")
     plan.add_argument("--trust-region", type=float, default=None,

@@ -61,6 +61,21 @@ def test_plan_wam_over_a_scene_file(tmp_path):
     assert "__VISER_EMBED_DATA__" in page.read_text()
 
 
+@pytest.mark.parametrize("observer", ["configuration", "end_effector", "camera"])
+def test_plan_over_observer_spaces(tmp_path, observer):
+    out = tmp_path / "o.json"
+    args = ["plan", "--robot", "point3", "--start", "0,0,0", "--goals", "0.4,1,0.2", "-0.4,1,0.2",
+            "--observer", observer, "--mode", "predictable", "legible", "--trust-region", "1.5", "--out", str(out)]
+    if observer == "camera":
+        args += ["--camera", "0,-2,0.5", "0,0.5,0"]
+    r = run(*args)
+    assert r.returncode == 0, r.stderr
+    data = json.loads(out.read_text())
+    pred, leg = data["results"]
+    assert data["observer"] == observer and leg["success"]
+    assert leg["scores"]["legibility"] >= pred["scores"]["legibility"] - 1e-9
+
+
 def _mbm_panda():
     from legible.cli import mbm_dir
     folder = os.path.join(mbm_dir(), "panda")
@@ -104,6 +119,9 @@ def test_errors_name_the_file_and_field(tmp_path):
     notresult.write_text('{"format": "something"}')
     r = run("view", str(notresult), "--timeout", "0")
     assert r.returncode == 3 and "other.json" in r.stderr and "format" in r.stderr
+    r = run("plan", "--robot", "point2", "--start", "0,0", "--goals", "1,1,0", "1,-1,0", "--observer", "camera",
+            "--out", str(tmp_path / "x.json"))
+    assert r.returncode == 2 and "--camera" in r.stderr
     r = run("plan", "--robot", "point2", "--mode", "fast", "--out", "x.json")
     assert r.returncode == 2 and "--mode" in r.stderr
 
