@@ -123,3 +123,18 @@ def test_urdf_velocity_and_effort_limits():
     xml = lg._core.planar_arm_urdf([0.5, 0.4]).replace('velocity="1"', 'velocity="0"', 1)
     arm = lg.Robot.from_urdf(xml, base="base", tip="tip")
     assert np.isinf(arm.velocity_limits[0]) and arm.velocity_limits[1] == 1.0
+
+
+def test_retiming_costs_legibility_and_the_planned_profile_keeps_more():
+    # What the observer sees in real time (Eq. 3.19 on uniformly timed samples): TOPP-RA's
+    # time-optimal timing moves faster where the limits allow and so changes how much of the
+    # exaggerated part of legible motion the observer has seen at each moment; the planned
+    # profile, uniformly scaled, keeps that distribution except in its short ramps.
+    name, robot, leg = PROBLEMS[0]
+    obs = lg.Observer(goals=np.array([[0.4, 1.0], [-0.4, 1.0]]))
+    n = leg.trajectory.shape[0]
+    planned = obs.legibility(leg.trajectory, 0)
+    topp = obs.legibility(timing.time_parameterize(leg, robot, method="topp").observed(n), 0)
+    profile = obs.legibility(timing.time_parameterize(leg, robot, method="planned").observed(n), 0)
+    assert topp < profile < planned
+    assert abs(profile - planned) < abs(topp - planned)

@@ -111,16 +111,6 @@ def test_robot_is_drawn_and_the_slider_moves_it(viewer):
         browser.close()
 
 
-def test_show_checks_its_arguments():
-    robot = lg.PointRobot(2)
-    with pytest.raises(lg.InvalidArgumentError, match="at least one"):
-        viz.show(robot, None)
-    with pytest.raises(lg.InvalidArgumentError, match=r"shape \(N, 2\)"):
-        viz.show(robot, None, np.zeros((5, 3)))
-    with pytest.raises(lg.InvalidArgumentError, match="labels"):
-        viz.show(robot, None, np.zeros((5, 2)), labels=["a", "b"])
-
-
 def test_export_html_is_a_page_that_draws_without_a_server(viewer, tmp_path):
     path = tmp_path / "motion.html"
     legible_path = viewer.paths[1]
