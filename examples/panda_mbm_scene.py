@@ -21,12 +21,14 @@ def main() -> int:
     ap.add_argument("--scenario", default="table_pick_panda")
     ap.add_argument("--index", type=int, default=1)
     args = ap.parse_args()
-    folder = os.path.join(mbm_dir(), "panda")
+    root = mbm_dir()
+    folder = os.path.join(root, "panda") if root else ""
     if not os.path.isfile(os.path.join(folder, "panda.urdf")):
-        print(f"MotionBenchMaker data not found in {folder}: run `make bench-data` first; nothing to do")
+        print("MotionBenchMaker data not found: run `make bench-data` first (or set LEGIBLE_MBM_DIR); nothing to do")
         return 0
-    robot = lg.Robot.from_urdf(os.path.join(folder, "panda.urdf"), base="panda_link0", tip="panda_hand",
-                               package_dirs=[folder])
+    # The SRDF's planning group gives the chain; its disabled pairs the self-collision filter.
+    robot = lg.Robot.from_urdf(os.path.join(folder, "panda.urdf"), srdf=os.path.join(folder, "panda.srdf"),
+                               group="panda_arm", package_dirs=[folder])
     problem = os.path.join(folder, "problems", args.scenario)
     scene = lg.io.load_moveit_scene(os.path.join(problem, f"scene{args.index:04d}.yaml"))
     request = lg.io.load_request(os.path.join(problem, f"request{args.index:04d}.yaml"), robot=robot)

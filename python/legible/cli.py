@@ -41,7 +41,7 @@ _PLAN_EXAMPLES = """examples:
   # a 2-D point robot, configuration observer, trust region 1.5 C_pred
   legible plan --robot point2 --start 0,0 --goals 0.4,1 -0.4,1 --mode legible --trust-region 1.5 --out p.json
   # a URDF and a MoveIt planning scene + motion plan request (MotionBenchMaker layout)
-  legible plan --robot panda.urdf --base panda_link0 --tip panda_hand --package-dir . \\
+  legible plan --robot panda.urdf --srdf panda.srdf --group panda_arm --package-dir . \\
       --scene scene0001.yaml --request request0001.yaml --mode predictable functional --out r.json
 """
 
@@ -82,25 +82,32 @@ def _urdf_chain_ends(path):
     return roots[0], leaves[0]
 
 
-def load_robot(spec, base=None, tip=None, package_dirs=(), srdf=None):
-    """A robot from a built-in name (wam7, point2, point3, planar3) or a URDF path."""
+def load_robot(spec, base=None, tip=None, package_dirs=(), srdf=None, group=None):
+    """A robot from a built-in name (wam7, point2, point3, planar3) or a URDF path (with an
+    optional SRDF and planning ``group``, which then gives the base and tip)."""
     import legible as lg
 
     builtins = {"wam7": lg.robots.wam7, "point2": lambda: lg.PointRobot(2), "point3": lambda: lg.PointRobot(3),
                 "planar3": lambda: lg.PlanarArm([0.5, 0.4, 0.3])}
     if spec in builtins:
-        if srdf:
-            raise CliError("--srdf applies to a URDF file, not to a built-in robot")
+        if srdf or group:
+            raise CliError("--srdf and --group apply to a URDF file, not to a built-in robot")
         return builtins[spec]()
     if not os.path.isfile(spec):
         raise CliError(f"--robot: {spec!r} is neither a built-in robot ({', '.join(BUILTIN_ROBOTS)}) nor a file",
                        EXIT_FILE)
-    if base is None or tip is None:
+    if group and not srdf:
+        raise CliError("--group needs --srdf (the SRDF defines the planning groups)")
+    if not group and (base is None or tip is None):
         root, leaf = _urdf_chain_ends(spec)
         base, tip = base or root, tip or leaf
     options = {"package_dirs": list(package_dirs) or [os.path.dirname(os.path.abspath(spec))]}
     if srdf:
+        if not os.path.isfile(srdf):
+            raise CliError(f"--srdf: no file {srdf!r}", EXIT_FILE)
         options["srdf"] = srdf
+    if group:
+        options["group"] = group
     try:
         return lg.Robot.from_urdf(spec, base=base, tip=tip, **options)
     except TypeError as err:
@@ -191,11 +198,14 @@ def _plan(args):
 
     if args.trust_region is not None and not (args.trust_region >= 1.0 and np.isfinite(args.trust_region)):
         raise CliError(f"--trust-region: a factor >= 1 of the predictable trajectory's cost, got {args.trust_region}")
-    robot = load_robot(args.robot, args.base, args.tip, args.package_dir, args.srdf)
+    robot = load_robot(args.robot, args.base, args.tip, args.package_dir, args.srdf, args.group)
     scene = load_scene(args.scene)
     start = goal_list = None
     if args.request:
         request = lg.io.load_request(args.request, robot=robot)
+        if request.goals is None:
+            raise CliError(f"--request: {args.request} has a pose goal; legible plan takes joint goals from a "
+                           "request (give a tip position with --goals and --observer end_effector)")
         start, goal_list = request.start, [np.asarray(request.goals[0])]
     if args.start is not None:
         start = _numbers(args.start, "--start")
@@ -238,7 +248,8 @@ def _plan(args):
               f"predictability={scores['predictability']:.4f}" + (f" duration={timed.duration:.2f}s" if timed else ""))
     data = {"format": RESULT_FORMAT, "version": 1,
             "robot": {"spec": args.robot if args.robot in BUILTIN_ROBOTS else os.path.abspath(args.robot),
-                      "base": args.base, "tip": args.tip, "srdf": args.srdf,
+                      "base": args.base, "tip": args.tip, "group": args.group,
+                      "srdf": None if args.srdf is None else os.path.abspath(args.srdf),
                       "package_dirs": [os.path.abspath(d) for d in args.package_dir]},
             "joint_names": list(robot.joint_names), "scene": scene_to_dict(scene),
             "start": start.tolist(), "goals": goals.tolist(), "goal_index": args.goal_index,
@@ -299,7 +310,8 @@ def load_result(path):
     r = data["robot"]
     if not isinstance(r, dict) or "spec" not in r:
         raise CliError(f"{path}: missing field 'robot.spec'", EXIT_FILE)
-    robot = load_robot(r["spec"], r.get("base"), r.get("tip"), r.get("package_dirs") or (), r.get("srdf"))
+    robot = load_robot(r["spec"], r.get("base"), r.get("tip"), r.get("package_dirs") or (), r.get("srdf"),
+                       r.get("group"))
     for i, e in enumerate(data["results"]):
         if not isinstance(e, dict) or "trajectory" not in e:
             raise CliError(f"{path}: missing field 'results[{i}].trajectory'", EXIT_FILE)
@@ -315,8 +327,9 @@ def _serve(data, path, port, host, timeout, html=None):
         from . import viz
     except ImportError as err:
         raise CliError(f"the viewer needs viser (pip install viser): {err}", EXIT_DEPENDENCY) from None
-    robot = load_robot(data["robot"]["spec"], data["robot"].get("base"), data["robot"].get("tip"),
-                       data["robot"].get("package_dirs") or (), data["robot"].get("srdf"))
+    r = data["robot"]
+    robot = load_robot(r["spec"], r.get("base"), r.get("tip"), r.get("package_dirs") or (), r.get("srdf"),
+                       r.get("group"))
     scene = scene_from_dict(data.get("scene"), path)
     goals, space = np.array(data["goals"]), data["observer"]
     observer = make_observer(goals, space, robot, data.get("camera"))
@@ -343,11 +356,15 @@ def _view(args):
 # ---- scenes, bench, demo, robots, info ----------------------------------------------------------
 
 def mbm_dir():
-    """Where ``make bench-data`` put MotionBenchMaker (``$LEGIBLE_MBM_DIR`` or <repo>/data/mbm)."""
-    env = os.environ.get("LEGIBLE_MBM_DIR")
-    if env:
-        return env
-    return os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))), "data", "mbm")
+    """Where ``make bench-data`` put MotionBenchMaker (``legible.motion_bench_maker``'s folder:
+    ``$LEGIBLE_MBM_DIR`` or <repo>/data/mbm), or None when it is not there."""
+    from .motion_bench_maker import motion_bench_maker_dir
+    import legible as lg
+
+    try:
+        return motion_bench_maker_dir()
+    except lg.FileError:
+        return None
 
 
 def _scenes(args):
@@ -368,18 +385,16 @@ def _scenes(args):
     print(f"  grasp_in_clutter       WAM, thesis §4.1.4: {len(scenes.grasp_in_clutter())} problems")
     print(f"  microwave_in_corner    WAM, Fig. 4.7: {len(scenes.microwave_in_corner())} problems")
     print("  two_basins             2-D point robot, Fig. 4.15: 1 problem")
+    from .motion_bench_maker import motion_bench_maker_scenarios
+
     root = mbm_dir()
-    if not os.path.isdir(root):
-        print(f"MotionBenchMaker: not present ({root}; `make bench-data` fetches it)")
+    if root is None:
+        print("MotionBenchMaker: not present (`make bench-data` fetches it, or set LEGIBLE_MBM_DIR)")
         return EXIT_OK
-    print(f"MotionBenchMaker problems ({root}; scene/request YAML pairs for --scene/--request):")
-    for robot in sorted(os.listdir(root)):
-        problems = os.path.join(root, robot, "problems")
-        if not os.path.isdir(problems):
-            continue
-        for scenario in sorted(os.listdir(problems)):
-            files = os.listdir(os.path.join(problems, scenario))
-            n = sum(f.startswith("request") for f in files)
+    print(f"MotionBenchMaker problems ({root}; lg.motion_bench_maker.motion_bench_maker(robot, scenario, index),")
+    print("  or problems/<scenario>_<robot>/sceneNNNN.yaml + requestNNNN.yaml for --scene/--request):")
+    for robot in sorted(d for d in os.listdir(root) if os.path.isdir(os.path.join(root, d, "problems"))):
+        for scenario, n in motion_bench_maker_scenarios(robot).items():
             print(f"  {robot:8s} {scenario:28s} {n:4d} problems")
     return EXIT_OK
 
@@ -449,7 +464,8 @@ def build_parser():
     plan.add_argument("--tip", help="URDF tip link (default: the only leaf link)")
     plan.add_argument("--package-dir", action="append", default=[],
                       help="where package://NAME/... resolves (DIR/NAME/...); default the URDF's folder")
-    plan.add_argument("--srdf", help="SRDF file (disabled collision pairs)")
+    plan.add_argument("--srdf", help="SRDF file (disabled collision pairs, planning groups)")
+    plan.add_argument("--group", help="SRDF planning group (gives base and tip), e.g. panda_arm")
     plan.add_argument("--scene", help="MoveIt PlanningScene YAML, or a built-in scene (table, none)")
     plan.add_argument("--request", help="MoveIt MotionPlanRequest YAML giving the start and a joint goal")
     plan.add_argument("--start", help="start configuration, e.g. 0,-0.5,0,2,0,0.5,0")

@@ -78,7 +78,8 @@ def test_plan_over_observer_spaces(tmp_path, observer):
 
 def _mbm_panda():
     from legible.cli import mbm_dir
-    folder = os.path.join(mbm_dir(), "panda")
+    root = mbm_dir()
+    folder = os.path.join(root, "panda") if root else ""
     return folder if os.path.isfile(os.path.join(folder, "panda.urdf")) else None
 
 
@@ -87,14 +88,14 @@ def test_plan_panda_urdf_with_mbm_scene_and_request(tmp_path):
     d = _mbm_panda()
     out = tmp_path / "panda.json"
     problem = os.path.join(d, "problems", "table_pick_panda")
-    r = run("plan", "--robot", os.path.join(d, "panda.urdf"), "--base", "panda_link0", "--tip", "panda_hand",
-            "--package-dir", d, "--scene", os.path.join(problem, "scene0001.yaml"),
+    r = run("plan", "--robot", os.path.join(d, "panda.urdf"), "--srdf", os.path.join(d, "panda.srdf"),
+            "--group", "panda_arm", "--package-dir", d, "--scene", os.path.join(problem, "scene0001.yaml"),
             "--request", os.path.join(problem, "request0001.yaml"), "--mode", "functional", "--time-limit", "2",
             "--out", str(out))
     assert r.returncode in (0, 1), r.stderr
     data = json.loads(out.read_text())
     assert data["results"][0]["status"]
-    assert "table_pick_panda" in run("scenes").stdout
+    assert "table_pick" in run("scenes").stdout
 
 
 def test_errors_name_the_file_and_field(tmp_path):
