@@ -32,7 +32,7 @@ def main() -> int:
     problem = os.path.join(folder, "problems", args.scenario)
     scene = lg.io.load_moveit_scene(os.path.join(problem, f"scene{args.index:04d}.yaml"))
     request = lg.io.load_request(os.path.join(problem, f"request{args.index:04d}.yaml"), robot=robot)
-    start, goal = request.start, request.goals[0]
+    start, goal = request.start, request.goal   # a joint goal, or a GoalRegion for pose goals
     print(f"{robot}\n{scene}")
     rrt = lg.plan_functional(robot, scene, start, goal, time_limit=2.0, seed=0)
     print(f"RRT-Connect: {rrt.status}, success={rrt.success}, path {rrt.path_length:.2f} rad")
