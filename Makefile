@@ -8,7 +8,8 @@ APT_PACKAGES := libeigen3-dev libfcl-dev liborocos-kdl-dev liburdfdom-dev liburd
 	libboost-system-dev ninja-build libtinyxml-dev
 # Python packages as NAME or NAME=MODULE when the import name differs from the distribution's.
 PIP_PACKAGES := numpy scipy matplotlib tqdm pytest pybind11 scikit-build-core hypothesis PyYAML=yaml \
-	scikit-learn=sklearn pyarrow ray
+	scikit-learn=sklearn pyarrow ray \
+	toppra viser pybind11-stubgen mypy sphinx furo myst-parser
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 export PYTHONPATH := $(CURDIR)/python:$(CURDIR)/$(BUILD_DIR)/python$(if $(PYTHONPATH),:$(PYTHONPATH))
 export MPLBACKEND ?= Agg
@@ -16,7 +17,7 @@ export MPLBACKEND ?= Agg
 CCACHE := $(shell command -v ccache 2>/dev/null)
 export CCACHE_BASEDIR := $(CURDIR)
 
-.PHONY: all deps build test test-cpp test-python demo bench install clean bench-data
+.PHONY: all deps build test test-cpp test-python demo bench install clean bench-data deps-viz stubs docs
 
 all: build
 
@@ -43,15 +44,41 @@ build: deps
 	    -Dpybind11_DIR=$$($(PYTHON) -m pybind11 --cmakedir); \
 	fi
 	cmake --build $(BUILD_DIR) -j $(JOBS)
+	@$(MAKE) --no-print-directory stubs
 
-test: build
+test: build docs
 	@$(MAKE) --no-print-directory bench-data || echo "MotionBenchMaker data not fetched (offline?): the tests that need it skip"
 	$(MAKE) --no-print-directory test-cpp test-python
+
+# Type stubs of the compiled module (python/legible/_core.pyi, next to py.typed), regenerated
+# from the freshly built module by pybind11-stubgen; a failure is reported, not fatal.
+stubs:
+	@if $(PYTHON) -c "import pybind11_stubgen" 2>/dev/null; then \
+	  tmp=$$(mktemp -d); \
+	  if $(PYTHON) -m pybind11_stubgen legible._core -o "$$tmp" --ignore-all-errors >"$$tmp/log" 2>&1; then \
+	    cp "$$tmp"/legible/_core.pyi python/legible/_core.pyi; \
+	  else echo "pybind11-stubgen failed, no type stubs for legible._core:"; cat "$$tmp/log"; fi; \
+	  rm -rf "$$tmp"; \
+	else echo "pybind11-stubgen not installed: no type stubs for legible._core"; fi
+
+# The documentation site (Sphinx + MyST + furo), warnings as errors; about 10 s, so make test
+# builds it too.
+docs: build
+	$(PYTHON) -m sphinx -W --keep-going -q -b html docs $(BUILD_DIR)/docs
+	@echo "documentation in $(BUILD_DIR)/docs/index.html"
+
+
+# The viewer's browser test (tests/python/test_viz.py) needs Debian's chromium; it skips without.
+deps-viz:
+	@dpkg-query -W -f='$${Status}\n' chromium 2>/dev/null | grep -q "install ok installed" || \
+	  { echo "installing chromium for the viewer test"; $(SUDO) apt-get update -qq && \
+	    DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq chromium; } || \
+	  echo "chromium not installed: the viewer test skips"
 
 test-cpp:
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
 
-test-python:
+test-python: deps-viz
 	$(PYTHON) -m pytest -q tests/python
 
 demo: build
