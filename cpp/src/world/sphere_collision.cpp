@@ -1,0 +1,771 @@
+// Sphere checker: model construction (spheres grouped by link, scene primitives as columns),
+// the FK-interleaved collision pass with its vectorised kernels, and the signed distance.
+#include "legible/sphere_collision.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <sstream>
+
+#include "legible/body_spheres.hpp"
+
+namespace legible {
+namespace {
+
+Eigen::ArrayXd column(const std::vector<double>& v) {
+  return Eigen::Map<const Eigen::ArrayXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+}
+
+/// The FK step of one link, as forwardKinematics does it (parent pose times the joint origin,
+/// then the joint's motion), so the sphere checker's link poses equal RobotModel's.
+void placeLink(const Pose& parent, const Pose& origin, int joint, JointType type, bool axis_is_z,
+               const Eigen::Vector3d& axis, const Eigen::Ref<const Vector>& q, Pose& T) {
+  T = parent * origin;
+  if (joint < 0) return;
+  const double v = q[joint];
+  if (type == JointType::Prismatic) {
+    T.translation() += T.linear() * (axis * v);
+  } else if (axis_is_z) {
+    const double c = std::cos(v), s = std::sin(v);
+    auto R = T.linear();
+    const Eigen::Vector3d x = R.col(0), y = R.col(1);
+    R.col(0) = c * x + s * y;
+    R.col(1) = c * y - s * x;
+  } else {
+    T.linear() = T.linear() * Eigen::AngleAxisd(v, axis).toRotationMatrix();
+  }
+}
+
+/// Signed distance of point p to a primitive, and the outward unit direction n (its gradient),
+/// so that p - d * n is the closest surface point.
+double boxDistance(const Eigen::Vector3d& p_local, const Eigen::Vector3d& half, Eigen::Vector3d& n_local) {
+  const Eigen::Vector3d a = p_local.cwiseAbs() - half;
+  const Eigen::Vector3d out = a.cwiseMax(0.0);
+  const double outside = out.norm();
+  if (outside > 0.0) {
+    n_local = out.cwiseProduct(p_local.cwiseSign()) / outside;
+    return outside;
+  }
+  int axis = 0;
+  const double inside = a.maxCoeff(&axis);  // <= 0: the nearest face
+  n_local = Eigen::Vector3d::Zero();
+  n_local[axis] = p_local[axis] >= 0.0 ? 1.0 : -1.0;
+  return inside;
+}
+
+/// Any unit vector orthogonal to `axis` (for points on the axis of a cylinder or capsule).
+Eigen::Vector3d orthogonal(const Eigen::Vector3d& axis) {
+  return axis.unitOrthogonal();
+}
+
+double axialDistance(const Eigen::Vector3d& d, const Eigen::Vector3d& axis, double half,
+                     double radius, bool capsule, Eigen::Vector3d& n) {
+  const double t = d.dot(axis);
+  if (capsule) {
+    const Eigen::Vector3d r = d - std::clamp(t, -half, half) * axis;
+    const double len = r.norm();
+    n = len > 0.0 ? Eigen::Vector3d(r / len) : orthogonal(axis);
+    return len - radius;
+  }
+  const Eigen::Vector3d radial = d - t * axis;
+  const double rho = radial.norm();
+  const Eigen::Vector3d u = rho > 0.0 ? Eigen::Vector3d(radial / rho) : orthogonal(axis);
+  const double qr = rho - radius, qa = std::abs(t) - half;
+  const double sa = t >= 0.0 ? 1.0 : -1.0;
+  if (qr > 0.0 && qa > 0.0) {
+    const double len = std::hypot(qr, qa);
+    n = (qr * u + qa * sa * axis) / len;
+    return len;
+  }
+  if (qr >= qa) {
+    n = u;
+    return qr;
+  }
+  n = sa * axis;
+  return qa;
+}
+
+}  // namespace
+
+std::string toString(SphereModelKind kind) {
+  switch (kind) {
+    case SphereModelKind::Exact: return "exact";
+    case SphereModelKind::Covering: return "covering";
+    case SphereModelKind::BodySpheres: return "body_spheres";
+  }
+  return "unknown";
+}
+
+bool SphereCollisionModel::supports(const Scene& scene) {
+  for (const auto& o : scene.objects())
+    if (o.shape.type == ShapeType::Mesh) return false;
+  return true;
+}
+
+bool SphereCollisionModel::robotIsSpheres(const RobotModel& robot) {
+  const auto& geometry = robot.collisionGeometry();
+  if (geometry.empty()) return false;
+  for (const auto& g : geometry)
+    if (g.shape.type != ShapeType::Sphere) return false;
+  return true;
+}
+
+SphereCollisionModel::SphereCollisionModel(RobotModelPtr robot, const Scene& scene,
+                                           SphereCheckerOptions options)
+    : robot_(std::move(robot)), options_(options) {
+  if (!robot_) throw InvalidArgument("robot must not be null");
+  if (!(options_.spacing > 0.0) || !std::isfinite(options_.spacing))
+    throw InvalidArgument("spacing must be positive and finite, got " + std::to_string(options_.spacing));
+  const RobotModel& r = *robot_;
+
+  // Spheres of the chosen source, tagged with their link.
+  struct Tagged {
+    int link;
+    Eigen::Vector3d center;
+    double radius;
+  };
+  std::vector<Tagged> spheres;
+  if (options_.source == SphereSource::BodySpheres) {
+    kind_ = SphereModelKind::BodySpheres;
+    for (const auto& s : r.bodySpheres()) spheres.push_back({s.link, s.center, s.radius});
+  } else {
+    kind_ = robotIsSpheres(r) ? SphereModelKind::Exact : SphereModelKind::Covering;
+    for (const auto& g : r.collisionGeometry())
+      for (const auto& s : coveringSpheres(g.shape, g.origin, options_.spacing))
+        spheres.push_back({g.link, s.center, s.radius});
+  }
+  if (spheres.empty())
+    throw InvalidArgument("robot '" + r.name() + "' has no " +
+                          (options_.source == SphereSource::BodySpheres ? "body spheres" : "collision geometry") +
+                          " for the sphere checker");
+  std::stable_sort(spheres.begin(), spheres.end(),
+                   [](const Tagged& a, const Tagged& b) { return a.link < b.link; });
+
+  const int n = static_cast<int>(spheres.size());
+  local_.resize(n, 3);
+  radius_.resize(n);
+  sphere_link_.resize(n);
+  for (int i = 0; i < n; ++i) {
+    local_.row(i) = spheres[i].center.transpose();
+    radius_[i] = spheres[i].radius;
+    sphere_link_[i] = spheres[i].link;
+  }
+
+  // Links in FK order with their sphere blocks and bounding spheres.
+  links_.resize(r.numLinks());
+  for (int i = 0; i < r.numLinks(); ++i) {
+    const LinkInfo& info = r.links()[i];
+    Link& l = links_[i];
+    l.parent = info.parent;
+    l.joint = info.joint;
+    l.joint_type = info.joint_type;
+    l.axis = info.axis;
+    l.axis_is_z = info.axis == Eigen::Vector3d::UnitZ();
+    l.origin = info.origin;
+    const auto first = std::lower_bound(sphere_link_.begin(), sphere_link_.end(), i);
+    const auto last = std::upper_bound(sphere_link_.begin(), sphere_link_.end(), i);
+    l.begin = static_cast<int>(first - sphere_link_.begin());
+    l.count = static_cast<int>(last - first);
+    if (l.count == 0) continue;
+    const auto block = local_.middleRows(l.begin, l.count);
+    const auto radii = radius_.segment(l.begin, l.count);
+    const Eigen::Vector3d lo = (block.array().colwise() - radii).colwise().minCoeff().transpose();
+    const Eigen::Vector3d hi = (block.array().colwise() + radii).colwise().maxCoeff().transpose();
+    l.bound_center = 0.5 * (lo + hi);
+    l.bound_radius = ((block.rowwise() - l.bound_center.transpose()).rowwise().norm().array() + radii).maxCoeff();
+    fk_links_ = i + 1;
+  }
+
+  // Enabled self pairs grouped by their later link, so each is tested once both are placed.
+  if (options_.self_collision) {
+    for (int b = 0; b < r.numLinks(); ++b) {
+      links_[b].pairs_begin = static_cast<int>(self_pairs_.size());
+      if (links_[b].count > 0)
+        for (int a = 0; a < b; ++a)
+          if (links_[a].count > 0 && !r.selfCollisionDisabled(a, b)) self_pairs_.emplace_back(a, b);
+      links_[b].pairs_end = static_cast<int>(self_pairs_.size());
+    }
+  }
+
+  // Scene primitives as columns.
+  std::vector<double> b[15], s[4], c[8], k[8];
+  for (const auto& o : scene.objects()) {
+    const int id = static_cast<int>(obstacle_names_.size());
+    const Eigen::Vector3d p = o.pose.translation();
+    const Eigen::Matrix3d R = o.pose.linear();
+    switch (o.shape.type) {
+      case ShapeType::Box: {
+        const double v[15] = {p.x(), p.y(), p.z(), 0.5 * o.shape.size.x(), 0.5 * o.shape.size.y(),
+                              0.5 * o.shape.size.z(), R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1),
+                              R(1, 2), R(2, 0), R(2, 1), R(2, 2)};
+        for (int j = 0; j < 15; ++j) b[j].push_back(v[j]);
+        boxes_.object.push_back(id);
+        break;
+      }
+      case ShapeType::Sphere: {
+        const double v[4] = {p.x(), p.y(), p.z(), o.shape.radius};
+        for (int j = 0; j < 4; ++j) s[j].push_back(v[j]);
+        spheres_.object.push_back(id);
+        break;
+      }
+      case ShapeType::Cylinder:
+      case ShapeType::Capsule: {
+        const Eigen::Vector3d a = R.col(2);
+        const double v[8] = {p.x(), p.y(), p.z(), a.x(), a.y(), a.z(), 0.5 * o.shape.length, o.shape.radius};
+        const bool capsule = o.shape.type == ShapeType::Capsule;
+        for (int j = 0; j < 8; ++j) (capsule ? k : c)[j].push_back(v[j]);
+        (capsule ? capsules_ : cylinders_).object.push_back(id);
+        break;
+      }
+      case ShapeType::Mesh:
+        throw InvalidArgument("scene object '" + o.name +
+                              "' is a mesh; the sphere checker tests primitives only (use the FCL "
+                              "CollisionChecker, collision_checker=\"fcl\")");
+    }
+    obstacle_names_.push_back(o.name);
+  }
+  boxes_.cx = column(b[0]); boxes_.cy = column(b[1]); boxes_.cz = column(b[2]);
+  boxes_.hx = column(b[3]); boxes_.hy = column(b[4]); boxes_.hz = column(b[5]);
+  for (int j = 0; j < 9; ++j) boxes_.r[j] = column(b[6 + j]);
+  spheres_.cx = column(s[0]); spheres_.cy = column(s[1]); spheres_.cz = column(s[2]);
+  spheres_.radius = column(s[3]);
+  for (auto [dst, src] : {std::pair<Axial*, std::vector<double>*>{&cylinders_, c}, {&capsules_, k}}) {
+    dst->cx = column(src[0]); dst->cy = column(src[1]); dst->cz = column(src[2]);
+    dst->ax = column(src[3]); dst->ay = column(src[4]); dst->az = column(src[5]);
+    dst->half = column(src[6]); dst->radius = column(src[7]);
+  }
+  scene_version_ = scene.version();
+}
+
+SphereCollisionData::SphereCollisionData(const SphereCollisionModel& model)
+    : link_poses(model.links_.size(), Pose::Identity()),
+      centers(model.numSpheres(), 3),
+      scratch(std::max(model.numSpheres(), model.numObstacles()) + 1),
+      bound_centers(model.links_.size(), Eigen::Vector3d::Zero()),
+      broad(model.numObstacles() + 1) {}
+
+/// The vectorised tests. Each "measure" is positive exactly when the spheres overlap the
+/// primitive: (r + R)^2 - |c - p|^2 for spheres and capsules (p the closest point of the
+/// centre or segment), r^2 - d^2 for boxes and cylinders (d the distance of the centre to the
+/// solid, 0 inside). No square root except the cylinder's radial distance.
+struct SphereKernels {
+  using M = SphereCollisionModel;
+
+  /// Many spheres (a block of data.centers, radii r) against primitive k of each kind; the
+  /// measures go to data.scratch.head(n); returns their maximum.
+  template <typename C, typename R>
+  static double boxMany(const M::Boxes& o, int k, const C& X, const C& Y, const C& Z, const R& r,
+                        Eigen::ArrayXd& out) {
+    const auto n = r.size();
+    const auto px = X - o.cx[k];
+    const auto py = Y - o.cy[k];
+    const auto pz = Z - o.cz[k];
+    // Local coordinates R^T (c - p): the box axes are R's columns.
+    const auto dx = ((px * o.r[0][k] + py * o.r[3][k] + pz * o.r[6][k]).abs() - o.hx[k]).max(0.0);
+    const auto dy = ((px * o.r[1][k] + py * o.r[4][k] + pz * o.r[7][k]).abs() - o.hy[k]).max(0.0);
+    const auto dz = ((px * o.r[2][k] + py * o.r[5][k] + pz * o.r[8][k]).abs() - o.hz[k]).max(0.0);
+    out.head(n) = r.square() - dx.square() - dy.square() - dz.square();
+    return out.head(n).maxCoeff();
+  }
+  template <typename C, typename R>
+  static double sphereMany(const M::Spheres& o, int k, const C& X, const C& Y, const C& Z,
+                           const R& r, Eigen::ArrayXd& out) {
+    const auto n = r.size();
+    out.head(n) = (r + o.radius[k]).square() - (X - o.cx[k]).square() - (Y - o.cy[k]).square() -
+                  (Z - o.cz[k]).square();
+    return out.head(n).maxCoeff();
+  }
+  template <typename C, typename R>
+  static double axialMany(const M::Axial& o, bool capsule, int k, const C& X, const C& Y,
+                          const C& Z, const R& r, Eigen::ArrayXd& out) {
+    const auto n = r.size();
+    const auto px = X - o.cx[k];
+    const auto py = Y - o.cy[k];
+    const auto pz = Z - o.cz[k];
+    const auto t = px * o.ax[k] + py * o.ay[k] + pz * o.az[k];
+    if (capsule) {
+      const auto tc = t.max(-o.half[k]).min(o.half[k]);
+      out.head(n) = (r + o.radius[k]).square() - (px - tc * o.ax[k]).square() -
+                    (py - tc * o.ay[k]).square() - (pz - tc * o.az[k]).square();
+    } else {
+      const auto radial2 = (px.square() + py.square() + pz.square() - t.square()).max(0.0);
+      const auto dr = (radial2.sqrt() - o.radius[k]).max(0.0);
+      const auto da = (t.abs() - o.half[k]).max(0.0);
+      out.head(n) = r.square() - dr.square() - da.square();
+    }
+    return out.head(n).maxCoeff();
+  }
+
+  /// One sphere (centre q, radius rq) against every primitive of one kind: measures to `out`.
+  static void boxOne(const M::Boxes& o, const Eigen::Vector3d& q, double rq, Eigen::ArrayXd& out) {
+    const auto n = o.cx.size();
+    const auto px = q.x() - o.cx;
+    const auto py = q.y() - o.cy;
+    const auto pz = q.z() - o.cz;
+    const auto dx = ((px * o.r[0] + py * o.r[3] + pz * o.r[6]).abs() - o.hx).max(0.0);
+    const auto dy = ((px * o.r[1] + py * o.r[4] + pz * o.r[7]).abs() - o.hy).max(0.0);
+    const auto dz = ((px * o.r[2] + py * o.r[5] + pz * o.r[8]).abs() - o.hz).max(0.0);
+    out.head(n) = rq * rq - dx.square() - dy.square() - dz.square();
+  }
+  static void sphereOne(const M::Spheres& o, const Eigen::Vector3d& q, double rq, Eigen::ArrayXd& out) {
+    const auto n = o.cx.size();
+    out.head(n) = (o.radius + rq).square() - (q.x() - o.cx).square() - (q.y() - o.cy).square() -
+                  (q.z() - o.cz).square();
+  }
+  static void axialOne(const M::Axial& o, bool capsule, const Eigen::Vector3d& q, double rq,
+                       Eigen::ArrayXd& out) {
+    const auto n = o.cx.size();
+    const auto px = q.x() - o.cx;
+    const auto py = q.y() - o.cy;
+    const auto pz = q.z() - o.cz;
+    const auto t = px * o.ax + py * o.ay + pz * o.az;
+    if (capsule) {
+      const auto tc = t.max(-o.half).min(o.half);
+      out.head(n) = (o.radius + rq).square() - (px - tc * o.ax).square() - (py - tc * o.ay).square() -
+                    (pz - tc * o.az).square();
+    } else {
+      const auto radial2 = (px.square() + py.square() + pz.square() - t.square()).max(0.0);
+      const auto dr = (radial2.sqrt() - o.radius).max(0.0);
+      const auto da = (t.abs() - o.half).max(0.0);
+      out.head(n) = rq * rq - dr.square() - da.square();
+    }
+  }
+
+  /// Link l's spheres (placed in data) against the scene: broadphase with the link's bounding
+  /// sphere against every primitive, narrow phase for the primitives it touches.
+  static bool linkHitsScene(const M& m, SphereCollisionData& d, int li) {
+    const M::Link& l = m.links_[li];
+    const Eigen::Vector3d& q = d.bound_centers[li];
+    const double rb = l.bound_radius;
+    const auto block = d.centers.middleRows(l.begin, l.count);
+    const auto X = block.col(0).array(), Y = block.col(1).array(), Z = block.col(2).array();
+    const auto r = m.radius_.segment(l.begin, l.count);
+    const bool single = l.count == 1;  // the bound is the sphere itself
+    Eigen::ArrayXd& broad = d.broad;
+    if (m.boxes_.cx.size() > 0) {
+      boxOne(m.boxes_, q, rb, broad);
+      for (Eigen::Index k = 0; k < m.boxes_.cx.size(); ++k)
+        if (broad[k] > 0.0 && (single || boxMany(m.boxes_, static_cast<int>(k), X, Y, Z, r, d.scratch) > 0.0))
+          return true;
+    }
+    if (m.spheres_.cx.size() > 0) {
+      sphereOne(m.spheres_, q, rb, broad);
+      for (Eigen::Index k = 0; k < m.spheres_.cx.size(); ++k)
+        if (broad[k] > 0.0 && (single || sphereMany(m.spheres_, static_cast<int>(k), X, Y, Z, r, d.scratch) > 0.0))
+          return true;
+    }
+    for (const bool capsule : {false, true}) {
+      const M::Axial& o = capsule ? m.capsules_ : m.cylinders_;
+      if (o.cx.size() == 0) continue;
+      axialOne(o, capsule, q, rb, broad);
+      for (Eigen::Index k = 0; k < o.cx.size(); ++k)
+        if (broad[k] > 0.0 &&
+            (single || axialMany(o, capsule, static_cast<int>(k), X, Y, Z, r, d.scratch) > 0.0))
+          return true;
+    }
+    return false;
+  }
+
+  /// Spheres of links a and b (both placed) overlap: bounding spheres first, then one
+  /// vectorised test of each sphere of a against all of b's.
+  static bool linksOverlap(const M& m, SphereCollisionData& d, int a, int b) {
+    const M::Link& la = m.links_[a];
+    const M::Link& lb = m.links_[b];
+    const double rr = la.bound_radius + lb.bound_radius;
+    if ((d.bound_centers[a] - d.bound_centers[b]).squaredNorm() >= rr * rr) return false;
+    const auto block = d.centers.middleRows(lb.begin, lb.count);
+    const auto X = block.col(0).array(), Y = block.col(1).array(), Z = block.col(2).array();
+    const auto rb = m.radius_.segment(lb.begin, lb.count);
+    for (int i = la.begin; i < la.begin + la.count; ++i) {
+      const double ri = m.radius_[i];
+      const double cx = d.centers(i, 0), cy = d.centers(i, 1), cz = d.centers(i, 2);
+      d.scratch.head(lb.count) = (rb + ri).square() - (X - cx).square() - (Y - cy).square() - (Z - cz).square();
+      if (d.scratch.head(lb.count).maxCoeff() > 0.0) return true;
+    }
+    return false;
+  }
+
+  static void place(const M& m, SphereCollisionData& d, int i, const Eigen::Ref<const Vector>& q) {
+    const M::Link& l = m.links_[i];
+    if (i == 0)
+      d.link_poses[0] = Pose::Identity();
+    else
+      placeLink(d.link_poses[l.parent], l.origin, l.joint, l.joint_type, l.axis_is_z, l.axis, q,
+                d.link_poses[i]);
+    if (l.count == 0) return;
+    const Pose& T = d.link_poses[i];
+    auto block = d.centers.middleRows(l.begin, l.count);
+    block.noalias() = m.local_.middleRows(l.begin, l.count) * T.linear().transpose();
+    block.rowwise() += T.translation().transpose();
+    d.bound_centers[i] = T * l.bound_center;
+  }
+
+  static bool collides(const M& m, SphereCollisionData& d, const Eigen::Ref<const Vector>& q) {
+    d.placed_links = 0;
+    for (int i = 0; i < m.fk_links_; ++i) {
+      place(m, d, i, q);
+      d.placed_links = i + 1;
+      const M::Link& l = m.links_[i];
+      if (l.count == 0) continue;
+      if (linkHitsScene(m, d, i)) return true;
+      for (int p = l.pairs_begin; p < l.pairs_end; ++p)
+        if (linksOverlap(m, d, m.self_pairs_[p].first, i)) return true;
+    }
+    return false;
+  }
+
+  /// Signed distance of sphere i (placed) to primitive `object` of a kind; n is the direction
+  /// from the primitive to the sphere at the closest points.
+  static double sphereToObstacle(const M& m, const SphereCollisionData& d, int i, int kind, int k,
+                                 Eigen::Vector3d& n) {
+    const Eigen::Vector3d c = d.centers.row(i).transpose();
+    const double r = m.radius_[i];
+    switch (kind) {
+      case 0: {
+        const M::Boxes& o = m.boxes_;
+        Eigen::Matrix3d R;
+        R << o.r[0][k], o.r[1][k], o.r[2][k], o.r[3][k], o.r[4][k], o.r[5][k], o.r[6][k], o.r[7][k], o.r[8][k];
+        const Eigen::Vector3d local = R.transpose() * (c - Eigen::Vector3d(o.cx[k], o.cy[k], o.cz[k]));
+        Eigen::Vector3d n_local;
+        const double s = boxDistance(local, Eigen::Vector3d(o.hx[k], o.hy[k], o.hz[k]), n_local);
+        n = R * n_local;
+        return s - r;
+      }
+      case 1: {
+        const M::Spheres& o = m.spheres_;
+        const Eigen::Vector3d v = c - Eigen::Vector3d(o.cx[k], o.cy[k], o.cz[k]);
+        const double len = v.norm();
+        n = len > 0.0 ? Eigen::Vector3d(v / len) : Eigen::Vector3d::UnitZ();
+        return len - o.radius[k] - r;
+      }
+      default: {
+        const bool capsule = kind == 3;
+        const M::Axial& o = capsule ? m.capsules_ : m.cylinders_;
+        const Eigen::Vector3d v = c - Eigen::Vector3d(o.cx[k], o.cy[k], o.cz[k]);
+        return axialDistance(v, Eigen::Vector3d(o.ax[k], o.ay[k], o.az[k]), o.half[k], o.radius[k],
+                             capsule, n) - r;
+      }
+    }
+  }
+
+  static int kindSize(const M& m, int kind) {
+    switch (kind) {
+      case 0: return static_cast<int>(m.boxes_.cx.size());
+      case 1: return static_cast<int>(m.spheres_.cx.size());
+      case 2: return static_cast<int>(m.cylinders_.cx.size());
+      default: return static_cast<int>(m.capsules_.cx.size());
+    }
+  }
+  static int objectId(const M& m, int kind, int k) {
+    switch (kind) {
+      case 0: return m.boxes_.object[k];
+      case 1: return m.spheres_.object[k];
+      case 2: return m.cylinders_.object[k];
+      default: return m.capsules_.object[k];
+    }
+  }
+
+  static DistanceReport distance(const M& m, SphereCollisionData& d, const Eigen::Ref<const Vector>& q) {
+    for (int i = 0; i < m.fk_links_; ++i) place(m, d, i, q);
+    d.placed_links = m.fk_links_;
+    DistanceReport best;
+    best.distance = std::numeric_limits<double>::infinity();
+    int best_sphere = -1, best_other = -1;
+    bool best_self = false;
+    Eigen::Vector3d best_n = Eigen::Vector3d::UnitZ();
+    Eigen::Vector3d n;
+    const auto& links = m.links_;
+    // The bounding sphere's signed distance bounds every sphere inside it from below
+    // (distances are 1-Lipschitz in the centre), so a link whose bound is no closer than
+    // the best pair so far is skipped.
+    for (int li = 0; li < m.fk_links_; ++li) {
+      const M::Link& l = links[li];
+      if (l.count == 0) continue;
+      for (int kind = 0; kind < 4; ++kind) {
+        for (int k = 0; k < kindSize(m, kind); ++k) {
+          const double bound = boundDistance(m, d, li, kind, k);
+          if (bound >= best.distance) continue;
+          for (int i = l.begin; i < l.begin + l.count; ++i) {
+            const double s = sphereToObstacle(m, d, i, kind, k, n);
+            if (s < best.distance) {
+              best.distance = s;
+              best_sphere = i;
+              best_other = objectId(m, kind, k);
+              best_self = false;
+              best_n = n;
+            }
+          }
+        }
+      }
+    }
+    Eigen::Vector3d other_point = Eigen::Vector3d::Zero();
+    for (const auto& [a, b] : m.self_pairs_) {
+      const double gap = (d.bound_centers[a] - d.bound_centers[b]).norm() - links[a].bound_radius -
+                         links[b].bound_radius;
+      if (gap >= best.distance) continue;
+      for (int i = links[a].begin; i < links[a].begin + links[a].count; ++i)
+        for (int j = links[b].begin; j < links[b].begin + links[b].count; ++j) {
+          const Eigen::Vector3d v = d.centers.row(i) - d.centers.row(j);
+          const double len = v.norm();
+          const double s = len - m.radius_[i] - m.radius_[j];
+          if (s < best.distance) {
+            best.distance = s;
+            best_sphere = i;
+            best_other = j;
+            best_self = true;
+            best_n = len > 0.0 ? Eigen::Vector3d(v / len) : Eigen::Vector3d::UnitZ();
+          }
+        }
+    }
+    if (best_sphere < 0) return best;
+    const auto& names = m.robot_->links();
+    const Eigen::Vector3d c = d.centers.row(best_sphere).transpose();
+    best.link = names[m.sphere_link_[best_sphere]].name;
+    best.self = best_self;
+    best.point_on_link = c - m.radius_[best_sphere] * best_n;
+    if (best_self) {
+      best.other = names[m.sphere_link_[best_other]].name;
+      other_point = d.centers.row(best_other).transpose() + m.radius_[best_other] * best_n;
+    } else {
+      best.other = m.obstacle_names_[best_other];
+      other_point = c - (best.distance + m.radius_[best_sphere]) * best_n;
+    }
+    best.point_on_other = other_point;
+    return best;
+  }
+
+  /// Signed distance of link li's bounding sphere to primitive k of a kind.
+  static double boundDistance(const M& m, const SphereCollisionData& d, int li, int kind, int k) {
+    const Eigen::Vector3d& q = d.bound_centers[li];
+    const double rb = m.links_[li].bound_radius;
+    Eigen::Vector3d n;
+    switch (kind) {
+      case 0: {
+        const M::Boxes& o = m.boxes_;
+        Eigen::Matrix3d R;
+        R << o.r[0][k], o.r[1][k], o.r[2][k], o.r[3][k], o.r[4][k], o.r[5][k], o.r[6][k], o.r[7][k], o.r[8][k];
+        Eigen::Vector3d n_local;
+        return boxDistance(R.transpose() * (q - Eigen::Vector3d(o.cx[k], o.cy[k], o.cz[k])),
+                           Eigen::Vector3d(o.hx[k], o.hy[k], o.hz[k]), n_local) - rb;
+      }
+      case 1: {
+        const M::Spheres& o = m.spheres_;
+        return (q - Eigen::Vector3d(o.cx[k], o.cy[k], o.cz[k])).norm() - o.radius[k] - rb;
+      }
+      default: {
+        const bool capsule = kind == 3;
+        const M::Axial& o = capsule ? m.capsules_ : m.cylinders_;
+        return axialDistance(q - Eigen::Vector3d(o.cx[k], o.cy[k], o.cz[k]),
+                             Eigen::Vector3d(o.ax[k], o.ay[k], o.az[k]), o.half[k], o.radius[k],
+                             capsule, n) - rb;
+      }
+    }
+  }
+};
+
+bool sphereInCollision(const SphereCollisionModel& model, SphereCollisionData& data,
+                       const Eigen::Ref<const Vector>& q) {
+  return SphereKernels::collides(model, data, q);
+}
+
+DistanceReport sphereDistance(const SphereCollisionModel& model, SphereCollisionData& data,
+                              const Eigen::Ref<const Vector>& q) {
+  return SphereKernels::distance(model, data, q);
+}
+
+// ------------------------------------------------------------------ SphereCollisionChecker
+
+SphereCollisionChecker::SphereCollisionChecker(RobotModelPtr robot, ScenePtr scene,
+                                               SphereCheckerOptions options)
+    : robot_(std::move(robot)), scene_(std::move(scene)), options_(options) {
+  if (!robot_) throw InvalidArgument("robot must not be null");
+  if (!scene_) throw InvalidArgument("scene must not be null");
+  model_ = std::make_shared<const SphereCollisionModel>(robot_, *scene_, options_);
+  data_ = std::make_unique<SphereCollisionData>(*model_);
+  scratch_.resize(robot_->dof());
+}
+
+SphereCollisionChecker::SphereCollisionChecker(const SphereCollisionChecker& other)
+    : robot_(other.robot_), scene_(other.scene_), options_(other.options_), model_(other.model_),
+      data_(std::make_unique<SphereCollisionData>(*other.model_)), scratch_(other.robot_->dof()) {}
+
+SphereCollisionChecker& SphereCollisionChecker::operator=(const SphereCollisionChecker& other) {
+  if (this != &other) {
+    robot_ = other.robot_;
+    scene_ = other.scene_;
+    options_ = other.options_;
+    model_ = other.model_;
+    data_ = std::make_unique<SphereCollisionData>(*model_);
+    scratch_.resize(robot_->dof());
+    checks_ = 0;
+  }
+  return *this;
+}
+
+const SphereCollisionModel& SphereCollisionChecker::model() const { return *model_; }
+
+void SphereCollisionChecker::refresh() {
+  if (scene_->version() == model_->sceneVersion()) return;
+  model_ = std::make_shared<const SphereCollisionModel>(robot_, *scene_, options_);
+  data_ = std::make_unique<SphereCollisionData>(*model_);
+}
+
+namespace {
+void checkSize(const Eigen::Ref<const Vector>& q, int dof, const char* arg) {
+  if (q.size() != dof) {
+    std::ostringstream os;
+    os << arg << " must have " << dof << " entries (the robot's dof), got " << q.size();
+    throw InvalidArgument(os.str());
+  }
+  if (!q.allFinite()) throw InvalidArgument(std::string(arg) + " contains NaN or inf");
+}
+void checkResolution(double resolution) {
+  if (!(resolution > 0.0) || !std::isfinite(resolution)) {
+    std::ostringstream os;
+    os << "resolution must be positive and finite (radians), got " << resolution;
+    throw InvalidArgument(os.str());
+  }
+}
+/// Samples of a segment at a max-norm step; bounded so that a huge span cannot overflow.
+std::int64_t segmentSteps(double span, double resolution) {
+  const double steps = std::ceil(span / resolution - 1e-12);
+  constexpr double kMax = 1e9;
+  if (!(steps <= kMax))
+    throw InvalidArgument("segment needs more than 1e9 checks at resolution " + std::to_string(resolution));
+  return std::max<std::int64_t>(1, static_cast<std::int64_t>(steps));
+}
+}  // namespace
+
+bool SphereCollisionChecker::collides(const Eigen::Ref<const Vector>& q) {
+  ++checks_;
+  return sphereInCollision(*model_, *data_, q);
+}
+
+bool SphereCollisionChecker::inCollision(const Eigen::Ref<const Vector>& q) {
+  checkSize(q, robot_->dof(), "q");
+  refresh();
+  return collides(q);
+}
+
+DistanceReport SphereCollisionChecker::distance(const Eigen::Ref<const Vector>& q) {
+  checkSize(q, robot_->dof(), "q");
+  refresh();
+  ++checks_;
+  return sphereDistance(*model_, *data_, q);
+}
+
+std::vector<bool> SphereCollisionChecker::inCollisionBatch(const Eigen::Ref<const RowMatrix>& configurations) {
+  if (configurations.cols() != robot_->dof()) {
+    std::ostringstream os;
+    os << "configurations must have " << robot_->dof() << " columns (the robot's dof), got "
+       << configurations.cols();
+    throw InvalidArgument(os.str());
+  }
+  requireFinite(configurations, "configurations");
+  refresh();
+  std::vector<bool> out(configurations.rows());
+  for (Eigen::Index i = 0; i < configurations.rows(); ++i) {
+    scratch_ = configurations.row(i).transpose();
+    out[i] = collides(scratch_);
+  }
+  return out;
+}
+
+PathCheckReport SphereCollisionChecker::checkSegment(const Eigen::Ref<const Vector>& q0,
+                                                     const Eigen::Ref<const Vector>& q1, double resolution) {
+  checkSize(q0, robot_->dof(), "q0");
+  checkSize(q1, robot_->dof(), "q1");
+  checkResolution(resolution);
+  refresh();
+  PathCheckReport report;
+  const std::int64_t steps = segmentSteps((q1 - q0).cwiseAbs().maxCoeff(), resolution);
+  for (std::int64_t k = 0; k <= steps; ++k) {
+    const double t = static_cast<double>(k) / static_cast<double>(steps);
+    scratch_ = q0 + t * (q1 - q0);
+    ++report.checks;
+    if (collides(scratch_)) {
+      report.collision_free = false;
+      report.first_colliding_segment = 0;
+      report.first_colliding_fraction = t;
+      return report;
+    }
+  }
+  return report;
+}
+
+PathCheckReport SphereCollisionChecker::checkPath(const Eigen::Ref<const RowMatrix>& trajectory,
+                                                  double resolution) {
+  if (trajectory.rows() < 1 || trajectory.cols() != robot_->dof()) {
+    std::ostringstream os;
+    os << "trajectory must have shape (N >= 1, " << robot_->dof() << "), got (" << trajectory.rows()
+       << ", " << trajectory.cols() << ")";
+    throw InvalidArgument(os.str());
+  }
+  requireFinite(trajectory, "trajectory");
+  checkResolution(resolution);
+  refresh();
+  PathCheckReport report;
+  if (trajectory.rows() == 1) {
+    ++report.checks;
+    scratch_ = trajectory.row(0).transpose();
+    if (collides(scratch_)) {
+      report.collision_free = false;
+      report.first_colliding_segment = 0;
+      report.first_colliding_fraction = 0.0;
+    }
+    return report;
+  }
+  for (Eigen::Index i = 0; i + 1 < trajectory.rows(); ++i) {
+    const auto a = trajectory.row(i).transpose();
+    const auto b = trajectory.row(i + 1).transpose();
+    const std::int64_t steps = segmentSteps((b - a).cwiseAbs().maxCoeff(), resolution);
+    for (std::int64_t k = i == 0 ? 0 : 1; k <= steps; ++k) {
+      const double t = static_cast<double>(k) / static_cast<double>(steps);
+      scratch_ = a + t * (b - a);
+      ++report.checks;
+      if (collides(scratch_)) {
+        report.collision_free = false;
+        report.first_colliding_segment = static_cast<int>(i);
+        report.first_colliding_fraction = t;
+        return report;
+      }
+    }
+  }
+  return report;
+}
+
+// ------------------------------------------------------------------ checker choice
+
+CheckerChoice parseCheckerChoice(const std::string& name, const std::string& arg) {
+  if (name == "auto") return CheckerChoice::Auto;
+  if (name == "fcl") return CheckerChoice::Fcl;
+  if (name == "spheres") return CheckerChoice::Spheres;
+  throw InvalidArgument(arg + " must be one of auto, fcl, spheres; got '" + name + "'");
+}
+
+std::string toString(CheckerChoice choice) {
+  switch (choice) {
+    case CheckerChoice::Auto: return "auto";
+    case CheckerChoice::Fcl: return "fcl";
+    case CheckerChoice::Spheres: return "spheres";
+  }
+  return "unknown";
+}
+
+bool useSphereChecker(CheckerChoice choice, const RobotModel& robot, const Scene& scene,
+                      const std::string& arg) {
+  switch (choice) {
+    case CheckerChoice::Fcl: return false;
+    case CheckerChoice::Auto:
+      return SphereCollisionModel::robotIsSpheres(robot) && SphereCollisionModel::supports(scene);
+    case CheckerChoice::Spheres:
+      if (!SphereCollisionModel::supports(scene))
+        throw InvalidArgument(arg + "=\"spheres\" needs a scene of primitives; this scene has a mesh "
+                                    "(use \"fcl\" or \"auto\")");
+      return true;
+  }
+  return false;
+}
+
+}  // namespace legible

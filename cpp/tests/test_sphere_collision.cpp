@@ -1,0 +1,241 @@
+// The sphere checker against FCL (the reference): on a spherized WAM (its body spheres as the
+// URDF's collision spheres) both must agree on every random configuration except within a
+// stated margin of contact; on the primitive WAM the covering spheres must be conservative.
+#include <gtest/gtest.h>
+
+#include <random>
+#include <regex>
+#include <sstream>
+#include <thread>
+
+#include "legible/builtin_robots.hpp"
+#include "legible/collision_checker.hpp"
+#include "legible/sphere_collision.hpp"
+#include "test_util.hpp"
+
+namespace legible {
+namespace {
+
+/// Disagreements with FCL are allowed only where the exact sphere distance is within this
+/// margin of contact (FCL's sphere-box and sphere-cylinder tests run through libccd's GJK with
+/// a tolerance; measured disagreements sit well inside 1e-6 m).
+constexpr double kMargin = 1e-6;
+
+/// The WAM with its body spheres as its only collision geometry: a spherized URDF.
+RobotModelPtr spherizedWam() {
+  const RobotModelPtr wam = robots::wam7();
+  std::string xml = std::regex_replace(robots::wam7Urdf(), std::regex("<collision>[\\s\\S]*?</collision>"), "");
+  for (const auto& link : wam->links()) {
+    std::ostringstream spheres;
+    spheres.precision(17);
+    for (const auto& s : wam->bodySpheres()) {
+      if (wam->links()[s.link].name != link.name) continue;
+      spheres << "<collision><origin xyz=\"" << s.center.x() << " " << s.center.y() << " " << s.center.z()
+              << "\"/><geometry><sphere radius=\"" << s.radius << "\"/></geometry></collision>";
+    }
+    const std::string open = "<link name=\"" + link.name + "\">";
+    const auto at = xml.find(open);
+    if (at != std::string::npos) xml.insert(at + open.size(), spheres.str());
+  }
+  RobotModelOptions options;
+  options.disabled_collision_pairs = {{"wam_link1", "wam_link3"}};
+  return std::make_shared<const RobotModel>(RobotModel::fromUrdfString(xml, "wam_base", {"wam_hand"}, options));
+}
+
+/// A hand-built scene with every primitive kind, rotated, around the arm's reach.
+ScenePtr mixedScene() {
+  auto scene = std::make_shared<Scene>();
+  const Eigen::Vector4d tilted(0.2, -0.1, 0.3, 0.93);
+  scene->addBox({0.8, 1.2, 0.05}, poseFromPositionQuaternion({0.7, 0.0, -0.3}, {0, 0, 0, 1}), "table");
+  scene->addBox({0.1, 0.3, 0.4}, poseFromPositionQuaternion({0.5, 0.4, 0.1}, tilted.normalized()), "crate");
+  scene->addSphere(0.12, poseFromPositionQuaternion({0.3, -0.5, 0.4}, {0, 0, 0, 1}), "ball");
+  scene->addCylinder(0.05, 0.4, poseFromPositionQuaternion({0.6, -0.2, 0.0}, {0, 0, 0, 1}), "bottle");
+  scene->addCylinder(0.08, 0.6, poseFromPositionQuaternion({-0.4, 0.3, 0.3}, Eigen::Vector4d(0.6, 0.1, 0, 0.8).normalized()), "pipe");
+  scene->addCapsule(0.06, 0.5, poseFromPositionQuaternion({0.0, 0.6, 0.5}, Eigen::Vector4d(0.7, 0, 0, 0.7).normalized()), "rail");
+  return scene;
+}
+
+TEST(SphereCollision, LinkPosesEqualForwardKinematics) {
+  const RobotModelPtr wam = spherizedWam();
+  SphereCollisionModel model(wam, *mixedScene());
+  SphereCollisionData data(model);
+  KinematicsData kin(*wam);
+  std::mt19937_64 rng(3);
+  for (int t = 0; t < 20; ++t) {
+    const Vector q = test::randomConfiguration(*wam, rng);
+    sphereDistance(model, data, q);  // places every link
+    forwardKinematics(*wam, kin, q);
+    for (int i = 0; i < data.placed_links; ++i)
+      EXPECT_TRUE(data.link_poses[i].isApprox(kin.link_poses[i], 1e-14)) << "link " << i;
+  }
+}
+
+TEST(SphereCollision, SpherizedWamAgreesWithFcl) {
+  const RobotModelPtr wam = spherizedWam();
+  const ScenePtr scene = mixedScene();
+  SphereCollisionChecker spheres(wam, scene);
+  CollisionChecker fcl(wam, scene);
+  ASSERT_EQ(spheres.kind(), SphereModelKind::Exact);
+  ASSERT_EQ(spheres.model().numSpheres(), static_cast<int>(wam->bodySpheres().size()));
+  std::mt19937_64 rng(11);
+  int colliding = 0, near_contact = 0;
+  for (int t = 0; t < 3000; ++t) {
+    const Vector q = test::randomConfiguration(*wam, rng);
+    const bool a = spheres.inCollision(q), b = fcl.inCollision(q);
+    const double d = spheres.distance(q).distance;
+    colliding += a;
+    EXPECT_EQ(a, d < 0.0) << "the collision test and the distance disagree at distance " << d;
+    if (a != b) {
+      ++near_contact;
+      EXPECT_LT(std::abs(d), kMargin) << "sphere checker " << a << ", FCL " << b << ", distance " << d;
+    }
+  }
+  // Both outcomes occur often enough for the comparison to mean something.
+  EXPECT_GT(colliding, 300);
+  EXPECT_LT(colliding, 2700);
+  EXPECT_LE(near_contact, 3);
+}
+
+TEST(SphereCollision, DistanceMatchesFclOnSeparatedPairs) {
+  const RobotModelPtr wam = spherizedWam();
+  const ScenePtr scene = mixedScene();
+  SphereCollisionChecker spheres(wam, scene);
+  CollisionChecker fcl(wam, scene);
+  std::mt19937_64 rng(5);
+  int compared = 0;
+  for (int t = 0; t < 300; ++t) {
+    const Vector q = test::randomConfiguration(*wam, rng);
+    const DistanceReport a = spheres.distance(q), b = fcl.distance(q);
+    if (a.distance <= 0.0 || b.distance <= 0.0) continue;
+    ++compared;
+    // libccd's GJK distance is accurate to about a millimetre on curved primitives.
+    EXPECT_NEAR(a.distance, b.distance, 2e-3);
+    EXPECT_NEAR((a.point_on_link - a.point_on_other).norm(), a.distance, 1e-9);
+  }
+  EXPECT_GT(compared, 50);
+}
+
+TEST(SphereCollision, CoveringSpheresAreConservativeOnTheWam) {
+  const RobotModelPtr wam = robots::wam7();
+  const ScenePtr scene = mixedScene();
+  SphereCollisionChecker spheres(wam, scene);
+  CollisionChecker fcl(wam, scene);
+  ASSERT_EQ(spheres.kind(), SphereModelKind::Covering);
+  std::mt19937_64 rng(17);
+  int free_both = 0;
+  for (int t = 0; t < 2000; ++t) {
+    const Vector q = test::randomConfiguration(*wam, rng);
+    if (!spheres.inCollision(q)) {
+      EXPECT_FALSE(fcl.inCollision(q)) << "covering spheres free but FCL collides";
+      ++free_both;
+    }
+  }
+  EXPECT_GT(free_both, 200);
+}
+
+TEST(SphereCollision, PathChecksAgreeWithFcl) {
+  const RobotModelPtr wam = spherizedWam();
+  const ScenePtr scene = mixedScene();
+  SphereCollisionChecker spheres(wam, scene);
+  CollisionChecker fcl(wam, scene);
+  std::mt19937_64 rng(23);
+  for (int t = 0; t < 40; ++t) {
+    RowMatrix path(3, wam->dof());
+    for (int i = 0; i < 3; ++i) path.row(i) = test::randomConfiguration(*wam, rng).transpose();
+    const PathCheckReport a = spheres.checkPath(path, 0.02), b = fcl.checkPath(path, 0.02);
+    EXPECT_EQ(a.collision_free, b.collision_free);
+    EXPECT_EQ(a.first_colliding_segment, b.first_colliding_segment);
+    EXPECT_EQ(a.checks, b.checks);
+  }
+}
+
+TEST(SphereCollision, SelfPairsHonourDisabledPairsAndTheSwitch) {
+  const RobotModelPtr wam = spherizedWam();
+  auto empty = std::make_shared<Scene>();
+  SphereCollisionChecker with(wam, empty);
+  SphereCheckerOptions off;
+  off.self_collision = false;
+  SphereCollisionChecker without(wam, empty, off);
+  CollisionChecker fcl(wam, empty);
+  EXPECT_EQ(without.model().numSelfLinkPairs(), 0);
+  // Link pairs with spheres, minus adjacent and user-disabled ones (wam_link1 - wam_link3).
+  int expected = 0;
+  std::vector<int> with_spheres;
+  for (const auto& s : wam->bodySpheres())
+    if (std::find(with_spheres.begin(), with_spheres.end(), s.link) == with_spheres.end()) with_spheres.push_back(s.link);
+  for (std::size_t i = 0; i < with_spheres.size(); ++i)
+    for (std::size_t j = i + 1; j < with_spheres.size(); ++j)
+      expected += !wam->selfCollisionDisabled(with_spheres[i], with_spheres[j]);
+  EXPECT_EQ(with.model().numSelfLinkPairs(), expected);
+  std::mt19937_64 rng(29);
+  int self_hits = 0;
+  for (int t = 0; t < 2000; ++t) {
+    const Vector q = test::randomConfiguration(*wam, rng);
+    const bool a = with.inCollision(q);
+    self_hits += a;
+    EXPECT_FALSE(without.inCollision(q));
+    if (a != fcl.inCollision(q)) {
+      EXPECT_LT(std::abs(with.distance(q).distance), kMargin);
+    }
+  }
+  EXPECT_GT(self_hits, 20);
+}
+
+TEST(SphereCollision, SeesSceneEditsAndCopiesWorkInThreads) {
+  const RobotModelPtr wam = spherizedWam();
+  auto scene = std::make_shared<Scene>();
+  SphereCollisionChecker checker(wam, scene);
+  const Vector q = Vector::Zero(wam->dof());
+  EXPECT_FALSE(checker.inCollision(q));
+  scene->addSphere(0.1, poseFromPositionQuaternion({0, 0, 0.3}, {0, 0, 0, 1}), "blocker");
+  EXPECT_TRUE(checker.inCollision(q));
+  EXPECT_EQ(checker.distance(q).other, "blocker");
+  scene->remove("blocker");
+  EXPECT_FALSE(checker.inCollision(q));
+
+  const ScenePtr mixed = mixedScene();
+  SphereCollisionChecker reference(wam, mixed);
+  std::mt19937_64 rng(31);
+  RowMatrix qs(400, wam->dof());
+  for (int i = 0; i < qs.rows(); ++i) qs.row(i) = test::randomConfiguration(*wam, rng).transpose();
+  const std::vector<bool> expected = reference.inCollisionBatch(qs);
+  std::vector<std::vector<bool>> got(2);
+  std::vector<std::thread> threads;
+  for (int k = 0; k < 2; ++k)
+    threads.emplace_back([&, k] {
+      SphereCollisionChecker copy(reference);
+      got[k] = copy.inCollisionBatch(qs);
+    });
+  for (auto& t : threads) t.join();
+  EXPECT_EQ(got[0], expected);
+  EXPECT_EQ(got[1], expected);
+}
+
+TEST(SphereCollision, RejectsBadInput) {
+  const RobotModelPtr wam = spherizedWam();
+  auto scene = std::make_shared<Scene>();
+  auto mesh = std::make_shared<Mesh>();
+  mesh->vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  mesh->triangles = {{0, 1, 2}, {0, 1, 3}, {0, 2, 3}, {1, 2, 3}};
+  SphereCollisionChecker checker(wam, scene);
+  EXPECT_THROW(checker.inCollision(Vector::Zero(3)), InvalidArgument);
+  Vector nan = Vector::Zero(wam->dof());
+  nan[2] = std::nan("");
+  EXPECT_THROW(checker.inCollision(nan), InvalidArgument);
+  EXPECT_THROW(checker.checkSegment(Vector::Zero(7), Vector::Ones(7), 0.0), InvalidArgument);
+  EXPECT_THROW(SphereCollisionChecker(nullptr, scene), InvalidArgument);
+  scene->addMesh(mesh, Pose::Identity(), "tetra");
+  EXPECT_THROW(SphereCollisionChecker(wam, scene), InvalidArgument);
+  EXPECT_THROW(checker.inCollision(Vector::Zero(7)), InvalidArgument);  // re-read: now has a mesh
+  EXPECT_FALSE(useSphereChecker(CheckerChoice::Auto, *wam, *scene));
+  EXPECT_THROW(useSphereChecker(CheckerChoice::Spheres, *wam, *scene), InvalidArgument);
+  EXPECT_TRUE(useSphereChecker(CheckerChoice::Auto, *wam, *mixedScene()));
+  EXPECT_FALSE(useSphereChecker(CheckerChoice::Auto, *robots::wam7(), *mixedScene()));
+  EXPECT_THROW(parseCheckerChoice("vamp"), InvalidArgument);
+  SphereCheckerOptions bad;
+  bad.spacing = -1.0;
+  EXPECT_THROW(SphereCollisionChecker(robots::wam7(), mixedScene(), bad), InvalidArgument);
+}
+
+}  // namespace
+}  // namespace legible
