@@ -377,9 +377,14 @@ struct SphereKernels {
     const auto block = d.centers.middleRows(lb.begin, lb.count);
     const auto X = block.col(0).array(), Y = block.col(1).array(), Z = block.col(2).array();
     const auto rb = m.radius_.segment(lb.begin, lb.count);
+    const Eigen::Vector3d& cb = d.bound_centers[b];
     for (int i = la.begin; i < la.begin + la.count; ++i) {
       const double ri = m.radius_[i];
       const double cx = d.centers(i, 0), cy = d.centers(i, 1), cz = d.centers(i, 2);
+      // Sphere i against b's bounding sphere first.
+      const double reach = ri + lb.bound_radius;
+      if ((cx - cb.x()) * (cx - cb.x()) + (cy - cb.y()) * (cy - cb.y()) + (cz - cb.z()) * (cz - cb.z()) >= reach * reach)
+        continue;
       d.scratch.head(lb.count) = (rb + ri).square() - (X - cx).square() - (Y - cy).square() - (Z - cz).square();
       if (d.scratch.head(lb.count).maxCoeff() > 0.0) return true;
     }
@@ -394,10 +399,15 @@ struct SphereKernels {
       placeLink(d.link_poses[l.parent], l.origin, l.joint, l.joint_type, l.axis_is_z, l.axis, q,
                 d.link_poses[i]);
     if (l.count == 0) return;
+    // World centres column by column: x = R00 lx + R01 ly + R02 lz + tx, ... (vectorised over
+    // the link's spheres; a general matrix product costs more at these sizes).
     const Pose& T = d.link_poses[i];
-    auto block = d.centers.middleRows(l.begin, l.count);
-    block.noalias() = m.local_.middleRows(l.begin, l.count) * T.linear().transpose();
-    block.rowwise() += T.translation().transpose();
+    const auto R = T.linear();
+    const Eigen::Vector3d t = T.translation();
+    const auto L = m.local_.middleRows(l.begin, l.count).array();
+    auto C = d.centers.middleRows(l.begin, l.count).array();
+    for (int row = 0; row < 3; ++row)
+      C.col(row) = L.col(0) * R(row, 0) + L.col(1) * R(row, 1) + L.col(2) * R(row, 2) + t[row];
     d.bound_centers[i] = T * l.bound_center;
   }
 
