@@ -17,5 +17,6 @@ void bindConstraints(pybind11::module_& m);
 void bindObserver(pybind11::module_& m);
 void bindFunctional(pybind11::module_& m);
 void bindDemonstrations(pybind11::module_& m);
+void bindSphereCollision(pybind11::module_& m);
 
 }  // namespace legible::python

@@ -34,6 +34,8 @@ void bindFunctional(py::module_& m) {
       .def_readwrite("goal_tolerance", &FunctionalOptions::goal_tolerance,
                      "distance within which a state reaches the goal")
       .def_readwrite("verbose", &FunctionalOptions::verbose, "print OMPL's log")
+      .def_readwrite("collision_checker", &FunctionalOptions::collision_checker,
+                     "validity checker: 'auto' (spheres for sphere robots in mesh-free scenes), 'fcl', 'spheres'")
       .def("__repr__", [](const FunctionalOptions& o) {
         std::ostringstream s;
         s << "FunctionalOptions(planner='" << o.planner << "', time_limit=" << o.time_limit

@@ -12,4 +12,5 @@ PYBIND11_MODULE(_core, m) {
   bindObserver(m);
   bindFunctional(m);
   bindDemonstrations(m);
+  bindSphereCollision(m);
 }

@@ -18,6 +18,7 @@ from .observer import *  # noqa: F401,F403
 from .planning import *  # noqa: F401,F403
 from .functional import *  # noqa: F401,F403
 from .demonstrations import *  # noqa: F401,F403
+from .collision import *  # noqa: F401,F403
 from . import norms, robots, scenes  # noqa: F401
 
 __version__ = "0.1.0"

@@ -39,7 +39,8 @@ def plan_functional(robot, scene, start, goal, planner="rrt_connect", time_limit
                     simplify=True, n_waypoints=100, resolution=None, verbose=False, *,
                     workspace_resolution=0.02, verify_resolution=None, range=None,
                     goal_bias=0.05, goal_tolerance=1e-6, goal_samples=8,
-                    select_least_legible=None, observer=None, goal_index=None):
+                    select_least_legible=None, observer=None, goal_index=None,
+                    collision_checker="auto"):
     """Plans functional (merely collision-free) motion with OMPL; returns a ``Result``.
 
     Parameters
@@ -62,6 +63,10 @@ def plan_functional(robot, scene, start, goal, planner="rrt_connect", time_limit
     workspace_resolution, verify_resolution, range, goal_bias, goal_tolerance : see
         ``FunctionalOptions`` (``None`` / 0 derive the value).
     goal_samples : goal configurations drawn from a ``GoalRegion``.
+    collision_checker : "auto" (the ``SphereCollisionChecker`` when every collision shape of
+        the robot is a sphere, e.g. a spherized URDF, and the scene has no mesh; FCL
+        otherwise), "fcl", or "spheres" (covering spheres for other robots: conservative).
+        The final verification uses the exact model either way.
     select_least_legible : k >= 1 plans k paths (seeds ``seed .. seed+k-1``) and keeps the
         successful one with the smallest legibility for ``observer`` and ``goal_index`` (the
         §7.3.3 selection rule, which emphasises functional paths that mislead an observer).
@@ -88,6 +93,7 @@ def plan_functional(robot, scene, start, goal, planner="rrt_connect", time_limit
     options.goal_bias = float(goal_bias)
     options.goal_tolerance = float(goal_tolerance)
     options.verbose = bool(verbose)
+    options.collision_checker = str(collision_checker)
     start = np.ascontiguousarray(start, dtype=float)
     if start.ndim != 1:
         raise _core.InvalidArgumentError(f"start must have shape ({robot.dof},), got {start.shape}")

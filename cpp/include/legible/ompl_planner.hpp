@@ -49,6 +49,11 @@ struct FunctionalOptions {
   double goal_tolerance = 1e-6;
   /// Print OMPL's log messages (otherwise OMPL is silenced).
   bool verbose = false;
+  /// Checker of the planner's state and motion validity: "auto" (the SphereCollisionChecker
+  /// when every collision shape of the robot is a sphere and the scene has no mesh, else FCL),
+  /// "fcl", or "spheres" (covering spheres for robots of other shapes: conservative). See
+  /// sphere_collision.hpp and the final verification in OmplPlanner's docs.
+  std::string collision_checker = "auto";
 };
 
 /// Plans collision-free joint-space paths with OMPL for one robot in one scene.
@@ -73,15 +78,22 @@ struct FunctionalOptions {
 /// (RRT-Connect, RRT) as long as simplification converges within the budget; planners cut by
 /// the clock (RRT*, PRM*) or multi-threaded ones (PRM) depend on timing.
 ///
+/// Final verification, once, at verify_resolution: with the sphere checker when the robot's
+/// collision model is spheres (then it is the exact model), otherwise with FCL's checkPath
+/// after a covering-sphere pre-pass (a path free under covering spheres is free under the
+/// exact shapes, so FCL runs only when the pre-pass finds a contact; scenes with meshes go
+/// straight to FCL). min_clearance uses the same exact checker's distance.
+///
 /// Result fields: status Solved / NoSolution / StartInCollision / GoalInCollision; trajectory
-/// (n_waypoints, dof) when Solved, (0, dof) otherwise; collision_free re-verified with
-/// CollisionChecker::checkPath at verify_resolution; success = Solved and collision_free;
+/// (n_waypoints, dof) when Solved, (0, dof) otherwise; collision_free re-verified at
+/// verify_resolution as above; success = Solved and collision_free;
 /// time_to_first_feasible_s when the planner first had an exact solution; time_s of the whole
 /// call; path_length (rad) of the returned trajectory; min_clearance (m), the smallest signed
 /// distance (CollisionChecker::distance) over its waypoints; collision_checks and us_per_check of
 /// planning and simplification (not the final re-verification); iterations = number of path
 /// vertices after simplification; scores["raw_path_length"], scores["simplified_path_length"]
-/// (rad) of the planner's path before and after simplification.
+/// (rad) of the planner's path before and after simplification; scores["sphere_checker"] is 1
+/// when the sphere checker validated states and motions, 0 for FCL.
 class OmplPlanner {
  public:
   /// Throws InvalidArgument if robot or scene is null.

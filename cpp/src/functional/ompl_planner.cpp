@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <mutex>
+#include <optional>
 
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/SpaceInformation.h>
@@ -21,6 +22,7 @@
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
+#include "legible/sphere_collision.hpp"
 #include "joint_space.hpp"
 #include "resample.hpp"
 #include "validity.hpp"
@@ -96,6 +98,7 @@ void validateOptions(const FunctionalOptions& o) {
       throw InvalidArgument(std::string(name) + " must be >= 0 and finite (0 derives it), got " +
                             std::to_string(v));
   };
+  parseCheckerChoice(o.collision_checker, "collision_checker");
   positive(o.time_limit, "time_limit");
   positive(o.workspace_resolution, "workspace_resolution");
   positive(o.goal_tolerance, "goal_tolerance");
@@ -228,21 +231,36 @@ Result OmplPlanner::planToAny(const Vector& start, const RowMatrix& goals,
   result.status = PlanStatus::NoSolution;
   result.trajectory = Trajectory(0, dof);
   CollisionChecker checker(robot_, scene_);
+  // The planner's checker (FunctionalOptions::collision_checker) and, for robots of other
+  // shapes in mesh-free scenes, covering spheres as a pre-pass of the final verification.
+  const CheckerChoice choice = parseCheckerChoice(options.collision_checker);
+  const bool plan_with_spheres = useSphereChecker(choice, *robot_, *scene_);
+  std::optional<SphereCollisionChecker> spheres;
+  if (plan_with_spheres || (choice == CheckerChoice::Auto && SphereCollisionModel::supports(*scene_) &&
+                            !robot_->collisionGeometry().empty()))
+    spheres.emplace(robot_, scene_);
+  const bool exact_spheres = spheres && spheres->kind() == SphereModelKind::Exact;
+  auto inCollision = [&](const Eigen::Ref<const Vector>& q) {
+    return plan_with_spheres ? spheres->inCollision(q) : checker.inCollision(q);
+  };
   auto finish = [&](PlanStatus status, const std::string& message) {
     result.status = status;
     result.message = message;
     result.time_s = secondsSince(t0);
     return result;
   };
-  if (checker.inCollision(start)) return finish(PlanStatus::StartInCollision, "start is in collision");
+  // Covering spheres may touch where the exact shapes do not: say so rather than blame the input.
+  const std::string covering_note =
+      plan_with_spheres && !exact_spheres ? " under the covering spheres (collision_checker='spheres')" : "";
+  if (inCollision(start)) return finish(PlanStatus::StartInCollision, "start is in collision" + covering_note);
   std::vector<Vector> free_goals;
   for (Eigen::Index i = 0; i < goals.rows(); ++i) {
     Vector g = goals.row(i).transpose();
-    if (!checker.inCollision(g)) free_goals.push_back(g);
+    if (!inCollision(g)) free_goals.push_back(g);
   }
   if (free_goals.empty())
     return finish(PlanStatus::GoalInCollision,
-                  goals.rows() == 1 ? "goal is in collision" : "every goal is in collision");
+                  (goals.rows() == 1 ? "goal is in collision" : "every goal is in collision") + covering_note);
   checker.resetCounters();
 
   const double resolution =
@@ -264,7 +282,7 @@ Result OmplPlanner::planToAny(const Vector& start, const RowMatrix& goals,
   }
   JointSpace space(*robot_, options.seed);
   auto si = std::make_shared<ob::SpaceInformation>(space.space());
-  CheckerValidity validity(space, checker, stats);
+  CheckerValidity validity(space, inCollision, stats);
   si->setStateValidityChecker(std::make_shared<functional::StateValidity>(si, validity));
   auto motion_validator =
       std::make_shared<functional::ResolutionMotionValidator>(si, validity, resolution);
@@ -337,8 +355,17 @@ Result OmplPlanner::planToAny(const Vector& start, const RowMatrix& goals,
   // resolution and fall back to a resampling that keeps every vertex. A path with more
   // vertices than waypoints (e.g. RRT* had no time left to simplify) first loses the vertices
   // that shortcutting can remove (outside the budget: needed to represent it in N rows).
+  // The exact checker once per candidate trajectory (see the class docs): spheres when they
+  // are the robot's model; else FCL, skipped when covering spheres already find the path free.
+  auto verify = [&](const Trajectory& t) {
+    if (spheres) {
+      PathCheckReport r = spheres->checkPath(t, verify_resolution);
+      if (exact_spheres || r.collision_free) return r;
+    }
+    return checker.checkPath(t, verify_resolution);
+  };
   result.trajectory = resampleUniform(vertices, options.n_waypoints);
-  PathCheckReport report = checker.checkPath(result.trajectory, verify_resolution);
+  PathCheckReport report = verify(result.trajectory);
   std::string how = "solved";
   if (!report.collision_free) {
     while (vertices.rows() > options.n_waypoints && simplifier.reduceVertices(path))
@@ -349,7 +376,7 @@ Result OmplPlanner::planToAny(const Vector& start, const RowMatrix& goals,
     }
     if (vertices.rows() <= options.n_waypoints) {
       result.trajectory = functional::resampleKeepingVertices(vertices, options.n_waypoints);
-      report = checker.checkPath(result.trajectory, verify_resolution);
+      report = verify(result.trajectory);
       how = "solved (waypoints keep the path's vertices: uniform resampling cut a corner)";
     }
   }
@@ -358,9 +385,12 @@ Result OmplPlanner::planToAny(const Vector& start, const RowMatrix& goals,
   result.us_per_check = stats.checks > 0 ? 1e6 * stats.seconds / stats.checks : 0.0;
   result.collision_free = report.collision_free;
   result.min_clearance = std::numeric_limits<double>::infinity();
-  for (Eigen::Index i = 0; i < result.trajectory.rows(); ++i)
-    result.min_clearance =
-        std::min(result.min_clearance, checker.distance(result.trajectory.row(i).transpose()).distance);
+  for (Eigen::Index i = 0; i < result.trajectory.rows(); ++i) {
+    const auto q = result.trajectory.row(i).transpose();
+    result.min_clearance = std::min(
+        result.min_clearance, exact_spheres ? spheres->distance(q).distance : checker.distance(q).distance);
+  }
+  result.scores["sphere_checker"] = plan_with_spheres ? 1.0 : 0.0;
   result.success = report.collision_free;
   result.time_to_first_feasible_s = first_solution_s;
   result.path_length = pathLength(result.trajectory);

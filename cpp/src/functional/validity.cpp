@@ -8,14 +8,14 @@
 namespace legible::functional {
 namespace ob = ompl::base;
 
-CheckerValidity::CheckerValidity(const JointSpace& space, CollisionChecker& checker, CheckStats& stats)
-    : space_(space), checker_(checker), stats_(stats), q_(space.dof()) {}
+CheckerValidity::CheckerValidity(const JointSpace& space, CollisionTest in_collision, CheckStats& stats)
+    : space_(space), in_collision_(std::move(in_collision)), stats_(stats), q_(space.dof()) {}
 
 bool CheckerValidity::valid(const ob::State* state) {
   std::lock_guard<std::mutex> lock(mutex_);
   space_.fromState(state, q_);
   const auto t0 = std::chrono::steady_clock::now();
-  const bool free = !checker_.inCollision(q_);
+  const bool free = !in_collision_(q_);
   stats_.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ++stats_.checks;
   return free;
@@ -24,7 +24,7 @@ bool CheckerValidity::valid(const ob::State* state) {
 bool CheckerValidity::valid(const Eigen::Ref<const Vector>& q) {
   std::lock_guard<std::mutex> lock(mutex_);
   const auto t0 = std::chrono::steady_clock::now();
-  const bool free = !checker_.inCollision(q);
+  const bool free = !in_collision_(q);
   stats_.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ++stats_.checks;
   return free;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <mutex>
 #include <utility>
 #include <vector>
@@ -21,20 +22,24 @@ struct CheckStats {
   double seconds = 0.0;
 };
 
-/// A configuration is valid if it lies within the joint limits and the CollisionChecker finds
-/// no scene or self collision. The call's single CollisionChecker (not thread-safe) is guarded
+/// The collision test of one configuration: the planner's choice of checker (FCL's
+/// CollisionChecker or the SphereCollisionChecker, see FunctionalOptions::collision_checker).
+using CollisionTest = std::function<bool(const Eigen::Ref<const Vector>&)>;
+
+/// A configuration is valid if it lies within the joint limits and the collision test finds
+/// no scene or self collision. The call's single checker (not thread-safe) is guarded
 /// by a mutex: RRT-Connect and RRT* check from the planning thread only, but PRM and PRM* grow
 /// their roadmap in a second thread while the first one looks for solutions.
 class CheckerValidity {
  public:
-  CheckerValidity(const JointSpace& space, CollisionChecker& checker, CheckStats& stats);
+  CheckerValidity(const JointSpace& space, CollisionTest in_collision, CheckStats& stats);
   bool valid(const ompl::base::State* state);
   bool valid(const Eigen::Ref<const Vector>& q);
   const JointSpace& space() const { return space_; }
 
  private:
   const JointSpace& space_;
-  CollisionChecker& checker_;
+  CollisionTest in_collision_;
   CheckStats& stats_;
   Vector q_;
   std::mutex mutex_;

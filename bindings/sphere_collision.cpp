@@ -1,0 +1,177 @@
+// Binds SphereCollisionChecker (legible.SphereCollisionChecker) with the method names of the FCL
+// CollisionChecker. One checker per Python object, guarded by a mutex (the C++ checker is
+// single-threaded); batch and path checks release the GIL.
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+
+#include <mutex>
+#include <sstream>
+
+#include "bindings.hpp"
+#include "conversions.hpp"
+#include "legible/sphere_collision.hpp"
+
+namespace legible::python {
+namespace py = pybind11;
+
+namespace {
+
+struct PySphereChecker {
+  PySphereChecker(RobotHolder r, SceneHolder s, SphereCheckerOptions o)
+      : robot(std::move(r)), scene(std::move(s)), checker(robot, scene, o) {}
+  RobotHolder robot;
+  SceneHolder scene;
+  SphereCollisionChecker checker;
+  std::mutex mutex;
+};
+
+SphereSource sourceArg(const std::string& s) {
+  if (s == "geometry") return SphereSource::Geometry;
+  if (s == "body_spheres") return SphereSource::BodySpheres;
+  throw InvalidArgument("source must be 'geometry' or 'body_spheres', got '" + s + "'");
+}
+
+py::dict pathReport(const PathCheckReport& r) {
+  py::dict d;
+  d["collision_free"] = r.collision_free;
+  d["first_colliding_segment"] = r.first_colliding_segment;
+  d["first_colliding_fraction"] = r.first_colliding_fraction;
+  d["checks"] = r.checks;
+  return d;
+}
+
+RowMatrix rowsArg(const py::object& obj, int dof, const std::string& arg) {
+  RowMatrix m = toMatrix(obj, arg);
+  if (m.cols() != dof)
+    throw InvalidArgument(arg + " must have " + std::to_string(dof) + " columns (the robot's dof), got " +
+                          std::to_string(m.cols()));
+  return m;
+}
+
+}  // namespace
+
+void bindSphereCollision(py::module_& m) {
+  py::class_<PySphereChecker, std::shared_ptr<PySphereChecker>>(m, "SphereCollisionChecker",
+      "Collision checks of a robot made of spheres against a scene of primitives (boxes,\n"
+      "spheres, cylinders, capsules) and itself: forward kinematics link by link with early\n"
+      "exit, a bounding-sphere broadphase per link and exact sphere-primitive tests.\n"
+      "source='geometry' uses the robot's collision spheres (kind 'exact': the same model\n"
+      "as FCL's CollisionChecker) or, for other shapes, spheres covering them (kind\n"
+      "'covering': free here implies free under FCL); 'body_spheres' uses robot.body_spheres.\n"
+      "A scene with meshes raises ValueError. Same methods as CollisionChecker.")
+      .def(py::init([](RobotHolder robot, SceneHolder scene, const std::string& source, double spacing,
+                       bool self_collision) {
+        if (!robot) throw InvalidArgument("robot must be a legible.Robot");
+        if (!scene) throw InvalidArgument("scene must be a legible.Scene");
+        SphereCheckerOptions o;
+        o.source = sourceArg(source);
+        o.spacing = spacing;
+        o.self_collision = self_collision;
+        return std::make_shared<PySphereChecker>(robot, scene, o);
+      }), py::arg("robot"), py::arg("scene"), py::arg("source") = "geometry", py::arg("spacing") = 1.0,
+         py::arg("self_collision") = true)
+      .def("in_collision", [](PySphereChecker& c, const py::object& q) {
+        const Vector v = toVector(q, "q");
+        std::lock_guard<std::mutex> lock(c.mutex);
+        return c.checker.inCollision(v);
+      }, py::arg("q"), "True if configuration q (dof,) overlaps the scene or the robot itself.")
+      .def("distance", [](PySphereChecker& c, const py::object& q) {
+        const Vector v = toVector(q, "q");
+        std::lock_guard<std::mutex> lock(c.mutex);
+        return c.checker.distance(v).distance;
+      }, py::arg("q"), "Smallest signed distance (m) between a robot sphere and a primitive or another\n"
+                       "sphere of an enabled self pair; inf when there is nothing to measure.")
+      .def("closest", [](PySphereChecker& c, const py::object& q) {
+        const Vector v = toVector(q, "q");
+        DistanceReport r;
+        {
+          std::lock_guard<std::mutex> lock(c.mutex);
+          r = c.checker.distance(v);
+        }
+        py::dict d;
+        d["distance"] = r.distance;
+        d["link"] = r.link;
+        d["other"] = r.other;
+        d["self"] = r.self;
+        RowMatrix pts(2, 3);
+        pts.row(0) = r.point_on_link.transpose();
+        pts.row(1) = r.point_on_other.transpose();
+        d["points"] = pts;
+        return d;
+      }, py::arg("q"), "The closest (or deepest) pair, as CollisionChecker.closest.")
+      .def("in_collision_batch", [](PySphereChecker& c, const py::object& qs) {
+        const RowMatrix Q = rowsArg(qs, c.robot->dof(), "configurations");
+        std::vector<bool> flags;
+        {
+          py::gil_scoped_release release;
+          std::lock_guard<std::mutex> lock(c.mutex);
+          flags = c.checker.inCollisionBatch(Q);
+        }
+        py::array_t<bool> out(static_cast<py::ssize_t>(flags.size()));
+        for (std::size_t i = 0; i < flags.size(); ++i) out.mutable_at(i) = flags[i];
+        return out;
+      }, py::arg("configurations"), "One bool per row of configurations (N, dof).")
+      .def("check_segment", [](PySphereChecker& c, const py::object& q0, const py::object& q1, double resolution) {
+        const Vector a = toVector(q0, "q0"), b = toVector(q1, "q1");
+        PathCheckReport r;
+        {
+          py::gil_scoped_release release;
+          std::lock_guard<std::mutex> lock(c.mutex);
+          r = c.checker.checkSegment(a, b, resolution);
+        }
+        return pathReport(r);
+      }, py::arg("q0"), py::arg("q1"), py::arg("resolution") = 0.01,
+         "Checks the straight joint-space segment at `resolution` rad (max-norm step), from q0.")
+      .def("check_path", [](PySphereChecker& c, const py::object& traj, double resolution) {
+        const RowMatrix T = rowsArg(traj, c.robot->dof(), "trajectory");
+        PathCheckReport r;
+        {
+          py::gil_scoped_release release;
+          std::lock_guard<std::mutex> lock(c.mutex);
+          r = c.checker.checkPath(T, resolution);
+        }
+        return pathReport(r);
+      }, py::arg("trajectory"), py::arg("resolution") = 0.01,
+         "Checks every waypoint and segment of a trajectory (N, dof); dict as check_segment.")
+      .def_property_readonly("kind", [](PySphereChecker& c) {
+        std::lock_guard<std::mutex> lock(c.mutex);
+        return toString(c.checker.kind());
+      }, "'exact', 'covering' or 'body_spheres': what a free answer promises (see the class doc).")
+      .def_property_readonly("num_spheres", [](PySphereChecker& c) {
+        std::lock_guard<std::mutex> lock(c.mutex);
+        return c.checker.model().numSpheres();
+      })
+      .def_property_readonly("num_self_link_pairs", [](PySphereChecker& c) {
+        std::lock_guard<std::mutex> lock(c.mutex);
+        return c.checker.model().numSelfLinkPairs();
+      }, "Link pairs checked for self-collision (adjacent and disabled pairs excluded).")
+      .def_property_readonly("num_checks", [](PySphereChecker& c) {
+        std::lock_guard<std::mutex> lock(c.mutex);
+        return c.checker.numChecks();
+      }, "Configurations checked so far.")
+      .def("reset_counters", [](PySphereChecker& c) {
+        std::lock_guard<std::mutex> lock(c.mutex);
+        c.checker.resetCounters();
+      })
+      .def_property_readonly("robot", [](const PySphereChecker& c) { return c.robot; })
+      .def_property_readonly("scene", [](const PySphereChecker& c) { return c.scene; })
+      .def("__repr__", [](PySphereChecker& c) {
+        std::lock_guard<std::mutex> lock(c.mutex);
+        std::ostringstream os;
+        os << "SphereCollisionChecker(robot=" << c.robot->name() << ", kind=" << toString(c.checker.kind())
+           << ", spheres=" << c.checker.model().numSpheres() << ", scene objects=" << c.scene->size()
+           << ", self link pairs=" << c.checker.model().numSelfLinkPairs() << ")";
+        return os.str();
+      });
+
+  m.def("uses_sphere_checker", [](RobotHolder robot, SceneHolder scene, const std::string& choice) {
+    if (!robot) throw InvalidArgument("robot must be a legible.Robot");
+    if (!scene) throw InvalidArgument("scene must be a legible.Scene");
+    return useSphereChecker(parseCheckerChoice(choice), *robot, *scene);
+  }, py::arg("robot"), py::arg("scene"), py::arg("collision_checker") = "auto",
+     "True if a planner with this collision_checker option ('auto', 'fcl', 'spheres') validates\n"
+     "states with the SphereCollisionChecker for this robot and scene.");
+}
+
+}  // namespace legible::python
