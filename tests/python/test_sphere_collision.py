@@ -1,0 +1,137 @@
+"""The sphere checker against FCL (the reference) from Python: a hand-built scene, every
+MotionBenchMaker Panda scenario with 10,000 random configurations each (when `make bench-data`
+has fetched the data; skipped with a message otherwise), the automatic choice, and planning
+through it with an independent check of the returned path."""
+
+import os
+import re
+
+import numpy as np
+import pytest
+
+import legible as lg
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+MBM_DIR = os.environ.get("LEGIBLE_MBM_DIR", os.path.join(ROOT, "data", "mbm"))
+PANDA_DIR = os.path.join(MBM_DIR, "panda")
+SCENARIOS = ["bookshelf_small_panda", "bookshelf_tall_panda", "bookshelf_thin_panda", "box_panda",
+             "cage_panda", "table_pick_panda", "table_under_pick_panda"]
+# Disagreements with FCL are allowed only within this distance of contact (m): FCL's
+# sphere-box and sphere-cylinder tests go through libccd's GJK with a tolerance.
+MARGIN = 1e-6
+
+needs_mbm = pytest.mark.skipif(
+    not os.path.isfile(os.path.join(PANDA_DIR, "panda_spherized.urdf")),
+    reason=f"MotionBenchMaker data not found in {MBM_DIR}: run `make bench-data`")
+
+
+def srdf_disabled_pairs(path):
+    """The SRDF's disabled collision pairs (link1, link2)."""
+    with open(path) as f:
+        return re.findall(r'<disable_collisions\s+link1="([^"]+)"\s+link2="([^"]+)"', f.read())
+
+
+def spherized_panda():
+    return lg.Robot.from_urdf(os.path.join(PANDA_DIR, "panda_spherized.urdf"), base="panda_link0",
+                              tip="panda_hand",
+                              disabled_collision_pairs=srdf_disabled_pairs(os.path.join(PANDA_DIR, "panda.srdf")))
+
+
+def random_configurations(robot, n, seed):
+    lo, hi = robot.joint_limits
+    return np.random.default_rng(seed).uniform(lo, hi, size=(n, robot.dof))
+
+
+def disagreements(robot, scene, qs):
+    """Configurations where the two checkers differ, with the sphere checker's distance there."""
+    spheres = lg.SphereCollisionChecker(robot, scene)
+    fcl = lg.CollisionChecker(robot, scene)
+    a = spheres.in_collision_batch(qs)
+    b = fcl.in_collision_batch(qs)
+    return a, [spheres.distance(q) for q in qs[a != b]]
+
+
+def mixed_scene():
+    scene = lg.Scene()
+    scene.add_box(size=(0.8, 1.2, 0.05), position=(0.6, 0.0, -0.05), name="table")
+    scene.add_box(size=(0.1, 0.3, 0.4), position=(0.5, 0.3, 0.3), orientation=(0.2, -0.1, 0.3, np.sqrt(0.86)))
+    scene.add_sphere(radius=0.1, position=(0.3, -0.4, 0.5))
+    scene.add_cylinder(radius=0.04, length=0.3, position=(0.45, -0.15, 0.15))
+    scene.add_capsule(radius=0.05, length=0.4, position=(0.0, 0.5, 0.6), orientation=(np.sqrt(0.5), 0, 0, np.sqrt(0.5)))
+    return scene
+
+
+def test_point_robot_agrees_with_fcl_on_every_primitive():
+    robot = lg.PointRobot(3, radius=0.05, bound=1.0)
+    scene = mixed_scene()
+    qs = random_configurations(robot, 4000, 0)
+    hits, near = disagreements(robot, scene, qs)
+    assert 0.02 < hits.mean() < 0.5
+    assert all(abs(d) < MARGIN for d in near), near
+
+
+def test_choice_and_errors():
+    wam = lg.robots.wam7()
+    point = lg.PointRobot(3)
+    scene = mixed_scene()
+    assert lg.uses_sphere_checker(point, scene)
+    assert not lg.uses_sphere_checker(wam, scene)  # cylinders: FCL unless asked
+    assert lg.uses_sphere_checker(wam, scene, "spheres")
+    assert not lg.uses_sphere_checker(point, scene, "fcl")
+    assert isinstance(lg.collision_checker(point, scene), lg.SphereCollisionChecker)
+    assert isinstance(lg.collision_checker(wam, scene), lg.CollisionChecker)
+    assert lg.SphereCollisionChecker(wam, scene).kind == "covering"
+    with pytest.raises(ValueError, match="collision_checker"):
+        lg.uses_sphere_checker(point, scene, "vamp")
+    with pytest.raises(ValueError, match="q"):
+        lg.SphereCollisionChecker(point, scene).in_collision([0.0, 0.0])
+    meshy = lg.Scene()
+    meshy.add_mesh(np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1.0]]),
+                   np.array([[0, 1, 2], [0, 1, 3], [0, 2, 3], [1, 2, 3]]))
+    with pytest.raises(ValueError, match="mesh"):
+        lg.SphereCollisionChecker(point, meshy)
+    assert not lg.uses_sphere_checker(point, meshy)
+    with pytest.raises(ValueError, match="mesh"):
+        lg.plan_functional(point, meshy, [0.5, 0.5, 0.5], [0.6, 0.5, 0.5], collision_checker="spheres")
+    with pytest.raises(ValueError, match="collision_checker"):
+        lg.plan_functional(point, scene, [0.5, 0.5, 0.5], [0.6, 0.5, 0.5], collision_checker="x")
+
+
+def test_covering_spheres_plan_the_wam_conservatively():
+    wam = lg.robots.wam7()
+    scene = lg.table_clutter_scene(6, seed=3)
+    start = np.array([0.0, -1.0, 0.0, 1.5, 0.0, 0.5, 0.0])
+    goal = np.array([0.8, 0.4, 0.2, 1.2, 0.3, 0.6, 0.0])
+    fcl = lg.CollisionChecker(wam, scene)
+    assert not fcl.in_collision(start) and not fcl.in_collision(goal)
+    res = lg.plan_functional(wam, scene, start, goal, time_limit=2.0, seed=1, collision_checker="spheres")
+    if res.status in (lg.PlanStatus.START_IN_COLLISION, lg.PlanStatus.GOAL_IN_COLLISION):
+        assert "covering spheres" in res.message
+        return
+    assert res.scores["sphere_checker"] == 1.0
+    if res.success:
+        assert fcl.check_path(res.trajectory, resolution=0.002)["collision_free"]
+
+
+@needs_mbm
+@pytest.mark.parametrize("scenario", SCENARIOS)
+def test_mbm_scenarios_agree_with_fcl(scenario):
+    robot = spherized_panda()
+    scene = lg.io.load_moveit_scene(os.path.join(PANDA_DIR, "problems", scenario, "scene0001.yaml"))
+    qs = random_configurations(robot, 10_000, SCENARIOS.index(scenario))
+    hits, near = disagreements(robot, scene, qs)
+    assert 0.01 < hits.mean() < 0.99
+    assert all(abs(d) < MARGIN for d in near), f"{len(near)} disagreements, distances {near[:5]}"
+
+
+@needs_mbm
+def test_mbm_plan_uses_spheres_and_the_path_is_free_under_fcl():
+    robot = spherized_panda()
+    folder = os.path.join(PANDA_DIR, "problems", "bookshelf_small_panda")
+    scene = lg.io.load_moveit_scene(os.path.join(folder, "scene0002.yaml"))
+    start, goal = lg.io.load_request(os.path.join(folder, "request0002.yaml"), robot)
+    res = lg.plan_functional(robot, scene, start, goal, time_limit=5.0, seed=0)
+    assert res.scores["sphere_checker"] == 1.0
+    assert res.success, res.message
+    assert lg.CollisionChecker(robot, scene).check_path(res.trajectory, resolution=0.002)["collision_free"]
+    assert res.min_clearance >= 0.0
