@@ -65,8 +65,10 @@ TEST(SphereCollision, LinkPosesEqualForwardKinematics) {
     const Vector q = test::randomConfiguration(*wam, rng);
     sphereDistance(model, data, q);  // places every link
     forwardKinematics(*wam, kin, q);
-    for (int i = 0; i < data.placed_links; ++i)
-      EXPECT_TRUE(data.link_poses[i].isApprox(kin.link_poses[i], 1e-14)) << "link " << i;
+    for (int i = 0; i < data.placed_links; ++i) {
+      EXPECT_TRUE(data.rotations[i].isApprox(kin.link_poses[i].linear(), 1e-14)) << "link " << i;
+      EXPECT_LT((data.translations[i] - kin.link_poses[i].translation()).norm(), 1e-14) << "link " << i;
+    }
   }
 }
 

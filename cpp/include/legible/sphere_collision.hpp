@@ -104,7 +104,8 @@ class SphereCollisionModel {
     int joint = -1;
     JointType joint_type = JointType::Revolute;
     bool axis_is_z = false;
-    Pose origin = Pose::Identity();
+    Eigen::Matrix3d origin_rotation = Eigen::Matrix3d::Identity();  ///< parent frame -> joint frame
+    Eigen::Vector3d origin_translation = Eigen::Vector3d::Zero();
     Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
     int begin = 0, count = 0;                  ///< its spheres: rows begin .. begin+count-1
     Eigen::Vector3d bound_center = Eigen::Vector3d::Zero();  ///< link frame
@@ -140,6 +141,16 @@ class SphereCollisionModel {
   Boxes boxes_;
   Spheres spheres_;
   Axial cylinders_, capsules_;
+  /// Every primitive as a rounded box (centre, rotation, half extents, rounding radius) that
+  /// contains it: itself for boxes, spheres and capsules, the bounding box for cylinders. The
+  /// broadphase tests a link's bounding sphere against all of them in one vectorised pass.
+  struct Bounds {
+    Boxes box;
+    Eigen::ArrayXd rounding;
+    std::vector<int> kind;  ///< 0 box, 1 sphere, 2 cylinder, 3 capsule
+    std::vector<int> index;  ///< row in that kind's columns
+  };
+  Bounds bounds_;
   std::vector<std::string> obstacle_names_;
 };
 
@@ -148,7 +159,8 @@ using SphereCollisionModelPtr = std::shared_ptr<const SphereCollisionModel>;
 /// Per-thread scratch of the checks: link poses and world sphere centres. Allocate once.
 struct SphereCollisionData {
   explicit SphereCollisionData(const SphereCollisionModel& model);
-  std::vector<Pose> link_poses;
+  std::vector<Eigen::Matrix3d> rotations;     ///< world rotation of each link
+  std::vector<Eigen::Vector3d> translations;  ///< world position of each link
   Eigen::Matrix<double, Eigen::Dynamic, 3> centers;  ///< world sphere centres (SoA columns)
   Eigen::ArrayXd scratch;                            ///< narrow-phase measures, one per sphere
   std::vector<Eigen::Vector3d> bound_centers;        ///< world centres of the links' bounding spheres

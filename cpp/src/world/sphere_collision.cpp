@@ -18,22 +18,26 @@ Eigen::ArrayXd column(const std::vector<double>& v) {
 }
 
 /// The FK step of one link, as forwardKinematics does it (parent pose times the joint origin,
-/// then the joint's motion), so the sphere checker's link poses equal RobotModel's.
-void placeLink(const Pose& parent, const Pose& origin, int joint, JointType type, bool axis_is_z,
-               const Eigen::Vector3d& axis, const Eigen::Ref<const Vector>& q, Pose& T) {
-  T = parent * origin;
+/// then the joint's motion), on separate rotation and translation (fixed-size products, no
+/// 4x4 temporaries), so the sphere checker's link poses equal RobotModel's.
+void placeLink(const Eigen::Matrix3d& Rp, const Eigen::Vector3d& tp, const Eigen::Matrix3d& Ro,
+               const Eigen::Vector3d& to, int joint, JointType type, bool axis_is_z,
+               const Eigen::Vector3d& axis, const Eigen::Ref<const Vector>& q, Eigen::Matrix3d& R,
+               Eigen::Vector3d& t) {
+  R.noalias() = Rp * Ro;
+  t.noalias() = Rp * to;
+  t += tp;
   if (joint < 0) return;
   const double v = q[joint];
   if (type == JointType::Prismatic) {
-    T.translation() += T.linear() * (axis * v);
+    t.noalias() += R * (axis * v);
   } else if (axis_is_z) {
     const double c = std::cos(v), s = std::sin(v);
-    auto R = T.linear();
     const Eigen::Vector3d x = R.col(0), y = R.col(1);
     R.col(0) = c * x + s * y;
     R.col(1) = c * y - s * x;
   } else {
-    T.linear() = T.linear() * Eigen::AngleAxisd(v, axis).toRotationMatrix();
+    R = R * Eigen::AngleAxisd(v, axis).toRotationMatrix();
   }
 }
 
@@ -162,7 +166,8 @@ SphereCollisionModel::SphereCollisionModel(RobotModelPtr robot, const Scene& sce
     l.joint_type = info.joint_type;
     l.axis = info.axis;
     l.axis_is_z = info.axis == Eigen::Vector3d::UnitZ();
-    l.origin = info.origin;
+    l.origin_rotation = info.origin.linear();
+    l.origin_translation = info.origin.translation();
     const auto first = std::lower_bound(sphere_link_.begin(), sphere_link_.end(), i);
     const auto last = std::upper_bound(sphere_link_.begin(), sphere_link_.end(), i);
     l.begin = static_cast<int>(first - sphere_link_.begin());
@@ -189,11 +194,28 @@ SphereCollisionModel::SphereCollisionModel(RobotModelPtr robot, const Scene& sce
   }
 
   // Scene primitives as columns.
-  std::vector<double> b[15], s[4], c[8], k[8];
+  std::vector<double> b[15], s[4], c[8], k[8], bb[15], rounding;
   for (const auto& o : scene.objects()) {
     const int id = static_cast<int>(obstacle_names_.size());
     const Eigen::Vector3d p = o.pose.translation();
     const Eigen::Matrix3d R = o.pose.linear();
+    const double r = o.shape.radius, half = 0.5 * o.shape.length;
+    Eigen::Vector3d h = Eigen::Vector3d::Zero();
+    double round = 0.0;
+    int kind = 0, index = 0;
+    switch (o.shape.type) {
+      case ShapeType::Box: h = 0.5 * o.shape.size; index = static_cast<int>(boxes_.object.size()); break;
+      case ShapeType::Sphere: round = r; kind = 1; index = static_cast<int>(spheres_.object.size()); break;
+      case ShapeType::Cylinder: h = {r, r, half}; kind = 2; index = static_cast<int>(cylinders_.object.size()); break;
+      case ShapeType::Capsule: h = {0, 0, half}; round = r; kind = 3; index = static_cast<int>(capsules_.object.size()); break;
+      case ShapeType::Mesh: break;
+    }
+    const double bv[15] = {p.x(), p.y(), p.z(), h.x(), h.y(), h.z(), R(0, 0), R(0, 1), R(0, 2),
+                           R(1, 0), R(1, 1), R(1, 2), R(2, 0), R(2, 1), R(2, 2)};
+    for (int j = 0; j < 15; ++j) bb[j].push_back(bv[j]);
+    rounding.push_back(round);
+    bounds_.kind.push_back(kind);
+    bounds_.index.push_back(index);
     switch (o.shape.type) {
       case ShapeType::Box: {
         const double v[15] = {p.x(), p.y(), p.z(), 0.5 * o.shape.size.x(), 0.5 * o.shape.size.y(),
@@ -225,6 +247,11 @@ SphereCollisionModel::SphereCollisionModel(RobotModelPtr robot, const Scene& sce
     }
     obstacle_names_.push_back(o.name);
   }
+  Boxes& bx = bounds_.box;
+  bx.cx = column(bb[0]); bx.cy = column(bb[1]); bx.cz = column(bb[2]);
+  bx.hx = column(bb[3]); bx.hy = column(bb[4]); bx.hz = column(bb[5]);
+  for (int j = 0; j < 9; ++j) bx.r[j] = column(bb[6 + j]);
+  bounds_.rounding = column(rounding);
   boxes_.cx = column(b[0]); boxes_.cy = column(b[1]); boxes_.cz = column(b[2]);
   boxes_.hx = column(b[3]); boxes_.hy = column(b[4]); boxes_.hz = column(b[5]);
   for (int j = 0; j < 9; ++j) boxes_.r[j] = column(b[6 + j]);
@@ -239,7 +266,8 @@ SphereCollisionModel::SphereCollisionModel(RobotModelPtr robot, const Scene& sce
 }
 
 SphereCollisionData::SphereCollisionData(const SphereCollisionModel& model)
-    : link_poses(model.links_.size(), Pose::Identity()),
+    : rotations(model.links_.size(), Eigen::Matrix3d::Identity()),
+      translations(model.links_.size(), Eigen::Vector3d::Zero()),
       centers(model.numSpheres(), 3),
       scratch(std::max(model.numSpheres(), model.numObstacles()) + 1),
       bound_centers(model.links_.size(), Eigen::Vector3d::Zero()),
@@ -297,72 +325,41 @@ struct SphereKernels {
     return out.head(n).maxCoeff();
   }
 
-  /// One sphere (centre q, radius rq) against every primitive of one kind: measures to `out`.
-  static void boxOne(const M::Boxes& o, const Eigen::Vector3d& q, double rq, Eigen::ArrayXd& out) {
-    const auto n = o.cx.size();
-    const auto px = q.x() - o.cx;
-    const auto py = q.y() - o.cy;
-    const auto pz = q.z() - o.cz;
-    const auto dx = ((px * o.r[0] + py * o.r[3] + pz * o.r[6]).abs() - o.hx).max(0.0);
-    const auto dy = ((px * o.r[1] + py * o.r[4] + pz * o.r[7]).abs() - o.hy).max(0.0);
-    const auto dz = ((px * o.r[2] + py * o.r[5] + pz * o.r[8]).abs() - o.hz).max(0.0);
-    out.head(n) = rq * rq - dx.square() - dy.square() - dz.square();
-  }
-  static void sphereOne(const M::Spheres& o, const Eigen::Vector3d& q, double rq, Eigen::ArrayXd& out) {
-    const auto n = o.cx.size();
-    out.head(n) = (o.radius + rq).square() - (q.x() - o.cx).square() - (q.y() - o.cy).square() -
-                  (q.z() - o.cz).square();
-  }
-  static void axialOne(const M::Axial& o, bool capsule, const Eigen::Vector3d& q, double rq,
-                       Eigen::ArrayXd& out) {
-    const auto n = o.cx.size();
-    const auto px = q.x() - o.cx;
-    const auto py = q.y() - o.cy;
-    const auto pz = q.z() - o.cz;
-    const auto t = px * o.ax + py * o.ay + pz * o.az;
-    if (capsule) {
-      const auto tc = t.max(-o.half).min(o.half);
-      out.head(n) = (o.radius + rq).square() - (px - tc * o.ax).square() - (py - tc * o.ay).square() -
-                    (pz - tc * o.az).square();
-    } else {
-      const auto radial2 = (px.square() + py.square() + pz.square() - t.square()).max(0.0);
-      const auto dr = (radial2.sqrt() - o.radius).max(0.0);
-      const auto da = (t.abs() - o.half).max(0.0);
-      out.head(n) = rq * rq - dr.square() - da.square();
-    }
+  /// One sphere (centre q, radius rq) against every primitive's rounded box: measures to `out`.
+  static void boundsOne(const M::Bounds& o, const Eigen::Vector3d& q, double rq, Eigen::ArrayXd& out) {
+    const M::Boxes& b = o.box;
+    const auto n = b.cx.size();
+    const auto px = q.x() - b.cx;
+    const auto py = q.y() - b.cy;
+    const auto pz = q.z() - b.cz;
+    const auto dx = ((px * b.r[0] + py * b.r[3] + pz * b.r[6]).abs() - b.hx).max(0.0);
+    const auto dy = ((px * b.r[1] + py * b.r[4] + pz * b.r[7]).abs() - b.hy).max(0.0);
+    const auto dz = ((px * b.r[2] + py * b.r[5] + pz * b.r[8]).abs() - b.hz).max(0.0);
+    out.head(n) = (o.rounding + rq).square() - dx.square() - dy.square() - dz.square();
   }
 
-  /// Link l's spheres (placed in data) against the scene: broadphase with the link's bounding
-  /// sphere against every primitive, narrow phase for the primitives it touches.
+  /// Link li's spheres (placed in data) against the scene: broadphase with the link's bounding
+  /// sphere against every primitive's rounded box in one pass, then the exact test of the
+  /// link's spheres against each primitive the bound touches. For a one-sphere link the bound
+  /// is the sphere, and the rounded box is exact except for cylinders.
   static bool linkHitsScene(const M& m, SphereCollisionData& d, int li) {
     const M::Link& l = m.links_[li];
-    const Eigen::Vector3d& q = d.bound_centers[li];
-    const double rb = l.bound_radius;
+    const auto n = m.bounds_.box.cx.size();
+    if (n == 0) return false;
+    boundsOne(m.bounds_, d.bound_centers[li], l.bound_radius, d.broad);
     const auto block = d.centers.middleRows(l.begin, l.count);
     const auto X = block.col(0).array(), Y = block.col(1).array(), Z = block.col(2).array();
     const auto r = m.radius_.segment(l.begin, l.count);
-    const bool single = l.count == 1;  // the bound is the sphere itself
-    Eigen::ArrayXd& broad = d.broad;
-    if (m.boxes_.cx.size() > 0) {
-      boxOne(m.boxes_, q, rb, broad);
-      for (Eigen::Index k = 0; k < m.boxes_.cx.size(); ++k)
-        if (broad[k] > 0.0 && (single || boxMany(m.boxes_, static_cast<int>(k), X, Y, Z, r, d.scratch) > 0.0))
-          return true;
-    }
-    if (m.spheres_.cx.size() > 0) {
-      sphereOne(m.spheres_, q, rb, broad);
-      for (Eigen::Index k = 0; k < m.spheres_.cx.size(); ++k)
-        if (broad[k] > 0.0 && (single || sphereMany(m.spheres_, static_cast<int>(k), X, Y, Z, r, d.scratch) > 0.0))
-          return true;
-    }
-    for (const bool capsule : {false, true}) {
-      const M::Axial& o = capsule ? m.capsules_ : m.cylinders_;
-      if (o.cx.size() == 0) continue;
-      axialOne(o, capsule, q, rb, broad);
-      for (Eigen::Index k = 0; k < o.cx.size(); ++k)
-        if (broad[k] > 0.0 &&
-            (single || axialMany(o, capsule, static_cast<int>(k), X, Y, Z, r, d.scratch) > 0.0))
-          return true;
+    const bool single = l.count == 1;
+    for (Eigen::Index k = 0; k < n; ++k) {
+      if (d.broad[k] <= 0.0) continue;
+      const int kind = m.bounds_.kind[k], i = m.bounds_.index[k];
+      switch (kind) {
+        case 0: if (single || boxMany(m.boxes_, i, X, Y, Z, r, d.scratch) > 0.0) return true; break;
+        case 1: if (single || sphereMany(m.spheres_, i, X, Y, Z, r, d.scratch) > 0.0) return true; break;
+        case 2: if (axialMany(m.cylinders_, false, i, X, Y, Z, r, d.scratch) > 0.0) return true; break;
+        default: if (single || axialMany(m.capsules_, true, i, X, Y, Z, r, d.scratch) > 0.0) return true;
+      }
     }
     return false;
   }
@@ -393,22 +390,24 @@ struct SphereKernels {
 
   static void place(const M& m, SphereCollisionData& d, int i, const Eigen::Ref<const Vector>& q) {
     const M::Link& l = m.links_[i];
-    if (i == 0)
-      d.link_poses[0] = Pose::Identity();
-    else
-      placeLink(d.link_poses[l.parent], l.origin, l.joint, l.joint_type, l.axis_is_z, l.axis, q,
-                d.link_poses[i]);
+    Eigen::Matrix3d& R = d.rotations[i];
+    Eigen::Vector3d& t = d.translations[i];
+    if (i == 0) {
+      R.setIdentity();
+      t.setZero();
+    } else {
+      placeLink(d.rotations[l.parent], d.translations[l.parent], l.origin_rotation,
+                l.origin_translation, l.joint, l.joint_type, l.axis_is_z, l.axis, q, R, t);
+    }
     if (l.count == 0) return;
     // World centres column by column: x = R00 lx + R01 ly + R02 lz + tx, ... (vectorised over
     // the link's spheres; a general matrix product costs more at these sizes).
-    const Pose& T = d.link_poses[i];
-    const auto R = T.linear();
-    const Eigen::Vector3d t = T.translation();
     const auto L = m.local_.middleRows(l.begin, l.count).array();
     auto C = d.centers.middleRows(l.begin, l.count).array();
     for (int row = 0; row < 3; ++row)
       C.col(row) = L.col(0) * R(row, 0) + L.col(1) * R(row, 1) + L.col(2) * R(row, 2) + t[row];
-    d.bound_centers[i] = T * l.bound_center;
+    d.bound_centers[i].noalias() = R * l.bound_center;
+    d.bound_centers[i] += t;
   }
 
   static bool collides(const M& m, SphereCollisionData& d, const Eigen::Ref<const Vector>& q) {
