@@ -347,21 +347,24 @@ struct SphereKernels {
     const auto n = m.bounds_.box.cx.size();
     if (n == 0) return false;
     boundsOne(m.bounds_, d.bound_centers[li], l.bound_radius, d.broad);
+    for (Eigen::Index k = 0; k < n; ++k)
+      if (d.broad[k] > 0.0 && narrow(m, d, l, static_cast<int>(k))) return true;
+    return false;
+  }
+
+  /// The exact test of link l's spheres against primitive k of bounds_ (its broadphase hit).
+  static bool narrow(const M& m, SphereCollisionData& d, const M::Link& l, int k) {
+    const int kind = m.bounds_.kind[k], i = m.bounds_.index[k];
+    if (l.count == 1 && kind != 2) return true;
     const auto block = d.centers.middleRows(l.begin, l.count);
     const auto X = block.col(0).array(), Y = block.col(1).array(), Z = block.col(2).array();
     const auto r = m.radius_.segment(l.begin, l.count);
-    const bool single = l.count == 1;
-    for (Eigen::Index k = 0; k < n; ++k) {
-      if (d.broad[k] <= 0.0) continue;
-      const int kind = m.bounds_.kind[k], i = m.bounds_.index[k];
-      switch (kind) {
-        case 0: if (single || boxMany(m.boxes_, i, X, Y, Z, r, d.scratch) > 0.0) return true; break;
-        case 1: if (single || sphereMany(m.spheres_, i, X, Y, Z, r, d.scratch) > 0.0) return true; break;
-        case 2: if (axialMany(m.cylinders_, false, i, X, Y, Z, r, d.scratch) > 0.0) return true; break;
-        default: if (single || axialMany(m.capsules_, true, i, X, Y, Z, r, d.scratch) > 0.0) return true;
-      }
+    switch (kind) {
+      case 0: return boxMany(m.boxes_, i, X, Y, Z, r, d.scratch) > 0.0;
+      case 1: return sphereMany(m.spheres_, i, X, Y, Z, r, d.scratch) > 0.0;
+      case 2: return axialMany(m.cylinders_, false, i, X, Y, Z, r, d.scratch) > 0.0;
+      default: return axialMany(m.capsules_, true, i, X, Y, Z, r, d.scratch) > 0.0;
     }
-    return false;
   }
 
   /// Spheres of links a and b (both placed) overlap: bounding spheres first, then one
