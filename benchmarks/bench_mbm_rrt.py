@@ -50,6 +50,9 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SCENARIOS = ["bookshelf_small_panda", "bookshelf_tall_panda", "bookshelf_thin_panda", "box_panda",
              "cage_panda", "table_pick_panda", "table_under_pick_panda"]
 TARGETS = {"check_us": 1.0, "solved": 0.99, "time_ratio": 20.0}
+# Our planner with VAMP's RRT-Connect settings (its range and edge resolution); the final
+# verification stays at our fine default, so a coarse edge that clips an obstacle fails.
+VAMP_SETTINGS = {"range": 1.0, "resolution": 1.0 / 32.0}
 
 
 def mbm_dir():
@@ -108,9 +111,9 @@ def vamp_environment(vamp, scene, scenario):
     return env
 
 
-def run_ours(robot, scene, start, goal, budget, seed):
+def run_ours(robot, scene, start, goal, budget, seed, **options):
     res = lg.plan_functional(robot, scene, start, goal, planner="rrt_connect", time_limit=budget,
-                             seed=seed, simplify=False)
+                             seed=seed, simplify=False, **options)
     solved = bool(res.success) and res.time_to_first_feasible_s <= budget
     return {"solved": solved, "first_s": res.time_to_first_feasible_s if solved else None,
             "call_s": res.time_s, "checks": int(res.collision_checks), "us_per_check": res.us_per_check,
@@ -138,41 +141,47 @@ def run_vamp(vamp, env, start, goal, budget, checker, verify_resolution):
 
 
 def check_costs(vamp, robot, scene, env, n, seed):
-    """Median cost (us) of one check of a random configuration, several ways."""
+    """Median cost (us) of one check of a random configuration, several ways. Timed in small
+    chunks, interleaved, median over chunks: on a shared machine a chunk the scheduler
+    interrupted is an outlier, not the typical cost."""
     lo, hi = robot.joint_limits
     qs = np.random.default_rng(seed).uniform(lo, hi, size=(n, robot.dof))
     spheres = lg.SphereCollisionChecker(robot, scene)
     fcl = lg.CollisionChecker(robot, scene)
-    n_fcl, n_py = min(n, 2000), min(n, 2000)
     flags = spheres.in_collision_batch(qs)
-    out = {"configurations": n, "colliding_fraction": float(np.mean(flags))}
+    fcl_flags = fcl.in_collision_batch(qs[:2000])
+    out = {"configurations": n, "colliding_fraction": float(np.mean(flags)),
+           "agreement_with_fcl": float(np.mean(fcl_flags == flags[:2000]))}
+    chunk = 50
     sphere_batch, fcl_batch, ours_py, vamp_py = [], [], [], []
-    # Interleaved rounds so every method sees the same load; medians over rounds.
-    for r in range(5):
+    rows = [q.tolist() for q in qs]
+    for first in range(0, n - chunk + 1, chunk):
+        block = qs[first:first + chunk]
         t0 = time.perf_counter()
-        spheres.in_collision_batch(qs)
+        spheres.in_collision_batch(block)
         t1 = time.perf_counter()
-        fcl.in_collision_batch(qs[:n_fcl])
-        t2 = time.perf_counter()
-        for q in qs[:n_py]:
-            spheres.in_collision(q)
-        t3 = time.perf_counter()
-        sphere_batch.append((t1 - t0) / n * 1e6)
-        fcl_batch.append((t2 - t1) / n_fcl * 1e6)
-        ours_py.append((t3 - t2) / n_py * 1e6)
-        if vamp is not None:
-            rows = [q.tolist() for q in qs[:n_py]]
-            t4 = time.perf_counter()
-            for q in rows:
-                vamp.panda.validate(q, env)
-            vamp_py.append((time.perf_counter() - t4) / n_py * 1e6)
+        sphere_batch.append((t1 - t0) / chunk * 1e6)
+        if first < 2000:
+            t1 = time.perf_counter()
+            fcl.in_collision_batch(block)
+            t2 = time.perf_counter()
+            for q in block:
+                spheres.in_collision(q)
+            t3 = time.perf_counter()
+            fcl_batch.append((t2 - t1) / chunk * 1e6)
+            ours_py.append((t3 - t2) / chunk * 1e6)
+            if vamp is not None:
+                t4 = time.perf_counter()
+                for q in rows[first:first + chunk]:
+                    vamp.panda.validate(q, env)
+                vamp_py.append((time.perf_counter() - t4) / chunk * 1e6)
     out["ours_us"] = float(np.median(sphere_batch))
     out["fcl_us"] = float(np.median(fcl_batch))
     out["ours_python_call_us"] = float(np.median(ours_py))
     if vamp is not None:
         out["vamp_python_call_us"] = float(np.median(vamp_py))
-        vflags = np.array([not vamp.panda.validate(q.tolist(), env) for q in qs[:n_py]])
-        out["agreement_with_vamp"] = float(np.mean(vflags == flags[:n_py]))
+        vflags = np.array([not vamp.panda.validate(q, env) for q in rows[:2000]])
+        out["agreement_with_vamp"] = float(np.mean(vflags == flags[:2000]))
     return out
 
 
@@ -214,11 +223,14 @@ def main(argv=None):
                 costs = check_costs(vamp, robot, scene, env, args.check_configurations, seed=index)
             checker = lg.SphereCollisionChecker(robot, scene)
             # Alternate which planner goes first, so neither always runs on a warm cache.
-            order = ["ours", "vamp"] if k % 2 == 0 else ["vamp", "ours"]
+            order = ["ours", "ours_vamp_settings", "vamp"] if k % 2 == 0 else ["vamp", "ours_vamp_settings", "ours"]
             run = {"index": index}
             for who in order:
                 if who == "ours":
                     run["ours"] = run_ours(robot, scene, start, goal, args.time_limit, seed=index)
+                elif who == "ours_vamp_settings":
+                    run[who] = run_ours(robot, scene, start, goal, args.time_limit, seed=index,
+                                        **VAMP_SETTINGS, verify_resolution=verify_resolution)
                 elif vamp is not None:
                     run["vamp"] = run_vamp(vamp, env, start, goal, args.time_limit, checker, verify_resolution)
             runs.append(run)
@@ -228,12 +240,18 @@ def main(argv=None):
             "ours_solved": float(np.mean([r["ours"]["solved"] for r in runs])),
             "ours_first_median_s": median(ours_first),
             "ours_call_median_s": median([r["ours"]["call_s"] for r in runs]),
+            "ours_after_planning_median_s": median([r["ours"]["call_s"] - r["ours"]["first_s"] for r in runs
+                                                    if r["ours"]["first_s"] is not None]),
             "ours_checks_median": median([r["ours"]["checks"] for r in runs]),
             "ours_us_per_check_median": median([r["ours"]["us_per_check"] for r in runs]),
             "ours_used_sphere_checker": all(r["ours"]["sphere_checker"] == 1.0 for r in runs),
             "check_costs": costs,
             "runs": runs,
         }
+        same = [r["ours_vamp_settings"] for r in runs]
+        row["ours_vamp_settings_solved"] = float(np.mean([r["solved"] for r in same]))
+        row["ours_vamp_settings_first_median_s"] = median([r["first_s"] for r in same])
+        row["ours_vamp_settings_checks_median"] = median([r["checks"] for r in same])
         if vamp is not None:
             vamp_first = [r["vamp"]["first_s"] for r in runs]
             row["vamp_solved"] = float(np.mean([r["vamp"]["solved"] for r in runs]))
@@ -243,6 +261,9 @@ def main(argv=None):
             both = [(r["ours"]["first_s"], r["vamp"]["first_s"]) for r in runs
                     if r["ours"]["first_s"] is not None and r["vamp"]["first_s"] is not None]
             row["time_ratio_median"] = median([a / b for a, b in both])
+            both = [(r["ours_vamp_settings"]["first_s"], r["vamp"]["first_s"]) for r in runs
+                    if r["ours_vamp_settings"]["first_s"] is not None and r["vamp"]["first_s"] is not None]
+            row["vamp_settings_time_ratio_median"] = median([a / b for a, b in both])
             row["time_ratio_of_medians"] = (row["ours_first_median_s"] / row["vamp_first_median_s"]
                                             if row["ours_first_median_s"] and row["vamp_first_median_s"] else None)
         per_scenario[scenario] = row
@@ -256,10 +277,14 @@ def main(argv=None):
         "ours_check_us_median_over_scenarios": median([s["check_costs"]["ours_us"] for s in per_scenario.values()]),
         "fcl_check_us_median_over_scenarios": median([s["check_costs"]["fcl_us"] for s in per_scenario.values()]),
     }
+    summary["ours_vamp_settings_solved"] = float(np.mean([r["ours_vamp_settings"]["solved"] for r in everything]))
+    summary["ours_vamp_settings_first_median_s"] = median([r["ours_vamp_settings"]["first_s"] for r in everything])
     if vamp is not None:
         summary["vamp_solved"] = float(np.mean([r["vamp"]["solved"] for r in everything]))
         summary["vamp_first_median_s"] = median([r["vamp"]["first_s"] for r in everything])
         summary["time_ratio_of_medians"] = summary["ours_first_median_s"] / summary["vamp_first_median_s"]
+        summary["vamp_settings_time_ratio_of_medians"] = (summary["ours_vamp_settings_first_median_s"] /
+                                                          summary["vamp_first_median_s"])
         summary["time_ratio_median"] = median([r["ours"]["first_s"] / r["vamp"]["first_s"] for r in everything
                                                if r["ours"]["first_s"] and r["vamp"]["first_s"]])
     summary["targets"] = {
@@ -312,8 +337,8 @@ def markdown(r):
            "edges at 1/32 rad, 8 configurations per SIMD check, cylinders as capsules (boxes in `box`)."
            if has_vamp else "VAMP was not importable: only our side ran."),
         "",
-        "| scenario | n | ours solved | VAMP solved | ours median first solution | VAMP median | ours/VAMP (median of ratios) | ours check (C++ loop) | FCL check | ours / VAMP per Python call | VAMP paths free under our exact check |",
-        "|---|---|---|---|---|---|---|---|---|---|---|",
+        "| scenario | n | ours solved | VAMP solved | ours median first solution | VAMP median | ours/VAMP (median of ratios) | ours: checks per plan, verification after planning | ours check (C++ loop) | FCL check | ours / VAMP per Python call | VAMP paths free under our exact check |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for name, row in r["scenarios"].items():
         c = row["check_costs"]
@@ -321,9 +346,24 @@ def markdown(r):
             f"| {name} | {row['problems']} | {_f(row['ours_solved'], 100, 0, '%')} | "
             f"{_f(row.get('vamp_solved'), 100, 0, '%')} | {_f(row['ours_first_median_s'], 1e3, 1, ' ms')} | "
             f"{_f(row.get('vamp_first_median_s'), 1e6, 0, ' us')} | {_f(row.get('time_ratio_median'), 1, 0, 'x')} | "
+            f"{_f(row['ours_checks_median'], 1, 0)}, {_f(row['ours_after_planning_median_s'], 1e3, 1, ' ms')} | "
             f"{_f(c['ours_us'], 1e3, 0, ' ns')} | {_f(c['fcl_us'], 1, 1, ' us')} | "
             f"{_f(c['ours_python_call_us'], 1, 2)} / {_f(c.get('vamp_python_call_us'), 1, 2)} us | "
             f"{_f(row.get('vamp_paths_free_under_exact_check'), 100, 0, '%')} |")
+    lines += [
+        "",
+        f"Our planner with VAMP's settings (range {VAMP_SETTINGS['range']}, edges at 1/32 rad; final "
+        f"verification still at {r['our_verify_resolution_rad']:.4f} rad):",
+        "",
+        "| scenario | solved | median first solution | ours/VAMP (median of ratios) | checks per plan |",
+        "|---|---|---|---|---|",
+    ]
+    for name, row in r["scenarios"].items():
+        lines.append(
+            f"| {name} | {_f(row['ours_vamp_settings_solved'], 100, 0, '%')} | "
+            f"{_f(row['ours_vamp_settings_first_median_s'], 1e3, 1, ' ms')} | "
+            f"{_f(row.get('vamp_settings_time_ratio_median'), 1, 0, 'x')} | "
+            f"{_f(row['ours_vamp_settings_checks_median'], 1, 0)} |")
     t = s["targets"]
     lines += [
         "",
@@ -332,9 +372,13 @@ def markdown(r):
         + f"; median time to first solution ours {_f(s['ours_first_median_s'], 1e3, 1, ' ms')}"
         + (f", VAMP {_f(s['vamp_first_median_s'], 1e6, 0, ' us')}, ratio of medians "
            f"{_f(s['time_ratio_of_medians'], 1, 0, 'x')}, median ratio {_f(s['time_ratio_median'], 1, 0, 'x')}"
-           if has_vamp else "") + ".",
+           if has_vamp else "") + ". With VAMP's settings: solved "
+        + f"{_f(s['ours_vamp_settings_solved'], 100, 1, '%')}, median first solution "
+        + f"{_f(s['ours_vamp_settings_first_median_s'], 1e3, 1, ' ms')}"
+        + (f", ratio of medians {_f(s['vamp_settings_time_ratio_of_medians'], 1, 0, 'x')}" if has_vamp else "")
+        + ".",
         "",
-        "Targets (issue 11): collision check <= 1 us: "
+        "Targets (issue 11, our default settings): collision check <= 1 us: "
         f"**{'met' if t['check_le_1us'] else 'not met'}** (median over scenarios "
         f"{_f(s['ours_check_us_median_over_scenarios'], 1e3, 0, ' ns')}; FCL on the same spheres "
         f"{_f(s['fcl_check_us_median_over_scenarios'], 1, 1, ' us')}); "
