@@ -197,6 +197,7 @@ def main(argv=None):
     parser.add_argument("--time-limit", type=float, default=1.0)
     parser.add_argument("--check-configurations", type=int, default=10000)
     parser.add_argument("--quick", action="store_true", help="3 problems of 2 scenarios")
+    parser.add_argument("--full", action="store_true", help="accepted for run_all.py: the default is the full set")
     parser.add_argument("--out", default=os.path.join(ROOT, "benchmarks", "results"))
     args = parser.parse_args(argv)
     folder = os.path.join(mbm_dir(), "panda")

@@ -9,7 +9,8 @@
 //   urdf_shelf       (with --urdf) a spherized robot, e.g. MotionBenchMaker's
 //                    panda_spherized.urdf, with the same spheres in both checkers, on a
 //                    bookshelf-like scene of boxes and cylinders; reports disagreements too.
-// Usage: bench_sphere_collision [--quick] [--urdf PATH --base LINK --tip LINK [--srdf PATH]]
+// Usage: bench_sphere_collision [--quick] [--out DIR] [--urdf PATH --base LINK --tip LINK [--srdf PATH]]
+// With --out, also writes DIR/sphere_collision_cpp.{json,md}.
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -123,21 +124,46 @@ std::vector<std::pair<std::string, std::string>> srdfDisabledPairs(const std::st
   return pairs;
 }
 
-void print(const CaseResult& r, bool last) {
-  std::printf(
+std::string json(const CaseResult& r) {
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
       "    {\"case\": \"%s\", \"sphere_model\": \"%s\", \"spheres\": %d, \"obstacles\": %d, "
       "\"configurations\": %d, \"colliding_fraction\": %.4f, \"disagreements\": %s, "
-      "\"sphere_check_ns\": %.1f, \"fcl_check_ns\": %.1f, \"fcl_over_sphere\": %.2f}%s\n",
+      "\"sphere_check_ns\": %.1f, \"fcl_check_ns\": %.1f, \"fcl_over_sphere\": %.2f}",
       r.name.c_str(), r.kind.c_str(), r.spheres, r.obstacles, r.configurations, r.colliding,
       r.disagreements < 0 ? "null" : std::to_string(static_cast<int>(r.disagreements)).c_str(),
-      r.sphere_ns, r.fcl_ns, r.fcl_ns / r.sphere_ns, last ? "" : ",");
+      r.sphere_ns, r.fcl_ns, r.fcl_ns / r.sphere_ns);
+  return buf;
+}
+
+std::string markdown(const std::vector<CaseResult>& results) {
+  std::ostringstream md;
+  md << "# Sphere collision checker vs FCL (C++ micro-benchmark)\n\n"
+     << "`build/bench_sphere_collision`: one collision check of a random configuration within the "
+        "joint limits, both checkers interleaved in batches of 100 over the same configurations; "
+        "medians over batches. The machine is shared with other jobs: compare the ratio.\n\n"
+     << "| case | sphere model | spheres | obstacles | colliding | disagreements | sphere checker | FCL | FCL / spheres |\n"
+     << "|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& r : results) {
+    char row[256];
+    std::snprintf(row, sizeof row, "| %s | %s | %d | %d | %.0f%% | %s | %.0f ns | %.0f ns | %.1fx |\n",
+                  r.name.c_str(), r.kind.c_str(), r.spheres, r.obstacles, 100 * r.colliding,
+                  r.disagreements < 0 ? "-" : std::to_string(static_cast<int>(r.disagreements)).c_str(),
+                  r.sphere_ns, r.fcl_ns, r.fcl_ns / r.sphere_ns);
+    md << row;
+  }
+  md << "\n`wam_clutter`: the WAM's primitive shapes (FCL) against their covering spheres (a "
+        "conservative, different model: timing only). `urdf_shelf`: the same spheres in both "
+        "checkers (MotionBenchMaker's spherized Panda with its SRDF's disabled pairs, in a "
+        "bookshelf of boxes and cylinders); disagreements count configurations where the two differ.\n";
+  return md.str();
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   bool quick = false;
-  std::string urdf, base, tip, srdf;
+  std::string urdf, base, tip, srdf, out_dir;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -149,6 +175,7 @@ int main(int argc, char** argv) {
     else if (a == "--base") base = value();
     else if (a == "--tip") tip = value();
     else if (a == "--srdf") srdf = value();
+    else if (a == "--out") out_dir = value();
     else throw InvalidArgument("unknown argument " + a);
   }
   std::vector<CaseResult> results;
@@ -160,8 +187,14 @@ int main(int argc, char** argv) {
     auto robot = std::make_shared<const RobotModel>(RobotModel::fromUrdfFile(urdf, base, {tip}, options));
     results.push_back(run("urdf_shelf", robot, shelfScene(), quick, true));
   }
-  std::printf("{\n  \"cases\": [\n");
-  for (std::size_t i = 0; i < results.size(); ++i) print(results[i], i + 1 == results.size());
-  std::printf("  ]\n}\n");
+  std::string text = "{\n  \"cases\": [\n";
+  for (std::size_t i = 0; i < results.size(); ++i)
+    text += json(results[i]) + (i + 1 == results.size() ? "\n" : ",\n");
+  text += "  ]\n}\n";
+  std::fputs(text.c_str(), stdout);
+  if (!out_dir.empty()) {
+    std::ofstream(out_dir + "/sphere_collision_cpp.json") << text;
+    std::ofstream(out_dir + "/sphere_collision_cpp.md") << markdown(results);
+  }
   return 0;
 }
