@@ -139,7 +139,9 @@ std::string json(const CaseResult& r) {
 std::string markdown(const std::vector<CaseResult>& results) {
   std::ostringstream md;
   md << "# Sphere collision checker vs FCL (C++ micro-benchmark)\n\n"
-     << "`build/bench_sphere_collision`: one collision check of a random configuration within the "
+     << "`build/bench_sphere_collision --out benchmarks/results --urdf data/mbm/panda/panda_spherized.urdf "
+        "--base panda_link0 --tip panda_hand --srdf data/mbm/panda/panda.srdf` (after `make bench-data`): "
+        "one collision check of a random configuration within the "
         "joint limits, both checkers interleaved in batches of 100 over the same configurations; "
         "medians over batches. The machine is shared with other jobs: compare the ratio.\n\n"
      << "| case | sphere model | spheres | obstacles | colliding | disagreements | sphere checker | FCL | FCL / spheres |\n"

@@ -10,6 +10,7 @@
 
 #include "legible/builtin_robots.hpp"
 #include "legible/collision_checker.hpp"
+#include "legible/ompl_planner.hpp"
 #include "legible/sphere_collision.hpp"
 #include "test_util.hpp"
 
@@ -211,6 +212,39 @@ TEST(SphereCollision, SeesSceneEditsAndCopiesWorkInThreads) {
   for (auto& t : threads) t.join();
   EXPECT_EQ(got[0], expected);
   EXPECT_EQ(got[1], expected);
+}
+
+TEST(SphereCollision, PlannerValidatesThroughSpheresAndItsPathsAreFreeUnderFcl) {
+  const RobotModelPtr wam = spherizedWam();
+  const ScenePtr scene = mixedScene();
+  CollisionChecker fcl(wam, scene);
+  std::mt19937_64 rng(41);
+  std::vector<Vector> free;
+  while (free.size() < 6) {
+    const Vector q = test::randomConfiguration(*wam, rng);
+    if (!fcl.inCollision(q)) free.push_back(q);
+  }
+  OmplPlanner planner(wam, scene);
+  for (const std::string choice : {"auto", "fcl"}) {
+    int solved = 0;
+    for (std::size_t k = 0; k + 1 < free.size(); k += 2) {
+      FunctionalOptions options;
+      options.collision_checker = choice;
+      options.time_limit = 1.0;
+      options.simplify = false;
+      options.seed = static_cast<std::uint32_t>(k);
+      const Result r = planner.plan(free[k], free[k + 1], options);
+      EXPECT_EQ(r.scores.at("sphere_checker"), choice == "auto" ? 1.0 : 0.0);
+      if (!r.success) continue;
+      ++solved;
+      // An independent check at a finer step than the planner's verification.
+      EXPECT_TRUE(fcl.checkPath(r.trajectory, 0.001).collision_free) << choice << " problem " << k;
+    }
+    EXPECT_GE(solved, 2) << choice;
+  }
+  FunctionalOptions bad;
+  bad.collision_checker = "vamp";
+  EXPECT_THROW(planner.plan(free[0], free[1], bad), InvalidArgument);
 }
 
 TEST(SphereCollision, RejectsBadInput) {

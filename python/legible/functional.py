@@ -2,7 +2,7 @@
 
 ``plan_functional`` plans a collision-free joint-space path with one of OMPL's geometric
 planners (bi-directional RRT-Connect by default, RRT*, ...), checked by the project's FCL
-collision checker, shortcut and smoothed within the time budget, and returned as a ``Result``
+collision checker (the sphere checker for spherized robots, ``collision_checker=``), shortcut and smoothed within the time budget, and returned as a ``Result``
 resampled to ``n_waypoints`` uniform in arc length. The heavy work runs in C++ without the GIL.
 """
 

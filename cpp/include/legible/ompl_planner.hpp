@@ -1,7 +1,7 @@
 // OmplPlanner: the functional baseline of the thesis (§4.1.4, §7.3.3): OMPL's sampling-based
 // geometric planners (bi-directional RRT-Connect, RRT*, ...) over the robot's joint space, with
-// the project's FCL CollisionChecker as the validity checker, so that CHOMP and the RRTs see the
-// same world. Paths are shortcut and smoothed within the remaining time budget and returned,
+// the project's FCL CollisionChecker as the validity checker (or, for robots made of spheres, the
+// SphereCollisionChecker on the same model), so that CHOMP and the RRTs see the same world. Paths are shortcut and smoothed within the remaining time budget and returned,
 // resampled uniformly in arc length, in the common Result type.
 #pragma once
 
