@@ -50,9 +50,14 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SCENARIOS = ["bookshelf_small_panda", "bookshelf_tall_panda", "bookshelf_thin_panda", "box_panda",
              "cage_panda", "table_pick_panda", "table_under_pick_panda"]
 TARGETS = {"check_us": 1.0, "solved": 0.99, "time_ratio": 20.0}
-# Our planner with VAMP's RRT-Connect settings (its range and edge resolution); the final
-# verification stays at our fine default, so a coarse edge that clips an obstacle fails.
-VAMP_SETTINGS = {"range": 1.0, "resolution": 1.0 / 32.0}
+# Our planner with other settings, on the same problems: VAMP's RRT range (OMPL's default is 20%
+# of the joint-space extent, 2.7 rad on the Panda) at our edge resolution, and VAMP's range and
+# edge resolution. The final verification stays at our fine default, so a coarse edge that clips
+# an obstacle makes the run fail (Solved but not collision-free).
+VARIANTS = {
+    "range_1": ({"range": 1.0}, "range 1.0 (VAMP's), our edge resolution"),
+    "vamp_settings": ({"range": 1.0, "resolution": 1.0 / 32.0}, "range 1.0 and edges at 1/32 rad (VAMP's)"),
+}
 
 
 def mbm_dir():
@@ -224,14 +229,16 @@ def main(argv=None):
                 costs = check_costs(vamp, robot, scene, env, args.check_configurations, seed=index)
             checker = lg.SphereCollisionChecker(robot, scene)
             # Alternate which planner goes first, so neither always runs on a warm cache.
-            order = ["ours", "ours_vamp_settings", "vamp"] if k % 2 == 0 else ["vamp", "ours_vamp_settings", "ours"]
+            order = ["ours", *VARIANTS, "vamp"]
+            if k % 2:
+                order.reverse()
             run = {"index": index}
             for who in order:
                 if who == "ours":
                     run["ours"] = run_ours(robot, scene, start, goal, args.time_limit, seed=index)
-                elif who == "ours_vamp_settings":
+                elif who in VARIANTS:
                     run[who] = run_ours(robot, scene, start, goal, args.time_limit, seed=index,
-                                        **VAMP_SETTINGS, verify_resolution=verify_resolution)
+                                        **VARIANTS[who][0], verify_resolution=verify_resolution)
                 elif vamp is not None:
                     run["vamp"] = run_vamp(vamp, env, start, goal, args.time_limit, checker, verify_resolution)
             runs.append(run)
@@ -249,10 +256,11 @@ def main(argv=None):
             "check_costs": costs,
             "runs": runs,
         }
-        same = [r["ours_vamp_settings"] for r in runs]
-        row["ours_vamp_settings_solved"] = float(np.mean([r["solved"] for r in same]))
-        row["ours_vamp_settings_first_median_s"] = median([r["first_s"] for r in same])
-        row["ours_vamp_settings_checks_median"] = median([r["checks"] for r in same])
+        for v in VARIANTS:
+            same = [r[v] for r in runs]
+            row[f"{v}_solved"] = float(np.mean([r["solved"] for r in same]))
+            row[f"{v}_first_median_s"] = median([r["first_s"] for r in same])
+            row[f"{v}_checks_median"] = median([r["checks"] for r in same])
         if vamp is not None:
             vamp_first = [r["vamp"]["first_s"] for r in runs]
             row["vamp_solved"] = float(np.mean([r["vamp"]["solved"] for r in runs]))
@@ -262,9 +270,10 @@ def main(argv=None):
             both = [(r["ours"]["first_s"], r["vamp"]["first_s"]) for r in runs
                     if r["ours"]["first_s"] is not None and r["vamp"]["first_s"] is not None]
             row["time_ratio_median"] = median([a / b for a, b in both])
-            both = [(r["ours_vamp_settings"]["first_s"], r["vamp"]["first_s"]) for r in runs
-                    if r["ours_vamp_settings"]["first_s"] is not None and r["vamp"]["first_s"] is not None]
-            row["vamp_settings_time_ratio_median"] = median([a / b for a, b in both])
+            for v in VARIANTS:
+                both = [(r[v]["first_s"], r["vamp"]["first_s"]) for r in runs
+                        if r[v]["first_s"] is not None and r["vamp"]["first_s"] is not None]
+                row[f"{v}_time_ratio_median"] = median([a / b for a, b in both])
             row["time_ratio_of_medians"] = (row["ours_first_median_s"] / row["vamp_first_median_s"]
                                             if row["ours_first_median_s"] and row["vamp_first_median_s"] else None)
         per_scenario[scenario] = row
@@ -278,14 +287,15 @@ def main(argv=None):
         "ours_check_us_median_over_scenarios": median([s["check_costs"]["ours_us"] for s in per_scenario.values()]),
         "fcl_check_us_median_over_scenarios": median([s["check_costs"]["fcl_us"] for s in per_scenario.values()]),
     }
-    summary["ours_vamp_settings_solved"] = float(np.mean([r["ours_vamp_settings"]["solved"] for r in everything]))
-    summary["ours_vamp_settings_first_median_s"] = median([r["ours_vamp_settings"]["first_s"] for r in everything])
+    for v in VARIANTS:
+        summary[f"{v}_solved"] = float(np.mean([r[v]["solved"] for r in everything]))
+        summary[f"{v}_first_median_s"] = median([r[v]["first_s"] for r in everything])
     if vamp is not None:
         summary["vamp_solved"] = float(np.mean([r["vamp"]["solved"] for r in everything]))
         summary["vamp_first_median_s"] = median([r["vamp"]["first_s"] for r in everything])
         summary["time_ratio_of_medians"] = summary["ours_first_median_s"] / summary["vamp_first_median_s"]
-        summary["vamp_settings_time_ratio_of_medians"] = (summary["ours_vamp_settings_first_median_s"] /
-                                                          summary["vamp_first_median_s"])
+        for v in VARIANTS:
+            summary[f"{v}_time_ratio_of_medians"] = summary[f"{v}_first_median_s"] / summary["vamp_first_median_s"]
         summary["time_ratio_median"] = median([r["ours"]["first_s"] / r["vamp"]["first_s"] for r in everything
                                                if r["ours"]["first_s"] and r["vamp"]["first_s"]])
     summary["targets"] = {
@@ -324,7 +334,9 @@ def markdown(r):
     lines = [
         "# RRT-Connect on MotionBenchMaker (Panda): plan_functional vs VAMP",
         "",
-        f"`benchmarks/bench_mbm_rrt.py`, one run, both planners interleaved problem by problem; "
+        f"`PYTHONPATH=python:build/python python3 benchmarks/bench_mbm_rrt.py` (after `make bench-data` "
+        f"and `pip install /work/shared/peers/vamp_planner-0.6.4-*.whl`), one run, both planners "
+        f"interleaved problem by problem; "
         f"budget {r['time_limit_s']} s, one thread, no simplification on either side. "
         f"Machine: {r['machine']['platform']}, {r['machine']['cpus']} CPUs shared with other jobs "
         f"(load average {', '.join(f'{x:.1f}' for x in r['machine']['load_average'])} at the end): "
@@ -351,20 +363,16 @@ def markdown(r):
             f"{_f(c['ours_us'], 1e3, 0, ' ns')} | {_f(c['fcl_us'], 1, 1, ' us')} | "
             f"{_f(c['ours_python_call_us'], 1, 2)} / {_f(c.get('vamp_python_call_us'), 1, 2)} us | "
             f"{_f(row.get('vamp_paths_free_under_exact_check'), 100, 0, '%')} |")
-    lines += [
-        "",
-        f"Our planner with VAMP's settings (range {VAMP_SETTINGS['range']}, edges at 1/32 rad; final "
-        f"verification still at {r['our_verify_resolution_rad']:.4f} rad):",
-        "",
-        "| scenario | solved | median first solution | ours/VAMP (median of ratios) | checks per plan |",
-        "|---|---|---|---|---|",
-    ]
-    for name, row in r["scenarios"].items():
-        lines.append(
-            f"| {name} | {_f(row['ours_vamp_settings_solved'], 100, 0, '%')} | "
-            f"{_f(row['ours_vamp_settings_first_median_s'], 1e3, 1, ' ms')} | "
-            f"{_f(row.get('vamp_settings_time_ratio_median'), 1, 0, 'x')} | "
-            f"{_f(row['ours_vamp_settings_checks_median'], 1, 0)} |")
+    for v, (options, label) in VARIANTS.items():
+        lines += ["", f"Our planner with {label} (`{options}`; final verification at "
+                      f"{r['our_verify_resolution_rad']:.4f} rad):", "",
+                  "| scenario | solved | median first solution | ours/VAMP (median of ratios) | checks per plan |",
+                  "|---|---|---|---|---|"]
+        for name, row in r["scenarios"].items():
+            lines.append(
+                f"| {name} | {_f(row[f'{v}_solved'], 100, 0, '%')} | "
+                f"{_f(row[f'{v}_first_median_s'], 1e3, 1, ' ms')} | "
+                f"{_f(row.get(f'{v}_time_ratio_median'), 1, 0, 'x')} | {_f(row[f'{v}_checks_median'], 1, 0)} |")
     t = s["targets"]
     lines += [
         "",
@@ -373,11 +381,11 @@ def markdown(r):
         + f"; median time to first solution ours {_f(s['ours_first_median_s'], 1e3, 1, ' ms')}"
         + (f", VAMP {_f(s['vamp_first_median_s'], 1e6, 0, ' us')}, ratio of medians "
            f"{_f(s['time_ratio_of_medians'], 1, 0, 'x')}, median ratio {_f(s['time_ratio_median'], 1, 0, 'x')}"
-           if has_vamp else "") + ". With VAMP's settings: solved "
-        + f"{_f(s['ours_vamp_settings_solved'], 100, 1, '%')}, median first solution "
-        + f"{_f(s['ours_vamp_settings_first_median_s'], 1e3, 1, ' ms')}"
-        + (f", ratio of medians {_f(s['vamp_settings_time_ratio_of_medians'], 1, 0, 'x')}" if has_vamp else "")
-        + ".",
+           if has_vamp else "") + "."
+        + "".join(f" {label}: solved {_f(s[f'{v}_solved'], 100, 1, '%')}, median first solution "
+                  f"{_f(s[f'{v}_first_median_s'], 1e3, 1, ' ms')}"
+                  + (f", ratio of medians {_f(s[f'{v}_time_ratio_of_medians'], 1, 0, 'x')}" if has_vamp else "")
+                  + "." for v, (_, label) in VARIANTS.items()),
         "",
         "Targets (issue 11, our default settings): collision check <= 1 us: "
         f"**{'met' if t['check_le_1us'] else 'not met'}** (median over scenarios "
