@@ -317,11 +317,18 @@ def main(argv=None):
     }
     os.makedirs(args.out, exist_ok=True)
     with open(os.path.join(args.out, "mbm_rrt.json"), "w") as f:
-        json.dump(result, f, indent=1, default=float)
+        json.dump(without_runs(result), f, indent=1, default=float)
     with open(os.path.join(args.out, "mbm_rrt.md"), "w") as f:
         f.write(markdown(result))
     print(markdown(result))
     return 0
+
+
+def without_runs(result):
+    """The result without the per-problem records (the committed JSON keeps the summaries)."""
+    out = dict(result)
+    out["scenarios"] = {k: {f: v for f, v in row.items() if f != "runs"} for k, row in result["scenarios"].items()}
+    return out
 
 
 def _f(x, scale=1.0, digits=2, unit=""):
