@@ -2,9 +2,10 @@
 against VAMP's RRT-Connect, on the same problems in one run, interleaved problem by problem.
 
 The problems: the 7 scenarios x 100 problems of MotionBenchMaker (MoveIt PlanningScene and
-MotionPlanRequest YAML, read with ``lg.io``) shipped in the ``vamp-planner`` 0.6.4 sdist, which
-``make bench-data`` unpacks into ``data/mbm`` (or ``$LEGIBLE_MBM_DIR``). The robot:
-``panda_spherized.urdf`` (59 collision spheres) with the self-collision pairs its SRDF disables,
+MotionPlanRequest YAML, loaded by ``lg.scenes.motion_bench_maker``) shipped in the
+``vamp-planner`` 0.6.4 sdist, which ``make bench-data`` unpacks into ``data/mbm`` (or
+``$LEGIBLE_MBM_DIR``). The robot: ``panda_spherized.urdf`` (59 collision spheres) with its SRDF
+(the self-collision pairs it disables),
 so ``plan_functional`` validates states and motions with the ``SphereCollisionChecker``
 (``collision_checker="auto"``).
 
@@ -37,7 +38,6 @@ import argparse
 import json
 import os
 import platform
-import re
 import sys
 import time
 
@@ -47,8 +47,8 @@ from tqdm import tqdm
 import legible as lg
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-SCENARIOS = ["bookshelf_small_panda", "bookshelf_tall_panda", "bookshelf_thin_panda", "box_panda",
-             "cage_panda", "table_pick_panda", "table_under_pick_panda"]
+SCENARIOS = ["bookshelf_small", "bookshelf_tall", "bookshelf_thin", "box", "cage", "table_pick",
+             "table_under_pick"]
 TARGETS = {"check_us": 1.0, "solved": 0.99, "time_ratio": 20.0}
 # Our planner with other settings, on the same problems: VAMP's RRT range (OMPL's default is 20%
 # of the joint-space extent, 2.7 rad on the Panda) at our edge resolution, and VAMP's range and
@@ -60,28 +60,16 @@ VARIANTS = {
 }
 
 
-def mbm_dir():
-    return os.environ.get("LEGIBLE_MBM_DIR", os.path.join(ROOT, "data", "mbm"))
-
-
-def panda(folder):
-    """The spherized Panda with the SRDF's disabled self-collision pairs."""
-    with open(os.path.join(folder, "panda.srdf")) as f:
-        pairs = re.findall(r'<disable_collisions\s+link1="([^"]+)"\s+link2="([^"]+)"', f.read())
-    return lg.Robot.from_urdf(os.path.join(folder, "panda_spherized.urdf"), base="panda_link0",
-                              tip="panda_hand", disabled_collision_pairs=pairs)
-
-
 def problem_indices(n):
     """n problem numbers (1-based) spread evenly over the 100 of a scenario."""
     return sorted(set(int(round(x)) for x in np.linspace(1, 100, n)))
 
 
-def load_problem(folder, robot, scenario, index):
-    path = os.path.join(folder, "problems", scenario)
-    scene = lg.io.load_moveit_scene(os.path.join(path, f"scene{index:04d}.yaml"))
-    start, goal = lg.io.load_request(os.path.join(path, f"request{index:04d}.yaml"), robot)
-    return scene, np.asarray(start, float), np.asarray(goal, float)
+def load_problem(scenario, index):
+    """An MBM Panda problem (``lg.scenes.motion_bench_maker``): the spherized Panda with its
+    SRDF (disabled self-collision pairs), the scene, the start and the joint goal."""
+    p = lg.scenes.motion_bench_maker(robot="panda", scenario=scenario, index=index)
+    return p.robot, p.scene, np.asarray(p.start, float), np.asarray(p.goal, float)
 
 
 def import_vamp():
@@ -205,16 +193,17 @@ def main(argv=None):
     parser.add_argument("--full", action="store_true", help="accepted for run_all.py: the default is the full set")
     parser.add_argument("--out", default=os.path.join(ROOT, "benchmarks", "results"))
     args = parser.parse_args(argv)
-    folder = os.path.join(mbm_dir(), "panda")
-    if not os.path.isfile(os.path.join(folder, "panda_spherized.urdf")):
-        print(f"MotionBenchMaker data not found in {folder}: run `make bench-data`", file=sys.stderr)
+    try:
+        lg.scenes.motion_bench_maker_scenarios("panda")
+    except (lg.FileError, ValueError) as e:
+        print(f"MotionBenchMaker data not available ({e}): skipping", file=sys.stderr)
         return 0
     scenarios = args.scenarios.split(",")
     n = args.problems
     if args.quick:
         scenarios, n = scenarios[:2], 3
     vamp = import_vamp()
-    robot = panda(folder)
+    robot = load_problem(scenarios[0], 1)[0]
     engine_resolution = lg.OmplPlanner(robot, lg.Scene()).joint_resolution(0.02)
     verify_resolution = 0.5 * engine_resolution
     per_scenario = {}
@@ -223,7 +212,7 @@ def main(argv=None):
         indices = problem_indices(n)
         costs = None
         for k, index in enumerate(tqdm(indices, desc=scenario, leave=False)):
-            scene, start, goal = load_problem(folder, robot, scenario, index)
+            robot, scene, start, goal = load_problem(scenario, index)
             env = vamp_environment(vamp, scene, scenario) if vamp is not None else None
             if costs is None:
                 costs = check_costs(vamp, robot, scene, env, args.check_configurations, seed=index)

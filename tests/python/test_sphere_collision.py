@@ -4,37 +4,30 @@ has fetched the data; skipped with a message otherwise), the automatic choice, a
 through it with an independent check of the returned path."""
 
 import os
-import re
 
 import numpy as np
 import pytest
 
 import legible as lg
+from legible import motion_bench_maker as mbm
 
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-MBM_DIR = os.environ.get("LEGIBLE_MBM_DIR", os.path.join(ROOT, "data", "mbm"))
-PANDA_DIR = os.path.join(MBM_DIR, "panda")
-SCENARIOS = ["bookshelf_small_panda", "bookshelf_tall_panda", "bookshelf_thin_panda", "box_panda",
-             "cage_panda", "table_pick_panda", "table_under_pick_panda"]
+SCENARIOS = ["bookshelf_small", "bookshelf_tall", "bookshelf_thin", "box", "cage", "table_pick",
+             "table_under_pick"]
 # Disagreements with FCL are allowed only within this distance of contact (m): FCL's
 # sphere-box and sphere-cylinder tests go through libccd's GJK with a tolerance.
 MARGIN = 1e-6
 
-needs_mbm = pytest.mark.skipif(
-    not os.path.isfile(os.path.join(PANDA_DIR, "panda_spherized.urdf")),
-    reason=f"MotionBenchMaker data not found in {MBM_DIR}: run `make bench-data`")
+
+def _mbm_missing():
+    """Why the MotionBenchMaker Panda data is unavailable, or None."""
+    try:
+        folder = os.path.join(mbm.motion_bench_maker_dir(), "panda")
+    except lg.FileError as e:
+        return str(e)
+    return None if os.path.isdir(folder) else f"no panda folder in {os.path.dirname(folder)}: run `make bench-data`"
 
 
-def srdf_disabled_pairs(path):
-    """The SRDF's disabled collision pairs (link1, link2)."""
-    with open(path) as f:
-        return re.findall(r'<disable_collisions\s+link1="([^"]+)"\s+link2="([^"]+)"', f.read())
-
-
-def spherized_panda():
-    return lg.Robot.from_urdf(os.path.join(PANDA_DIR, "panda_spherized.urdf"), base="panda_link0",
-                              tip="panda_hand",
-                              disabled_collision_pairs=srdf_disabled_pairs(os.path.join(PANDA_DIR, "panda.srdf")))
+needs_mbm = pytest.mark.skipif(_mbm_missing() is not None, reason=str(_mbm_missing()))
 
 
 def random_configurations(robot, n, seed):
@@ -116,22 +109,20 @@ def test_covering_spheres_plan_the_wam_conservatively():
 @needs_mbm
 @pytest.mark.parametrize("scenario", SCENARIOS)
 def test_mbm_scenarios_agree_with_fcl(scenario):
-    robot = spherized_panda()
-    scene = lg.io.load_moveit_scene(os.path.join(PANDA_DIR, "problems", scenario, "scene0001.yaml"))
+    problem = lg.scenes.motion_bench_maker(robot="panda", scenario=scenario, index=1)
+    robot = problem.robot
+    assert lg.SphereCollisionChecker(robot, problem.scene).kind == "exact"
     qs = random_configurations(robot, 10_000, SCENARIOS.index(scenario))
-    hits, near = disagreements(robot, scene, qs)
+    hits, near = disagreements(robot, problem.scene, qs)
     assert 0.01 < hits.mean() < 0.99
     assert all(abs(d) < MARGIN for d in near), f"{len(near)} disagreements, distances {near[:5]}"
 
 
 @needs_mbm
 def test_mbm_plan_uses_spheres_and_the_path_is_free_under_fcl():
-    robot = spherized_panda()
-    folder = os.path.join(PANDA_DIR, "problems", "bookshelf_small_panda")
-    scene = lg.io.load_moveit_scene(os.path.join(folder, "scene0002.yaml"))
-    start, goal = lg.io.load_request(os.path.join(folder, "request0002.yaml"), robot)
-    res = lg.plan_functional(robot, scene, start, goal, time_limit=5.0, seed=0)
+    p = lg.scenes.motion_bench_maker(robot="panda", scenario="bookshelf_small", index=2)
+    res = lg.plan_functional(p.robot, p.scene, p.start, p.goal, time_limit=5.0, seed=0)
     assert res.scores["sphere_checker"] == 1.0
     assert res.success, res.message
-    assert lg.CollisionChecker(robot, scene).check_path(res.trajectory, resolution=0.002)["collision_free"]
+    assert lg.CollisionChecker(p.robot, p.scene).check_path(res.trajectory, resolution=0.002)["collision_free"]
     assert res.min_clearance >= 0.0
