@@ -20,5 +20,6 @@ void bindDemonstrations(pybind11::module_& m);
 void bindTeleop(pybind11::module_& m);
 void bindPointing(pybind11::module_& m);
 void bindLearning(pybind11::module_& m);
+void bindSphereCollision(pybind11::module_& m);
 
 }  // namespace legible::python

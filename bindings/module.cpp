@@ -15,4 +15,5 @@ PYBIND11_MODULE(_core, m) {
   bindTeleop(m);
   bindPointing(m);
   bindLearning(m);
+  bindSphereCollision(m);
 }
