@@ -53,7 +53,9 @@ std::string optionsRepr(const ChompOptions& o) {
      << ", restarts=" << o.restarts << ", seed=" << o.seed << ", perturbation=" << o.perturbation
      << ", verify_with_fcl=" << (o.verify_with_fcl ? "True" : "False")
      << ", sdf_resolution=" << o.sdf_resolution
-     << ", joint_limit_iterations=" << o.joint_limit_iterations << ")";
+     << ", joint_limit_iterations=" << o.joint_limit_iterations
+     << ", absolute_tolerance=" << o.absolute_tolerance << ", step_control='" << toString(o.step_control)
+     << "', max_backtracks=" << o.max_backtracks << ")";
   return os.str();
 }
 
@@ -92,6 +94,7 @@ void bindChomp(py::module_& m) {
       .value("GOAL_UNREACHABLE", PlanStatus::GoalUnreachable)
       .value("CONSTRAINTS_INFEASIBLE", PlanStatus::ConstraintsInfeasible)
       .value("TRUST_REGION_INFEASIBLE", PlanStatus::TrustRegionInfeasible)
+      .value("STALLED", PlanStatus::Stalled)
       .def("__str__", [](PlanStatus s) { return toString(s); });
 
   py::class_<Result>(m, "Result", "What every planner returns; failure to plan is a status here.")
@@ -124,6 +127,13 @@ void bindChomp(py::module_& m) {
                      "Minimum signed distance to the scene and self along the path's waypoints (m).")
       .def_readwrite("path_length", &Result::path_length, "Configuration-space path length (rad).")
       .def_readwrite("constraint_violation", &Result::constraint_violation)
+      .def_readwrite("stationarity", &Result::stationarity,
+                     "Stationarity residual at the last iterate (CHOMP: the projected natural-gradient\n"
+                     "norm ||A^-1 grad U||_A); -1 when the planner has none.")
+      .def_readwrite("stationarity_tolerance", &Result::stationarity_tolerance,
+                     "The tolerance `stationarity` was compared with for 'converged' (-1 if none).")
+      .def_readwrite("rejected_steps", &Result::rejected_steps,
+                     "Backtracking trials rejected by the safeguarded CHOMP step.")
       .def_readwrite("collision_checks", &Result::collision_checks)
       .def_readwrite("us_per_check", &Result::us_per_check)
       .def_property(
@@ -201,6 +211,12 @@ void bindChomp(py::module_& m) {
       .def_readwrite("verify_with_fcl", &ChompOptions::verify_with_fcl)
       .def_readwrite("sdf_resolution", &ChompOptions::sdf_resolution)
       .def_readwrite("joint_limit_iterations", &ChompOptions::joint_limit_iterations)
+      .def_readwrite("absolute_tolerance", &ChompOptions::absolute_tolerance)
+      .def_readwrite("max_backtracks", &ChompOptions::max_backtracks)
+      .def_property(
+          "step_control", [](const ChompOptions& o) { return toString(o.step_control); },
+          [](ChompOptions& o, const std::string& name) { o.step_control = stepControlFromString(name); },
+          "'safeguarded' (adaptive 1/eta with backtracking, default) or 'fixed' (the thesis's step).")
       .def("validate", [](const ChompOptions& o) { validate(o); },
            "Raises InvalidArgumentError naming the first invalid option.")
       .def("__repr__", &optionsRepr);

@@ -14,6 +14,7 @@ std::string toString(PlanStatus status) {
     case PlanStatus::GoalUnreachable: return "goal_unreachable";
     case PlanStatus::ConstraintsInfeasible: return "constraints_infeasible";
     case PlanStatus::TrustRegionInfeasible: return "trust_region_infeasible";
+    case PlanStatus::Stalled: return "stalled";
   }
   return "unknown";
 }

@@ -25,7 +25,14 @@ class ChompOptions(_core.ChompOptions):
       discretisation above ``eta = 1`` is a full Newton step on the smoothness prior.
     - ``obstacle_weight`` [10.0]: alpha, the weight of the obstacle term.
     - ``epsilon`` [0.05]: clearance band of the workspace cost, Eq. 4.1 (m).
-    - ``relative_tolerance`` [1e-5]: stop when the relative decrease of U falls below it.
+    - ``relative_tolerance`` [1e-2], ``absolute_tolerance`` [1e-9]: ``converged`` means the
+      stationarity residual r = ||A^-1 grad U||_A (projected onto the joint limits and the
+      constraints) fell to ``max(absolute_tolerance, relative_tolerance * r_0)``, r_0 its value at
+      the initial trajectory; ``Result.stationarity`` reports r.
+    - ``step_control`` ['safeguarded']: 'safeguarded' takes ``1/eta`` as the largest step and
+      backtracks (eta doubles) until U decreases (Armijo), so U never rises between accepted
+      iterates; 'fixed' takes every step ``1/eta`` as in the thesis (U may oscillate).
+    - ``max_backtracks`` [30]: rejected trials in one iteration before status 'stalled'.
     - ``time_limit_s`` [10.0]: wall-time budget of the whole call (s).
     - ``collision_check_resolution`` [0.01]: largest joint step between FCL checks (rad).
     - ``check_interval`` [5]: after the first feasible iterate, FCL-check every k iterations.

@@ -5,10 +5,33 @@
 //
 // The update itself is a StepRule (default NaturalGradientStep); constraint projection and
 // trust regions plug in there. Extra objective terms (legibility, deception) plug in as Costs.
+//
+// Step control. The thesis takes every step of size 1/eta (StepControl::Fixed). With a stiff
+// obstacle term that step overshoots and U oscillates for hundreds of iterations. The default,
+// StepControl::Safeguarded, treats 1/eta as the largest step and adapts eta_k >= eta: a trial
+// xi + delta(eta_k) (joint limits enforced) is accepted only if it passes the filter below, else
+// eta_k doubles and the trial is recomputed (at most max_backtracks times; then the solve stops
+// with PlanStatus::Stalled). After an accepted step eta_k shrinks by 1.5 again, down to eta.
+//   merit: the pair (v, U) with v = the step rule's constraint violation. A trial with
+//   v_trial <= 1e-6 is accepted if v > 1e-6 (feasibility restored) or if it satisfies Armijo's
+//   condition U_trial <= U + 1e-4 min(0, g . d) (d the step taken, g = dU/dxi), so U never rises
+//   between feasible accepted iterates; a trial with v_trial > 1e-6 only if it lowers v by a
+//   factor (1 - 1e-4). Without constraints (v = 0) this is plain backtracking on U.
+//
+// Stationarity. At each iterate the solver measures r = eta_k ||d(eta_k)||_A, where d(eta_k) is
+// the rule's proposed step at eta_k: for the plain step r = ||A^-1 g||_A = sqrt(g^T A^-1 g) (the
+// natural-gradient norm); for a projecting rule (KKT, trust region) the same norm of its step,
+// i.e. of the gradient plus the constraint multiplier terms, which vanishes only at a KKT
+// point. Waypoints held at a joint limit (the effective gradient pushes them outward) are
+// removed: r^2 = g_F^T A_FF^-1 g_F over the others, the bound-constrained KKT residual.
+// "Converged" means
+//   r <= max(absolute_tolerance, relative_tolerance * r_0),
+// r_0 the residual at the initial trajectory; the result reports r in `stationarity`.
 #pragma once
 
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <optional>
 #include <utility>
 #include <vector>
@@ -23,6 +46,16 @@
 
 namespace legible {
 
+/// How CHOMP sizes its steps (see the file comment).
+enum class StepControl {
+  Safeguarded,  ///< adaptive 1/eta with backtracking: U never increases (default)
+  Fixed,        ///< every step of size 1/eta, as in the thesis (U may oscillate)
+};
+
+std::string toString(StepControl control);
+/// "safeguarded" or "fixed"; throws InvalidArgument naming `step_control` otherwise.
+StepControl stepControlFromString(const std::string& name);
+
 /// Solver settings. Units: radians, metres, seconds. With the discretisation of metric.hpp the
 /// prior's Hessian is A itself, so eta = 1 is a full Newton step on the smoothness prior.
 struct ChompOptions {
@@ -30,7 +63,12 @@ struct ChompOptions {
   double eta = 10.0;                 ///< step regulariser: delta = -(1/eta) A^-1 grad U (> 0)
   double obstacle_weight = 10.0;     ///< alpha, weight of U_obs (>= 0)
   double epsilon = 0.05;             ///< clearance band of Eq. 4.1 (m, > 0)
-  double relative_tolerance = 1e-5;  ///< stop when |U_k-1 - U_k| <= tol * |U_k-1| (>= 0)
+  /// Converged when r <= max(absolute_tolerance, relative_tolerance r_0), r the natural-
+  /// gradient norm ||A^-1 g||_A (projected; see the file comment), r_0 its initial value.
+  double relative_tolerance = 1e-2;
+  double absolute_tolerance = 1e-9;  ///< (>= 0), in the units of sqrt(U)
+  StepControl step_control = StepControl::Safeguarded;
+  int max_backtracks = 30;           ///< trials per iteration before Stalled (>= 1)
   double time_limit_s = 10.0;        ///< wall-time budget of the whole call (s, > 0)
   double collision_check_resolution = 0.01;  ///< max joint step between FCL checks (rad, > 0)
   /// After the first feasible iterate, FCL-check only every this many iterations (>= 1);

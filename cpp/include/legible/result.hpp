@@ -12,7 +12,7 @@
 namespace legible {
 
 enum class PlanStatus {
-  Converged,              ///< relative cost decrease fell below tolerance
+  Converged,              ///< stationarity residual below tolerance (chomp_solver.hpp)
   IterationLimit,         ///< stopped at the iteration cap
   TimeLimit,              ///< stopped at the wall-time budget
   Solved,                 ///< sampling planner found an exact solution
@@ -22,6 +22,7 @@ enum class PlanStatus {
   GoalUnreachable,        ///< empty or unreachable goal region
   ConstraintsInfeasible,  ///< constraints could not be met (regularised projection used)
   TrustRegionInfeasible,  ///< trust region below the predictable cost; predictable returned
+  Stalled,                ///< no acceptable step: every backtracking trial was rejected
 };
 
 std::string toString(PlanStatus status);
@@ -37,6 +38,10 @@ struct Result {
   double min_clearance = 0.0;           ///< minimum signed distance along the path (m)
   double path_length = 0.0;             ///< configuration-space length (rad)
   double constraint_violation = 0.0;    ///< max |h| at the returned trajectory
+  /// Stationarity residual at the last iterate (CHOMP: ||A^-1 g||_A, projected; -1 if unknown).
+  double stationarity = -1.0;
+  double stationarity_tolerance = -1.0;  ///< the tolerance `stationarity` was compared with
+  int rejected_steps = 0;                ///< backtracking trials rejected (safeguarded CHOMP)
   std::int64_t collision_checks = 0;
   double us_per_check = 0.0;
   std::map<std::string, std::vector<double>> cost_history;  ///< per term, per iteration

@@ -7,6 +7,8 @@
 #include <random>
 #include <string>
 
+#include <Eigen/Cholesky>
+
 #include "legible/collision_checker.hpp"
 #include "legible/natural_gradient_step.hpp"
 #include "legible/obstacle_cost.hpp"
@@ -30,35 +32,41 @@ struct Term {
   CostPtr cost;
   double weight;
   std::vector<double>* history;
+  double trial_value = 0.0;  ///< value at the last evaluated trajectory
 };
 
 /// Everything mutable during a solve, allocated once.
 struct Workspace {
-  Trajectory xi, gradient, term_gradient, delta, violation, best;
+  Trajectory xi, gradient, trial, trial_gradient, term_gradient, delta, violation, best, a_delta;
   std::vector<Term> terms;
   std::vector<double>* total_history = nullptr;
 };
 
-/// U and dU/dxi at ws.xi; appends each term's value to its history when `record`.
-double evaluate(Workspace& ws, bool record) {
-  ws.gradient.setZero();
+/// U at `xi` and dU/dxi into `gradient`; each term's value is kept in Term::trial_value.
+double evaluate(Workspace& ws, const Trajectory& xi, Trajectory& gradient) {
+  gradient.setZero();
   double total = 0.0;
   for (Term& t : ws.terms) {
-    const double v = t.cost->valueAndGradient(ws.xi, ws.term_gradient);
-    ws.gradient += t.weight * ws.term_gradient;
+    const double v = t.cost->valueAndGradient(xi, ws.term_gradient);
+    gradient += t.weight * ws.term_gradient;
     total += t.weight * v;
-    if (record) t.history->push_back(v);
+    t.trial_value = v;
   }
-  if (record) ws.total_history->push_back(total);
   return total;
+}
+
+/// Appends the values of the last evaluation to the histories.
+void record(Workspace& ws, double total) {
+  for (Term& t : ws.terms) t.history->push_back(t.trial_value);
+  ws.total_history->push_back(total);
 }
 
 /// Moves the free rows back inside the joint limits. Each round smooths the violation through
 /// A^-1 and scales it so that the worst violated entry lands on its limit (as in CHOMP); the
 /// last round clamps whatever small violation remains.
-void enforceJointLimits(Workspace& ws, const Metric& metric, const Vector& lower,
+void enforceJointLimits(Trajectory& xi, Workspace& ws, const Metric& metric, const Vector& lower,
                         const Vector& upper, int first, int n, int rounds) {
-  auto free = ws.xi.middleRows(first, n);
+  auto free = xi.middleRows(first, n);
   auto v = ws.violation.middleRows(first, n);
   for (int round = 0; round < rounds; ++round) {
     bool any = false;
@@ -83,14 +91,30 @@ void enforceJointLimits(Workspace& ws, const Metric& metric, const Vector& lower
 
 }  // namespace
 
+std::string toString(StepControl control) {
+  return control == StepControl::Fixed ? "fixed" : "safeguarded";
+}
+
+StepControl stepControlFromString(const std::string& name) {
+  if (name == "safeguarded") return StepControl::Safeguarded;
+  if (name == "fixed") return StepControl::Fixed;
+  throw InvalidArgument("step_control must be 'safeguarded' or 'fixed', got '" + name + "'");
+}
+
 void validate(const ChompOptions& o) {
   require(o.max_iterations >= 0, "max_iterations must be >= 0");
-  require(o.eta > 0.0 && std::isfinite(o.eta), "eta must be positive and finite");
+  // 1/eta must be finite too: eta = 5e-324 would make every step infinite.
+  require(o.eta > 0.0 && std::isfinite(o.eta) && std::isfinite(1.0 / o.eta),
+          "eta must be positive and finite, with 1/eta finite");
+  require(o.absolute_tolerance >= 0.0 && std::isfinite(o.absolute_tolerance),
+          "absolute_tolerance must be >= 0 and finite");
+  require(o.max_backtracks >= 1 && o.max_backtracks <= 1000, "max_backtracks must be in [1, 1000]");
   require(o.obstacle_weight >= 0.0 && std::isfinite(o.obstacle_weight),
           "obstacle_weight must be >= 0 and finite");
   require(o.epsilon > 0.0 && std::isfinite(o.epsilon), "epsilon must be positive (metres)");
-  require(o.relative_tolerance >= 0.0, "relative_tolerance must be >= 0");
-  require(o.time_limit_s > 0.0, "time_limit_s must be positive (seconds)");
+  require(o.relative_tolerance >= 0.0 && std::isfinite(o.relative_tolerance),
+          "relative_tolerance must be >= 0 and finite");
+  require(o.time_limit_s > 0.0 && !std::isnan(o.time_limit_s), "time_limit_s must be positive (seconds)");
   require(o.collision_check_resolution > 0.0 && std::isfinite(o.collision_check_resolution),
           "collision_check_resolution must be positive (radians)");
   require(o.check_interval >= 1, "check_interval must be >= 1");
@@ -179,7 +203,9 @@ Result solveChomp(const ChompProblem& problem, const ChompOptions& options) {
                            : makeSceneDistanceField(*scene, fieldPadding(options), options.sdf_resolution);
     obstacle = std::make_shared<ObstacleCost>(problem.robot, sdf, options.epsilon);
   }
-  const int reserve = options.max_iterations * (options.restarts + 1) + options.restarts + 2;
+  // 64-bit, and capped: max_iterations may be 2^31 - 1.
+  const std::size_t reserve = static_cast<std::size_t>(std::min<std::int64_t>(
+      4096, (static_cast<std::int64_t>(options.max_iterations) + 1) * (options.restarts + 1) + 1));
   auto add_term = [&](CostPtr cost, double weight) {
     auto& h = result.cost_history[cost->name()];
     h.reserve(reserve);
@@ -192,23 +218,29 @@ Result solveChomp(const ChompProblem& problem, const ChompOptions& options) {
   ws.total_history->reserve(reserve);
 
   ws.gradient.setZero(n_points, dof);
+  ws.trial_gradient.setZero(n_points, dof);
   ws.term_gradient.setZero(n_points, dof);
   ws.delta.setZero(n_points, dof);
   ws.violation.setZero(n_points, dof);
+  ws.a_delta.setZero(n_free, dof);
   ws.best = init;
   NaturalGradientStep default_rule;
   StepRule& rule = problem.step_rule ? *problem.step_rule : default_rule;
+  const bool safeguarded = options.step_control == StepControl::Safeguarded;
+  constexpr double kViolationTolerance = 1e-6;  // the feasibility threshold of feasible()
+  constexpr double kArmijo = 1e-4;
 
   bool have_feasible = false;
   double best_cost = std::numeric_limits<double>::infinity();
   int last_check = 0;
-  bool converged = false, out_of_time = false;
+  bool converged = false, out_of_time = false, stalled = false;
+  double residual = -1.0, tolerance = -1.0;
   std::mt19937_64 rng(options.seed);
   std::normal_distribution<double> normal;
 
   double check_seconds = 0.0;
   // Whether the body spheres of the free rows clear the SDF, allowing the penetration the
-  // fixed rows already have.
+  // fixed rows already have (as of the last evaluation, which is always that of ws.xi here).
   auto sdfClear = [&]() {
     if (!obstacle) return true;
     const std::vector<double>& d = obstacle->lastWaypointClearance();
@@ -221,13 +253,63 @@ Result solveChomp(const ChompProblem& problem, const ChompOptions& options) {
   };
   // Feasibility of ws.xi: FCL over the whole path, unless disabled (SDF spheres then decide).
   auto feasible = [&]() {
-    if (rule.violation(ws.xi) > 1e-6) return false;
+    if (rule.violation(ws.xi) > kViolationTolerance) return false;
     if (!options.verify_with_fcl) return !obstacle || obstacle->lastMinClearance() >= 0.0;
     const Clock::time_point c0 = Clock::now();
     const PathCheckReport report = checker.checkPath(ws.xi, options.collision_check_resolution);
     check_seconds += since(c0);
     result.collision_checks += report.checks;
     return report.collision_free;
+  };
+  // Stationarity residual of the rule's raw step d at eta_k (ws.delta): with the effective
+  // gradient g_e = -eta_k A d (g itself for the plain step; g + multiplier terms for projecting
+  // rules), r^2 = sum_j g_ej,F^T (w_j A_FF)^-1 g_ej,F over the waypoints F of joint j that are not
+  // held at a joint limit by g_e (at the lower limit with g_e > 0, or the upper with g_e < 0).
+  // Without held entries this is eta_k ||d||_A.
+  RowMatrix dense_a;  // A, formed once and only if some joint limit ever holds
+  auto residualOf = [&](double eta_k) {
+    const auto d = ws.delta.middleRows(first, n_free);
+    metric.multiply(d, ws.a_delta);
+    const auto x = ws.xi.middleRows(first, n_free);
+    double r2 = 0.0;
+    for (int j = 0; j < dof; ++j) {
+      std::vector<int> keep;
+      bool held = false;
+      for (int i = 0; i < n_free; ++i) {
+        const double ge = -eta_k * ws.a_delta(i, j);
+        const bool h = (x(i, j) <= lower[j] && ge > 0.0) || (x(i, j) >= upper[j] && ge < 0.0);
+        held = held || h;
+        if (!h) keep.push_back(i);
+      }
+      if (!held) {
+        r2 += eta_k * eta_k * d.col(j).dot(ws.a_delta.col(j));
+        continue;
+      }
+      if (keep.empty()) continue;
+      if (dense_a.size() == 0) dense_a = metric.dense();
+      const double w = metric.jointWeights().size() > 0 ? metric.jointWeights()[j] : 1.0;
+      const int m = static_cast<int>(keep.size());
+      Eigen::MatrixXd aff(m, m);
+      Eigen::VectorXd ge(m);
+      for (int a = 0; a < m; ++a) {
+        ge[a] = -eta_k * ws.a_delta(keep[a], j);
+        for (int b = 0; b < m; ++b) aff(a, b) = w * dense_a(keep[a], keep[b]);
+      }
+      r2 += ge.dot(aff.llt().solve(ge));
+    }
+    return std::sqrt(std::max(r2, 0.0));
+  };
+  // The trial xi + delta(eta_k) with the joint limits enforced, in ws.trial (and the step
+  // taken in ws.delta); returns the stationarity residual and the slope g . (trial - xi).
+  auto propose = [&](double eta_k, double& slope) {
+    StepContext context{ws.xi, ws.gradient, metric, eta_k, first, last};
+    rule.step(context, ws.delta);
+    const double r = residualOf(eta_k);
+    ws.trial = ws.xi + ws.delta;
+    enforceJointLimits(ws.trial, ws, metric, lower, upper, first, n_free, options.joint_limit_iterations);
+    ws.delta.middleRows(first, n_free) = ws.trial.middleRows(first, n_free) - ws.xi.middleRows(first, n_free);
+    slope = ws.delta.middleRows(first, n_free).cwiseProduct(ws.gradient.middleRows(first, n_free)).sum();
+    return r;
   };
 
   for (int attempt = 0; attempt <= options.restarts && !have_feasible && !out_of_time; ++attempt) {
@@ -240,10 +322,14 @@ Result solveChomp(const ChompProblem& problem, const ChompOptions& options) {
       metric.solveInPlace(v);
       const double peak = v.cwiseAbs().maxCoeff();
       if (peak > 0.0) ws.xi.middleRows(first, n_free) += (options.perturbation / peak) * v;
-      enforceJointLimits(ws, metric, lower, upper, first, n_free, 0);
+      enforceJointLimits(ws.xi, ws, metric, lower, upper, first, n_free, 0);
     }
-    double u = evaluate(ws, true);
-    converged = false;
+    double u = evaluate(ws, ws.xi, ws.gradient);
+    record(ws, u);
+    double v_now = rule.violation(ws.xi);
+    double eta_k = options.eta;
+    double initial_residual = -1.0;
+    converged = stalled = false;
     bool checked = false;  // whether the current iterate went through feasible()
     last_check = 0;
     for (int it = 0;; ++it) {
@@ -263,20 +349,48 @@ Result solveChomp(const ChompProblem& problem, const ChompOptions& options) {
           if (options.stop_when_feasible) break;
         }
       }
+      double slope = 0.0;
+      residual = propose(eta_k, slope);
+      if (initial_residual < 0.0) initial_residual = residual;
+      tolerance = std::max(options.absolute_tolerance, options.relative_tolerance * initial_residual);
+      converged = residual <= tolerance && v_now <= kViolationTolerance;
       if (converged || it >= options.max_iterations) break;
       if (since(t0) >= options.time_limit_s) {
         out_of_time = true;
         break;
       }
-      StepContext context{ws.xi, ws.gradient, metric, options.eta, first, last};
-      rule.step(context, ws.delta);
-      ws.xi += ws.delta;
-      enforceJointLimits(ws, metric, lower, upper, first, n_free, options.joint_limit_iterations);
-      const double u_next = evaluate(ws, true);
+      // Trials at eta_k, 2 eta_k, 4 eta_k, ... until one passes the filter (file comment of
+      // chomp_solver.hpp); the fixed step takes the first.
+      double u_trial = 0.0;
+      bool accepted = false;
+      for (int trial = 0;; ++trial) {
+        if (trial > 0) residual = propose(eta_k, slope);
+        u_trial = evaluate(ws, ws.trial, ws.trial_gradient);
+        if (!safeguarded) { accepted = true; break; }
+        const double v_trial = rule.violation(ws.trial);
+        if (std::isfinite(u_trial)) {
+          accepted = v_trial <= kViolationTolerance
+                         ? (v_now > kViolationTolerance || u_trial <= u + kArmijo * std::min(0.0, slope))
+                         : v_trial <= (1.0 - kArmijo) * v_now;
+        }
+        if (accepted || trial + 1 >= options.max_backtracks || since(t0) >= options.time_limit_s) break;
+        ++result.rejected_steps;
+        eta_k *= 2.0;
+      }
+      if (!accepted) {
+        ++result.rejected_steps;
+        (since(t0) >= options.time_limit_s ? out_of_time : stalled) = true;
+        evaluate(ws, ws.xi, ws.gradient);  // the obstacle term's clearances refer to ws.xi again
+        break;
+      }
+      ws.xi.swap(ws.trial);
+      ws.gradient.swap(ws.trial_gradient);
+      record(ws, u_trial);
       ++result.iterations;
       checked = false;
-      converged = std::abs(u - u_next) <= options.relative_tolerance * std::abs(u);
-      u = u_next;
+      u = u_trial;
+      v_now = rule.violation(ws.xi);
+      if (safeguarded) eta_k = std::max(options.eta, eta_k / 1.5);
     }
     // The final iterate is checked even if the schedule skipped it.
     if (!checked && u < best_cost && feasible()) {
@@ -291,7 +405,11 @@ Result solveChomp(const ChompProblem& problem, const ChompOptions& options) {
   result.collision_free = have_feasible;
   result.success = have_feasible;
   result.status = out_of_time ? PlanStatus::TimeLimit
-                              : (converged ? PlanStatus::Converged : PlanStatus::IterationLimit);
+                 : stalled    ? PlanStatus::Stalled
+                 : converged  ? PlanStatus::Converged
+                              : PlanStatus::IterationLimit;
+  result.stationarity = residual;
+  result.stationarity_tolerance = tolerance;
   result.path_length = pathLength(result.trajectory);
   if (result.collision_checks > 0) result.us_per_check = 1e6 * check_seconds / result.collision_checks;
   result.constraint_violation = rule.violation(result.trajectory);
@@ -306,9 +424,14 @@ Result solveChomp(const ChompProblem& problem, const ChompOptions& options) {
     result.min_clearance = obstacle ? obstacle->lastMinClearance()
                                     : std::numeric_limits<double>::infinity();
   }
-  std::string why = out_of_time ? "time limit reached"
-                                : (converged ? "relative cost decrease below tolerance"
-                                             : "iteration limit reached");
+  const std::string why =
+      out_of_time ? "time limit reached"
+      : stalled   ? "stalled: no step of size 1/eta_k down to 2^-" + std::to_string(options.max_backtracks) +
+                      " of the last lowered the merit function"
+      : converged ? "stationary: ||A^-1 grad U||_A = " + std::to_string(residual) + " <= " +
+                      std::to_string(tolerance)
+                  : "iteration limit reached (||A^-1 grad U||_A = " + std::to_string(residual) + " > " +
+                      std::to_string(tolerance) + ")";
   result.message = why + (have_feasible ? "; returned the best collision-free iterate"
                                         : "; no collision-free iterate found");
   result.time_s = since(t0);

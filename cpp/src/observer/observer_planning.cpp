@@ -128,7 +128,7 @@ ChompOptions ObserverPlanOptions::defaultObserverOptimizer() {
   ChompOptions o;
   o.eta = 1.0;
   o.max_iterations = 300;
-  o.relative_tolerance = 1e-5;
+  o.relative_tolerance = 1e-3;
   return o;
 }
 
