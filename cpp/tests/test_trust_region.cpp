@@ -2,7 +2,9 @@
 // (Eq. 6.18); active it lands on C = beta (Eq. 6.20 plus the exact-C correction).
 #include <gtest/gtest.h>
 
+#include "legible/builtin_robots.hpp"
 #include "legible/legibility_cost.hpp"
+#include "legible/observer_planning.hpp"
 #include "legible/metric.hpp"
 #include "legible/natural_gradient_step.hpp"
 #include "legible/predictability.hpp"
@@ -72,4 +74,68 @@ TEST(TrustRegion, BadBeta) {
   EXPECT_THROW(TrustRegionStep(s.c, -1.0), InvalidArgument);
   EXPECT_THROW(TrustRegionStep(s.c, std::nan("")), InvalidArgument);
   EXPECT_THROW(TrustRegionStep(nullptr, 1.0), InvalidArgument);
+}
+
+namespace {
+
+// The example: point robot, goals (+-0.4, 1), observer weights C_W = w I (Eq. 5.20), so
+// C's Hessian is w A, not A: the thesis's multiplier lambda = eta overshoots C's minimiser.
+struct Weighted {
+  ObserverPtr obs;
+  std::shared_ptr<PredictabilityCost> c;
+  Trajectory line;
+};
+
+Weighted weighted(double w) {
+  RowMatrix g(2, 2);
+  g << -0.4, 1.0, 0.4, 1.0;
+  ObserverOptions o;
+  o.weights = Vector::Constant(2, w);
+  Weighted s;
+  s.obs = std::make_shared<Observer>(g, std::make_shared<ConfigurationObservation>(2), o);
+  s.c = std::make_shared<PredictabilityCost>(s.obs);
+  s.line = straightLine(Vector::Zero(2), g.row(1).transpose(), 40);
+  return s;
+}
+
+}  // namespace
+
+TEST(TrustRegion, ActiveStepStaysInsideForAnySpdObserverMetric) {
+  for (double w : {1.0, 3.0, 10.0, 30.0}) {
+    Weighted s = weighted(w);
+    Trajectory grad;
+    LegibilityCost leg(s.obs, 1);
+    leg.valueAndGradient(s.line, grad);
+    const double beta = 1.5 * s.c->value(s.line);
+    Metric metric = Metric::velocity(38);
+    for (double eta : {0.01, 0.1, 1.0}) {
+      StepContext ctx{s.line, grad, metric, eta, 1, 38};
+      TrustRegionStep rule(s.c, beta);
+      Trajectory d;
+      rule.step(ctx, d);
+      EXPECT_LE(s.c->value(s.line + d), beta) << w << " " << eta;
+      EXPECT_EQ(d.row(0).norm() + d.row(39).norm(), 0.0);
+    }
+  }
+}
+
+TEST(TrustRegion, PlanLegibleHoldsTheRegionAndRaisesLegibility) {
+  for (double w : {3.0, 10.0}) {
+    Weighted s = weighted(w);
+    const double beta = 1.5 * s.c->value(s.line);
+    ObserverPlanOptions o;
+    o.n_waypoints = 40;
+    o.trust_region = beta;
+    const Result r = planLegible(robots::pointRobot(2), nullptr, Vector::Zero(2), s.line.row(39).transpose(),
+                                 s.obs, 1, o);
+    ASSERT_EQ(r.status, PlanStatus::Converged) << w << ": " << r.message;
+    EXPECT_LE(r.stationarity, r.stationarity_tolerance);
+    for (double c : r.cost_history.at("predictability_cost")) EXPECT_LE(c, beta * (1 + 1e-6)) << w;
+    const auto& u = r.cost_history.at("legibility");  // -LEGIBILITY per accepted iterate
+    for (std::size_t i = 1; i < u.size(); ++i) EXPECT_LE(u[i], u[i - 1]) << w << " " << i;
+    LegibilityCost leg(s.obs, 1);
+    EXPECT_LT(leg.value(r.trajectory), leg.value(s.line) - 0.05) << w;
+    // The optimum presses against the region: C = beta.
+    EXPECT_GT(s.c->value(r.trajectory), beta * (1 - 1e-3)) << w;
+  }
 }

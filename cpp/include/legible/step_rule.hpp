@@ -28,6 +28,9 @@ class StepRule {
   virtual std::string name() const = 0;
   /// Writes the update into `delta` (N, dof; zero outside the free rows): xi <- xi + delta.
   virtual void step(const StepContext& context, Trajectory& delta) = 0;
+  /// Stationarity residual at context.trajectory when the rule knows a better one than the
+  /// solver's default (the A-norm of its step scaled by eta, chomp_solver.hpp); -1 otherwise.
+  virtual double stationarity(const StepContext& context) { (void)context; return -1.0; }
   /// Largest constraint violation at `trajectory` (0 for unconstrained rules).
   virtual double violation(const Trajectory& trajectory) const { (void)trajectory; return 0.0; }
 };

@@ -301,10 +301,11 @@ Result solveChomp(const ChompProblem& problem, const ChompOptions& options) {
   };
   // The trial xi + delta(eta_k) with the joint limits enforced, in ws.trial (and the step
   // taken in ws.delta); returns the stationarity residual and the slope g . (trial - xi).
-  auto propose = [&](double eta_k, double& slope) {
+  auto propose = [&](double eta_k, double& slope, bool with_residual) {
     StepContext context{ws.xi, ws.gradient, metric, eta_k, first, last};
+    const double r_rule = with_residual ? rule.stationarity(context) : -1.0;
     rule.step(context, ws.delta);
-    const double r = residualOf(eta_k);
+    const double r = !with_residual ? -1.0 : (r_rule >= 0.0 ? r_rule : residualOf(eta_k));
     ws.trial = ws.xi + ws.delta;
     enforceJointLimits(ws.trial, ws, metric, lower, upper, first, n_free, options.joint_limit_iterations);
     ws.delta.middleRows(first, n_free) = ws.trial.middleRows(first, n_free) - ws.xi.middleRows(first, n_free);
@@ -350,7 +351,7 @@ Result solveChomp(const ChompProblem& problem, const ChompOptions& options) {
         }
       }
       double slope = 0.0;
-      residual = propose(eta_k, slope);
+      residual = propose(eta_k, slope, true);
       if (initial_residual < 0.0) initial_residual = residual;
       tolerance = std::max(options.absolute_tolerance, options.relative_tolerance * initial_residual);
       converged = residual <= tolerance && v_now <= kViolationTolerance;
@@ -364,7 +365,7 @@ Result solveChomp(const ChompProblem& problem, const ChompOptions& options) {
       double u_trial = 0.0;
       bool accepted = false;
       for (int trial = 0;; ++trial) {
-        if (trial > 0) residual = propose(eta_k, slope);
+        if (trial > 0) propose(eta_k, slope, false);
         u_trial = evaluate(ws, ws.trial, ws.trial_gradient);
         if (!safeguarded) { accepted = true; break; }
         const double v_trial = rule.violation(ws.trial);

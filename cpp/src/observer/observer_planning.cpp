@@ -83,7 +83,7 @@ Result optimizeFromPredictable(const RobotModelPtr& robot, const ScenePtr& scene
   problem.sdf = options.sdf;
   problem.prior = objective;  // U_prior = the observer functional (Eq. 6.11)
   problem.extra_costs.push_back({c_cost, 0.0});  // weight 0: records C per iteration
-  if (options.trust_region) problem.step_rule = std::make_shared<TrustRegionStep>(c_cost, *options.trust_region);
+  if (options.trust_region) problem.step_rule = std::make_shared<TrustRegionStep>(c_cost, *options.trust_region, init);
 
   std::mt19937_64 rng(options.seed);
   std::normal_distribution<double> normal;
