@@ -254,16 +254,17 @@ void bindObserver(py::module_& m) {
 
   m.def("_plan_predictable",
         [](const py::object& robot, const py::object& scene, const py::object& start, const py::object& goal,
-           int n, const py::object& options) {
+           int n, const py::object& options, const py::object& observer) {
           ObserverPlanOptions o = planOptions(n, py::none(), 0, 0, 0.0, py::none(), options, py::none());
           const RobotHolder r = robotArg(robot);
           const ScenePtr s = sceneArg(scene);
           const Vector a = toVector(start, "start"), b = toVector(goal, "goal");
+          const ObserverHolder obs = observer.is_none() ? ObserverHolder() : observer.cast<ObserverHolder>();
           py::gil_scoped_release release;
-          return planPredictable(r, s, a, b, o);
+          return planPredictable(r, s, a, b, o, obs);
         },
         py::arg("robot"), py::arg("scene"), py::arg("start"), py::arg("goal"), py::arg("n_waypoints"),
-        py::arg("options") = py::none());
+        py::arg("options") = py::none(), py::arg("observer") = py::none());
 
   m.def("_plan_observer",
         [](const py::object& robot, const py::object& scene, const py::object& start, const py::object& goal,

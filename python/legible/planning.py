@@ -66,18 +66,25 @@ def _options(options):
 
 
 def plan_predictable(robot, start, goals, goal_index=0, scene=None, n_waypoints=100, space="configuration",
-                     options=None):
-    """CHOMP on the smoothness prior from ``start`` to goal ``goal_index`` (Eq. 3.10) with
-    the scene's obstacles: the trajectory the observer expects. Returns a ``Result`` whose
-    ``scores`` hold the observer's view of it (a configuration or end-effector observer over
-    ``goals`` per ``space``)."""
+                     options=None, observer=None):
+    """The trajectory the observer expects (Eq. 3.10): CHOMP from ``start`` to goal
+    ``goal_index`` on the observer's own cost C in its observed space (for an end-effector or
+    camera observer C(T(xi)) through FK), with the scene's obstacles. ``observer`` (a
+    :class:`legible.Observer`, e.g. with ``weights``) overrides ``space``; otherwise one is built
+    over ``goals`` per ``space``. Returns a ``Result`` whose ``scores`` hold the observer's view
+    of it; ``cost_history["predictability_cost"]`` is C per iteration."""
     goals = _goals_array(goals)
     goal_index = _check_index(goal_index, goals.shape[0])
     start = np.asarray(start, dtype=float)
-    q_goal = goal_configuration(robot, goals[goal_index], space, start)
-    res = _core._plan_predictable(robot, scene, start, q_goal, int(n_waypoints), _options(options))
-    obs = Observer(goals, space=space, robot=robot)
-    _score(res, obs, goal_index)
+    if observer is None:
+        if space not in _SPACES:
+            raise _core.InvalidArgumentError(f"space must be one of {_SPACES}, got {space!r}")
+        observer = Observer(goals, space=space, robot=None if space == "configuration" else robot)
+    elif not isinstance(observer, _core.Observer):
+        raise TypeError("observer must be a legible.Observer or None")
+    q_goal = goal_configuration(robot, goals[goal_index], observer.space, start)
+    res = _core._plan_predictable(robot, scene, start, q_goal, int(n_waypoints), _options(options), observer)
+    _score(res, observer, goal_index)
     return res
 
 

@@ -20,7 +20,9 @@ namespace legible {
 
 struct ObserverPlanOptions {
   int n_waypoints = 100;               ///< N >= 3, endpoints included
-  ChompOptions predictable;            ///< settings of the predictable (smoothness) solve
+  /// Settings of the predictable solve (eta 1: a Newton step on a unit-weight C; the
+  /// safeguarded step shortens it where C's Hessian is larger).
+  ChompOptions predictable = defaultPredictableOptions();
   ChompOptions optimizer = defaultObserverOptimizer();  ///< settings of the observer-aware solve
   std::optional<double> trust_region;  ///< beta: C[xi] <= beta (>= 0); none = unconstrained
   /// Initial (predictable) trajectory; empty = solve for it with `predictable`.
@@ -33,13 +35,17 @@ struct ObserverPlanOptions {
   double confidence = 0.8;     ///< threshold of the "time P(correct) first exceeds" score
   /// Settings tuned for U = -LEGIBILITY: a unit natural-gradient step, more iterations.
   static ChompOptions defaultObserverOptimizer();
+  static ChompOptions defaultPredictableOptions();
 };
 
-/// CHOMP on the smoothness prior from `start` to `goal` (a configuration) with the scene's
-/// obstacles: the trajectory the observer expects (Eq. 3.10). Throws InvalidArgument for
-/// size mismatches, NaN, N < 3.
+/// The trajectory the observer expects (Eq. 3.10): CHOMP from `start` to `goal` (a
+/// configuration) on the observer's own cost C in its observed space as the prior (for end-
+/// effector and camera observers C(T(xi)) through FK, its gradient through the Jacobian), plus
+/// the scene's obstacles, from the straight joint line. Without an observer the prior is the
+/// joint-space smoothness cost (= C of the unit-weight configuration observer). Throws
+/// InvalidArgument for size mismatches, NaN, N < 3, an observer of another dimension.
 Result planPredictable(RobotModelPtr robot, ScenePtr scene, const Vector& start, const Vector& goal,
-                       const ObserverPlanOptions& options = {});
+                       const ObserverPlanOptions& options = {}, ObserverPtr observer = nullptr);
 
 /// Legible motion toward goal `goal_index` of `observer`, ending at configuration `goal`.
 /// Status TrustRegionInfeasible (with the predictable trajectory) when beta is below the

@@ -39,12 +39,19 @@ void checkCommon(const RobotModelPtr& robot, const Vector& start, const Vector& 
 }
 
 Trajectory predictableTrajectory(const RobotModelPtr& robot, const ScenePtr& scene, const Vector& start,
-                                 const Vector& goal, const ObserverPlanOptions& options, Result* out) {
+                                 const Vector& goal, const ObserverPlanOptions& options,
+                                 const ObserverPtr& observer, Result* out) {
   if (options.initial.size() != 0) {
     requireFinite(options.initial, "initial");
+    const Eigen::Index n = options.initial.rows();
+    const double tol = 1e-9 * (1.0 + std::max(start.cwiseAbs().maxCoeff(), goal.cwiseAbs().maxCoeff()));
+    if ((options.initial.row(0).transpose() - start).cwiseAbs().maxCoeff() > tol)
+      throw InvalidArgument("initial must start at start (its first row differs)");
+    if ((options.initial.row(n - 1).transpose() - goal).cwiseAbs().maxCoeff() > tol)
+      throw InvalidArgument("initial must end at the goal configuration (its last row differs)");
     return options.initial;
   }
-  Result r = planPredictable(robot, scene, start, goal, options);
+  Result r = planPredictable(robot, scene, start, goal, options, observer);
   if (out) *out = r;
   return r.trajectory;
 }
@@ -61,7 +68,7 @@ Result optimizeFromPredictable(const RobotModelPtr& robot, const ScenePtr& scene
                           "-dimensional configurations but the robot has dof " + std::to_string(robot->dof()));
   observer->checkGoalIndex(goal_index);
   Result predictable;
-  const Trajectory init = predictableTrajectory(robot, scene, start, goal, options, &predictable);
+  const Trajectory init = predictableTrajectory(robot, scene, start, goal, options, observer, &predictable);
   auto c_cost = std::make_shared<PredictabilityCost>(observer);
   const double c_pred = c_cost->value(init);
 
@@ -132,10 +139,22 @@ ChompOptions ObserverPlanOptions::defaultObserverOptimizer() {
   return o;
 }
 
+ChompOptions ObserverPlanOptions::defaultPredictableOptions() {
+  ChompOptions o;
+  o.eta = 1.0;
+  return o;
+}
+
 Result planPredictable(RobotModelPtr robot, ScenePtr scene, const Vector& start, const Vector& goal,
-                       const ObserverPlanOptions& options) {
+                       const ObserverPlanOptions& options, ObserverPtr observer) {
   checkCommon(robot, start, goal, options);
   ChompProblem problem;
+  if (observer) {
+    if (observer->configurationDim() != robot->dof())
+      throw InvalidArgument("observer watches " + std::to_string(observer->configurationDim()) +
+                            "-dimensional configurations but the robot has dof " + std::to_string(robot->dof()));
+    problem.prior = std::make_shared<PredictabilityCost>(observer);  // Eq. 3.10: argmin C
+  }
   problem.robot = robot;
   problem.scene = scene;
   problem.sdf = sceneField(scene, options);
