@@ -114,7 +114,7 @@ def _resolve_options(options, overrides):
 
 
 def chomp(robot, scene, start, goal=None, n_waypoints=100, init=None, options=None, goal_set=None,
-          constraints=None, projection="kkt", **option_overrides):
+          constraints=None, projection="kkt", metric=None, **option_overrides):
     """Plans a smooth collision-free trajectory from ``start`` to ``goal`` with CHOMP.
 
     Parameters
@@ -138,6 +138,11 @@ def chomp(robot, scene, start, goal=None, n_waypoints=100, init=None, options=No
         projected with joint limits by one sparse KKT solve per step (Eq. 4.16); unmet
         constraints give status 'constraints_infeasible'.
     projection : 'kkt' (default, general) or 'goal_set' (Eq. 4.19, goal constraints only)
+    metric : optional step metric and smoothness prior: a :class:`legible.Metric` over the N - 2
+        interior waypoints, or a 1-D array of ``dof`` positive joint weights C_W (Eq. 5.20), which
+        gives ``Metric.velocity(N - 2).with_joint_weights(w)``: the prior becomes
+        ``1/2 integral |xi'|_W^2 dt`` and the step ``-(1/eta) (A W)^-1 grad U``. Not combined with
+        ``goal_set``/``constraints`` (InvalidArgumentError).
 
     Returns
     -------
@@ -147,7 +152,11 @@ def chomp(robot, scene, start, goal=None, n_waypoints=100, init=None, options=No
     Bad input raises InvalidArgumentError (a ValueError) naming the argument; a start in collision
     is reported as ``status == 'start_in_collision'``. The GIL is released during the solve.
     """
+    if not isinstance(robot, _core.Robot):
+        raise TypeError(f"robot must be a legible.Robot, got {type(robot).__name__}")
     opts = _resolve_options(options, option_overrides)
+    if metric is not None and (goal_set is not None or constraints):
+        raise _core.InvalidArgumentError("metric= cannot be combined with goal_set or constraints")
     if goal_set is not None or constraints:
         # Goal sets and trajectory-wide constraints (thesis §4.2): see legible.constraints.
         from .constraints import chomp_with_constraints
@@ -168,5 +177,11 @@ def chomp(robot, scene, start, goal=None, n_waypoints=100, init=None, options=No
         if not (np.allclose(initial[0], start) and np.allclose(initial[-1], goal)):
             raise _core.InvalidArgumentError("init must start at start and end at goal")
         initial[0], initial[-1] = start, goal
-    return _core._chomp_solve(robot, scene, initial, opts)
+    if metric is not None and not isinstance(metric, Metric):
+        w = np.asarray(metric, dtype=float)
+        if w.ndim != 1 or w.shape[0] != dof:
+            raise _core.InvalidArgumentError(
+                f"metric must be a legible.Metric or {dof} joint weights (Eq. 5.20), got shape {w.shape}")
+        metric = Metric.velocity(initial.shape[0] - 2).with_joint_weights(w)
+    return _core._chomp_solve(robot, scene, initial, opts, metric=metric)
 

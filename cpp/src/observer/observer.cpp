@@ -88,7 +88,11 @@ Observer::Observer(const RowMatrix& goals, ObservationModelPtr model, ObserverOp
   } else {
     requireVector(options.prior, k, "prior");
     if ((options.prior.array() <= 0.0).any()) throw InvalidArgument("prior entries must be > 0");
-    prior_ = options.prior / options.prior.sum();
+    // Scale by the largest entry first: the sum of entries near 1e308 overflows.
+    const Vector scaled = options.prior / options.prior.maxCoeff();
+    prior_ = scaled / scaled.sum();
+    if (!prior_.allFinite() || (prior_.array() <= 0.0).any())
+      throw InvalidArgument("prior entries must be positive and within a factor 1e300 of each other");
   }
   log_prior_ = prior_.array().log();
   if (options.weights.size() == 0) {
