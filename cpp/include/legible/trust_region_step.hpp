@@ -38,7 +38,8 @@ class TrustRegionStep : public StepRule {
   TrustRegionStep(CostPtr cost, double beta, Trajectory anchor = {});
   std::string name() const override { return "trust_region"; }
   void step(const StepContext& context, Trajectory& delta) override;
-  /// max(0, C[xi] - beta).
+  /// Relative excess max(0, C[xi] - beta) / beta (absolute when beta = 0), so the solver's
+  /// feasibility tolerance 1e-6 means C <= beta (1 + 1e-6).
   double violation(const Trajectory& trajectory) const override;
   /// The KKT residual of the file comment.
   double stationarity(const StepContext& context) override;

@@ -14,7 +14,8 @@ TrustRegionStep::TrustRegionStep(CostPtr cost, double beta, Trajectory anchor)
 }
 
 double TrustRegionStep::violation(const Trajectory& trajectory) const {
-  return std::max(0.0, cost_->value(trajectory) - beta_);
+  const double excess = std::max(0.0, cost_->value(trajectory) - beta_);
+  return beta_ > 0.0 ? excess / beta_ : excess;
 }
 
 double TrustRegionStep::stationarity(const StepContext& c) {
