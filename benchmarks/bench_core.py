@@ -1,0 +1,170 @@
+"""Planning-core benchmarks (issue 10): CHOMP step control, per-iteration cost, property matrix.
+
+Cases (one process; the compared variants run interleaved problem by problem):
+- ``step_control``: the 32 grasp-in-clutter test problems (WAM, N = 100, the tuned eta = 5,
+  alpha = 20), the thesis's fixed step vs the safeguarded step, both capped at 1000 iterations:
+  status, iterations, time, final U, and how many accepted iterates raised U.
+- ``per_iteration``: microseconds per CHOMP iteration for the WAM at N = 100 on a high-clutter
+  problem (tolerances 0, so every solve runs its 200 iterations; median of repeats), per step
+  control; the safeguarded figure includes its rejected trials.
+- ``matrix``: the property matrix of tests/python/test_property_matrix.py (4 robots x 3 observer
+  spaces x 4 weights x 3 beta / C_pred), legibility gain over the predictable trajectory,
+  C / beta, status and time per legible solve.
+
+Writes ``<out>/core.json`` and ``<out>/core.md``. The machine is shared with other jobs: quote
+the ratios, not the seconds.
+"""
+
+import argparse
+import importlib.util
+import json
+import os
+import statistics
+import time
+
+import numpy as np
+
+import legible as lg
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+TUNED = dict(eta=5.0, obstacle_weight=20.0, n_waypoints=100)
+
+
+def step_control(max_iterations=1000):
+    rows = []
+    for p in lg.scenes.grasp_in_clutter(split="test"):
+        row = {"problem": p.name}
+        for control in ("fixed", "safeguarded"):
+            t0 = time.perf_counter()
+            r = lg.chomp(p.robot, p.scene, p.start, p.goal, step_control=control,
+                         max_iterations=max_iterations, **TUNED)
+            dt = time.perf_counter() - t0
+            u = r.cost_history["total"]
+            row[control] = {"status": r.status, "success": bool(r.success), "iterations": r.iterations,
+                            "time_s": dt, "final_U": float(u[-1]), "U_increases": int(np.sum(np.diff(u) > 0)),
+                            "rejected_steps": r.rejected_steps, "stationarity": r.stationarity}
+        rows.append(row)
+    summary = {}
+    for control in ("fixed", "safeguarded"):
+        cs = [r[control] for r in rows]
+        summary[control] = {
+            "converged": sum(c["status"] == "converged" for c in cs),
+            "success": sum(c["success"] for c in cs),
+            "median_iterations": statistics.median(c["iterations"] for c in cs),
+            "total_time_s": sum(c["time_s"] for c in cs),
+            "sum_final_U": sum(c["final_U"] for c in cs),
+            "problems_with_U_increase": sum(c["U_increases"] > 0 for c in cs),
+        }
+    summary["time_ratio_safeguarded_over_fixed"] = (summary["safeguarded"]["total_time_s"]
+                                                   / summary["fixed"]["total_time_s"])
+    return rows, summary
+
+
+def per_iteration(repeats=5):
+    p = lg.scenes.grasp_in_clutter(split="test", levels=("high",))[0]
+    out = {"problem": p.name}
+    times = {"fixed": [], "safeguarded": []}
+    iters = {}
+    for _ in range(repeats):
+        for control in times:
+            r = lg.chomp(p.robot, p.scene, p.start, p.goal, step_control=control, max_iterations=200,
+                         relative_tolerance=0.0, absolute_tolerance=0.0, **TUNED)
+            times[control].append(r.time_s / max(r.iterations, 1))
+            iters[control] = (r.iterations, r.rejected_steps)
+    for control, ts in times.items():
+        out[control] = {"us_per_iteration": 1e6 * statistics.median(ts), "iterations": iters[control][0],
+                        "rejected_steps": iters[control][1]}
+    out["ratio_safeguarded_over_fixed"] = (out["safeguarded"]["us_per_iteration"]
+                                           / out["fixed"]["us_per_iteration"])
+    return out
+
+
+def matrix():
+    spec = importlib.util.spec_from_file_location(
+        "property_matrix", os.path.join(HERE, "..", "tests", "python", "test_property_matrix.py"))
+    pm = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(pm)
+    rows = []
+    for robot_name, space, w in pm.CASES:
+        robot, start, goals, obs, _ = pm.make_case(robot_name, space, w)
+        pred = lg.plan_predictable(robot, start, goals, 0, observer=obs, n_waypoints=pm.N)
+        c_pred, leg_pred = obs.cost(pred.trajectory), obs.legibility(pred.trajectory, 0)
+        for factor in pm.BETAS:
+            beta = factor * c_pred
+            t0 = time.perf_counter()
+            r = lg.plan_legible(robot, start, goals, 0, trust_region=beta, observer=obs, n_waypoints=pm.N,
+                                initial=pred.trajectory, options=dict(eta=1.0, max_iterations=40))
+            dt = time.perf_counter() - t0
+            rows.append({"robot": robot_name, "space": space, "weight": w, "beta_factor": factor,
+                         "legibility_predictable": leg_pred, "legibility": obs.legibility(r.trajectory, 0),
+                         "gain": obs.legibility(r.trajectory, 0) - leg_pred,
+                         "C_over_beta": obs.cost(r.trajectory) / beta, "status": r.status,
+                         "iterations": r.iterations, "time_ms": 1e3 * dt})
+    return rows
+
+
+def _markdown(step_rows, step_summary, per_it, mrows):
+    lines = ["# Planning core (issue 10)", "",
+             "Machine shared with other jobs while this ran: compare ratios, not seconds.",
+             "Command: `PYTHONPATH=python:build/python python3 benchmarks/bench_core.py`.", "",
+             "## CHOMP step control on the 32 grasp-in-clutter test problems",
+             "WAM, N = 100, eta = 5, alpha = 20, cap 1000 iterations; 'converged' = stationarity "
+             "residual ||A^-1 grad U||_A <= 1e-2 of its initial value.", "",
+             "| step | converged | success | median iterations | total time (s) | sum of final U | problems where U rose |",
+             "|---|---|---|---|---|---|---|"]
+    for c in ("fixed", "safeguarded"):
+        s = step_summary[c]
+        lines.append(f"| {c} | {s['converged']}/32 | {s['success']}/32 | {s['median_iterations']:.0f} | "
+                     f"{s['total_time_s']:.2f} | {s['sum_final_U']:.3f} | {s['problems_with_U_increase']} |")
+    lines += ["", f"Time ratio safeguarded / fixed over the suite: "
+                  f"{step_summary['time_ratio_safeguarded_over_fixed']:.2f}.", "",
+              "| problem | fixed: status, it, U | safeguarded: status, it, rejected, U |", "|---|---|---|"]
+    for r in step_rows:
+        f, s = r["fixed"], r["safeguarded"]
+        lines.append(f"| {r['problem']} | {f['status']}, {f['iterations']}, {f['final_U']:.4f} | "
+                     f"{s['status']}, {s['iterations']}, {s['rejected_steps']}, {s['final_U']:.4f} |")
+    lines += ["", "## Per-iteration cost, WAM, N = 100 (" + per_it["problem"] + ")", "",
+              "| step | us / accepted iteration (median) | iterations | rejected trials |", "|---|---|---|---|"]
+    for c in ("fixed", "safeguarded"):
+        lines.append(f"| {c} | {per_it[c]['us_per_iteration']:.0f} | {per_it[c]['iterations']} | "
+                     f"{per_it[c]['rejected_steps']} |")
+    lines += ["", f"Ratio safeguarded / fixed: {per_it['ratio_safeguarded_over_fixed']:.2f}.", "",
+              "## Property matrix: legible solves (N = 15, eta 1, cap 40 iterations)", "",
+              "| robot | space | w | beta/C_pred | LEG pred | LEG result | gain | C/beta | status | it | ms |",
+              "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in mrows:
+        lines.append(f"| {r['robot']} | {r['space']} | {r['weight']:g} | {r['beta_factor']:g} | "
+                     f"{r['legibility_predictable']:.4f} | {r['legibility']:.4f} | {r['gain']:+.4f} | "
+                     f"{r['C_over_beta']:.6f} | {r['status']} | {r['iterations']} | {r['time_ms']:.1f} |")
+    st = {}
+    for r in mrows:
+        st[r["status"]] = st.get(r["status"], 0) + 1
+    lines += ["", f"{len(mrows)} cases; statuses: " + ", ".join(f"{k} {v}" for k, v in sorted(st.items()))
+              + f"; max C/beta {max(r['C_over_beta'] for r in mrows):.9f}; "
+              f"min gain {min(r['gain'] for r in mrows):+.2e}; median time "
+              f"{statistics.median(r['time_ms'] for r in mrows):.1f} ms.", ""]
+    return "\n".join(lines)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--out", default=os.path.join(HERE, "results"))
+    ap.add_argument("--quick", action="store_true", help="fewer repeats")
+    ap.add_argument("--full", action="store_true", help="(same as the default)")
+    args = ap.parse_args(argv)
+    os.makedirs(args.out, exist_ok=True)
+    step_rows, step_summary = step_control()
+    per_it = per_iteration(2 if args.quick else 5)
+    mrows = matrix()
+    summary = {"step_control": {"summary": step_summary, "problems": step_rows}, "per_iteration": per_it,
+               "matrix": mrows}
+    with open(os.path.join(args.out, "core.json"), "w") as fh:
+        json.dump(summary, fh, indent=2)
+    with open(os.path.join(args.out, "core.md"), "w") as fh:
+        fh.write(_markdown(step_rows, step_summary, per_it, mrows))
+    print(json.dumps({"step_control": step_summary, "per_iteration": per_it}, indent=2))
+    return summary
+
+
+if __name__ == "__main__":
+    main()
