@@ -10,6 +10,7 @@
 #include "bindings.hpp"
 #include "conversions.hpp"
 #include "legible/chomp_solver.hpp"
+#include "legible/constrained_chomp.hpp"
 #include "legible/discrete_goal_set.hpp"
 #include "legible/distance_field_cache.hpp"
 #include "legible/goal_region.hpp"
@@ -71,31 +72,6 @@ DistanceFieldCache& fieldCache() {
   return cache;
 }
 
-// Checks that constraints act on `robot` (or on no robot), then projects with the chosen rule.
-StepRulePtr makeRule(const RobotModel& robot, std::vector<ConstraintPtr> constraints,
-                     bool free_goal, bool joint_limits, const std::string& projection) {
-  for (std::size_t c = 0; c < constraints.size(); ++c) {
-    if (!constraints[c]) throw InvalidArgument("constraints[" + std::to_string(c) + "] is None");
-    const RobotModel* owner = constraints[c]->robotModel();
-    if (owner && owner != &robot)
-      throw InvalidArgument("constraints[" + std::to_string(c) + "] ('" + constraints[c]->name() +
-                            "') was built for robot '" + owner->name() +
-                            "', not for the planned robot '" + robot.name() + "'");
-  }
-  if (projection == "goal_set") {
-    if (!free_goal) throw InvalidArgument("projection='goal_set' (Eq. 4.19) needs a goal set");
-    return std::make_shared<GoalSetStep>(std::move(constraints));
-  }
-  if (projection != "kkt")
-    throw InvalidArgument("projection must be 'kkt' or 'goal_set', got '" + projection + "'");
-  if (joint_limits)
-    constraints.push_back(
-        std::make_shared<JointLimitConstraint>(robot.lowerLimits(), robot.upperLimits()));
-  ProjectionOptions options;
-  options.free_goal = free_goal;
-  return std::make_shared<KktProjectionStep>(std::move(constraints), options);
-}
-
 Result chompConstrained(const RobotHolder& robot, const py::object& scene_obj,
                         const py::object& initial, const ChompOptions& options,
                         const std::vector<ConstraintPtr>& constraints, bool free_goal,
@@ -106,62 +82,6 @@ Result chompConstrained(const RobotHolder& robot, const py::object& scene_obj,
   problem.robot = robot;
   problem.initial = toMatrix(initial, "initial");
   problem.free_goal = free_goal;
-  if (problem.initial.cols() != robot->dof())
-    throw InvalidArgument("initial must have " + std::to_string(robot->dof()) + " columns");
-  if (problem.initial.rows() < 3) throw InvalidArgument("initial must have at least 3 waypoints");
-  problem.step_rule = makeRule(*robot, constraints, free_goal, joint_limits, projection);
-  // Fail early (with the constraint's message) on layouts a constraint cannot act on.
-  const FreeRows free = FreeRows::of(problem.initial, free_goal);
-  int equalities = 0;
-  for (const ConstraintPtr& c : constraints) {
-    ConstraintBlock block;
-    c->evaluate(problem.initial, free, block);
-    for (ConstraintKind k : block.kind) equalities += k == ConstraintKind::Equality;
-  }
-  if (equalities > free.variables())
-    throw InvalidArgument("constraints have " + std::to_string(equalities) +
-                          " equality rows but the trajectory has only " +
-                          std::to_string(free.variables()) + " free variables");
-  // Path constraints act on the free rows, so the fixed endpoints must already meet them, and
-  // so must every member of a finite goal set (the free endpoint ends on one).
-  for (const ConstraintPtr& c : constraints) {
-    auto* path = dynamic_cast<PathConstraint*>(c.get());
-    if (!path) continue;
-    Vector value(path->rowsPerWaypoint());
-    for (const ConstraintPtr& g : constraints) {
-      const auto* set = dynamic_cast<const DiscreteGoalSet*>(g.get());
-      if (!set) continue;
-      for (int m = 0; m < set->count(); ++m) {
-        path->evaluateConfiguration(set->goals().row(m).transpose(), value, nullptr);
-        if (value.lpNorm<Eigen::Infinity>() > 1e-6) {
-          Result result;
-          result.trajectory = problem.initial;
-          result.status = PlanStatus::ConstraintsInfeasible;
-          std::ostringstream os;
-          os << "goal_set[" << m << "] violates constraint '" << c->name() << "' by "
-             << value.lpNorm<Eigen::Infinity>();
-          result.message = os.str();
-          result.constraint_violation = value.lpNorm<Eigen::Infinity>();
-          return result;
-        }
-      }
-    }
-    for (int row : {0, static_cast<int>(problem.initial.rows()) - 1}) {
-      if (row > 0 && free_goal) continue;
-      path->evaluateConfiguration(problem.initial.row(row).transpose(), value, nullptr);
-      if (value.lpNorm<Eigen::Infinity>() > 1e-6) {
-        Result result;
-        result.trajectory = problem.initial;
-        result.status = PlanStatus::ConstraintsInfeasible;
-        std::ostringstream os;
-        os << "the " << (row == 0 ? "start" : "goal") << " violates constraint '" << c->name()
-           << "' by " << value.lpNorm<Eigen::Infinity>();
-        result.message = os.str();
-        result.constraint_violation = value.lpNorm<Eigen::Infinity>();
-        return result;
-      }
-    }
-  }
   if (!scene_obj.is_none()) {
     const SceneHolder scene = scene_obj.cast<SceneHolder>();
     if (!scene) throw InvalidArgument("scene must be a legible.Scene or None");
@@ -169,19 +89,9 @@ Result chompConstrained(const RobotHolder& robot, const py::object& scene_obj,
     if (!scene->empty() && options.obstacle_weight > 0.0)
       problem.sdf = fieldCache().get(scene, fieldPadding(options), options.sdf_resolution);
   }
-  Result result;
-  {
-    py::gil_scoped_release release;
-    result = solveChomp(problem, options);
-  }
-  if (result.constraint_violation > 1e-6 && result.status != PlanStatus::StartInCollision) {
-    result.status = PlanStatus::ConstraintsInfeasible;
-    result.success = false;
-    std::ostringstream os;
-    os << "constraints not met: violation " << result.constraint_violation << " (" << result.message << ")";
-    result.message = os.str();
-  }
-  return result;
+  const Projection rule = projectionFromString(projection);
+  py::gil_scoped_release release;
+  return solveConstrainedChomp(std::move(problem), constraints, joint_limits, rule, options);
 }
 
 py::dict reportDict(const ProjectionReport& r) {
