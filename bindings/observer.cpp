@@ -270,11 +270,13 @@ void bindObserver(py::module_& m) {
         [](const py::object& robot, const py::object& scene, const py::object& start, const py::object& goal,
            const ObserverHolder& observer, int goal_index, const std::string& strategy, int decoy_index, int n,
            const py::object& trust_region, int multi_start, std::uint64_t seed, double perturbation,
-           const py::object& initial, const py::object& predictable_options, const py::object& options) {
+           const py::object& initial, const py::object& predictable_options, const py::object& options,
+           const std::vector<ConstraintPtr>& constraints) {
           if (!observer) throw InvalidArgument("observer must be a legible.Observer");
           if (multi_start < 0) throw InvalidArgument("multi_start must be >= 0");
           ObserverPlanOptions o = planOptions(n, trust_region, multi_start, seed, perturbation, initial,
                                               predictable_options, options);
+          o.constraints = constraints;
           const RobotHolder r = robotArg(robot);
           const ScenePtr s = sceneArg(scene);
           const Vector a = toVector(start, "start"), b = toVector(goal, "goal");
@@ -287,7 +289,8 @@ void bindObserver(py::module_& m) {
         py::arg("robot"), py::arg("scene"), py::arg("start"), py::arg("goal"), py::arg("observer"),
         py::arg("goal_index"), py::arg("strategy"), py::arg("decoy_index"), py::arg("n_waypoints"),
         py::arg("trust_region"), py::arg("multi_start"), py::arg("seed"), py::arg("perturbation"),
-        py::arg("initial"), py::arg("predictable_options"), py::arg("options"));
+        py::arg("initial"), py::arg("predictable_options"), py::arg("options"),
+        py::arg("constraints") = std::vector<ConstraintPtr>{});
 }
 
 }  // namespace legible::python

@@ -100,7 +100,8 @@ def _score(res, obs, goal_index, threshold=0.8):
 
 
 def _plan(strategy, robot, start, goals, goal_index, scene, trust_region, n_waypoints, observer, space,
-          weighting, multi_start, seed, decoy_index, perturbation, initial, options, predictable_options):
+          weighting, multi_start, seed, decoy_index, perturbation, initial, options, predictable_options,
+          constraints=None):
     goals = _goals_array(goals)
     goal_index = _check_index(goal_index, goals.shape[0])
     if observer is None:
@@ -118,15 +119,20 @@ def _plan(strategy, robot, start, goals, goal_index, scene, trust_region, n_wayp
     q_goal = goal_configuration(robot, goals[goal_index], observer.space, start, seed)
     if initial is not None:
         initial = np.asarray(initial, dtype=float)
+    constraints = list(constraints or [])
+    for i, c in enumerate(constraints):
+        if not isinstance(c, _core.Constraint):
+            raise _core.InvalidArgumentError(
+                f"constraints[{i}] must be a legible Constraint, got {type(c).__name__}")
     return _core._plan_observer(robot, scene, start, q_goal, observer, goal_index, strategy,
                                 -1 if decoy_index is None else int(decoy_index), int(n_waypoints), trust_region,
                                 int(multi_start), int(seed), float(perturbation), initial,
-                                _options(predictable_options), _options(options))
+                                _options(predictable_options), _options(options), constraints)
 
 
 def plan_legible(robot, start, goals, goal_index, scene=None, trust_region=None, n_waypoints=100, observer=None,
                  space="configuration", weighting="linear", multi_start=0, seed=0, perturbation=0.2, initial=None,
-                 options=None, predictable_options=None):
+                 options=None, predictable_options=None, constraints=None):
     """Legible motion toward ``goals[goal_index]`` (Eq. 6.10; with ``scene`` Eq. 6.11).
 
     ``observer`` (a :class:`legible.Observer`) overrides ``space``/``weighting``; otherwise one is
@@ -136,15 +142,20 @@ def plan_legible(robot, start, goals, goal_index, scene=None, trust_region=None,
     ``perturbation`` x |goal - start|) keep the most legible feasible result (Fig. 6.9).
     ``initial`` replaces the predictable trajectory as the starting point; ``options`` are the
     CHOMP settings of the legibility solve (default: eta 1, 300 iterations, tolerance 1e-5),
-    ``predictable_options`` those of the predictable solve.
+    ``predictable_options`` those of the predictable solve. ``constraints`` (a list of legible
+    Constraints, e.g. ``OrientationConstraint``) are projected with the joint limits and the
+    trust region (as a ``CostBoundConstraint``) in one sparse KKT system per step (Eq. 4.16);
+    status ``constraints_infeasible`` when they end violated.
     """
     return _plan("legible", robot, start, goals, goal_index, scene, trust_region, n_waypoints, observer, space,
-                 weighting, multi_start, seed, None, perturbation, initial, options, predictable_options)
+                 weighting, multi_start, seed, None, perturbation, initial, options, predictable_options,
+                 constraints)
 
 
 def plan_deceptive(robot, start, goals, goal_index, scene=None, strategy="decoy", decoy_index=None,
                    trust_region=None, n_waypoints=100, observer=None, space="configuration", weighting="linear",
-                   multi_start=0, seed=0, perturbation=0.2, initial=None, options=None, predictable_options=None):
+                   multi_start=0, seed=0, perturbation=0.2, initial=None, options=None, predictable_options=None,
+                   constraints=None):
     """Deceptive motion toward ``goals[goal_index]`` (§8.2). ``strategy``: ``"decoy"`` (Eq. 8.1,
     convey ``decoy_index``), ``"switching"`` (Eq. 8.2, alternate other/actual over t in
     [0,.25), [.25,.5), [.5,.75), [.75,1]), ``"ambiguity"`` (Eq. 8.3, keep the two goals equally
@@ -154,4 +165,5 @@ def plan_deceptive(robot, start, goals, goal_index, scene=None, strategy="decoy"
         raise _core.InvalidArgumentError(
             f"strategy must be 'decoy', 'switching', 'ambiguity' or 'max_entropy', got {strategy!r}")
     return _plan(strategy, robot, start, goals, goal_index, scene, trust_region, n_waypoints, observer, space,
-                 weighting, multi_start, seed, decoy_index, perturbation, initial, options, predictable_options)
+                 weighting, multi_start, seed, decoy_index, perturbation, initial, options, predictable_options,
+                 constraints)

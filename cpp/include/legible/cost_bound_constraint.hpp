@@ -11,8 +11,10 @@ namespace legible {
 
 class CostBoundConstraint : public Constraint {
  public:
-  /// Throws InvalidArgument for a null cost or a non-finite bound.
-  CostBoundConstraint(CostPtr cost, double bound);
+  /// h = C - bound, or (C - bound) / bound when `relative` (bound > 0), so that a violation
+  /// tolerance tol means C <= bound (1 + tol). Throws InvalidArgument for a null cost, a
+  /// non-finite bound, or a relative bound <= 0.
+  CostBoundConstraint(CostPtr cost, double bound, bool relative = false);
   std::string name() const override { return "cost_bound(" + cost_->name() + ")"; }
   int size(const FreeRows& free) const override;
   void evaluate(const Trajectory& trajectory, const FreeRows& free,
@@ -23,6 +25,7 @@ class CostBoundConstraint : public Constraint {
  private:
   CostPtr cost_;
   double bound_;
+  bool relative_;
   Trajectory gradient_;
 };
 

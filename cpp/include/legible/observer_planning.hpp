@@ -11,7 +11,10 @@
 #include <cstdint>
 #include <optional>
 
+#include <vector>
+
 #include "legible/chomp_solver.hpp"
+#include "legible/constraint.hpp"
 #include "legible/deception_cost.hpp"
 #include "legible/observer.hpp"
 #include "legible/result.hpp"
@@ -25,6 +28,11 @@ struct ObserverPlanOptions {
   ChompOptions predictable = defaultPredictableOptions();
   ChompOptions optimizer = defaultObserverOptimizer();  ///< settings of the observer-aware solve
   std::optional<double> trust_region;  ///< beta: C[xi] <= beta (>= 0); none = unconstrained
+  /// Trajectory-wide constraints (upright, plane, ...; thesis §4.2). When non-empty the step is
+  /// the KKT projection (Eq. 4.16) of these, the joint limits and, with a trust region, the
+  /// CostBoundConstraint C / beta - 1 <= 0 (Eq. 6.12), all in one system; the result is
+  /// ConstraintsInfeasible when they end violated (constrained_chomp.hpp).
+  std::vector<ConstraintPtr> constraints;
   /// Initial (predictable) trajectory; empty = solve for it with `predictable`.
   Trajectory initial;
   /// SDF of the scene shared by all solves of one call; built once per call when null.

@@ -4,13 +4,15 @@
 
 namespace legible {
 
-CostBoundConstraint::CostBoundConstraint(CostPtr cost, double bound) : cost_(std::move(cost)) {
+CostBoundConstraint::CostBoundConstraint(CostPtr cost, double bound, bool relative)
+    : cost_(std::move(cost)), relative_(relative) {
   if (!cost_) throw InvalidArgument("cost must not be null");
   setBound(bound);
 }
 
 void CostBoundConstraint::setBound(double bound) {
   if (!std::isfinite(bound)) throw InvalidArgument("bound must be finite");
+  if (relative_ && !(bound > 0.0)) throw InvalidArgument("a relative cost bound must be > 0");
   bound_ = bound;
 }
 
@@ -25,12 +27,13 @@ void CostBoundConstraint::evaluate(const Trajectory& trajectory, const FreeRows&
   gradient_.setZero(trajectory.rows(), trajectory.cols());
   const double value = cost_->valueAndGradient(trajectory, gradient_);
   out.value.resize(1);
-  out.value[0] = value - bound_;
+  const double scale = relative_ ? 1.0 / bound_ : 1.0;
+  out.value[0] = scale * (value - bound_);
   out.kind.assign(1, ConstraintKind::Inequality);
   out.clear();
   for (int i = free.first; i <= free.last; ++i)
     for (int j = 0; j < free.dof; ++j)
-      if (gradient_(i, j) != 0.0) out.jacobian.emplace_back(0, free.column(i, j), gradient_(i, j));
+      if (gradient_(i, j) != 0.0) out.jacobian.emplace_back(0, free.column(i, j), scale * gradient_(i, j));
 }
 
 }  // namespace legible

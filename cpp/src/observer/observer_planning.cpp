@@ -3,6 +3,8 @@
 #include <cmath>
 #include <random>
 
+#include "legible/constrained_chomp.hpp"
+#include "legible/cost_bound_constraint.hpp"
 #include "legible/legibility_cost.hpp"
 #include "legible/predictability.hpp"
 #include "legible/trajectory_init.hpp"
@@ -90,7 +92,16 @@ Result optimizeFromPredictable(const RobotModelPtr& robot, const ScenePtr& scene
   problem.sdf = options.sdf;
   problem.prior = objective;  // U_prior = the observer functional (Eq. 6.11)
   problem.extra_costs.push_back({c_cost, 0.0});  // weight 0: records C per iteration
-  if (options.trust_region) problem.step_rule = std::make_shared<TrustRegionStep>(c_cost, *options.trust_region, init);
+  std::vector<ConstraintPtr> constraints = options.constraints;
+  if (!constraints.empty() && options.trust_region) {
+    if (*options.trust_region > 0.0)
+      constraints.push_back(std::make_shared<CostBoundConstraint>(std::make_shared<PredictabilityCost>(observer),
+                                                                  *options.trust_region, /*relative=*/true));
+    else
+      constraints.push_back(std::make_shared<CostBoundConstraint>(std::make_shared<PredictabilityCost>(observer), 0.0));
+  } else if (options.trust_region) {
+    problem.step_rule = std::make_shared<TrustRegionStep>(c_cost, *options.trust_region, init);
+  }
 
   std::mt19937_64 rng(options.seed);
   std::normal_distribution<double> normal;
@@ -113,7 +124,10 @@ Result optimizeFromPredictable(const RobotModelPtr& robot, const ScenePtr& scene
       problem.initial = problem.initial.cwiseMax(robot->lowerLimits().transpose().replicate(n, 1))
                             .cwiseMin(robot->upperLimits().transpose().replicate(n, 1));
     }
-    Result r = solveChomp(problem, options.optimizer);
+    Result r = constraints.empty()
+                   ? solveChomp(problem, options.optimizer)
+                   : solveConstrainedChomp(problem, constraints, /*joint_limits=*/true, Projection::Kkt,
+                                           options.optimizer);
     const double u = objective->value(r.trajectory);
     const bool ok = r.success && r.constraint_violation <= 1e-6;
     if (!have || (ok && (!best.success || u < best_u)) || (!best.success && !ok && u < best_u)) {
