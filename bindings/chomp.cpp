@@ -62,8 +62,9 @@ std::string optionsRepr(const ChompOptions& o) {
 Result chompSolve(const RobotHolder& robot, const py::object& scene_obj, const py::object& initial,
                   const ChompOptions& options, bool free_goal, const py::object& metric_obj) {
   if (!robot) throw InvalidArgument("robot must be a legible.Robot");
-  validate(options);
   ChompProblem problem;
+  problem.start_time = std::chrono::steady_clock::now();  // the SDF below is built inside the budget
+  validate(options);
   problem.robot = robot;
   problem.initial = toMatrix(initial, "initial");
   problem.free_goal = free_goal;

@@ -77,8 +77,9 @@ Result chompConstrained(const RobotHolder& robot, const py::object& scene_obj,
                         const std::vector<ConstraintPtr>& constraints, bool free_goal,
                         bool joint_limits, const std::string& projection) {
   if (!robot) throw InvalidArgument("robot must be a legible.Robot");
-  validate(options);
   ChompProblem problem;
+  problem.start_time = std::chrono::steady_clock::now();  // the SDF below is built inside the budget
+  validate(options);
   problem.robot = robot;
   problem.initial = toMatrix(initial, "initial");
   problem.free_goal = free_goal;

@@ -48,3 +48,13 @@ def test_observer_extreme_finite_inputs_stay_finite_or_raise():
         lg.Observer(GOALS, weights=[1.8e308, 1.8e308])
     with pytest.raises(ValueError, match="prior"):
         lg.Observer(GOALS, prior=[1e308, 1e-20])
+
+
+def test_chomp_time_budget_includes_the_distance_field():
+    # A 6 mm field of the clutter scene takes longer to build than the 20 ms budget: the solve
+    # reports time_limit (with the field's build in time_s) instead of overrunning silently.
+    p = lg.scenes.grasp_in_clutter(split="test", levels=("high",))[0]
+    res = lg.chomp(p.robot, p.scene, p.start, p.goal, n_waypoints=50, sdf_resolution=0.006,
+                   time_limit_s=0.02)
+    assert res.status == "time_limit"
+    assert res.iterations == 0 and res.time_s >= 0.02

@@ -29,6 +29,7 @@
 // r_0 the residual at the initial trajectory; the result reports r in `stationarity`.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -101,6 +102,9 @@ struct ChompProblem {
   std::vector<std::pair<CostPtr, double>> extra_costs;
   /// Update rule; null means NaturalGradientStep (Eq. 4.12).
   StepRulePtr step_rule;
+  /// When the call began, if before solveChomp (e.g. while the SDF was built for it): the
+  /// time budget (ChompOptions::time_limit_s) and Result::time_s count from here.
+  std::optional<std::chrono::steady_clock::time_point> start_time;
 };
 
 /// Runs CHOMP. Throws InvalidArgument (naming the argument) for bad input: null robot, dof

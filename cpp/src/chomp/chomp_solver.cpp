@@ -138,7 +138,7 @@ std::shared_ptr<const DistanceField> makeSceneDistanceField(const Scene& scene, 
 }
 
 Result solveChomp(const ChompProblem& problem, const ChompOptions& options) {
-  const Clock::time_point t0 = Clock::now();
+  const Clock::time_point t0 = problem.start_time.value_or(Clock::now());
   validate(options);
   require(problem.robot != nullptr, "robot must not be null");
   const RobotModel& robot = *problem.robot;
