@@ -51,10 +51,10 @@ def test_observer_extreme_finite_inputs_stay_finite_or_raise():
 
 
 def test_chomp_time_budget_includes_the_distance_field():
-    # A 6 mm field of the clutter scene takes longer to build than the 20 ms budget: the solve
+    # A 6 mm field of the clutter scene takes longer to build than the 10 ms budget: the solve
     # reports time_limit (with the field's build in time_s) instead of overrunning silently.
     p = lg.scenes.grasp_in_clutter(split="test", levels=("high",))[0]
     res = lg.chomp(p.robot, p.scene, p.start, p.goal, n_waypoints=50, sdf_resolution=0.006,
-                   time_limit_s=0.02)
+                   time_limit_s=0.01)
     assert res.status == "time_limit"
-    assert res.iterations == 0 and res.time_s >= 0.02
+    assert res.iterations == 0 and res.time_s >= 0.01
