@@ -95,6 +95,30 @@ Result chompConstrained(const RobotHolder& robot, const py::object& scene_obj,
   return solveConstrainedChomp(std::move(problem), constraints, joint_limits, rule, options);
 }
 
+Result chompGoalSet(const RobotHolder& robot, const py::object& scene_obj, const py::object& start,
+                    const py::object& goal, int n_waypoints, const ChompOptions& options,
+                    const std::vector<ConstraintPtr>& constraints, bool joint_limits,
+                    const std::string& projection) {
+  if (!robot) throw InvalidArgument("robot must be a legible.Robot");
+  ChompProblem problem;
+  problem.start_time = std::chrono::steady_clock::now();  // the SDF below is built inside the budget
+  validate(options);
+  problem.robot = robot;
+  if (!scene_obj.is_none()) {
+    const SceneHolder scene = scene_obj.cast<SceneHolder>();
+    if (!scene) throw InvalidArgument("scene must be a legible.Scene or None");
+    problem.scene = std::make_shared<const Scene>(*scene);  // the solve runs without the GIL
+    if (!scene->empty() && options.obstacle_weight > 0.0)
+      problem.sdf = fieldCache().get(scene, fieldPadding(options), options.sdf_resolution);
+  }
+  const Vector a = toVector(start, "start");
+  std::optional<Vector> b;
+  if (!goal.is_none()) b = toVector(goal, "goal");
+  const Projection rule = projectionFromString(projection);
+  py::gil_scoped_release release;
+  return solveGoalSetChomp(std::move(problem), a, b, n_waypoints, constraints, joint_limits, rule, options);
+}
+
 py::dict reportDict(const ProjectionReport& r) {
   py::dict d;
   d["feasible"] = r.feasible;
@@ -348,6 +372,10 @@ void bindConstraints(py::module_& m) {
       .def("violation", [](const GoalSetStep& r, const py::object& t) { return r.violation(toMatrix(t, "trajectory")); })
       .def("__repr__", [](const GoalSetStep&) { return std::string("GoalSetStep()"); });
 
+  m.def("_chomp_goal_set", &chompGoalSet, py::arg("robot"), py::arg("scene"), py::arg("start"),
+        py::arg("goal"), py::arg("n_waypoints"), py::arg("options"), py::arg("constraints"),
+        py::arg("joint_limits") = true, py::arg("projection") = "kkt",
+        "CHOMP to a goal set from a start (initial goal chosen in C++; use legible.chomp).");
   m.def("_chomp_constrained", &chompConstrained, py::arg("robot"), py::arg("scene"), py::arg("initial"),
         py::arg("options"), py::arg("constraints"), py::arg("free_goal"), py::arg("joint_limits") = true,
         py::arg("projection") = "kkt",

@@ -164,17 +164,6 @@ def goal_configurations(robot, region, seeds, link="", tolerance=1e-8):
     return np.ascontiguousarray(np.array(out).reshape(len(out), robot.dof))
 
 
-
-
-def _unreachable(start, n_waypoints, message):
-    result = _core.Result()
-    result.trajectory = np.repeat(np.asarray(start, dtype=float)[None, :], max(int(n_waypoints), 2), axis=0)
-    result.status = _core.PlanStatus.GOAL_UNREACHABLE
-    result.success = False
-    result.message = message
-    return result
-
-
 def chomp_with_constraints(robot, scene, start, goal, n_waypoints, init, options, goal_set,
                            constraints, projection, straight_line):
     """The goal-set / constrained branch of ``legible.chomp`` (see its docstring).
@@ -197,23 +186,13 @@ def chomp_with_constraints(robot, scene, start, goal, n_waypoints, init, options
                 f"constraints[{i}] must be a legible Constraint, got {type(c).__name__}")
     free_goal = goal_set is not None
     goals = goal_constraints(robot, goal_set) if free_goal else []
-    sets = [c for c in goals if isinstance(c, DiscreteGoalSet)]
-    if free_goal and goal is None and init is None and sets:
-        goal = sets[0].goals[sets[0].nearest(start)]
-    elif free_goal and goal is None and init is None:
-        regions = [c for c in goals if isinstance(c, GoalRegionConstraint)]
-        if not regions:
-            raise _core.InvalidArgumentError(
-                "goal is required unless goal_set contains a GoalRegion (its IK gives the initial goal) or goal configurations")
-        if regions[0].region.empty:
-            return _unreachable(start, n_waypoints, "the goal region is empty")
-        goal = regions[0].ik(start)
-        if goal is None:
-            return _unreachable(start, n_waypoints, "no configuration reaches the goal region (IK failed)")
-    elif free_goal:
-        for c in goals:
-            if isinstance(c, GoalRegionConstraint) and c.region.empty:
-                return _unreachable(start, n_waypoints, "the goal region is empty")
+    if free_goal and init is None:
+        # The initial goal (given, nearest member, or IK into the region) and the
+        # goal-unreachable status are decided in C++ (solveGoalSetChomp).
+        if int(n_waypoints) != n_waypoints or n_waypoints < 3:
+            raise _core.InvalidArgumentError(f"n_waypoints must be an integer >= 3, got {n_waypoints}")
+        return _core._chomp_goal_set(robot, scene, start, goal, int(n_waypoints), options, goals + path,
+                                     True, projection)
     if init is None:
         if goal is None:
             raise _core.InvalidArgumentError("goal (or init) is required without a goal_set")

@@ -3,6 +3,8 @@
 #include <sstream>
 
 #include "legible/discrete_goal_set.hpp"
+#include "legible/goal_region.hpp"
+#include "legible/trajectory_init.hpp"
 #include "legible/goal_set.hpp"
 #include "legible/joint_limit_constraint.hpp"
 #include "legible/kkt_projection_step.hpp"
@@ -48,6 +50,14 @@ Result solveConstrainedChomp(ChompProblem problem, const std::vector<ConstraintP
     throw InvalidArgument("initial must have " + std::to_string(problem.robot->dof()) + " columns");
   if (problem.initial.rows() < 3) throw InvalidArgument("initial must have at least 3 waypoints");
   problem.step_rule = makeProjectionRule(*problem.robot, constraints, free_goal, joint_limits, projection);
+  for (const ConstraintPtr& c : constraints)
+    if (const auto* region = dynamic_cast<const GoalRegionConstraint*>(c.get()); region && region->region().empty()) {
+      Result result;
+      result.trajectory = problem.initial;
+      result.status = PlanStatus::GoalUnreachable;
+      result.message = "the goal region is empty";
+      return result;
+    }
   // Fail early (with the constraint's message) on layouts a constraint cannot act on.
   const FreeRows free = FreeRows::of(problem.initial, free_goal);
   int equalities = 0;
@@ -111,5 +121,46 @@ Result solveConstrainedChomp(ChompProblem problem, const std::vector<ConstraintP
   return result;
 }
 
+
+Result solveGoalSetChomp(ChompProblem problem, const Vector& start, const std::optional<Vector>& goal,
+                         int n_waypoints, const std::vector<ConstraintPtr>& constraints, bool joint_limits,
+                         Projection projection, const ChompOptions& options) {
+  if (!problem.robot) throw InvalidArgument("robot must not be null");
+  requireVector(start, problem.robot->dof(), "start");
+  if (n_waypoints < 3) throw InvalidArgument("n_waypoints must be >= 3, got " + std::to_string(n_waypoints));
+  auto unreachable = [&](const std::string& why) {
+    Result r;
+    r.trajectory = Trajectory(n_waypoints, start.size());
+    r.trajectory.rowwise() = start.transpose();
+    r.status = PlanStatus::GoalUnreachable;
+    r.message = why;
+    return r;
+  };
+  std::optional<Vector> target = goal;
+  for (const ConstraintPtr& c : constraints)
+    if (const auto* region = dynamic_cast<const GoalRegionConstraint*>(c.get()); region && region->region().empty())
+      return unreachable("the goal region is empty");
+  if (!target) {
+    for (const ConstraintPtr& c : constraints)
+      if (const auto* set = dynamic_cast<const DiscreteGoalSet*>(c.get())) {
+        target = Vector(set->goals().row(set->nearest(start)).transpose());
+        break;
+      }
+  }
+  if (!target) {
+    for (const ConstraintPtr& c : constraints)
+      if (auto* region = dynamic_cast<GoalRegionConstraint*>(c.get())) {
+        target = solveGoalRegionIk(*region, start);
+        if (!target) return unreachable("no configuration reaches the goal region (IK failed)");
+        break;
+      }
+  }
+  if (!target)
+    throw InvalidArgument("goal is required unless goal_set contains a GoalRegion (its IK gives the initial goal) or goal configurations");
+  requireVector(*target, problem.robot->dof(), "goal");
+  problem.initial = straightLine(start, *target, n_waypoints);
+  problem.free_goal = true;
+  return solveConstrainedChomp(std::move(problem), constraints, joint_limits, projection, options);
+}
 
 }  // namespace legible
