@@ -11,7 +11,8 @@
 // StepControl::Safeguarded, treats 1/eta as the largest step and adapts eta_k >= eta: a trial
 // xi + delta(eta_k) (joint limits enforced) is accepted only if it passes the filter below, else
 // eta_k doubles and the trial is recomputed (at most max_backtracks times; then the solve stops
-// with PlanStatus::Stalled). After an accepted step eta_k shrinks by 1.5 again, down to eta.
+// with PlanStatus::Stalled). After a step accepted at its first trial eta_k shrinks by 1.5, down
+// to eta (a step that needed backtracking keeps its eta_k, which avoids reject/accept cycles).
 //   merit: the pair (v, U) with v = the step rule's constraint violation. A trial with
 //   v_trial <= 1e-6 is accepted if v > 1e-6 (feasibility restored) or if it satisfies Armijo's
 //   condition U_trial <= U + 1e-4 min(0, g . d) (d the step taken, g = dU/dxi), so U never rises

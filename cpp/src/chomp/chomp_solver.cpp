@@ -364,7 +364,8 @@ Result solveChomp(const ChompProblem& problem, const ChompOptions& options) {
       // chomp_solver.hpp); the fixed step takes the first.
       double u_trial = 0.0;
       bool accepted = false;
-      for (int trial = 0;; ++trial) {
+      int trials = 0;
+      for (int trial = 0;; ++trial, ++trials) {
         if (trial > 0) propose(eta_k, slope, false);
         u_trial = evaluate(ws, ws.trial, ws.trial_gradient);
         if (!safeguarded) { accepted = true; break; }
@@ -391,7 +392,8 @@ Result solveChomp(const ChompProblem& problem, const ChompOptions& options) {
       checked = false;
       u = u_trial;
       v_now = rule.violation(ws.xi);
-      if (safeguarded) eta_k = std::max(options.eta, eta_k / 1.5);
+      // Lengthen the step again only after a first-trial success (no reject/accept cycling).
+      if (safeguarded && trials == 0) eta_k = std::max(options.eta, eta_k / 1.5);
     }
     // The final iterate is checked even if the schedule skipped it.
     if (!checked && u < best_cost && feasible()) {
