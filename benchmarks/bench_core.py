@@ -7,6 +7,8 @@ Cases (one process; the compared variants run interleaved problem by problem):
 - ``per_iteration``: microseconds per CHOMP iteration for the WAM at N = 100 on a high-clutter
   problem (tolerances 0, so every solve runs its 200 iterations; median of repeats), per step
   control; the safeguarded figure includes its rejected trials.
+- ``threads``: two CHOMP solves (WAM, high clutter, N = 100) in two Python threads vs one after
+  the other (the solves release the GIL); median wall-time ratio over repeats.
 - ``matrix``: the property matrix of tests/python/test_property_matrix.py (4 robots x 3 observer
   spaces x 4 weights x 3 beta / C_pred), legibility gain over the predictable trajectory,
   C / beta, status and time per legible solve.
@@ -79,6 +81,26 @@ def per_iteration(repeats=5):
     return out
 
 
+def threads(repeats=5):
+    from concurrent.futures import ThreadPoolExecutor
+    problems = lg.scenes.grasp_in_clutter(split="test", levels=("high",))[:2]
+    solve = [lambda p=p: lg.chomp(p.robot, p.scene, p.start, p.goal, max_iterations=200,
+                                  relative_tolerance=0.0, absolute_tolerance=0.0, **TUNED) for p in problems]
+    serial, parallel = [], []
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        for _ in range(repeats):
+            t0 = time.perf_counter()
+            for f in solve:
+                f()
+            serial.append(time.perf_counter() - t0)
+            t0 = time.perf_counter()
+            list(pool.map(lambda f: f(), solve))
+            parallel.append(time.perf_counter() - t0)
+    return {"load_average_1min": os.getloadavg()[0], "cpus": os.cpu_count(),
+            "serial_s": statistics.median(serial), "two_threads_s": statistics.median(parallel),
+            "ratio_two_threads_over_serial": statistics.median(parallel) / statistics.median(serial)}
+
+
 def matrix():
     spec = importlib.util.spec_from_file_location(
         "property_matrix", os.path.join(HERE, "..", "tests", "python", "test_property_matrix.py"))
@@ -103,7 +125,7 @@ def matrix():
     return rows
 
 
-def _markdown(step_rows, step_summary, per_it, mrows):
+def _markdown(step_rows, step_summary, per_it, mrows, thr):
     lines = ["# Planning core (issue 10)", "",
              "Machine shared with other jobs while this ran: compare ratios, not seconds.",
              "Command: `PYTHONPATH=python:build/python python3 benchmarks/bench_core.py`.", "",
@@ -128,7 +150,14 @@ def _markdown(step_rows, step_summary, per_it, mrows):
     for c in ("fixed", "safeguarded"):
         lines.append(f"| {c} | {per_it[c]['us_per_iteration']:.0f} | {per_it[c]['iterations']} | "
                      f"{per_it[c]['rejected_steps']} |")
-    lines += ["", f"Ratio safeguarded / fixed: {per_it['ratio_safeguarded_over_fixed']:.2f}.", "",
+    lines += ["", f"Ratio safeguarded / fixed: {per_it['ratio_safeguarded_over_fixed']:.2f} (tolerances 0 "
+              "force 200 iterations, most of them past convergence, where the SDF's gradient kinks make "
+              "the safeguard backtrack; time_s includes the FCL checks).", "",
+              "## Two solves in two threads vs in a row (WAM, high clutter, N = 100, 200 iterations)", "",
+              f"Median wall time: in a row {thr['serial_s']:.3f} s, two threads {thr['two_threads_s']:.3f} s, "
+              f"ratio {thr['ratio_two_threads_over_serial']:.2f}, at a 1-minute load average of "
+              f"{thr['load_average_1min']:.1f} on {thr['cpus']} CPUs: a ratio near 1 under such load says "
+              "nothing about parallelism; rerun on an idle machine.", "",
               "## Property matrix: legible solves (N = 15, eta 1, cap 40 iterations)", "",
               "| robot | space | w | beta/C_pred | LEG pred | LEG result | gain | C/beta | status | it | ms |",
               "|---|---|---|---|---|---|---|---|---|---|---|"]
@@ -155,14 +184,15 @@ def main(argv=None):
     os.makedirs(args.out, exist_ok=True)
     step_rows, step_summary = step_control()
     per_it = per_iteration(2 if args.quick else 5)
+    thr = threads(2 if args.quick else 5)
     mrows = matrix()
     summary = {"step_control": {"summary": step_summary, "problems": step_rows}, "per_iteration": per_it,
-               "matrix": mrows}
+               "threads": thr, "matrix": mrows}
     with open(os.path.join(args.out, "core.json"), "w") as fh:
         json.dump(summary, fh, indent=2)
     with open(os.path.join(args.out, "core.md"), "w") as fh:
-        fh.write(_markdown(step_rows, step_summary, per_it, mrows))
-    print(json.dumps({"step_control": step_summary, "per_iteration": per_it}, indent=2))
+        fh.write(_markdown(step_rows, step_summary, per_it, mrows, thr))
+    print(json.dumps({"step_control": step_summary, "per_iteration": per_it, "threads": thr}, indent=2))
     return summary
 
 
