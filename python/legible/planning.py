@@ -141,7 +141,8 @@ def plan_legible(robot, start, goals, goal_index, scene=None, trust_region=None,
     observer's cost. ``multi_start`` extra starts from seeded smooth perturbations (peak
     ``perturbation`` x |goal - start|) keep the most legible feasible result (Fig. 6.9).
     ``initial`` replaces the predictable trajectory as the starting point; ``options`` are the
-    CHOMP settings of the legibility solve (default: eta 1, 300 iterations, tolerance 1e-5),
+    CHOMP settings of the legibility solve (default: eta 1, 300 iterations, relative stationarity
+    tolerance 1e-3),
     ``predictable_options`` those of the predictable solve. ``constraints`` (a list of legible
     Constraints, e.g. ``OrientationConstraint``) are projected with the joint limits and the
     trust region (as a ``CostBoundConstraint``) in one sparse KKT system per step (Eq. 4.16);
