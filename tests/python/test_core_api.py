@@ -46,6 +46,15 @@ def test_observer_extreme_finite_inputs_stay_finite_or_raise():
     assert np.isfinite(obs.legibility(xi, 0))
     with pytest.raises(ValueError):
         lg.Observer(GOALS, weights=[1.8e308, 1.8e308])
+    # Finite coordinates whose squared distances overflow raise instead of returning NaN.
+    big = lg.Observer(GOALS * 1e200)
+    with pytest.raises(ValueError, match="overflows"):
+        big.goal_probabilities(xi * 1e200)
+    with pytest.raises(ValueError, match="overflows"):
+        big.cost(xi * 1e200)
+    heavy = lg.Observer(GOALS * 1e150, weights=[1e100, 1e100])
+    with pytest.raises(ValueError, match="overflows"):
+        heavy.legibility(xi * 1e150, 0)
     with pytest.raises(ValueError, match="prior"):
         lg.Observer(GOALS, prior=[1e308, 1e-20])
 

@@ -141,6 +141,11 @@ void Observer::infer(const Trajectory& traj, ObserverWorkspace& ws, bool with_ja
   for (int g = 0; g < k; ++g)
     ws.d2.col(g) = ((ws.y.rowwise() - goals_.row(g)).array().square().rowwise() * weights_.transpose().array())
                        .rowwise().sum().matrix();
+  // Finite inputs can still overflow ||G - y||_W^2 (coordinates near 1e154, huge weights);
+  // inf - inf would then give NaN probabilities.
+  if (!a.allFinite() || !ws.d2.allFinite())
+    throw InvalidArgument("the observer's value function overflows: ||G - y||_W^2 is not finite for these "
+                          "goals, weights and trajectory (rescale them)");
   for (int i = 1; i < n - 1; ++i) {
     const double half_inv_remaining = 0.5 * (n - 1) / static_cast<double>(n - 1 - i);
     ws.log_p.row(i) = a.transpose() - half_inv_remaining * ws.d2.row(i);
@@ -233,7 +238,10 @@ double Observer::cost(const Trajectory& trajectory) const {
   double c = 0.0;
   for (Eigen::Index i = 0; i + 1 < trajectory.rows(); ++i)
     c += ((ws.y.row(i + 1) - ws.y.row(i)).array().square() * weights_.transpose().array()).sum();
-  return 0.5 * c * inv_dt;
+  c *= 0.5 * inv_dt;
+  if (!std::isfinite(c))
+    throw InvalidArgument("the observer's cost C overflows for this trajectory and these weights (rescale them)");
+  return c;
 }
 
 double Observer::costAndGradient(const Trajectory& trajectory, ObserverWorkspace& ws,
