@@ -27,7 +27,9 @@
 // removed: r^2 = g_F^T A_FF^-1 g_F over the others, the bound-constrained KKT residual.
 // "Converged" means
 //   r <= max(absolute_tolerance, relative_tolerance * r_0),
-// r_0 the residual at the initial trajectory; the result reports r in `stationarity`.
+// r_0 the residual at the initial trajectory; the result reports r in `stationarity`. The
+// status is Converged only when the stationary iterate is the one returned: a stationary
+// iterate that collides (an earlier collision-free one comes back) is Stalled.
 #pragma once
 
 #include <chrono>

@@ -22,7 +22,9 @@ enum class PlanStatus {
   GoalUnreachable,        ///< empty or unreachable goal region
   ConstraintsInfeasible,  ///< constraints could not be met (regularised projection used)
   TrustRegionInfeasible,  ///< trust region below the predictable cost; predictable returned
-  Stalled,                ///< no acceptable step: every backtracking trial was rejected
+  /// No progress possible: every backtracking trial was rejected, or CHOMP became stationary
+  /// at an infeasible iterate and returned an earlier feasible one
+  Stalled,
 };
 
 std::string toString(PlanStatus status);

@@ -234,6 +234,7 @@ Result solveChomp(const ChompProblem& problem, const ChompOptions& options) {
   double best_cost = std::numeric_limits<double>::infinity();
   int last_check = 0;
   bool converged = false, out_of_time = false, stalled = false;
+  bool best_is_current = false;  // ws.best is the current iterate ws.xi
   double residual = -1.0, tolerance = -1.0;
   std::mt19937_64 rng(options.seed);
   std::normal_distribution<double> normal;
@@ -347,6 +348,7 @@ Result solveChomp(const ChompProblem& problem, const ChompOptions& options) {
           have_feasible = true;
           best_cost = u;
           ws.best = ws.xi;
+          best_is_current = true;
           if (options.stop_when_feasible) break;
         }
       }
@@ -390,6 +392,7 @@ Result solveChomp(const ChompProblem& problem, const ChompOptions& options) {
       record(ws, u_trial);
       ++result.iterations;
       checked = false;
+      best_is_current = false;
       u = u_trial;
       v_now = rule.violation(ws.xi);
       // Lengthen the step again only after a first-trial success (no reject/accept cycling).
@@ -401,7 +404,15 @@ Result solveChomp(const ChompProblem& problem, const ChompOptions& options) {
       have_feasible = true;
       best_cost = u;
       ws.best = ws.xi;
+      best_is_current = true;
     }
+  }
+  // A stationary iterate that is not the one returned (it collides or violates the
+  // constraints, and an earlier feasible iterate comes back) is not a converged result.
+  const bool stationary_but_infeasible = converged && have_feasible && !best_is_current;
+  if (stationary_but_infeasible) {
+    converged = false;
+    stalled = true;
   }
 
   result.trajectory = have_feasible ? ws.best : ws.xi;
@@ -429,6 +440,9 @@ Result solveChomp(const ChompProblem& problem, const ChompOptions& options) {
   }
   const std::string why =
       out_of_time ? "time limit reached"
+      : stationary_but_infeasible
+          ? "stalled: the stationary iterate (||A^-1 grad U||_A = " + std::to_string(residual) +
+                ") is not collision-free or violates the constraints"
       : stalled   ? "stalled: no step of size 1/eta_k down to 2^-" + std::to_string(options.max_backtracks) +
                       " of the last lowered the merit function"
       : converged ? "stationary: ||A^-1 grad U||_A = " + std::to_string(residual) + " <= " +
