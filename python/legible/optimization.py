@@ -26,7 +26,14 @@ class ChompOptions(_core.ChompOptions):
       discretisation above ``eta = 1`` is a full Newton step on the smoothness prior.
     - ``obstacle_weight`` [10.0]: alpha, the weight of the obstacle term.
     - ``epsilon`` [0.05]: clearance band of the workspace cost, Eq. 4.1 (m).
-    - ``relative_tolerance`` [1e-5]: stop when the relative decrease of U falls below it.
+    - ``relative_tolerance`` [1e-2], ``absolute_tolerance`` [1e-9]: ``converged`` means the
+      stationarity residual r = ||A^-1 grad U||_A (projected onto the joint limits and the
+      constraints) fell to ``max(absolute_tolerance, relative_tolerance * r_0)``, r_0 its value at
+      the initial trajectory; ``Result.stationarity`` reports r.
+    - ``step_control`` ['safeguarded']: 'safeguarded' takes ``1/eta`` as the largest step and
+      backtracks (eta doubles) until U decreases (Armijo), so U never rises between accepted
+      iterates; 'fixed' takes every step ``1/eta`` as in the thesis (U may oscillate).
+    - ``max_backtracks`` [30]: rejected trials in one iteration before status 'stalled'.
     - ``time_limit_s`` [10.0]: wall-time budget of the whole call (s).
     - ``collision_check_resolution`` [0.01]: largest joint step between FCL checks (rad).
     - ``check_interval`` [5]: after the first feasible iterate, FCL-check every k iterations.
@@ -108,7 +115,7 @@ def _resolve_options(options, overrides):
 
 
 def chomp(robot, scene, start, goal=None, n_waypoints=100, init=None, options=None, goal_set=None,
-          constraints=None, projection="kkt", **option_overrides):
+          constraints=None, projection="kkt", metric=None, **option_overrides):
     """Plans a smooth collision-free trajectory from ``start`` to ``goal`` with CHOMP.
 
     Parameters
@@ -133,6 +140,11 @@ def chomp(robot, scene, start, goal=None, n_waypoints=100, init=None, options=No
         projected with joint limits by one sparse KKT solve per step (Eq. 4.16); unmet
         constraints give status 'constraints_infeasible'.
     projection : 'kkt' (default, general) or 'goal_set' (Eq. 4.19, goal constraints only)
+    metric : optional step metric and smoothness prior: a :class:`legible.Metric` over the N - 2
+        interior waypoints, or a 1-D array of ``dof`` positive joint weights C_W (Eq. 5.20), which
+        gives ``Metric.velocity(N - 2).with_joint_weights(w)``: the prior becomes
+        ``1/2 integral |xi'|_W^2 dt`` and the step ``-(1/eta) (A W)^-1 grad U``. Not combined with
+        ``goal_set``/``constraints`` (InvalidArgumentError).
 
     Returns
     -------
@@ -142,6 +154,8 @@ def chomp(robot, scene, start, goal=None, n_waypoints=100, init=None, options=No
     Bad input raises InvalidArgumentError (a ValueError) naming the argument; a start in collision
     is reported as ``status == 'start_in_collision'``. The GIL is released during the solve.
     """
+    if not isinstance(robot, _core.Robot):
+        raise TypeError(f"robot must be a legible.Robot, got {type(robot).__name__}")
     opts = _resolve_options(options, option_overrides)
     region = as_goal_region(goal)
     if region is not None:  # a tip pose or GoalRegion as the goal is a goal set (legible.goals)
@@ -149,6 +163,8 @@ def chomp(robot, scene, start, goal=None, n_waypoints=100, init=None, options=No
             raise _core.InvalidArgumentError("goal is a pose or GoalRegion: give it as goal or as goal_set, not both")
         start = _vector(start, "start", robot.dof)
         goal, goal_set = initial_goal(robot, region, start, scene), region
+    if metric is not None and (goal_set is not None or constraints):
+        raise _core.InvalidArgumentError("metric= cannot be combined with goal_set or constraints")
     if goal_set is not None or constraints:
         # Goal sets and trajectory-wide constraints (thesis §4.2): see legible.constraints.
         from .constraints import chomp_with_constraints
@@ -169,5 +185,11 @@ def chomp(robot, scene, start, goal=None, n_waypoints=100, init=None, options=No
         if not (np.allclose(initial[0], start) and np.allclose(initial[-1], goal)):
             raise _core.InvalidArgumentError("init must start at start and end at goal")
         initial[0], initial[-1] = start, goal
-    return _core._chomp_solve(robot, scene, initial, opts)
+    if metric is not None and not isinstance(metric, Metric):
+        w = np.asarray(metric, dtype=float)
+        if w.ndim != 1 or w.shape[0] != dof:
+            raise _core.InvalidArgumentError(
+                f"metric must be a legible.Metric or {dof} joint weights (Eq. 5.20), got shape {w.shape}")
+        metric = Metric.velocity(initial.shape[0] - 2).with_joint_weights(w)
+    return _core._chomp_solve(robot, scene, initial, opts, metric=metric)
 

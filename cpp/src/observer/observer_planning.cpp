@@ -3,6 +3,8 @@
 #include <cmath>
 #include <random>
 
+#include "legible/constrained_chomp.hpp"
+#include "legible/cost_bound_constraint.hpp"
 #include "legible/legibility_cost.hpp"
 #include "legible/predictability.hpp"
 #include "legible/trajectory_init.hpp"
@@ -39,12 +41,19 @@ void checkCommon(const RobotModelPtr& robot, const Vector& start, const Vector& 
 }
 
 Trajectory predictableTrajectory(const RobotModelPtr& robot, const ScenePtr& scene, const Vector& start,
-                                 const Vector& goal, const ObserverPlanOptions& options, Result* out) {
+                                 const Vector& goal, const ObserverPlanOptions& options,
+                                 const ObserverPtr& observer, Result* out) {
   if (options.initial.size() != 0) {
     requireFinite(options.initial, "initial");
+    const Eigen::Index n = options.initial.rows();
+    const double tol = 1e-9 * (1.0 + std::max(start.cwiseAbs().maxCoeff(), goal.cwiseAbs().maxCoeff()));
+    if ((options.initial.row(0).transpose() - start).cwiseAbs().maxCoeff() > tol)
+      throw InvalidArgument("initial must start at start (its first row differs)");
+    if ((options.initial.row(n - 1).transpose() - goal).cwiseAbs().maxCoeff() > tol)
+      throw InvalidArgument("initial must end at the goal configuration (its last row differs)");
     return options.initial;
   }
-  Result r = planPredictable(robot, scene, start, goal, options);
+  Result r = planPredictable(robot, scene, start, goal, options, observer);
   if (out) *out = r;
   return r.trajectory;
 }
@@ -61,7 +70,7 @@ Result optimizeFromPredictable(const RobotModelPtr& robot, const ScenePtr& scene
                           "-dimensional configurations but the robot has dof " + std::to_string(robot->dof()));
   observer->checkGoalIndex(goal_index);
   Result predictable;
-  const Trajectory init = predictableTrajectory(robot, scene, start, goal, options, &predictable);
+  const Trajectory init = predictableTrajectory(robot, scene, start, goal, options, observer, &predictable);
   auto c_cost = std::make_shared<PredictabilityCost>(observer);
   const double c_pred = c_cost->value(init);
 
@@ -83,7 +92,16 @@ Result optimizeFromPredictable(const RobotModelPtr& robot, const ScenePtr& scene
   problem.sdf = options.sdf;
   problem.prior = objective;  // U_prior = the observer functional (Eq. 6.11)
   problem.extra_costs.push_back({c_cost, 0.0});  // weight 0: records C per iteration
-  if (options.trust_region) problem.step_rule = std::make_shared<TrustRegionStep>(c_cost, *options.trust_region);
+  std::vector<ConstraintPtr> constraints = options.constraints;
+  if (!constraints.empty() && options.trust_region) {
+    if (*options.trust_region > 0.0)
+      constraints.push_back(std::make_shared<CostBoundConstraint>(std::make_shared<PredictabilityCost>(observer),
+                                                                  *options.trust_region, /*relative=*/true));
+    else
+      constraints.push_back(std::make_shared<CostBoundConstraint>(std::make_shared<PredictabilityCost>(observer), 0.0));
+  } else if (options.trust_region) {
+    problem.step_rule = std::make_shared<TrustRegionStep>(c_cost, *options.trust_region, init);
+  }
 
   std::mt19937_64 rng(options.seed);
   std::normal_distribution<double> normal;
@@ -106,7 +124,10 @@ Result optimizeFromPredictable(const RobotModelPtr& robot, const ScenePtr& scene
       problem.initial = problem.initial.cwiseMax(robot->lowerLimits().transpose().replicate(n, 1))
                             .cwiseMin(robot->upperLimits().transpose().replicate(n, 1));
     }
-    Result r = solveChomp(problem, options.optimizer);
+    Result r = constraints.empty()
+                   ? solveChomp(problem, options.optimizer)
+                   : solveConstrainedChomp(problem, constraints, /*joint_limits=*/true, Projection::Kkt,
+                                           options.optimizer);
     const double u = objective->value(r.trajectory);
     const bool ok = r.success && r.constraint_violation <= 1e-6;
     if (!have || (ok && (!best.success || u < best_u)) || (!best.success && !ok && u < best_u)) {
@@ -128,14 +149,26 @@ ChompOptions ObserverPlanOptions::defaultObserverOptimizer() {
   ChompOptions o;
   o.eta = 1.0;
   o.max_iterations = 300;
-  o.relative_tolerance = 1e-5;
+  o.relative_tolerance = 1e-3;
+  return o;
+}
+
+ChompOptions ObserverPlanOptions::defaultPredictableOptions() {
+  ChompOptions o;
+  o.eta = 1.0;
   return o;
 }
 
 Result planPredictable(RobotModelPtr robot, ScenePtr scene, const Vector& start, const Vector& goal,
-                       const ObserverPlanOptions& options) {
+                       const ObserverPlanOptions& options, ObserverPtr observer) {
   checkCommon(robot, start, goal, options);
   ChompProblem problem;
+  if (observer) {
+    if (observer->configurationDim() != robot->dof())
+      throw InvalidArgument("observer watches " + std::to_string(observer->configurationDim()) +
+                            "-dimensional configurations but the robot has dof " + std::to_string(robot->dof()));
+    problem.prior = std::make_shared<PredictabilityCost>(observer);  // Eq. 3.10: argmin C
+  }
   problem.robot = robot;
   problem.scene = scene;
   problem.sdf = sceneField(scene, options);
