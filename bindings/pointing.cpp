@@ -111,7 +111,7 @@ void bindPointing(py::module_& m) {
              o.standoff = standoff;
              return std::make_shared<PointingModel>(robot, scene, candidates, toVector(start, "start", robot->dof()), o);
            }),
-           py::arg("robot"), py::arg("scene"), py::arg("candidates"), py::arg("start"), py::arg("link") = "",
+           py::arg("robot"), py::arg("scene"), py::arg("candidates"), py::arg("start"), py::arg("link"),
            py::arg("axis"), py::arg("offset"), py::arg("aim"), py::arg("n_rays"), py::arg("half_angle"),
            py::arg("weight"), py::arg("concentration"), py::arg("seed"), py::arg("lam"), py::arg("standoff"))
       .def_property_readonly("candidates", &PointingModel::candidates)
