@@ -6,6 +6,16 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# Hidden visibility for the core and the module: _core.so exports only PyInit__core, so the
+# libraries it loads (libompl, KDL) never bind to our copies of Eigen's template code.
+set(CMAKE_CXX_VISIBILITY_PRESET hidden)
+set(CMAKE_VISIBILITY_INLINES_HIDDEN ON)
+# `make test-asan`: AddressSanitizer + UndefinedBehaviorSanitizer build (in build-asan/).
+option(LEGIBLE_SANITIZE "Build everything with -fsanitize=address,undefined" OFF)
+if(LEGIBLE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
@@ -56,6 +66,10 @@ if(LEGIBLE_BUILD_PYTHON)
   file(GLOB LEGIBLE_BINDING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bindings/*.cpp)
   pybind11_add_module(_core ${LEGIBLE_BINDING_SOURCES})
   target_link_libraries(_core PRIVATE legible)
+  # Template instantiations from headers with default visibility (libstdc++, FCL) stay local
+  # too: the module's dynamic symbol table holds PyInit__core only.
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/core_exports.map "{ global: PyInit__core; local: *; };\n")
+  target_link_options(_core PRIVATE "-Wl,--version-script=${CMAKE_CURRENT_BINARY_DIR}/core_exports.map")
   target_compile_options(_core PRIVATE -Wall -Wextra)
   if(SKBUILD)
     install(TARGETS _core LIBRARY DESTINATION legible)

@@ -6,7 +6,7 @@ JOBS ?= $(shell nproc)
 APT_PACKAGES := libeigen3-dev libfcl-dev liborocos-kdl-dev liburdfdom-dev liburdfdom-headers-dev \
 	libompl-dev libgtest-dev pybind11-dev libboost-serialization-dev libboost-filesystem-dev \
 	libboost-system-dev ninja-build
-PIP_PACKAGES := numpy scipy matplotlib tqdm pytest pybind11 scikit-build-core
+PIP_PACKAGES := numpy scipy matplotlib tqdm pytest pybind11 scikit-build-core hypothesis
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 export PYTHONPATH := $(CURDIR)/python:$(CURDIR)/$(BUILD_DIR)/python$(if $(PYTHONPATH),:$(PYTHONPATH))
 export MPLBACKEND ?= Agg
@@ -14,7 +14,7 @@ export MPLBACKEND ?= Agg
 CCACHE := $(shell command -v ccache 2>/dev/null)
 export CCACHE_BASEDIR := $(CURDIR)
 
-.PHONY: all deps build test test-cpp test-python demo bench install clean
+.PHONY: all deps build test test-cpp test-python demo bench install clean fuzz test-asan
 
 all: build
 
@@ -48,7 +48,30 @@ test-cpp:
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
 
 test-python:
-	$(PYTHON) -m pytest -q tests/python
+	$(PYTHON) -m pytest -q tests/python tests/fuzz
+
+# Long fuzzing profile (>= 10,000 calls); writes benchmarks/results/fuzz.md.
+fuzz: build
+	$(PYTHON) tests/fuzz/run_long.py --out benchmarks/results/fuzz.md
+
+# ASan + UBSan build of the core, the module and the gtests in build-asan/; ctest, then pytest
+# with libasan preloaded into the (uninstrumented) Python. ASAN_PYTEST selects the tests.
+ASAN_BUILD_DIR ?= build-asan
+ASAN_PYTEST ?= tests/python tests/fuzz
+ASAN_ENV := ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_init_order=1 \
+	LSAN_OPTIONS=suppressions=$(CURDIR)/tests/asan/lsan.supp:print_suppressions=0 \
+	UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+test-asan: deps
+	@if [ ! -f $(ASAN_BUILD_DIR)/build.ninja ]; then \
+	  cmake -S . -B $(ASAN_BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLEGIBLE_SANITIZE=ON \
+	    -DLEGIBLE_BUILD_BENCHMARKS=OFF -DPython_EXECUTABLE=$$(command -v $(PYTHON)) \
+	    $(if $(CCACHE),-DCMAKE_CXX_COMPILER_LAUNCHER=$(CCACHE)) \
+	    -Dpybind11_DIR=$$($(PYTHON) -m pybind11 --cmakedir); \
+	fi
+	cmake --build $(ASAN_BUILD_DIR) -j $(JOBS)
+	cd $(ASAN_BUILD_DIR) && $(ASAN_ENV) ctest --output-on-failure -j $(JOBS)
+	$(ASAN_ENV) LD_PRELOAD=$$($(CXX) -print-file-name=libasan.so):$$($(CXX) -print-file-name=libubsan.so) \
+	  PYTHONPATH=$(CURDIR)/python:$(CURDIR)/$(ASAN_BUILD_DIR)/python $(PYTHON) -m pytest -q -p no:cacheprovider $(ASAN_PYTEST)
 
 demo: build
 	$(PYTHON) -m legible.cli demo --out out

@@ -81,9 +81,18 @@ void bindDemonstrations(py::module_& m) {
   m.def("_adapt", &adapt, py::arg("demo"), py::arg("start"), py::arg("goal"), py::arg("norm"),
         "Hilbert-norm adaptation of a demonstration to new endpoints (Eq. 5.1 / 5.8).");
 
-  m.def("_adapt_with_obstacles", &adaptWithObstacles, py::arg("robot"), py::arg("scene"),
-        py::arg("demo"), py::arg("start"), py::arg("goal"), py::arg("norm"), py::arg("options"),
-        Release(), "CHOMP with the adaptation norm as the prior (use adapt_with_obstacles).");
+  m.def("_adapt_with_obstacles",
+        [](const std::shared_ptr<RobotModel>& robot, const std::shared_ptr<Scene>& scene,
+           const Trajectory& demo, const Vector& start, const Vector& goal,
+           const TrajectoryNorm& norm, const ChompOptions& options) {
+          // The solve runs without the GIL: it reads a snapshot, not the caller's live scene.
+          const auto snapshot = scene ? std::make_shared<Scene>(*scene) : nullptr;
+          py::gil_scoped_release release;
+          return adaptWithObstacles(robot, snapshot, demo, start, goal, norm, options);
+        },
+        py::arg("robot"), py::arg("scene"), py::arg("demo"), py::arg("start"), py::arg("goal"),
+        py::arg("norm"), py::arg("options"),
+        "CHOMP with the adaptation norm as the prior (use adapt_with_obstacles).");
 
   py::class_<Dmp>(m, "Dmp", "A DMP fitted to one demonstration (Eqs. 5.9-5.14).")
       .def_static(

@@ -12,6 +12,29 @@ namespace legible::python {
 
 namespace py = pybind11;
 
+namespace {
+
+/// The planner over a live Scene: every call plans on an immutable snapshot taken under the
+/// GIL (re-taken after edits), then releases the GIL, so editing the scene from another thread
+/// during a solve cannot change what the solver reads.
+struct PyPlanner {
+  PyPlanner(std::shared_ptr<RobotModel> r, std::shared_ptr<Scene> s)
+      : robot(std::move(r)), scene(std::move(s)) {
+    if (!robot) throw InvalidArgument("robot must be a legible.Robot");
+    if (!scene) throw InvalidArgument("scene must be a legible.Scene");
+    snapshot = std::make_shared<const Scene>(*scene);
+  }
+  OmplPlanner current() {
+    if (snapshot->version() != scene->version()) snapshot = std::make_shared<const Scene>(*scene);
+    return OmplPlanner(robot, snapshot);
+  }
+  std::shared_ptr<RobotModel> robot;
+  std::shared_ptr<Scene> scene;
+  std::shared_ptr<const Scene> snapshot;
+};
+
+}  // namespace
+
 void bindFunctional(py::module_& m) {
   py::class_<FunctionalOptions>(m, "FunctionalOptions",
                                 "Options of one OMPL planning call (see legible.plan_functional).")
@@ -43,44 +66,48 @@ void bindFunctional(py::module_& m) {
         return s.str();
       });
 
-  py::class_<OmplPlanner>(m, "OmplPlanner",
-                          "OMPL geometric planners (RRT-Connect, RRT*, ...) over a robot's joint "
-                          "space with the project's FCL collision checker (thesis §4.1.4).")
-      .def(py::init([](std::shared_ptr<RobotModel> robot, std::shared_ptr<Scene> scene) {
-             return OmplPlanner(robot, scene);
-           }),
-           py::arg("robot"), py::arg("scene"))
+  py::class_<PyPlanner>(m, "OmplPlanner",
+                        "OMPL geometric planners (RRT-Connect, RRT*, ...) over a robot's joint "
+                        "space with the project's FCL collision checker (thesis §4.1.4). Each "
+                        "call plans on a snapshot of the scene as it is at the call.")
+      .def(py::init<std::shared_ptr<RobotModel>, std::shared_ptr<Scene>>(), py::arg("robot"),
+           py::arg("scene"))
       .def(
           "plan_to_any",
-          [](const OmplPlanner& p, const Vector& start, const RowMatrix& goals,
-             const FunctionalOptions& options) { return p.planToAny(start, goals, options); },
+          [](PyPlanner& p, const Vector& start, const RowMatrix& goals,
+             const FunctionalOptions& options) {
+            const OmplPlanner planner = p.current();
+            py::gil_scoped_release release;
+            return planner.planToAny(start, goals, options);
+          },
           py::arg("start"), py::arg("goals"), py::arg("options") = FunctionalOptions(),
-          py::call_guard<py::gil_scoped_release>(),
           "Plans from start (dof,) to any row of goals (k, dof); returns a Result.")
       .def(
           "plan_to_region",
-          [](const OmplPlanner& p, const Vector& start, const GoalRegion& region,
+          [](PyPlanner& p, const Vector& start, const GoalRegion& region,
              const FunctionalOptions& options, int samples, int attempts, int tip) {
             GoalSamplingOptions sampling;
             sampling.samples = samples;
             sampling.attempts = attempts;
             sampling.tip = tip;
             sampling.seed = options.seed;
-            return p.planToRegion(start, region, options, sampling);
+            const OmplPlanner planner = p.current();
+            py::gil_scoped_release release;
+            return planner.planToRegion(start, region, options, sampling);
           },
           py::arg("start"), py::arg("region"), py::arg("options") = FunctionalOptions(),
           py::arg("samples") = 8, py::arg("attempts") = 64, py::arg("tip") = 0,
-          py::call_guard<py::gil_scoped_release>(),
           "Plans from start to a GoalRegion: IK on up to `attempts` sampled region poses gives\n"
           "up to `samples` goal configurations (a goal set); returns a Result.")
-      .def("joint_resolution", &OmplPlanner::jointResolution, py::arg("workspace_step"),
+      .def("joint_resolution", [](PyPlanner& p, double step) { return p.current().jointResolution(step); },
+           py::arg("workspace_step"),
            "Joint step (rad, max-norm) moving no robot point by more than workspace_step (m).")
-      .def_property_readonly("lever_arms", &OmplPlanner::leverArms,
+      .def_property_readonly("lever_arms", [](PyPlanner& p) { return p.current().leverArms(); },
                              "per-joint bound on the distance to the geometry it carries (m)")
       .def_static("planner_names", &OmplPlanner::plannerNames, "valid planner names")
-      .def("__repr__", [](const OmplPlanner& p) {
-        return "OmplPlanner(robot='" + p.robot().name() + "', dof=" + std::to_string(p.robot().dof()) +
-               ", scene objects=" + std::to_string(p.scene().size()) + ")";
+      .def("__repr__", [](const PyPlanner& p) {
+        return "OmplPlanner(robot='" + p.robot->name() + "', dof=" + std::to_string(p.robot->dof()) +
+               ", scene objects=" + std::to_string(p.scene->size()) + ")";
       });
 
   m.def("resample_uniform", &resampleUniform, py::arg("path"), py::arg("n"),

@@ -21,7 +21,7 @@ RobotHolder hold(RobotModelPtr p) { return std::const_pointer_cast<RobotModel>(s
 
 // Configurations arrive as any array-like; reshape and validate before touching memory.
 Vector toConfiguration(const RobotModel& model, const py::object& q, const char* arg) {
-  const auto arr = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(q);
+  const auto arr = realArray(q, arg);
   if (!arr) throw InvalidArgument(std::string(arg) + " must be an array of numbers");
   if (arr.ndim() != 1)
     throw InvalidArgument(std::string(arg) + " must be 1-D with " + std::to_string(model.dof()) +
@@ -35,11 +35,15 @@ int linkArg(const RobotModel& model, const py::object& link) {
   if (link.is_none()) return model.tips()[0];
   if (py::isinstance<py::str>(link)) return model.linkIndex(link.cast<std::string>());
   if (py::isinstance<py::int_>(link)) {
-    const int i = link.cast<int>();
-    if (i < 0 || i >= model.numLinks())
-      throw InvalidArgument("link index must lie in [0, " + std::to_string(model.numLinks()) +
-                            "), got " + std::to_string(i));
-    return i;
+    const std::string range = "link index must lie in [0, " + std::to_string(model.numLinks()) + ")";
+    long long i = -1;
+    try {
+      i = link.cast<long long>();
+    } catch (const py::cast_error&) {
+      throw InvalidArgument(range + ", got " + py::repr(link).cast<std::string>());
+    }
+    if (i < 0 || i >= model.numLinks()) throw InvalidArgument(range + ", got " + std::to_string(i));
+    return static_cast<int>(i);
   }
   throw InvalidArgument("link must be a link name (str) or index (int)");
 }

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "bindings.hpp"
+#include "conversions.hpp"
 #include "legible/collision_checker.hpp"
 #include "legible/distance_field.hpp"
 #include "legible/mesh_io.hpp"
@@ -19,13 +20,10 @@ namespace py = pybind11;
 namespace legible::python {
 namespace {
 
-using SceneHolder = std::shared_ptr<Scene>;
-using RobotHolder = std::shared_ptr<RobotModel>;
-using Matrix4R = Eigen::Matrix<double, 4, 4, Eigen::RowMajor>;
 using DoubleArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
 DoubleArray asArray(const py::object& obj, const std::string& arg) {
-  auto arr = DoubleArray::ensure(obj);
+  auto arr = realArray(obj, arg);
   if (!arr) throw InvalidArgument(arg + " must be an array of numbers");
   return arr;
 }
@@ -156,14 +154,29 @@ py::tuple boundsTuple(const Eigen::AlignedBox3d& b) {
 }
 
 /// A checker with a lock: Python threads may share one, while the core's checker may not be
-/// used by two threads at once.
+/// used by two threads at once. Checks run without the GIL on an immutable snapshot of the
+/// scene, re-taken (under the GIL) after each edit, so that another Python thread editing the
+/// scene cannot change it under a running check.
 struct PyChecker {
   PyChecker(RobotHolder r, SceneHolder s, CollisionCheckerOptions o)
-      : robot(std::move(r)), scene(std::move(s)), checker(robot, scene, o) {}
+      : robot(std::move(r)), scene(std::move(s)), snapshot(std::make_shared<const Scene>(*scene)),
+        checker(robot, snapshot, o) {}
   RobotHolder robot;
   SceneHolder scene;
+  std::shared_ptr<const Scene> snapshot;  // read and replaced under the GIL only
   CollisionChecker checker;
   std::mutex mutex;
+
+  /// Runs f(checker) without the GIL on the current snapshot.
+  template <typename F>
+  auto run(F&& f) {
+    if (snapshot->version() != scene->version()) snapshot = std::make_shared<const Scene>(*scene);
+    std::shared_ptr<const Scene> current = snapshot;
+    py::gil_scoped_release release;
+    std::lock_guard<std::mutex> lock(mutex);
+    if (&checker.scene() != current.get()) checker.setScene(current);
+    return f(checker);
+  }
 };
 
 py::dict pathDict(const PathCheckReport& r) {
@@ -282,22 +295,16 @@ void bindWorld(py::module_& m) {
       }), py::arg("robot"), py::arg("scene"), py::arg("broadphase") = "manager", py::arg("self_collision") = true)
       .def("in_collision", [](PyChecker& c, const py::object& q) {
         const Vector v = dynamicVector(q, "q");
-        std::lock_guard<std::mutex> lock(c.mutex);
-        return c.checker.inCollision(v);
+        return c.run([&](CollisionChecker& k) { return k.inCollision(v); });
       }, py::arg("q"), "True if configuration q (dof,) collides with the scene or the robot itself.")
       .def("distance", [](PyChecker& c, const py::object& q) {
         const Vector v = dynamicVector(q, "q");
-        std::lock_guard<std::mutex> lock(c.mutex);
-        return c.checker.distance(v).distance;
+        return c.run([&](CollisionChecker& k) { return k.distance(v).distance; });
       }, py::arg("q"), "Minimum signed distance (m, negative when penetrating) over scene and self pairs;\n"
                        "inf when there is nothing to measure.")
       .def("closest", [](PyChecker& c, const py::object& q) {
         const Vector v = dynamicVector(q, "q");
-        DistanceReport r;
-        {
-          std::lock_guard<std::mutex> lock(c.mutex);
-          r = c.checker.distance(v);
-        }
+        const DistanceReport r = c.run([&](CollisionChecker& k) { return k.distance(v); });
         py::dict d;
         d["distance"] = r.distance;
         d["link"] = r.link;
@@ -312,36 +319,21 @@ void bindWorld(py::module_& m) {
                        "name), self (bool) and points (2, 3): on the link, on the other.")
       .def("in_collision_batch", [](PyChecker& c, const py::object& qs) {
         const RowMatrix Q = matrixArg(qs, c.robot->dof(), "configurations");
-        std::vector<bool> flags;
-        {
-          py::gil_scoped_release release;
-          std::lock_guard<std::mutex> lock(c.mutex);
-          flags = c.checker.inCollisionBatch(Q);
-        }
+        const std::vector<bool> flags = c.run([&](CollisionChecker& k) { return k.inCollisionBatch(Q); });
         py::array_t<bool> out(static_cast<py::ssize_t>(flags.size()));
         for (std::size_t i = 0; i < flags.size(); ++i) out.mutable_at(i) = flags[i];
         return out;
       }, py::arg("configurations"), "One bool per row of configurations (N, dof).")
       .def("check_segment", [](PyChecker& c, const py::object& q0, const py::object& q1, double resolution) {
         const Vector a = dynamicVector(q0, "q0"), b = dynamicVector(q1, "q1");
-        PathCheckReport r;
-        {
-          py::gil_scoped_release release;
-          std::lock_guard<std::mutex> lock(c.mutex);
-          r = c.checker.checkSegment(a, b, resolution);
-        }
+        const PathCheckReport r = c.run([&](CollisionChecker& k) { return k.checkSegment(a, b, resolution); });
         return pathDict(r);
       }, py::arg("q0"), py::arg("q1"), py::arg("resolution") = 0.01,
          "Checks the straight joint-space segment at `resolution` rad (max-norm step), from q0.\n"
          "Returns dict collision_free, first_colliding_segment, first_colliding_fraction, checks.")
       .def("check_path", [](PyChecker& c, const py::object& traj, double resolution) {
         const RowMatrix T = matrixArg(traj, c.robot->dof(), "trajectory");
-        PathCheckReport r;
-        {
-          py::gil_scoped_release release;
-          std::lock_guard<std::mutex> lock(c.mutex);
-          r = c.checker.checkPath(T, resolution);
-        }
+        const PathCheckReport r = c.run([&](CollisionChecker& k) { return k.checkPath(T, resolution); });
         return pathDict(r);
       }, py::arg("trajectory"), py::arg("resolution") = 0.01,
          "Checks every waypoint and segment of a trajectory (N, dof); dict as check_segment.")
@@ -386,8 +378,9 @@ void bindWorld(py::module_& m) {
           if (py::len(seq) != 2) throw InvalidArgument("bounds must be (lower (3,), upper (3,))");
           box = Eigen::AlignedBox3d(fixedVector<3>(seq[0], "bounds[0]"), fixedVector<3>(seq[1], "bounds[1]"));
         }
+        const Scene snapshot = scene;  // the build runs without the GIL: read a copy
         py::gil_scoped_release release;
-        return std::make_shared<DistanceField>(scene, box, resolution);
+        return std::make_shared<DistanceField>(snapshot, box, resolution);
       }), py::arg("scene"), py::arg("bounds") = py::none(), py::arg("resolution") = 0.02)
       .def("value", [](const DistanceField& f, const py::object& points) -> py::object {
         bool single = false;

@@ -127,7 +127,9 @@ TEST(CollisionChecker, AgreesWithDirectFclOnRandomWamConfigurationsInClutter) {
     EXPECT_EQ(loop.inCollision(q), expected) << q.transpose();
     EXPECT_EQ(tree.inCollision(q), expected) << q.transpose();
     const DistanceReport report = loop.distance(q);
-    EXPECT_NEAR(report.distance, direct.distance(q), 1e-9) << q.transpose();
+    // Sphere pairs are measured in closed form, the direct FCL reference uses GJK/EPA, which
+    // stops at a tolerance of about 1e-6 m (test_sphere_pair_distance checks the closed form).
+    EXPECT_NEAR(report.distance, direct.distance(q), 2e-6) << q.transpose();
     if (std::abs(report.distance) > 1e-6) {
       EXPECT_EQ(report.distance < 0.0, expected) << q.transpose();
     }

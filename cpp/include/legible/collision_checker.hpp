@@ -8,7 +8,8 @@
 // pre-test) with FCL's narrow phase; no allocation per check. distance() measures every pair
 // whose AABB gap could beat the best so far, with FCL's signed distance (libccd). The scene is read
 // through its pointer: after any edit (Scene::version() changes) the checker re-reads it on
-// its next call, so do not edit a scene while another thread checks against it.
+// its next call, so do not edit a scene while another thread checks against it (the Python
+// bindings hand the checker an immutable snapshot, see setScene, and edit only the original).
 #pragma once
 
 #include <cstdint>
@@ -72,6 +73,10 @@ class CollisionChecker {
   DistanceReport distance(const Eigen::Ref<const Vector>& q);
   /// One flag per row of `configurations` (rows are configurations).
   std::vector<bool> inCollisionBatch(const Eigen::Ref<const RowMatrix>& configurations);
+  /// Most configurations one checkSegment / checkPath call visits. A resolution needing more
+  /// throws InvalidArgument before any check (never a silently coarser check).
+  static constexpr std::int64_t kMaxPathChecks = 10'000'000;
+
   /// Checks the straight joint-space segment q0 -> q1 at `resolution` radians (max-norm step),
   /// endpoints included, in order from q0; stops at the first collision.
   PathCheckReport checkSegment(const Eigen::Ref<const Vector>& q0,
@@ -86,6 +91,9 @@ class CollisionChecker {
   int numSelfPairs() const;
   const RobotModel& robot() const { return *robot_; }
   const Scene& scene() const { return *scene_; }
+  /// Checks against `scene` from the next call on (e.g. a fresh snapshot of an edited scene).
+  /// Throws InvalidArgument if it is null.
+  void setScene(ScenePtr scene);
   const CollisionCheckerOptions& options() const { return options_; }
 
  private:

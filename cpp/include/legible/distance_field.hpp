@@ -36,12 +36,15 @@ double primitiveSignedDistance(const Shape& shape, const Eigen::Vector3d& point_
 
 class DistanceField {
  public:
+  /// Most grid nodes of one field: 2^27 floats, 512 MiB (a 0.01 m grid over a 5 m cube).
+  static constexpr std::size_t kMaxNodes = std::size_t{1} << 27;
+
   /// Value stored where no obstacle is nearer (an empty scene gives this constant field).
   static constexpr double kFarDistance = 1.0e3;
 
   /// Samples the signed distance of `scene` over `bounds` at `resolution` metres.
   /// Throws InvalidArgument for a non-positive resolution, an empty/invalid/non-finite box
-  /// (every side must be positive) or a grid of more than 2^31 nodes.
+  /// (every side must be positive) or a grid of more than kMaxNodes nodes.
   DistanceField(const Scene& scene, const Eigen::AlignedBox3d& bounds, double resolution);
 
   /// Signed distance (metres, negative inside obstacles) at p; throws InvalidArgument for a

@@ -16,6 +16,9 @@ struct GoalSamplingOptions {
   int attempts = 64;        ///< region poses tried at most (>= samples)
   std::uint64_t seed = 0;   ///< seeds the region poses and the IK restarts
   int tip = 0;              ///< index into RobotModel::tips()
+  double time_limit = 0.0;  ///< wall-time budget (s) of the sampling; 0: none (attempts bound it)
+  static constexpr int kMaxSamples = 10000;     ///< cap of `samples`
+  static constexpr int kMaxAttempts = 1000000;  ///< cap of `attempts`
 };
 
 /// Draws region poses (uniform fractions of each bounded axis), solves IK for each (first

@@ -14,6 +14,10 @@ namespace legible {
 struct IkOptions {
   int tip = 0;                        ///< index into RobotModel::tips()
   bool position_only = false;         ///< ignore the target orientation
+  /// Caps that bound one call (a WAM attempt takes ~0.1 ms; 1e4 restarts x 1e4 iterations would
+  /// already be minutes).
+  static constexpr int kMaxRestarts = 10000;
+  static constexpr int kMaxIterations = 10000;
   int max_restarts = 20;              ///< random restarts after the first attempt
   std::uint64_t seed = 0;             ///< seeds the std::mt19937_64 of the restarts
   double position_tolerance = 1e-5;   ///< metres

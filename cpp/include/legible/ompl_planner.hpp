@@ -29,7 +29,7 @@ struct FunctionalOptions {
   std::uint32_t seed = 0;
   /// Shortcut and B-spline-smooth the path (OMPL PathSimplifier) within the remaining budget.
   bool simplify = true;
-  /// Number of waypoints of the returned trajectory (>= 2), uniform in arc length.
+  /// Number of waypoints of the returned trajectory (2 .. kMaxWaypoints), uniform in arc length.
   int n_waypoints = 100;
   /// Motion-validation step in joint space (rad, max-norm). 0: derived from
   /// workspace_resolution with OmplPlanner::jointResolution().
@@ -136,9 +136,12 @@ Result planFunctional(RobotModelPtr robot, ScenePtr scene, const Vector& start, 
 Result planFunctional(RobotModelPtr robot, ScenePtr scene, const Vector& start,
                       const RowMatrix& goals, const FunctionalOptions& options = {});
 
+/// Most waypoints resampleUniform and a functional plan return.
+constexpr int kMaxWaypoints = 100000;
+
 /// Resamples the polyline through the rows of `path` at `n` points uniform in arc length
-/// (Euclidean joint-space length), both endpoints kept. Throws InvalidArgument for n < 2 or an
-/// empty path.
+/// (Euclidean joint-space length), both endpoints kept. Throws InvalidArgument for n < 2 or
+/// n > kMaxWaypoints, an empty path, NaN/inf entries, or a length that overflows.
 Trajectory resampleUniform(const Trajectory& path, int n);
 
 }  // namespace legible

@@ -18,7 +18,9 @@ namespace detail {
 class TipFrame;
 }
 
-/// A constraint with `rowsPerWaypoint()` rows at every free waypoint.
+/// A constraint with `rowsPerWaypoint()` rows at every free waypoint. Evaluation keeps no
+/// state in the constraint: each call works on its own copy of the tip frames (the kinematics
+/// scratch), so threads may share one constraint.
 class PathConstraint : public Constraint {
  public:
   int size(const FreeRows& free) const override;
@@ -27,16 +29,18 @@ class PathConstraint : public Constraint {
   const RobotModel* robotModel() const override;
   virtual int rowsPerWaypoint() const = 0;
   /// h at one configuration (rowsPerWaypoint() values) and, if `jacobian`, its rows (r x dof).
-  virtual void evaluateConfiguration(const Eigen::Ref<const Vector>& q, Eigen::Ref<Vector> value,
-                                     RowMatrix* jacobian) = 0;
+  void evaluateConfiguration(const Eigen::Ref<const Vector>& q, Eigen::Ref<Vector> value,
+                             RowMatrix* jacobian) const;
 
  protected:
-  explicit PathConstraint(std::shared_ptr<detail::TipFrame> tip);
-  std::shared_ptr<detail::TipFrame> tip_;
-
- private:
-  Vector q_, value_;
-  RowMatrix jacobian_;
+  /// The per-call workspace: copies of the tip frame and, for two-link constraints, the other.
+  struct Frames;
+  PathConstraint(std::shared_ptr<detail::TipFrame> tip,
+                 std::shared_ptr<detail::TipFrame> other = nullptr);
+  virtual void evaluateIn(Frames& frames, const Eigen::Ref<const Vector>& q,
+                          Eigen::Ref<Vector> value, RowMatrix* jacobian) const = 0;
+  std::shared_ptr<const detail::TipFrame> tip_;    ///< read-only template of Frames::tip
+  std::shared_ptr<const detail::TipFrame> other_;  ///< null unless a second link is involved
 };
 
 /// Keeps R_tip * tip_axis parallel to world_axis: h = [e1 . a, e2 . a] with e1, e2 an
@@ -49,11 +53,13 @@ class OrientationConstraint : public PathConstraint {
                         const Eigen::Vector3d& world_axis, const std::string& link = "");
   std::string name() const override { return "orientation"; }
   int rowsPerWaypoint() const override { return 2; }
-  void evaluateConfiguration(const Eigen::Ref<const Vector>& q, Eigen::Ref<Vector> value,
-                             RowMatrix* jacobian) override;
 
   const Eigen::Vector3d& tipAxis() const { return tip_axis_; }
   const Eigen::Vector3d& worldAxis() const { return world_axis_; }
+
+ protected:
+  void evaluateIn(Frames& frames, const Eigen::Ref<const Vector>& q, Eigen::Ref<Vector> value,
+                  RowMatrix* jacobian) const override;
 
  private:
   Eigen::Vector3d tip_axis_, world_axis_, e1_, e2_;
@@ -68,8 +74,10 @@ class PlaneConstraint : public PathConstraint {
                   const Eigen::Vector3d& tip_offset = Eigen::Vector3d::Zero());
   std::string name() const override { return "plane"; }
   int rowsPerWaypoint() const override { return 1; }
-  void evaluateConfiguration(const Eigen::Ref<const Vector>& q, Eigen::Ref<Vector> value,
-                             RowMatrix* jacobian) override;
+
+ protected:
+  void evaluateIn(Frames& frames, const Eigen::Ref<const Vector>& q, Eigen::Ref<Vector> value,
+                  RowMatrix* jacobian) const override;
 
  private:
   Eigen::Vector3d point_, normal_;
@@ -83,8 +91,10 @@ class LineConstraint : public PathConstraint {
                  const Eigen::Vector3d& tip_offset = Eigen::Vector3d::Zero());
   std::string name() const override { return "line"; }
   int rowsPerWaypoint() const override { return 2; }
-  void evaluateConfiguration(const Eigen::Ref<const Vector>& q, Eigen::Ref<Vector> value,
-                             RowMatrix* jacobian) override;
+
+ protected:
+  void evaluateIn(Frames& frames, const Eigen::Ref<const Vector>& q, Eigen::Ref<Vector> value,
+                  RowMatrix* jacobian) const override;
 
  private:
   Eigen::Vector3d point_, e1_, e2_;
@@ -103,13 +113,13 @@ class RelativeTransformConstraint : public PathConstraint {
                          const std::string& link_b, const Vector& q);
   std::string name() const override { return "relative_transform"; }
   int rowsPerWaypoint() const override { return 6; }
-  void evaluateConfiguration(const Eigen::Ref<const Vector>& q, Eigen::Ref<Vector> value,
-                             RowMatrix* jacobian) override;
+
+ protected:
+  void evaluateIn(Frames& frames, const Eigen::Ref<const Vector>& q, Eigen::Ref<Vector> value,
+                  RowMatrix* jacobian) const override;
 
  private:
-  std::shared_ptr<detail::TipFrame> other_;
   Pose relative_;
-  Eigen::Matrix<double, 3, Eigen::Dynamic> point_a_;
 };
 
 }  // namespace legible

@@ -41,8 +41,16 @@ Pose poseFromMatrix(const Eigen::Matrix4d& matrix, const std::string& arg = "pos
 /// rotation (orthonormal, determinant +1, tolerance 1e-6).
 void checkPose(const Pose& pose, const std::string& arg = "pose");
 
-/// Throws InvalidArgument unless the shape's sizes are positive and finite (capsule length
-/// may be zero) and a mesh has triangles with valid indices and finite vertices.
+/// Largest size (m) of a shape and largest |coordinate| of a pose or mesh vertex. Robots work
+/// within metres; beyond this FCL's narrow phase loses all precision (a 1e300 box crashes it).
+constexpr double kMaxSceneExtent = 1e3;
+/// Most objects one scene holds (every check loops over them).
+constexpr std::size_t kMaxSceneObjects = 100000;
+
+/// Throws InvalidArgument unless the shape's sizes are positive, finite and at most
+/// kMaxSceneExtent (capsule length may be zero) and a mesh has triangles with valid indices,
+/// vertices within +-kMaxSceneExtent, and at least one triangle of non-zero area (zero-area
+/// ones are left out of the FCL model).
 void checkShape(const Shape& shape);
 
 /// A new FCL geometry for `shape` (a BVHModel<OBBRSS> for meshes).
@@ -51,7 +59,8 @@ std::shared_ptr<fcl::CollisionGeometry<double>> makeFclGeometry(const Shape& sha
 class Scene {
  public:
   /// Adds an object and returns its name (generated as "<type>_<k>" when `name` is empty).
-  /// Throws InvalidArgument for non-positive sizes, a duplicate name, or non-finite poses.
+  /// Throws InvalidArgument naming the object for a shape checkShape rejects, a position
+  /// beyond kMaxSceneExtent, a non-finite pose, a duplicate name, or a full scene.
   std::string add(const Shape& shape, const Pose& pose, const std::string& name = "");
   std::string addBox(const Eigen::Vector3d& size, const Pose& pose, const std::string& name = "");
   std::string addSphere(double radius, const Pose& pose, const std::string& name = "");

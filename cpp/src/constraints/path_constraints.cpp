@@ -1,5 +1,7 @@
 #include "legible/path_constraints.hpp"
 
+#include <optional>
+
 #include "tip_frame.hpp"
 
 namespace legible {
@@ -36,7 +38,24 @@ Pose translation(const Eigen::Vector3d& offset) {
 
 }  // namespace
 
-PathConstraint::PathConstraint(std::shared_ptr<detail::TipFrame> tip) : tip_(std::move(tip)) {}
+struct PathConstraint::Frames {
+  detail::TipFrame tip;
+  std::optional<detail::TipFrame> other;
+  Eigen::Matrix<double, 3, Eigen::Dynamic> point;  ///< scratch of a point Jacobian
+  explicit Frames(const PathConstraint& c) : tip(*c.tip_) {
+    if (c.other_) other.emplace(*c.other_);
+  }
+};
+
+PathConstraint::PathConstraint(std::shared_ptr<detail::TipFrame> tip,
+                               std::shared_ptr<detail::TipFrame> other)
+    : tip_(std::move(tip)), other_(std::move(other)) {}
+
+void PathConstraint::evaluateConfiguration(const Eigen::Ref<const Vector>& q,
+                                           Eigen::Ref<Vector> value, RowMatrix* jacobian) const {
+  Frames frames(*this);
+  evaluateIn(frames, q, value, jacobian);
+}
 
 const RobotModel* PathConstraint::robotModel() const { return &tip_->robot(); }
 
@@ -52,16 +71,17 @@ void PathConstraint::evaluate(const Trajectory& trajectory, const FreeRows& free
   out.value.resize(k);
   out.kind.assign(k, ConstraintKind::Equality);
   out.clear();
-  value_.resize(r);
-  jacobian_.resize(r, free.dof);
+  Frames frames(*this);
+  Vector q, value(r);
+  RowMatrix jacobian(r, free.dof);
   for (int i = free.first; i <= free.last; ++i) {
-    q_ = trajectory.row(i).transpose();
-    evaluateConfiguration(q_, value_, &jacobian_);
+    q = trajectory.row(i).transpose();
+    evaluateIn(frames, q, value, &jacobian);
     const int row0 = (i - free.first) * r;
-    out.value.segment(row0, r) = value_;
+    out.value.segment(row0, r) = value;
     for (int a = 0; a < r; ++a)
       for (int j = 0; j < free.dof; ++j)
-        if (jacobian_(a, j) != 0.0) out.jacobian.emplace_back(row0 + a, free.column(i, j), jacobian_(a, j));
+        if (jacobian(a, j) != 0.0) out.jacobian.emplace_back(row0 + a, free.column(i, j), jacobian(a, j));
   }
 }
 
@@ -74,15 +94,16 @@ OrientationConstraint::OrientationConstraint(RobotModelPtr robot, const Eigen::V
   orthogonalBasis(world_axis_, e1_, e2_);
 }
 
-void OrientationConstraint::evaluateConfiguration(const Eigen::Ref<const Vector>& q,
-                                                  Eigen::Ref<Vector> value, RowMatrix* jacobian) {
-  if (jacobian) tip_->update(q); else tip_->updatePose(q);
-  const Eigen::Vector3d a = tip_->pose().linear() * tip_axis_;
+void OrientationConstraint::evaluateIn(Frames& frames, const Eigen::Ref<const Vector>& q,
+                                       Eigen::Ref<Vector> value, RowMatrix* jacobian) const {
+  detail::TipFrame& tip = frames.tip;
+  if (jacobian) tip.update(q); else tip.updatePose(q);
+  const Eigen::Vector3d a = tip.pose().linear() * tip_axis_;
   value[0] = e1_.dot(a);
   value[1] = e2_.dot(a);
   if (!jacobian) return;
   // d(e . a) = e . (w x a) = (a x e) . w
-  const auto angular = tip_->jacobian().bottomRows<3>();
+  const auto angular = tip.jacobian().bottomRows<3>();
   jacobian->row(0) = a.cross(e1_).transpose() * angular;
   jacobian->row(1) = a.cross(e2_).transpose() * angular;
 }
@@ -96,11 +117,12 @@ PlaneConstraint::PlaneConstraint(RobotModelPtr robot, const Eigen::Vector3d& poi
   requireFinite(point_, "point");
 }
 
-void PlaneConstraint::evaluateConfiguration(const Eigen::Ref<const Vector>& q,
-                                            Eigen::Ref<Vector> value, RowMatrix* jacobian) {
-  if (jacobian) tip_->update(q); else tip_->updatePose(q);
-  value[0] = normal_.dot(tip_->pose().translation() - point_);
-  if (jacobian) jacobian->row(0) = normal_.transpose() * tip_->jacobian().topRows<3>();
+void PlaneConstraint::evaluateIn(Frames& frames, const Eigen::Ref<const Vector>& q,
+                                 Eigen::Ref<Vector> value, RowMatrix* jacobian) const {
+  detail::TipFrame& tip = frames.tip;
+  if (jacobian) tip.update(q); else tip.updatePose(q);
+  value[0] = normal_.dot(tip.pose().translation() - point_);
+  if (jacobian) jacobian->row(0) = normal_.transpose() * tip.jacobian().topRows<3>();
 }
 
 LineConstraint::LineConstraint(RobotModelPtr robot, const Eigen::Vector3d& point,
@@ -112,23 +134,24 @@ LineConstraint::LineConstraint(RobotModelPtr robot, const Eigen::Vector3d& point
   orthogonalBasis(unit(direction, "direction"), e1_, e2_);
 }
 
-void LineConstraint::evaluateConfiguration(const Eigen::Ref<const Vector>& q,
-                                           Eigen::Ref<Vector> value, RowMatrix* jacobian) {
-  if (jacobian) tip_->update(q); else tip_->updatePose(q);
-  const Eigen::Vector3d d = tip_->pose().translation() - point_;
+void LineConstraint::evaluateIn(Frames& frames, const Eigen::Ref<const Vector>& q,
+                                Eigen::Ref<Vector> value, RowMatrix* jacobian) const {
+  detail::TipFrame& tip = frames.tip;
+  if (jacobian) tip.update(q); else tip.updatePose(q);
+  const Eigen::Vector3d d = tip.pose().translation() - point_;
   value[0] = e1_.dot(d);
   value[1] = e2_.dot(d);
   if (!jacobian) return;
-  jacobian->row(0) = e1_.transpose() * tip_->jacobian().topRows<3>();
-  jacobian->row(1) = e2_.transpose() * tip_->jacobian().topRows<3>();
+  jacobian->row(0) = e1_.transpose() * tip.jacobian().topRows<3>();
+  jacobian->row(1) = e2_.transpose() * tip.jacobian().topRows<3>();
 }
 
 RelativeTransformConstraint::RelativeTransformConstraint(RobotModelPtr robot,
                                                          const std::string& link_a,
                                                          const std::string& link_b,
                                                          const Pose& relative)
-    : PathConstraint(std::make_shared<detail::TipFrame>(robot, link_a, Pose::Identity())),
-      other_(std::make_shared<detail::TipFrame>(robot, link_b, Pose::Identity())),
+    : PathConstraint(std::make_shared<detail::TipFrame>(robot, link_a, Pose::Identity()),
+                     std::make_shared<detail::TipFrame>(robot, link_b, Pose::Identity())),
       relative_(relative) {
   if (tip_->link() == other_->link())
     throw InvalidArgument("relative transform: link_a and link_b must differ, both are '" +
@@ -146,34 +169,35 @@ Pose RelativeTransformConstraint::relativeAt(const RobotModelPtr& robot, const s
          data.link_poses[robot->linkIndex(link_b)];
 }
 
-void RelativeTransformConstraint::evaluateConfiguration(const Eigen::Ref<const Vector>& q,
-                                                        Eigen::Ref<Vector> value,
-                                                        RowMatrix* jacobian) {
+void RelativeTransformConstraint::evaluateIn(Frames& frames, const Eigen::Ref<const Vector>& q,
+                                             Eigen::Ref<Vector> value, RowMatrix* jacobian) const {
+  detail::TipFrame& tip = frames.tip;
+  detail::TipFrame& other = *frames.other;
   if (jacobian) {
-    tip_->update(q);
-    other_->update(q);
+    tip.update(q);
+    other.update(q);
   } else {
-    tip_->updatePose(q);
-    other_->updatePose(q);
+    tip.updatePose(q);
+    other.updatePose(q);
   }
-  const Pose desired = tip_->pose() * relative_;  // where link_b should be
+  const Pose desired = tip.pose() * relative_;  // where link_b should be
   const Eigen::Vector3d target = desired.translation();
-  value.head<3>() = other_->pose().translation() - target;
-  const Eigen::Matrix3d r = desired.linear(), s = other_->pose().linear();
+  value.head<3>() = other.pose().translation() - target;
+  const Eigen::Matrix3d r = desired.linear(), s = other.pose().linear();
   Eigen::Vector3d rot = Eigen::Vector3d::Zero();
   for (int k = 0; k < 3; ++k) rot += 0.5 * r.col(k).cross(s.col(k));
   value.tail<3>() = rot;
   if (!jacobian) return;
   // Position: d(p_b) - d(target), target a point fixed to link_a.
-  tip_->pointJacobianAt(target, point_a_);
-  jacobian->topRows(3) = other_->jacobian().topRows<3>() - point_a_;
+  tip.pointJacobianAt(target, frames.point);
+  jacobian->topRows(3) = other.jacobian().topRows<3>() - frames.point;
   // Rotation: d(r x s) = [s]x [r]x w_a - [r]x [s]x w_b, summed over the axes.
   Eigen::Matrix3d ma = Eigen::Matrix3d::Zero(), mb = Eigen::Matrix3d::Zero();
   for (int k = 0; k < 3; ++k) {
     ma += 0.5 * skew(s.col(k)) * skew(r.col(k));
     mb -= 0.5 * skew(r.col(k)) * skew(s.col(k));
   }
-  jacobian->bottomRows(3) = ma * tip_->jacobian().bottomRows<3>() + mb * other_->jacobian().bottomRows<3>();
+  jacobian->bottomRows(3) = ma * tip.jacobian().bottomRows<3>() + mb * other.jacobian().bottomRows<3>();
 }
 
 }  // namespace legible

@@ -1,5 +1,6 @@
 #include "legible/goal_sampler.hpp"
 
+#include <chrono>
 #include <random>
 #include <string>
 #include <vector>
@@ -14,6 +15,13 @@ RowMatrix sampleGoalConfigurations(CollisionChecker& checker, const GoalRegion& 
   region.validate();
   if (options.samples < 1)
     throw InvalidArgument("goal samples must be >= 1, got " + std::to_string(options.samples));
+  if (options.samples > GoalSamplingOptions::kMaxSamples || options.attempts > GoalSamplingOptions::kMaxAttempts)
+    throw InvalidArgument("goal samples / attempts must be at most " +
+                          std::to_string(GoalSamplingOptions::kMaxSamples) + " / " +
+                          std::to_string(GoalSamplingOptions::kMaxAttempts) + ", got " +
+                          std::to_string(options.samples) + " / " + std::to_string(options.attempts));
+  if (!(options.time_limit >= 0.0))
+    throw InvalidArgument("goal sampling time_limit must be >= 0, got " + std::to_string(options.time_limit));
   if (options.attempts < options.samples)
     throw InvalidArgument("goal attempts must be >= samples (" + std::to_string(options.samples) +
                           "), got " + std::to_string(options.attempts));
@@ -27,7 +35,13 @@ RowMatrix sampleGoalConfigurations(CollisionChecker& checker, const GoalRegion& 
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   KinematicsData data(robot);
   const int tip_link = robot.tips()[options.tip];
-  for (int attempt = 0; attempt < options.attempts && static_cast<int>(found.size()) < options.samples;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto out_of_time = [&] {
+    return options.time_limit > 0.0 &&
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() >= options.time_limit;
+  };
+  for (int attempt = 0; attempt < options.attempts && static_cast<int>(found.size()) < options.samples &&
+                        !out_of_time();
        ++attempt) {
     Eigen::Matrix<double, 6, 1> u;
     for (int a = 0; a < 6; ++a) u[a] = unit(rng);

@@ -34,6 +34,10 @@ using functional::JointSpace;
 
 namespace {
 
+/// Finest motion-check step (rad): finer steps would make every motion need more checks than
+/// CollisionChecker::kMaxPathChecks (a 2 pi motion at 1e-6 rad is 6.3e6 checks).
+constexpr double kMinJointResolution = 1e-6;
+
 /// Share of the time budget an anytime planner may spend before path simplification.
 constexpr double kAnytimePlanningShare = 0.8;
 
@@ -104,8 +108,9 @@ void validateOptions(const FunctionalOptions& o) {
   nonNegative(o.range, "range");
   if (!(o.goal_bias >= 0.0 && o.goal_bias <= 1.0))
     throw InvalidArgument("goal_bias must be in [0, 1], got " + std::to_string(o.goal_bias));
-  if (o.n_waypoints < 2)
-    throw InvalidArgument("n_waypoints must be >= 2, got " + std::to_string(o.n_waypoints));
+  if (o.n_waypoints < 2 || o.n_waypoints > kMaxWaypoints)
+    throw InvalidArgument("n_waypoints must lie in [2, " + std::to_string(kMaxWaypoints) + "], got " +
+                          std::to_string(o.n_waypoints));
 }
 
 /// Path states -> rows, continuous joints unwrapped along the path; row 0 is `start` exactly.
@@ -191,14 +196,24 @@ Result OmplPlanner::planToRegion(const Vector& start, const GoalRegion& region,
   validateOptions(options);
   robot_->checkConfiguration(start, "start", true);
   CollisionChecker checker(robot_, scene_);
-  const RowMatrix goals = sampleGoalConfigurations(checker, region, start, sampling);
+  // IK gets at most half of the budget (the rest is for planning).
+  GoalSamplingOptions bounded = sampling;
+  bounded.time_limit = sampling.time_limit > 0.0 ? std::min(sampling.time_limit, 0.5 * options.time_limit)
+                                                 : 0.5 * options.time_limit;
+  const RowMatrix goals = sampleGoalConfigurations(checker, region, start, bounded);
   if (goals.rows() == 0) {
     Result result;
-    result.status = PlanStatus::GoalUnreachable;
     result.trajectory = Trajectory(0, robot_->dof());
-    result.message = "no collision-free IK solution in the goal region after " +
-                     std::to_string(sampling.attempts) + " sampled poses";
     result.time_s = secondsSince(t0);
+    if (result.time_s >= bounded.time_limit) {
+      result.status = PlanStatus::NoSolution;
+      result.message = "no collision-free IK solution in the goal region within the sampling budget of " +
+                       std::to_string(bounded.time_limit) + " s (half the time limit)";
+    } else {
+      result.status = PlanStatus::GoalUnreachable;
+      result.message = "no collision-free IK solution in the goal region after " +
+                       std::to_string(sampling.attempts) + " sampled poses";
+    }
     return result;
   }
   // The IK time counts against the budget.
@@ -234,7 +249,20 @@ Result OmplPlanner::planToAny(const Vector& start, const RowMatrix& goals,
     result.time_s = secondsSince(t0);
     return result;
   };
+  const auto t_check = Clock::now();
   if (checker.inCollision(start)) return finish(PlanStatus::StartInCollision, "start is in collision");
+  const double check_s = secondsSince(t_check);
+  const auto t_distance = Clock::now();
+  checker.distance(start);
+  const double distance_s = secondsSince(t_distance);
+  // After planning, every waypoint of the result is re-checked and measured; that must fit in
+  // the budget too. Estimated from one check and one distance query, with a 2x margin.
+  const double verify_estimate = 2.0 * options.n_waypoints * (check_s + distance_s);
+  if (verify_estimate > 0.5 * options.time_limit)
+    return finish(PlanStatus::TimeLimit,
+                  "verifying " + std::to_string(options.n_waypoints) + " waypoints takes about " +
+                      std::to_string(verify_estimate) + " s, more than half the time limit of " +
+                      std::to_string(options.time_limit) + " s: use fewer waypoints or more time");
   std::vector<Vector> free_goals;
   for (Eigen::Index i = 0; i < goals.rows(); ++i) {
     Vector g = goals.row(i).transpose();
@@ -249,6 +277,10 @@ Result OmplPlanner::planToAny(const Vector& start, const RowMatrix& goals,
       options.resolution > 0 ? options.resolution : jointResolution(options.workspace_resolution);
   const double verify_resolution =
       options.verify_resolution > 0 ? options.verify_resolution : 0.5 * resolution;
+  if (!(verify_resolution >= kMinJointResolution))
+    throw InvalidArgument("the motion-check step " + std::to_string(verify_resolution) +
+                          " rad (from resolution / workspace_resolution) is below the minimum of " +
+                          std::to_string(kMinJointResolution) + " rad");
 
   ompl::msg::setLogLevel(options.verbose ? ompl::msg::LOG_INFO : ompl::msg::LOG_NONE);
   CheckStats stats;
@@ -302,7 +334,7 @@ Result OmplPlanner::planToAny(const Vector& start, const RowMatrix& goals,
   og::PathSimplifier simplifier(si, pdef->getGoal(), objective);
   seed_lock.unlock();
 
-  const double budget = options.time_limit;
+  const double budget = options.time_limit - verify_estimate;
   // Anytime planners (RRT*, the PRMs) plan until their deadline; a fifth of the budget stays
   // for shortcutting, which validates at the fine re-check step, so their edges get re-checked.
   const bool anytime = options.planner != "rrt_connect" && options.planner != "rrt";
@@ -314,7 +346,7 @@ Result OmplPlanner::planToAny(const Vector& start, const RowMatrix& goals,
     result.collision_checks = stats.checks;
     result.us_per_check = stats.checks > 0 ? 1e6 * stats.seconds / stats.checks : 0.0;
     return finish(PlanStatus::NoSolution,
-                  std::string("no exact solution within ") + std::to_string(budget) +
+                  std::string("no exact solution within ") + std::to_string(options.time_limit) +
                       " s (OMPL status: " + status.asString() + ")");
   }
   if (first_solution_s < 0) first_solution_s = secondsSince(t0);

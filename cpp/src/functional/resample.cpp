@@ -12,12 +12,17 @@ namespace legible {
 
 Trajectory resampleUniform(const Trajectory& path, int n) {
   if (n < 2) throw InvalidArgument("n_waypoints must be >= 2, got " + std::to_string(n));
+  if (n > kMaxWaypoints)
+    throw InvalidArgument("n_waypoints must be at most " + std::to_string(kMaxWaypoints) + ", got " +
+                          std::to_string(n));
   if (path.rows() < 1) throw InvalidArgument("path must have at least one row");
+  requireFinite(path, "path");
   const Eigen::Index m = path.rows();
   std::vector<double> cumulative(m, 0.0);
   for (Eigen::Index k = 1; k < m; ++k)
     cumulative[k] = cumulative[k - 1] + (path.row(k) - path.row(k - 1)).norm();
   const double total = cumulative.back();
+  if (!std::isfinite(total)) throw InvalidArgument("path is too long: its length overflows a double");
   Trajectory out(n, path.cols());
   Eigen::Index segment = 0;
   for (int i = 0; i < n; ++i) {

@@ -50,7 +50,10 @@ int ResolutionMotionValidator::prepare(const ob::State* s1, const ob::State* s2,
   space.fromState(s2, q1);
   space.unwrapNear(q0, q1);
   const double span = (q1 - q0).lpNorm<Eigen::Infinity>();
-  return std::max(1, static_cast<int>(std::ceil(span / resolution_)));
+  // In double: an int cast overflows for fine resolutions or long prismatic motions.
+  const double steps = std::max(1.0, std::ceil(span / resolution_));
+  if (!(steps <= static_cast<double>(CollisionChecker::kMaxPathChecks))) return -1;
+  return static_cast<int>(steps);
 }
 
 namespace {
@@ -69,7 +72,7 @@ bool ResolutionMotionValidator::checkMotion(const ob::State* s1, const ob::State
   MotionScratch& m = scratch();
   Vector &q0 = m.q0, &q1 = m.q1, &q = m.q;
   const int n = prepare(s1, s2, q0, q1);
-  if (!validity_.valid(q1)) {
+  if (n < 0 || !validity_.valid(q1)) {
     ++invalid_;
     return false;
   }
@@ -98,6 +101,12 @@ bool ResolutionMotionValidator::checkMotion(const ob::State* s1, const ob::State
   MotionScratch& m = scratch();
   Vector &q0 = m.q0, &q1 = m.q1, &q = m.q;
   const int n = prepare(s1, s2, q0, q1);
+  if (n < 0) {
+    last_valid.second = 0.0;
+    if (last_valid.first != nullptr) validity_.space().toState(q0, last_valid.first);
+    ++invalid_;
+    return false;
+  }
   q.resize(q0.size());
   // Walk from s1 so that the last valid state is the one just before the first collision.
   for (int i = 1; i <= n; ++i) {

@@ -65,7 +65,8 @@ class ResolutionMotionValidator : public ompl::base::MotionValidator {
   void setResolution(double resolution) { resolution_ = resolution; }
 
  private:
-  /// Fills q0, q1 (q1 unwrapped near q0) and returns the number of steps.
+  /// Fills q0, q1 (q1 unwrapped near q0) and returns the number of steps, or -1 when the motion
+  /// needs more than CollisionChecker::kMaxPathChecks (it is then invalid: never checked coarser).
   int prepare(const ompl::base::State* s1, const ompl::base::State* s2, Vector& q0, Vector& q1) const;
 
   CheckerValidity& validity_;

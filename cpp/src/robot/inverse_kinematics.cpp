@@ -62,8 +62,12 @@ IkResult solveIk(const RobotModel& model, const Pose& target, const IkOptions& o
                           std::to_string(options.tip));
   if (!(options.position_tolerance > 0.0) || !(options.orientation_tolerance > 0.0))
     throw InvalidArgument("position_tolerance and orientation_tolerance must be positive");
-  if (options.max_iterations < 1) throw InvalidArgument("max_iterations must be at least 1");
-  if (options.max_restarts < 0) throw InvalidArgument("max_restarts must be non-negative");
+  if (options.max_iterations < 1 || options.max_iterations > IkOptions::kMaxIterations)
+    throw InvalidArgument("max_iterations must lie in [1, " + std::to_string(IkOptions::kMaxIterations) +
+                          "], got " + std::to_string(options.max_iterations));
+  if (options.max_restarts < 0 || options.max_restarts > IkOptions::kMaxRestarts)
+    throw InvalidArgument("max_restarts must lie in [0, " + std::to_string(IkOptions::kMaxRestarts) +
+                          "], got " + std::to_string(options.max_restarts));
   if (options.initial_guess) requireVector(*options.initial_guess, model.dof(), "initial_guess");
 
   const int link = model.tips()[options.tip];

@@ -151,6 +151,12 @@ std::string resolveMeshPath(const std::string& uri, const std::vector<std::strin
       throw FileError("mesh reference '" + uri + "' must look like package://NAME/path");
     const std::string name = rest.substr(0, slash);
     const std::string inside = rest.substr(slash + 1);
+    // A package reference stays inside its package directory: no '..' and no absolute part.
+    bool escapes = name == "." || name == ".." || fs::path(inside).is_absolute();
+    for (const auto& part : fs::path(inside)) escapes = escapes || part == "..";
+    if (escapes)
+      throw FileError("mesh reference '" + uri + "' leaves its package directory ('..' or an "
+                      "absolute path after package://NAME/)");
     for (const auto& dir : package_dirs) {
       candidates.push_back(fs::path(dir) / name / inside);
       std::string trimmed = dir;

@@ -15,6 +15,7 @@
 #include "legible/errors.hpp"
 #include "legible/mesh_io.hpp"
 #include "legible/robot_model.hpp"
+#include "legible/scene.hpp"
 
 namespace legible {
 
@@ -24,6 +25,7 @@ class RobotModelBuilder {
       : urdf_(urdf), options_(options) {}
 
   RobotModel build(const std::string& base, const std::vector<std::string>& tips) {
+    requireAcyclic();
     RobotModel model;
     model.name_ = urdf_.getName();
     model.tree_ = kdlTree();
@@ -59,6 +61,30 @@ class RobotModelBuilder {
       case urdf::Joint::CONTINUOUS: return KDL::Joint(j.name, F.p, axis, KDL::Joint::RotAxis);
       case urdf::Joint::PRISMATIC: return KDL::Joint(j.name, F.p, axis, KDL::Joint::TransAxis);
       default: return KDL::Joint(j.name, KDL::Joint::Fixed);
+    }
+  }
+
+  // urdfdom links a joint's parent and child without checking for cycles (a joint whose parent
+  // is its own child, or a loop of joints below the root); every walk over the tree would then
+  // run forever. One pass up from each link, marking links whose way to the root is known.
+  void requireAcyclic() const {
+    std::vector<urdf::LinkSharedPtr> all;
+    urdf_.getLinks(all);
+    std::map<const urdf::Link*, int> state;  // 1: on the current walk, 2: reaches the root
+    for (const auto& start : all) {
+      std::vector<const urdf::Link*> walk;
+      for (const urdf::Link* l = start.get(); l; l = l->getParent().get()) {
+        const int st = state[l];
+        if (st == 2) break;
+        if (st == 1) {
+          const std::string joint = l->parent_joint ? l->parent_joint->name : std::string("?");
+          throw ModelError("URDF '" + urdf_.getName() + "' has a kinematic cycle through link '" +
+                           l->name + "' (joint '" + joint + "'): a robot must be a tree");
+        }
+        state[l] = 1;
+        walk.push_back(l);
+      }
+      for (const auto* l : walk) state[l] = 2;
     }
   }
 
@@ -216,6 +242,7 @@ class RobotModelBuilder {
         geom.origin = toPose(c->origin);
         try {
           geom.shape = toShape(*c->geometry);
+          checkShape(geom.shape);
         } catch (const ModelError&) {
           throw;
         } catch (const InvalidArgument& e) {
@@ -274,11 +301,61 @@ class RobotModelBuilder {
   std::map<std::string, std::shared_ptr<Mesh>> meshes_;
 };
 
+namespace {
+
+/// Deepest element nesting a URDF may have. Real URDFs nest 4-5 levels; the XML parser takes
+/// time and stack in proportion to the depth, so a pathological depth is rejected up front.
+constexpr int kMaxXmlDepth = 256;
+
+/// Element nesting depth of XML text, by a scan of its tags (comments, declarations and
+/// processing instructions skipped; quoted attribute values may hold '>').
+int xmlDepth(const std::string& xml) {
+  int depth = 0, deepest = 0;
+  std::size_t i = 0;
+  const std::size_t n = xml.size();
+  while ((i = xml.find('<', i)) != std::string::npos) {
+    if (xml.compare(i, 4, "<!--") == 0) {
+      const std::size_t end = xml.find("-->", i + 4);
+      if (end == std::string::npos) break;
+      i = end + 3;
+      continue;
+    }
+    const bool closing = i + 1 < n && xml[i + 1] == '/';
+    const bool special = i + 1 < n && (xml[i + 1] == '!' || xml[i + 1] == '?');
+    char quote = 0;
+    std::size_t j = i + 1;
+    for (; j < n; ++j) {
+      if (quote) {
+        if (xml[j] == quote) quote = 0;
+      } else if (xml[j] == '"' || xml[j] == '\'') {
+        quote = xml[j];
+      } else if (xml[j] == '>') {
+        break;
+      }
+    }
+    if (j >= n) break;
+    if (!special) {
+      if (closing) {
+        --depth;
+      } else if (xml[j - 1] != '/') {
+        deepest = std::max(deepest, ++depth);
+      }
+    }
+    i = j + 1;
+  }
+  return deepest;
+}
+
+}  // namespace
+
 RobotModel RobotModel::fromUrdfString(const std::string& urdf_xml, const std::string& base,
                                       const std::vector<std::string>& tips,
                                       const RobotModelOptions& options) {
   if (urdf_xml.find('<') == std::string::npos)
     throw ModelError("malformed URDF: the text holds no XML element");
+  if (xmlDepth(urdf_xml) > kMaxXmlDepth)
+    throw ModelError("malformed URDF: elements nest deeper than " + std::to_string(kMaxXmlDepth) +
+                     " levels");
   if (!(options.sphere_spacing > 0.0) || !std::isfinite(options.sphere_spacing))
     throw InvalidArgument("sphere_spacing must be positive and finite, got " +
                           std::to_string(options.sphere_spacing));

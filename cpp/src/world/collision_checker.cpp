@@ -10,6 +10,8 @@
 #include <limits>
 #include <sstream>
 
+#include "sphere_pair_distance.hpp"
+
 namespace legible {
 
 using CollisionObject = fcl::CollisionObject<double>;
@@ -20,7 +22,7 @@ struct CollisionChecker::Impl {
     int link;
     Pose origin;
     std::unique_ptr<CollisionObject> object;
-    bool mesh;
+    Shape shape;
   };
   /// Broadphase callback state: stops at the first colliding pair.
   struct ManagerQuery {
@@ -36,8 +38,8 @@ struct CollisionChecker::Impl {
   // even if the scene replaces them.
   std::uint64_t scene_version = std::numeric_limits<std::uint64_t>::max();
   std::vector<std::shared_ptr<CollisionObject>> scene_objects;
-  std::vector<bool> scene_mesh;
   std::vector<std::string> scene_names;
+  std::vector<Shape> scene_shapes;
   std::vector<const Mesh*> scene_mesh_data;  // null for primitives
   std::vector<Pose> scene_inverse_pose;
   std::vector<std::shared_ptr<const Mesh>> scene_meshes;  // keeps mesh data alive
@@ -60,7 +62,7 @@ struct CollisionChecker::Impl {
   explicit Impl(const RobotModel& robot) : kinematics(robot), scratch(robot.dof()) {
     for (const auto& g : robot.collisionGeometry()) {
       auto object = std::make_unique<CollisionObject>(makeFclGeometry(g.shape));
-      robot_objects.push_back({g.link, g.origin, std::move(object), g.shape.type == ShapeType::Mesh});
+      robot_objects.push_back({g.link, g.origin, std::move(object), g.shape});
     }
     const int n = static_cast<int>(robot_objects.size());
     for (int a = 0; a < n; ++a)
@@ -77,16 +79,16 @@ struct CollisionChecker::Impl {
     if (scene.version() == scene_version) return;
     manager.clear();
     scene_objects.clear();
-    scene_mesh.clear();
     scene_names.clear();
+    scene_shapes.clear();
     scene_mesh_data.clear();
     scene_inverse_pose.clear();
     scene_meshes.clear();
     for (const auto& o : scene.objects()) {
       scene_objects.push_back(o.fcl_object);
       const bool mesh = o.shape.type == ShapeType::Mesh;
-      scene_mesh.push_back(mesh);
       scene_names.push_back(o.name);
+      scene_shapes.push_back(o.shape);
       scene_meshes.push_back(mesh ? o.shape.mesh : nullptr);
       scene_mesh_data.push_back(scene_meshes.back().get());
       scene_inverse_pose.push_back(o.pose.inverse());
@@ -178,8 +180,17 @@ struct CollisionChecker::Impl {
   /// Signed distance of one pair. FCL computes no signed distance for meshes: a colliding mesh
   /// pair reports minus the deepest contact depth FCL gives, and at least 1e-9 m below zero
   /// (the sign is right; the magnitude is a lower bound of the penetration).
-  double pairDistance(const CollisionObject* a, const CollisionObject* b, bool mesh,
-                      Eigen::Vector3d& pa, Eigen::Vector3d& pb) {
+  double pairDistance(const CollisionObject* a, const Shape& sa, const CollisionObject* b,
+                      const Shape& sb, Eigen::Vector3d& pa, Eigen::Vector3d& pb) {
+    // A sphere against a primitive: closed form (libccd may not terminate on such pairs).
+    double d = 0.0;
+    if (sa.type == ShapeType::Sphere &&
+        detail::spherePrimitiveDistance(a->getTranslation(), sa.radius, sb, b->getTransform(), d, pa, pb))
+      return d;
+    if (sb.type == ShapeType::Sphere &&
+        detail::spherePrimitiveDistance(b->getTranslation(), sb.radius, sa, a->getTransform(), d, pb, pa))
+      return d;
+    const bool mesh = sa.type == ShapeType::Mesh || sb.type == ShapeType::Mesh;
     if (mesh) {
       fcl::CollisionRequest<double> request(16, true);
       fcl::CollisionResult<double> result;
@@ -224,6 +235,12 @@ CollisionChecker& CollisionChecker::operator=(const CollisionChecker& other) {
     checks_ = 0;
   }
   return *this;
+}
+
+void CollisionChecker::setScene(ScenePtr scene) {
+  if (!scene) throw InvalidArgument("scene must not be null");
+  scene_ = std::move(scene);
+  impl_->scene_version = std::numeric_limits<std::uint64_t>::max();
 }
 
 int CollisionChecker::numSelfPairs() const {
@@ -280,8 +297,8 @@ DistanceReport CollisionChecker::distance(const Eigen::Ref<const Vector>& q) {
     if (c.gap > 0.0 && c.gap >= report.distance) break;
     const Impl::RobotObject& robot_object = im.robot_objects[c.robot];
     const CollisionObject* other = c.self ? im.robot_objects[c.other].object.get() : im.scene_objects[c.other].get();
-    const bool mesh = robot_object.mesh || (c.self ? im.robot_objects[c.other].mesh : bool(im.scene_mesh[c.other]));
-    double d = im.pairDistance(robot_object.object.get(), other, mesh, pa, pb);
+    const Shape& other_shape = c.self ? im.robot_objects[c.other].shape : im.scene_shapes[c.other];
+    double d = im.pairDistance(robot_object.object.get(), robot_object.shape, other, other_shape, pa, pb);
     // Wholly inside a scene mesh: FCL measured the gap to its surface; the pair penetrates.
     if (!c.self && d > 0.0 && im.insideSceneMesh(robot_object.object.get(), c.other)) d = -d;
     if (d < report.distance) {
@@ -325,6 +342,24 @@ void checkResolution(double resolution) {
     throw InvalidArgument(os.str());
   }
 }
+
+/// Steps of one segment, in double: an int cast of span / resolution overflows (to a negative
+/// or tiny count) for fine resolutions, which would skip checks silently.
+double segmentSteps(double span, double resolution) {
+  return std::max(1.0, std::ceil(span / resolution - 1e-12));
+}
+
+/// A path needing more checks than the cap is an input error: a coarser check would skip
+/// configurations, and checking them all would hang the caller.
+void checkStepBudget(double checks, double resolution) {
+  if (checks > static_cast<double>(CollisionChecker::kMaxPathChecks)) {
+    std::ostringstream os;
+    os << "resolution " << resolution << " rad is too fine for this path: it needs " << checks
+       << " collision checks, more than the limit of " << CollisionChecker::kMaxPathChecks
+       << " per call (use a coarser resolution or split the path)";
+    throw InvalidArgument(os.str());
+  }
+}
 }  // namespace
 
 PathCheckReport CollisionChecker::checkSegment(const Eigen::Ref<const Vector>& q0,
@@ -335,9 +370,11 @@ PathCheckReport CollisionChecker::checkSegment(const Eigen::Ref<const Vector>& q
   impl_->refresh(*scene_);
   PathCheckReport report;
   const double span = (q1 - q0).cwiseAbs().maxCoeff();
-  const int steps = std::max(1, static_cast<int>(std::ceil(span / resolution - 1e-12)));
+  const double steps_d = segmentSteps(span, resolution);
+  checkStepBudget(steps_d + 1.0, resolution);
+  const auto steps = static_cast<std::int64_t>(steps_d);
   Vector& q = impl_->scratch;
-  for (int k = 0; k <= steps; ++k) {
+  for (std::int64_t k = 0; k <= steps; ++k) {
     const double t = static_cast<double>(k) / steps;
     q = q0 + t * (q1 - q0);
     ++report.checks;
@@ -372,13 +409,17 @@ PathCheckReport CollisionChecker::checkPath(const Eigen::Ref<const RowMatrix>& t
     }
     return report;
   }
+  double total = 1.0;
+  for (Eigen::Index i = 0; i + 1 < trajectory.rows(); ++i)
+    total += segmentSteps((trajectory.row(i + 1) - trajectory.row(i)).cwiseAbs().maxCoeff(), resolution);
+  checkStepBudget(total, resolution);
   for (Eigen::Index i = 0; i + 1 < trajectory.rows(); ++i) {
     const auto a = trajectory.row(i).transpose();
     const auto b = trajectory.row(i + 1).transpose();
     const double span = (b - a).cwiseAbs().maxCoeff();
-    const int steps = std::max(1, static_cast<int>(std::ceil(span / resolution - 1e-12)));
+    const auto steps = static_cast<std::int64_t>(segmentSteps(span, resolution));
     // The first sample of a segment is the last of the previous one.
-    for (int k = i == 0 ? 0 : 1; k <= steps; ++k) {
+    for (std::int64_t k = i == 0 ? 0 : 1; k <= steps; ++k) {
       const double t = static_cast<double>(k) / steps;
       q = a + t * (b - a);
       ++report.checks;

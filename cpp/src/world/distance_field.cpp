@@ -72,9 +72,10 @@ DistanceField::DistanceField(const Scene& scene, const Eigen::AlignedBox3d& boun
     size_[a] = static_cast<int>(std::min(std::ceil(extent[a] / resolution - 1e-9), 2.0e9)) + 1;
     nodes *= size_[a];
   }
-  if (nodes > 2147483648.0) {
+  if (nodes > static_cast<double>(kMaxNodes)) {
     std::ostringstream os;
-    os << "bounds / resolution give " << nodes << " grid nodes, more than 2^31";
+    os << "bounds / resolution give " << nodes << " grid nodes, more than the limit of "
+       << kMaxNodes << " (" << (kMaxNodes * sizeof(float) >> 20) << " MiB); use a coarser resolution";
     throw InvalidArgument(os.str());
   }
   resolution_ = resolution;

@@ -10,6 +10,8 @@
 
 #include <Eigen/SVD>
 
+#include <algorithm>
+#include <array>
 #include <sstream>
 
 namespace legible {
@@ -23,6 +25,29 @@ void requirePositiveSize(double v, const std::string& what) {
     os << what << " must be positive and finite, got " << v;
     throw InvalidArgument(os.str());
   }
+  if (v > kMaxSceneExtent) {
+    std::ostringstream os;
+    os << what << " " << v << " m is beyond the limit of " << kMaxSceneExtent
+       << " m (FCL's narrow phase loses all precision on such shapes)";
+    throw InvalidArgument(os.str());
+  }
+}
+
+void requireWithinExtent(const Eigen::Vector3d& p, const std::string& what) {
+  if (p.cwiseAbs().maxCoeff() > kMaxSceneExtent) {
+    std::ostringstream os;
+    os << what << " has a coordinate beyond +-" << kMaxSceneExtent << " m";
+    throw InvalidArgument(os.str());
+  }
+}
+
+/// Twice the area of triangle t, and whether it is too small to have a normal: FCL and the
+/// inside tests divide by it.
+bool degenerate(const Mesh& mesh, const std::array<int, 3>& t) {
+  const Eigen::Vector3d& a = mesh.vertices[t[0]];
+  const Eigen::Vector3d e1 = mesh.vertices[t[1]] - a, e2 = mesh.vertices[t[2]] - a;
+  const double scale = std::max(e1.squaredNorm(), e2.squaredNorm());
+  return !(e1.cross(e2).norm() > 1e-12 * scale) || scale == 0.0;
 }
 
 std::shared_ptr<fcl::CollisionObject<double>> makeObject(
@@ -92,17 +117,27 @@ void checkShape(const Shape& shape) {
       requirePositiveSize(shape.radius, "capsule radius");
       if (!(shape.length >= 0.0) || !std::isfinite(shape.length))
         throw InvalidArgument("capsule length must be non-negative and finite");
+      if (shape.length > 0.0) requirePositiveSize(shape.length, "capsule length");
       break;
     case ShapeType::Mesh: {
       if (!shape.mesh || shape.mesh->triangles.empty())
         throw InvalidArgument("mesh must have at least one triangle");
       const int n = static_cast<int>(shape.mesh->vertices.size());
-      for (const auto& v : shape.mesh->vertices) requireFinite(v, "mesh vertices");
-      for (const auto& t : shape.mesh->triangles)
+      for (const auto& v : shape.mesh->vertices) {
+        requireFinite(v, "mesh vertices");
+        requireWithinExtent(v, "a mesh vertex");
+      }
+      std::size_t proper = 0;
+      for (const auto& t : shape.mesh->triangles) {
         for (int v : t)
           if (v < 0 || v >= n)
             throw InvalidArgument("mesh triangle index " + std::to_string(v) +
                                   " out of range [0, " + std::to_string(n) + ")");
+        if (!degenerate(*shape.mesh, t)) ++proper;
+      }
+      if (proper == 0)
+        throw InvalidArgument("mesh has no triangle of non-zero area (" +
+                              std::to_string(shape.mesh->triangles.size()) + " degenerate)");
       break;
     }
   }
@@ -120,9 +155,11 @@ std::shared_ptr<fcl::CollisionGeometry<double>> makeFclGeometry(const Shape& sha
       return std::make_shared<fcl::Capsule<double>>(shape.radius, shape.length);
     case ShapeType::Mesh: {
       auto model = std::make_shared<fcl::BVHModel<fcl::OBBRSS<double>>>();
+      // Zero-area triangles (common in exported meshes) have no normal; they bound nothing.
       std::vector<fcl::Triangle> triangles;
       triangles.reserve(shape.mesh->triangles.size());
-      for (const auto& t : shape.mesh->triangles) triangles.emplace_back(t[0], t[1], t[2]);
+      for (const auto& t : shape.mesh->triangles)
+        if (!degenerate(*shape.mesh, t)) triangles.emplace_back(t[0], t[1], t[2]);
       model->beginModel();
       model->addSubModel(shape.mesh->vertices, triangles);
       model->endModel();
@@ -152,7 +189,8 @@ int Scene::requireIndex(const std::string& name) const {
 }
 
 std::string Scene::add(const Shape& shape, const Pose& pose, const std::string& name) {
-  checkPose(pose, "pose");
+  if (objects_.size() >= kMaxSceneObjects)
+    throw InvalidArgument("a scene holds at most " + std::to_string(kMaxSceneObjects) + " objects");
   std::string key = name;
   if (key.empty()) {
     do {
@@ -165,7 +203,13 @@ std::string Scene::add(const Shape& shape, const Pose& pose, const std::string& 
   object.name = key;
   object.shape = shape;
   object.pose = pose;
-  object.fcl_object = makeObject(makeFclGeometry(shape), pose);
+  try {
+    checkPose(pose, "pose");
+    requireWithinExtent(pose.translation(), "pose");
+    object.fcl_object = makeObject(makeFclGeometry(shape), pose);
+  } catch (const InvalidArgument& e) {
+    throw InvalidArgument("scene object '" + key + "': " + e.what());
+  }
   objects_.push_back(std::move(object));
   ++version_;
   return key;
@@ -198,6 +242,7 @@ void Scene::remove(const std::string& name) {
 void Scene::setPose(const std::string& name, const Pose& pose) {
   const int i = requireIndex(name);
   checkPose(pose, "pose");
+  requireWithinExtent(pose.translation(), "pose of '" + name + "'");
   SceneObject& object = objects_[i];
   object.pose = pose;
   // A fresh FCL object (sharing the geometry) keeps copies of this scene unaffected.
