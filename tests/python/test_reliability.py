@@ -189,3 +189,39 @@ def test_package_uri_cannot_leave_its_package(tmp_path):
            '<limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>')
     with pytest.raises(lg.FileError, match="leaves its package"):
         lg.Robot.from_urdf(xml, base="a", tip="b", package_dirs=[str(tmp_path)])
+
+
+@pytest.mark.parametrize("planner", ["informed_rrt_star", "bit_star", "kpiece", "bkpiece"])
+def test_planners_brought_back_solve_the_wam_around_a_wall(planner):
+    # They crashed in round 1 (libompl bound to the module's exported Eigen code); the module
+    # now exports PyInit__core only. Each runs in a fresh interpreter so a crash fails here.
+    out = run_isolated(f"""
+        import numpy as np, legible as lg
+        wam = lg.robots.wam7()
+        s = lg.Scene()
+        s.add_box([0.1, 0.6, 0.6], position=[0.55, 0.0, 0.3], name="wall")
+        start, goal = np.zeros(7), np.zeros(7)
+        start[[0, 1]] = [-0.9, 1.0]
+        goal[[0, 1]] = [0.9, 1.0]
+        runs = [lg.plan_functional(wam, s, start, goal, planner={planner!r}, time_limit=1.5,
+                                   seed=2, n_waypoints=30) for _ in range(2)]
+        r = runs[0]
+        c = lg.CollisionChecker(wam, s)
+        assert c.in_collision(0.5 * (start + goal)), "the straight line must hit the wall"
+        print(r.success, r.status, c.check_path(r.trajectory, 0.002)["collision_free"] if r.success else None,
+              np.array_equal(r.trajectory[0], start), np.array_equal(r.trajectory[-1], goal))
+    """, timeout=120)
+    success, status, free, starts, ends = out.split()
+    assert success == "True" and status == "solved" and free == "True", out
+    assert starts == "True" and ends == "True"
+
+
+def test_informed_planners_refuse_continuous_joints():
+    xml = ('<robot name="wheel"><link name="a"/><link name="b"><collision><geometry>'
+           '<box size="0.1 0.1 0.1"/></geometry></collision></link>'
+           '<joint name="j" type="continuous"><parent link="a"/><child link="b"/>'
+           '<origin xyz="0.3 0 0"/><axis xyz="0 0 1"/></joint></robot>')
+    wheel = lg.Robot.from_urdf(xml, base="a", tip="b")
+    for planner in ("bit_star", "informed_rrt_star"):
+        with pytest.raises(lg.InvalidArgumentError, match="continuous"):
+            lg.plan_functional(wheel, None, np.zeros(1), np.full(1, 0.5), planner=planner, time_limit=0.2)

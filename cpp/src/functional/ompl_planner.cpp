@@ -12,13 +12,19 @@
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/PathSimplifier.h>
+#include <ompl/base/ProjectionEvaluator.h>
+#include <ompl/geometric/planners/informedtrees/BITstar.h>
+#include <ompl/geometric/planners/kpiece/BKPIECE1.h>
+#include <ompl/geometric/planners/kpiece/KPIECE1.h>
 #include <ompl/geometric/planners/prm/LazyPRMstar.h>
 #include <ompl/geometric/planners/prm/PRM.h>
 #include <ompl/geometric/planners/prm/PRMstar.h>
+#include <ompl/geometric/planners/rrt/InformedRRTstar.h>
 #include <ompl/geometric/planners/rrt/RRT.h>
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
 #include <ompl/geometric/planners/rrt/RRTstar.h>
 #include <ompl/util/Console.h>
+#include <ompl/util/Exception.h>
 #include <ompl/util/RandomNumbers.h>
 
 #include "joint_space.hpp"
@@ -60,8 +66,61 @@ std::string joinNames(const std::vector<std::string>& names) {
   return out;
 }
 
+/// KPIECE's grid: the first (up to) three joints, cells of a twentieth of their range (of
+/// 2 pi for continuous joints). A compound space (continuous joints) has no default projection
+/// in OMPL, and this one does not depend on OMPL's random linear projection.
+class LeadingJointsProjection : public ob::ProjectionEvaluator {
+ public:
+  LeadingJointsProjection(const JointSpace& joints, const RobotModel& robot)
+      : ob::ProjectionEvaluator(joints.space()), joints_(joints), q_(joints.dof()),
+        dim_(std::min(3, joints.dof())) {
+    for (int j = 0; j < dim_; ++j) {
+      const JointInfo& joint = robot.joints()[j];
+      const double range = std::isfinite(joint.upper - joint.lower) ? joint.upper - joint.lower : 2.0 * M_PI;
+      sizes_.push_back(std::max(range / 20.0, 1e-3));
+    }
+  }
+  unsigned int getDimension() const override { return static_cast<unsigned int>(dim_); }
+  void defaultCellSizes() override { cellSizes_ = sizes_; }
+  void project(const ob::State* state, Eigen::Ref<Eigen::VectorXd> projection) const override {
+    joints_.fromState(state, q_);  // KPIECE projects from its planning thread only
+    projection = q_.head(dim_);
+  }
+
+ private:
+  const JointSpace& joints_;
+  mutable Vector q_;
+  int dim_;
+  std::vector<double> sizes_;
+};
+
 ob::PlannerPtr makePlanner(const std::string& name, const ob::SpaceInformationPtr& si,
-                           const FunctionalOptions& o) {
+                           const FunctionalOptions& o, const JointSpace& joints,
+                           const RobotModel& robot) {
+  if ((name == "informed_rrt_star" || name == "bit_star") && joints.hasContinuous())
+    throw InvalidArgument("planner '" + name + "' samples an informed set that OMPL defines for "
+                          "bounded joints only; robot '" + robot.name() + "' has continuous joints");
+  if (name == "informed_rrt_star") {
+    auto p = std::make_shared<og::InformedRRTstar>(si);
+    if (o.range > 0) p->setRange(o.range);
+    p->setGoalBias(o.goal_bias);
+    return p;
+  }
+  if (name == "bit_star") return std::make_shared<og::BITstar>(si);
+  if (name == "kpiece" || name == "bkpiece") {
+    auto projection = std::make_shared<LeadingJointsProjection>(joints, robot);
+    if (name == "kpiece") {
+      auto p = std::make_shared<og::KPIECE1>(si);
+      if (o.range > 0) p->setRange(o.range);
+      p->setGoalBias(o.goal_bias);
+      p->setProjectionEvaluator(projection);
+      return p;
+    }
+    auto p = std::make_shared<og::BKPIECE1>(si);
+    if (o.range > 0) p->setRange(o.range);
+    p->setProjectionEvaluator(projection);
+    return p;
+  }
   if (name == "rrt_connect") {
     auto p = std::make_shared<og::RRTConnect>(si);
     if (o.range > 0) p->setRange(o.range);
@@ -167,11 +226,11 @@ OmplPlanner::OmplPlanner(RobotModelPtr robot, ScenePtr scene)
 }
 
 std::vector<std::string> OmplPlanner::plannerNames() {
-  // Not offered: InformedRRT* and BIT* (their informed sampler, PathLengthDirectInfSampler,
-  // crashes in this Debian build: liborocos-kdl exports Eigen template instantiations that
-  // the dynamic linker binds in place of libompl's own ones) and the KPIECE family (its
-  // default projection trips an Eigen assertion inside libompl).
-  return {"rrt_connect", "rrt_star", "rrt", "prm", "prm_star", "lazy_prm_star"};
+  // InformedRRT*, BIT* and KPIECE crashed in round 1: the module exported its Eigen template
+  // instantiations and libompl bound to them. The module now exports PyInit__core only
+  // (hidden visibility plus a version script, CMakeLists.txt).
+  return {"rrt_connect", "rrt_star", "rrt", "prm", "prm_star", "lazy_prm_star",
+          "informed_rrt_star", "bit_star", "kpiece", "bkpiece"};
 }
 
 double OmplPlanner::jointResolution(double workspace_step) const {
@@ -328,19 +387,29 @@ Result OmplPlanner::planToAny(const Vector& start, const RowMatrix& goals,
         if (first_solution_s < 0) first_solution_s = secondsSince(t0);
       });
 
-  ob::PlannerPtr planner = makePlanner(options.planner, si, options);
+  ob::PlannerPtr planner = makePlanner(options.planner, si, options, space, *robot_);
   planner->setProblemDefinition(pdef);
-  planner->setup();
+  try {
+    planner->setup();
+  } catch (const ompl::Exception& e) {
+    throw PlanningError("OMPL could not set up planner '" + options.planner + "': " + e.what());
+  }
   og::PathSimplifier simplifier(si, pdef->getGoal(), objective);
   seed_lock.unlock();
 
   const double budget = options.time_limit - verify_estimate;
   // Anytime planners (RRT*, the PRMs) plan until their deadline; a fifth of the budget stays
   // for shortcutting, which validates at the fine re-check step, so their edges get re-checked.
-  const bool anytime = options.planner != "rrt_connect" && options.planner != "rrt";
+  const bool anytime = options.planner != "rrt_connect" && options.planner != "rrt" &&
+                       options.planner != "kpiece" && options.planner != "bkpiece";
   const double planning_budget = options.simplify && anytime ? kAnytimePlanningShare * budget : budget;
-  const ob::PlannerStatus status = planner->solve(
-      ob::timedPlannerTerminationCondition(std::max(0.0, planning_budget - secondsSince(t0))));
+  ob::PlannerStatus status;
+  try {
+    status = planner->solve(
+        ob::timedPlannerTerminationCondition(std::max(0.0, planning_budget - secondsSince(t0))));
+  } catch (const ompl::Exception& e) {
+    throw PlanningError("OMPL planner '" + options.planner + "' failed: " + e.what());
+  }
   const bool solved = status == ob::PlannerStatus::EXACT_SOLUTION && pdef->hasExactSolution();
   if (!solved) {
     result.collision_checks = stats.checks;
@@ -386,6 +455,7 @@ Result OmplPlanner::planToAny(const Vector& start, const RowMatrix& goals,
     }
   }
   result.scores["simplified_path_length"] = pathLength(vertices);
+  if (stats.invalid_samples > 0) result.scores["non_finite_samples"] = static_cast<double>(stats.invalid_samples);
   result.collision_checks = stats.checks;
   result.us_per_check = stats.checks > 0 ? 1e6 * stats.seconds / stats.checks : 0.0;
   result.collision_free = report.collision_free;

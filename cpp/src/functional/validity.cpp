@@ -14,6 +14,10 @@ CheckerValidity::CheckerValidity(const JointSpace& space, CollisionChecker& chec
 bool CheckerValidity::valid(const ob::State* state) {
   std::lock_guard<std::mutex> lock(mutex_);
   space_.fromState(state, q_);
+  if (!q_.allFinite()) {  // a planner's sampler produced NaN: not a valid state
+    ++stats_.invalid_samples;
+    return false;
+  }
   const auto t0 = std::chrono::steady_clock::now();
   const bool free = !checker_.inCollision(q_);
   stats_.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -23,6 +27,10 @@ bool CheckerValidity::valid(const ob::State* state) {
 
 bool CheckerValidity::valid(const Eigen::Ref<const Vector>& q) {
   std::lock_guard<std::mutex> lock(mutex_);
+  if (!q.allFinite()) {
+    ++stats_.invalid_samples;
+    return false;
+  }
   const auto t0 = std::chrono::steady_clock::now();
   const bool free = !checker_.inCollision(q);
   stats_.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -19,6 +19,7 @@ namespace legible::functional {
 struct CheckStats {
   std::int64_t checks = 0;
   double seconds = 0.0;
+  std::int64_t invalid_samples = 0;  ///< non-finite states a planner asked about (rejected)
 };
 
 /// A configuration is valid if it lies within the joint limits and the CollisionChecker finds
