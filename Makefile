@@ -64,6 +64,7 @@ ASAN_ENV := ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_init_order=1 \
 test-asan: deps
 	@if [ ! -f $(ASAN_BUILD_DIR)/build.ninja ]; then \
 	  cmake -S . -B $(ASAN_BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLEGIBLE_SANITIZE=ON \
+	    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
 	    -DLEGIBLE_BUILD_BENCHMARKS=OFF -DPython_EXECUTABLE=$$(command -v $(PYTHON)) \
 	    $(if $(CCACHE),-DCMAKE_CXX_COMPILER_LAUNCHER=$(CCACHE)) \
 	    -Dpybind11_DIR=$$($(PYTHON) -m pybind11 --cmakedir); \

@@ -23,9 +23,17 @@ def functional_planners():
     return list(_core.OmplPlanner.planner_names())
 
 
+def _real(x, name):
+    """x as a float array; complex input is a TypeError (a cast would drop the imaginary part)."""
+    a = np.asarray(x)
+    if np.iscomplexobj(a):
+        raise TypeError(f"{name} must be real, got complex numbers")
+    return np.asarray(a, dtype=float)
+
+
 def _goal_rows(robot, goal):
     """Goal configurations as a C-contiguous (k, dof) float array."""
-    rows = np.asarray(goal, dtype=float)
+    rows = _real(goal, "goal")
     dof = robot.dof
     if rows.ndim == 1:
         rows = rows[None, :]
@@ -88,7 +96,7 @@ def plan_functional(robot, scene, start, goal, planner="rrt_connect", time_limit
     options.goal_bias = float(goal_bias)
     options.goal_tolerance = float(goal_tolerance)
     options.verbose = bool(verbose)
-    start = np.ascontiguousarray(start, dtype=float)
+    start = np.ascontiguousarray(_real(start, "start"))
     if start.ndim != 1:
         raise _core.InvalidArgumentError(f"start must have shape ({robot.dof},), got {start.shape}")
     engine = _core.OmplPlanner(robot, scene)

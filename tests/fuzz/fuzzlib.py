@@ -275,7 +275,10 @@ def _typed(exc):
                             ValueError, TypeError))
 
 
-def _serve(conn):
+def _serve(conn, quiet=True):
+    if quiet:  # urdfdom and OMPL print every parse error to stderr
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, 2)
     import legible  # noqa: F401  (imported once per worker)
     os.environ.setdefault("OMP_NUM_THREADS", "1")
     while True:

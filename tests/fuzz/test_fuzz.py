@@ -12,10 +12,10 @@ from hypothesis import HealthCheck, given, seed, settings
 
 import fuzzlib
 
-SHORT = {name: 25 for name in fuzzlib.ENTRY_POINTS if name not in fuzzlib.CORE_ROOMS}
-SHORT["plan_functional"] = 12
-SHORT["robot.from_urdf"] = 60
-SHORT["scene.add"] = 40
+SHORT = {name: 100 for name in fuzzlib.ENTRY_POINTS if name not in fuzzlib.CORE_ROOMS}
+SHORT["plan_functional"] = 40
+SHORT["robot.from_urdf"] = 200
+SHORT["scene.add"] = 150
 
 
 @pytest.fixture(scope="module")

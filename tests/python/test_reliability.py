@@ -225,3 +225,23 @@ def test_informed_planners_refuse_continuous_joints():
     for planner in ("bit_star", "informed_rrt_star"):
         with pytest.raises(lg.InvalidArgumentError, match="continuous"):
             lg.plan_functional(wheel, None, np.zeros(1), np.full(1, 0.5), planner=planner, time_limit=0.2)
+
+
+def test_coincident_boxes_of_a_folded_chain_have_a_distance():
+    # Four boxes, folded so that links 1 and 3 coincide exactly: libccd's EPA threw an untyped
+    # RuntimeError ("degenerate (zero-area) triangle") for that pair.
+    links = ['<link name="l0"/>']
+    joints = []
+    for i in range(1, 5):
+        links.append(f'<link name="l{i}"><collision><origin xyz="0 0 0.1"/><geometry>'
+                     '<box size="0.1 0.1 0.2"/></geometry></collision></link>')
+        axis = "0 1 0" if i % 2 else "1 0 0"
+        joints.append(f'<joint name="j{i}" type="revolute"><parent link="l{i - 1}"/><child link="l{i}"/>'
+                      f'<origin xyz="0 0 0.2"/><axis xyz="{axis}"/>'
+                      '<limit lower="-3.2" upper="3.2" effort="1" velocity="1"/></joint>')
+    xml = f'<robot name="boxes">{"".join(links)}{"".join(joints)}</robot>'
+    robot = lg.Robot.from_urdf(xml, base="l0", tip="l4")
+    c = lg.CollisionChecker(robot, lg.Scene())
+    q = np.array([0.0, 0.0, np.pi, np.pi])
+    d = c.distance(q)
+    assert d < 0.0 and c.in_collision(q)

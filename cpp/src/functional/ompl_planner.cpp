@@ -314,14 +314,7 @@ Result OmplPlanner::planToAny(const Vector& start, const RowMatrix& goals,
   const auto t_distance = Clock::now();
   checker.distance(start);
   const double distance_s = secondsSince(t_distance);
-  // After planning, every waypoint of the result is re-checked and measured; that must fit in
-  // the budget too. Estimated from one check and one distance query, with a 2x margin.
-  const double verify_estimate = 2.0 * options.n_waypoints * (check_s + distance_s);
-  if (verify_estimate > 0.5 * options.time_limit)
-    return finish(PlanStatus::TimeLimit,
-                  "verifying " + std::to_string(options.n_waypoints) + " waypoints takes about " +
-                      std::to_string(verify_estimate) + " s, more than half the time limit of " +
-                      std::to_string(options.time_limit) + " s: use fewer waypoints or more time");
+
   std::vector<Vector> free_goals;
   for (Eigen::Index i = 0; i < goals.rows(); ++i) {
     Vector g = goals.row(i).transpose();
@@ -340,6 +333,21 @@ Result OmplPlanner::planToAny(const Vector& start, const RowMatrix& goals,
     throw InvalidArgument("the motion-check step " + std::to_string(verify_resolution) +
                           " rad (from resolution / workspace_resolution) is below the minimum of " +
                           std::to_string(kMinJointResolution) + " rad");
+  // After planning, the result is re-checked at verify_resolution and every waypoint is
+  // measured; that must fit in the budget too. Estimated from one check and one distance
+  // query: the waypoints plus the checks along a path three times the straight line, with a
+  // 2x margin.
+  double span = 0.0;
+  for (const auto& g : free_goals) span = std::max(span, (g - start).lpNorm<Eigen::Infinity>());
+  const double verify_checks = options.n_waypoints + 3.0 * span / verify_resolution;
+  const double verify_estimate =
+      2.0 * (verify_checks * check_s + options.n_waypoints * distance_s);
+  if (verify_estimate > 0.5 * options.time_limit)
+    return finish(PlanStatus::TimeLimit,
+                  "verifying the path (" + std::to_string(options.n_waypoints) +
+                      " waypoints) takes about " + std::to_string(verify_estimate) +
+                      " s, more than half the time limit of " + std::to_string(options.time_limit) +
+                      " s: use fewer waypoints, a coarser verify_resolution or more time");
 
   ompl::msg::setLogLevel(options.verbose ? ompl::msg::LOG_INFO : ompl::msg::LOG_NONE);
   CheckStats stats;
@@ -397,7 +405,9 @@ Result OmplPlanner::planToAny(const Vector& start, const RowMatrix& goals,
   og::PathSimplifier simplifier(si, pdef->getGoal(), objective);
   seed_lock.unlock();
 
-  const double budget = options.time_limit - verify_estimate;
+  // Planning and simplification stop 5 % early: OMPL's termination checks and the final
+  // conversions take a few milliseconds.
+  const double budget = 0.95 * options.time_limit - verify_estimate;
   // Anytime planners (RRT*, the PRMs) plan until their deadline; a fifth of the budget stays
   // for shortcutting, which validates at the fine re-check step, so their edges get re-checked.
   const bool anytime = options.planner != "rrt_connect" && options.planner != "rrt" &&

@@ -191,27 +191,44 @@ struct CollisionChecker::Impl {
         detail::spherePrimitiveDistance(b->getTranslation(), sb.radius, sa, a->getTransform(), d, pb, pa))
       return d;
     const bool mesh = sa.type == ShapeType::Mesh || sb.type == ShapeType::Mesh;
-    if (mesh) {
-      fcl::CollisionRequest<double> request(16, true);
-      fcl::CollisionResult<double> result;
-      if (fcl::collide(a, b, request, result) > 0) {
-        double depth = 0.0;
-        for (std::size_t c = 0; c < result.numContacts(); ++c) {
-          const auto& contact = result.getContact(c);
-          if (contact.penetration_depth >= depth) {
-            depth = contact.penetration_depth;
-            pa = pb = contact.pos;
-          }
-        }
-        if (result.numContacts() > 0 && depth == 0.0) pa = pb = result.getContact(0).pos;
-        return -std::max(depth, 1e-9);
-      }
-    }
+    if (mesh && contactDepth(a, b, d, pa, pb)) return d;
     distance_result.clear();
-    fcl::distance(a, b, distance_request, distance_result);
+    try {
+      fcl::distance(a, b, distance_request, distance_result);
+    } catch (const std::exception&) {
+      // libccd's EPA throws for some exactly coincident pairs (two equal boxes folded onto
+      // each other give a zero-area polytope face). Only penetrating pairs reach EPA, so the
+      // contact depth is the answer; failing that, the sign alone.
+      try {
+        if (contactDepth(a, b, d, pa, pb)) return d;
+      } catch (const std::exception&) {
+      }
+      pa = pb = 0.5 * (a->getTranslation() + b->getTranslation());
+      return -1e-9;
+    }
     pa = distance_result.nearest_points[0];
     pb = distance_result.nearest_points[1];
     return distance_result.min_distance;
+  }
+
+  /// For a colliding pair: minus the deepest contact depth FCL's collision query reports (at
+  /// least 1e-9), with the contact point; false if the pair does not collide.
+  static bool contactDepth(const CollisionObject* a, const CollisionObject* b, double& d,
+                           Eigen::Vector3d& pa, Eigen::Vector3d& pb) {
+    fcl::CollisionRequest<double> request(16, true);
+    fcl::CollisionResult<double> result;
+    if (fcl::collide(a, b, request, result) == 0) return false;
+    double depth = 0.0;
+    for (std::size_t c = 0; c < result.numContacts(); ++c) {
+      const auto& contact = result.getContact(c);
+      if (contact.penetration_depth >= depth) {
+        depth = contact.penetration_depth;
+        pa = pb = contact.pos;
+      }
+    }
+    if (result.numContacts() > 0 && depth == 0.0) pa = pb = result.getContact(0).pos;
+    d = -std::max(depth, 1e-9);
+    return true;
   }
 };
 
