@@ -37,7 +37,7 @@ EXTREME = [0.0, -0.0, 1e-300, 5e-324, 1e-12, 1e300, -1e300, 1.8e308, float("nan"
 finite_small = st.floats(-3.0, 3.0, allow_nan=False)
 any_float = st.one_of(finite_small, finite_small, finite_small, st.sampled_from(EXTREME),
                       st.floats(allow_nan=True, allow_infinity=True))
-size_float = st.one_of(st.floats(0.01, 0.5), st.floats(0.01, 0.5), st.sampled_from(EXTREME))
+size_float = st.one_of(st.floats(0.01, 0.5), st.floats(0.01, 0.5), st.floats(0.01, 0.5), st.sampled_from(EXTREME))
 
 ROBOTS = {"wam7": 7, "point2": 2, "planar3": 3}
 
@@ -67,17 +67,19 @@ def urdf_text(draw):
              "cylinder": f'<cylinder radius="{a}" length="{b}"/>'}[geom]
         body = f"<collision><geometry>{g}</geometry></collision>" if g else ""
         links.append(f'<link name="l{i}">{body}</link>')
-        parent = draw(st.one_of(st.just(i - 1), st.integers(0, n)))  # may close a cycle
-        jtype = draw(st.sampled_from(["revolute", "revolute", "prismatic", "continuous", "fixed",
-                                      "floating", "bogus"]))
-        lo, hi = draw(st.sampled_from([(-1, 1), (-1, 1), (1, -1), (0, 0), (-1e300, 1e300), ("nan", 1)]))
-        axis = draw(st.sampled_from(["0 0 1", "0 0 1", "1 0 0", "0 0 0", "nan 0 1", "1e300 0 0"]))
-        xyz = draw(st.sampled_from(["0 0 0.2", "0 0 0.2", "0 0 0", "1e300 0 0", "nan 0 0"]))
+        # Mostly well-formed (so that loading gets past urdfdom), sometimes hostile.
+        hostile = draw(st.integers(0, 3)) == 0
+        parent = draw(st.integers(0, n)) if hostile else i - 1  # a random parent may close a cycle
+        jtype = draw(st.sampled_from(["revolute", "prismatic", "continuous", "fixed", "floating", "bogus"]
+                                     if hostile else ["revolute", "revolute", "prismatic", "continuous", "fixed"]))
+        lo, hi = draw(st.sampled_from([(1, -1), (0, 0), (-1e300, 1e300), ("nan", 1)] if hostile else [(-1, 1), (-2, 0.5)]))
+        axis = draw(st.sampled_from(["0 0 0", "nan 0 1", "1e300 0 0"] if hostile else ["0 0 1", "1 0 0", "0 1 1"]))
+        xyz = draw(st.sampled_from(["0 0 0", "1e300 0 0", "nan 0 0"] if hostile else ["0 0 0.2", "0.1 0 0.3"]))
         joints.append(f'<joint name="j{i}" type="{jtype}"><parent link="l{parent}"/>'
                       f'<child link="l{i}"/><origin xyz="{xyz}"/><axis xyz="{axis}"/>'
                       f'<limit lower="{lo}" upper="{hi}" effort="1" velocity="1"/></joint>')
     text = f'<robot name="fz">{"".join(links)}{"".join(joints)}</robot>'
-    for _ in range(draw(st.integers(0, 2))):
+    for _ in range(draw(st.sampled_from([0, 0, 0, 1, 2]))):
         if not text:
             break
         pos = draw(st.integers(0, len(text) - 1))
@@ -88,7 +90,7 @@ def urdf_text(draw):
             text = text[:pos] + draw(st.sampled_from(['"', "<", ">", "/>", "<a>", "&", "\x00", "é"])) + text[pos:]
         else:
             text = text[:pos] + text[pos:pos + 40] + text[pos:]
-    tip = f"l{draw(st.integers(0, n + 1))}"
+    tip = f"l{draw(st.one_of(st.just(n), st.integers(0, n + 1)))}"
     return text, tip
 
 

@@ -9,6 +9,7 @@ import argparse
 import collections
 import os
 import platform
+import re
 import sys
 import time
 
@@ -33,7 +34,8 @@ def run_entry(worker, entry, n, seed, stats, findings):
         stats[entry][kind] += 1
         stats[entry]["seconds"] += seconds
         if kind in fuzzlib.FAILURES:
-            head = detail.splitlines()[0][:160] if detail else ""
+            # Numbers (times, sizes) vary within one finding: group by the message's words.
+            head = re.sub(r"[-+]?\d[\d.e+-]*", "#", detail.splitlines()[0][:160]) if detail else ""
             key = (entry, kind, head)
             if key not in findings:
                 findings[key] = {"count": 0, "args": repr(args)[:400]}
