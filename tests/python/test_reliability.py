@@ -245,3 +245,44 @@ def test_coincident_boxes_of_a_folded_chain_have_a_distance():
     q = np.array([0.0, 0.0, np.pi, np.pi])
     d = c.distance(q)
     assert d < 0.0 and c.in_collision(q)
+
+
+def test_four_threads_of_mixed_planners_match_sequential_runs():
+    # Shared robot and scene; every job is seeded and not time-bound, so results are bitwise
+    # reproducible and must not depend on what the other threads do.
+    wam = lg.robots.wam7()
+    scene = lg.Scene()
+    scene.add_box([0.1, 0.6, 0.6], position=[0.55, 0.0, 0.3], name="wall")
+    start, goal = np.zeros(7), np.zeros(7)
+    start[[0, 1]] = [-0.9, 1.0]
+    goal[[0, 1]] = [0.9, 1.0]
+    checker = lg.CollisionChecker(wam, scene)
+    traj = np.linspace(start, goal, 50)
+
+    def job(k):
+        kind = k % 4
+        if kind == 0:
+            r = lg.plan_functional(wam, scene, start, goal, seed=k, time_limit=5.0, simplify=False,
+                                   n_waypoints=20)
+            return r.trajectory
+        if kind == 1:
+            return np.array([checker.distance(q) for q in traj])
+        if kind == 2:
+            q, _ = wam.ik(wam.link_pose(goal, None)[:3, 3], seed=k, restarts=2)
+            return np.asarray(q)
+        return np.array(list(checker.in_collision_batch(traj)), dtype=float)
+
+    sequential = [job(k) for k in range(8)]
+    parallel = [None] * 8
+
+    def worker(w):
+        for k in range(w, 8, 4):
+            parallel[k] = job(k)
+
+    threads = [threading.Thread(target=worker, args=(w,)) for w in range(4)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for k in range(8):
+        np.testing.assert_array_equal(parallel[k], sequential[k])
