@@ -44,8 +44,11 @@ add_library(legible::legible ALIAS legible)
 target_include_directories(legible PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cpp/include
                                           ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_include_directories(legible SYSTEM PUBLIC ${orocos_kdl_INCLUDE_DIRS} ${OMPL_INCLUDE_DIRS})
+# libompl before liborocos-kdl: both export instantiations of Eigen templates, and the dynamic
+# linker binds every library's calls to the first definition in load order. KDL's copies crash
+# inside OMPL's informed samplers (ProlateHyperspheroid), so OMPL must come first.
 target_link_libraries(legible PUBLIC Eigen3::Eigen fcl urdfdom::urdfdom_model
-                                     ${orocos_kdl_LIBRARIES} ${OMPL_LIBRARIES} Threads::Threads)
+                                     ${OMPL_LIBRARIES} ${orocos_kdl_LIBRARIES} Threads::Threads)
 target_compile_options(legible PRIVATE -Wall -Wextra)
 
 # The built-in WAM URDF lives once, in the Python package; C++ gets it embedded as a string.

@@ -178,7 +178,9 @@ TEST(OmplPlanner, RrtStarUsesItsBudgetButNotMore) {
                                   quick("rrt_star", 0.3));
   ASSERT_EQ(r.status, PlanStatus::Solved) << r.message;
   EXPECT_EQ(r.success, r.collision_free);
-  EXPECT_GE(r.time_s, 0.8 * 0.3);  // planning stops at 80% of the budget, then simplification
+  // Planning stops at 80 % of the planning budget (95 % of the limit minus the reserve for
+  // verifying the result), then simplification.
+  EXPECT_GE(r.time_s, 0.7 * 0.3);
   EXPECT_LT(r.time_s, 2.0);
 }
 

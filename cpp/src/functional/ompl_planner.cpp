@@ -439,11 +439,8 @@ Result OmplPlanner::planToAny(const Vector& start, const RowMatrix& goals,
   motion_validator->setResolution(verify_resolution);
   if (options.simplify) {
     const double remaining = budget - secondsSince(t0);
-    if (remaining > 0) {
-      motion_validator->setDeadline(t0 + std::chrono::duration_cast<Clock::duration>(
-                                             std::chrono::duration<double>(budget)));
+    if (remaining > 0)
       simplifier.simplify(path, ob::timedPlannerTerminationCondition(remaining), false);
-    }
   }
   Trajectory vertices = pathToRows(path, space, start);
 
@@ -455,7 +452,6 @@ Result OmplPlanner::planToAny(const Vector& start, const RowMatrix& goals,
   PathCheckReport report = checker.checkPath(result.trajectory, verify_resolution);
   std::string how = "solved";
   if (!report.collision_free) {
-    motion_validator->setDeadline(Clock::time_point::max());
     while (vertices.rows() > options.n_waypoints && simplifier.reduceVertices(path))
       vertices = pathToRows(path, space, start);
     if (vertices.rows() > options.n_waypoints) {

@@ -80,7 +80,7 @@ bool ResolutionMotionValidator::checkMotion(const ob::State* s1, const ob::State
   MotionScratch& m = scratch();
   Vector &q0 = m.q0, &q1 = m.q1, &q = m.q;
   const int n = prepare(s1, s2, q0, q1);
-  if (n < 0 || pastDeadline() || !validity_.valid(q1)) {
+  if (n < 0 || !validity_.valid(q1)) {
     ++invalid_;
     return false;
   }
@@ -109,7 +109,7 @@ bool ResolutionMotionValidator::checkMotion(const ob::State* s1, const ob::State
   MotionScratch& m = scratch();
   Vector &q0 = m.q0, &q1 = m.q1, &q = m.q;
   const int n = prepare(s1, s2, q0, q1);
-  if (n < 0 || pastDeadline()) {
+  if (n < 0) {
     last_valid.second = 0.0;
     if (last_valid.first != nullptr) validity_.space().toState(q0, last_valid.first);
     ++invalid_;

@@ -2,7 +2,6 @@
 // project's CollisionChecker, motions at a fixed max-norm joint resolution.
 #pragma once
 
-#include <chrono>
 #include <cstdint>
 #include <mutex>
 #include <utility>
@@ -65,21 +64,14 @@ class ResolutionMotionValidator : public ompl::base::MotionValidator {
                    std::pair<ompl::base::State*, double>& last_valid) const override;
   /// Changes the step (between planning and simplification; not during a check).
   void setResolution(double resolution) { resolution_ = resolution; }
-  /// After `deadline` every motion is reported invalid without checking. Set for path
-  /// simplification, whose phases test OMPL's termination condition only between them: a late
-  /// shortcut is then refused (the path stays as validated) instead of overrunning the budget.
-  void setDeadline(std::chrono::steady_clock::time_point deadline) { deadline_ = deadline; }
 
  private:
   /// Fills q0, q1 (q1 unwrapped near q0) and returns the number of steps, or -1 when the motion
   /// needs more than CollisionChecker::kMaxPathChecks (it is then invalid: never checked coarser).
   int prepare(const ompl::base::State* s1, const ompl::base::State* s2, Vector& q0, Vector& q1) const;
 
-  bool pastDeadline() const { return std::chrono::steady_clock::now() > deadline_; }
-
   CheckerValidity& validity_;
   double resolution_;
-  std::chrono::steady_clock::time_point deadline_ = std::chrono::steady_clock::time_point::max();
 };
 
 }  // namespace legible::functional
