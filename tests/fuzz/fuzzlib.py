@@ -45,8 +45,12 @@ ROBOTS = {"wam7": 7, "point2": 2, "planar3": 3}
 def array_like(dof, elements=any_float):
     """A configuration: usually (dof,) floats, sometimes a wrong shape, dtype or type."""
     good = st.lists(elements, min_size=dof, max_size=dof).map(lambda v: np.array(v, dtype=float))
+    # one_of flattens nested one_ofs and picks a branch uniformly: weight by a drawn integer.
+    return st.integers(0, 9).flatmap(lambda k: good if k < 6 else _malformed(dof))
+
+
+def _malformed(dof):
     return st.one_of(
-        good, good, good, good,
         st.lists(finite_small, min_size=0, max_size=dof + 2).map(np.array),
         st.just(np.zeros(())), st.just(np.zeros((1, dof))), st.just(np.zeros(0)),
         st.just(np.zeros(dof, dtype=np.int64)), st.just(np.zeros(dof, dtype=complex) + 1j),
@@ -353,23 +357,30 @@ class Worker:
 # ------------------------------------------------------------------ entry-point strategies
 
 
-def _goal_for(spec):
-    return array_like(ROBOTS[spec], st.floats(-1.0, 1.0))
+def mostly_valid(dof):
+    """A configuration that is usually well-formed (so the planners run), sometimes not."""
+    good = st.lists(st.floats(-1.0, 1.0), min_size=dof, max_size=dof).map(np.array)
+    return st.integers(0, 9).flatmap(lambda k: good if k < 8 else _malformed(dof))
+
+
+def option(good, bad):
+    """An option value: good four times in five."""
+    return st.integers(0, 4).flatmap(lambda k: st.sampled_from(good if k < 4 else bad))
 
 
 @st.composite
 def plan_functional_args(draw):
     spec = draw(st.sampled_from(["point2", "planar3", "wam7"]))
     dof = ROBOTS[spec]
-    opts = {"time_limit": draw(options_value([0.05, 0.2], [0.0, -1.0, float("nan"), 1e-9])),
-            "n_waypoints": draw(options_value([10, 2], [1, 0, -5, 100000])),
+    opts = {"time_limit": draw(option([0.05, 0.2], [0.0, -1.0, float("nan"), 1e-9])),
+            "n_waypoints": draw(option([10, 2], [1, 0, -5, 100000])),
             "planner": draw(st.sampled_from(["rrt_connect", "rrt_star", "prm", "rrt", "lazy_prm_star", "bogus"]))}
     if draw(st.booleans()):
-        opts["resolution"] = draw(options_value([0.05], [1e-12, 0.0, -0.1, float("inf"), 5e-324]))
+        opts["resolution"] = draw(option([0.05], [1e-12, 0.0, -0.1, float("inf"), 5e-324]))
     if draw(st.booleans()):
-        opts["goal_tolerance"] = draw(options_value([1e-6], [0.0, float("nan"), 1e300]))
-    start = draw(array_like(dof, st.floats(-1.0, 1.0)))
-    goal = draw(st.one_of(array_like(dof, st.floats(-1.0, 1.0)),
+        opts["goal_tolerance"] = draw(option([1e-6], [0.0, float("nan"), 1e300]))
+    start = draw(mostly_valid(dof))
+    goal = draw(st.one_of(mostly_valid(dof), mostly_valid(dof),
                           st.lists(st.lists(st.floats(-1.0, 1.0), min_size=dof, max_size=dof),
                                    min_size=0, max_size=3).map(np.array)))
     return spec, draw(scene_spec(3)), start, goal, opts
@@ -379,15 +390,15 @@ def plan_functional_args(draw):
 def chomp_args(draw):
     spec = draw(st.sampled_from(["point2", "planar3", "wam7"]))
     dof = ROBOTS[spec]
-    opts = {"n_waypoints": draw(options_value([10, 3], [2, 0, -1])),
-            "max_iterations": draw(options_value([5, 20], [0, -1, 2**31 - 1])),
-            "time_limit_s": draw(options_value([0.3], [0.0, float("nan"), -1.0]))}
+    opts = {"n_waypoints": draw(option([10, 3], [2, 0, -1])),
+            "max_iterations": draw(option([5, 20], [0, -1, 2**31 - 1])),
+            "time_limit_s": draw(option([0.3], [0.0, float("nan"), -1.0]))}
     if draw(st.booleans()):
-        opts["eta"] = draw(options_value([1.0, 10.0], [0.0, 5e-324, float("inf"), -1.0]))
+        opts["eta"] = draw(option([1.0, 10.0], [0.0, 5e-324, float("inf"), -1.0]))
     if draw(st.booleans()):
-        opts["collision_check_resolution"] = draw(options_value([0.02], [1e-12, 0.0, float("nan")]))
-    start = draw(array_like(dof, st.floats(-1.0, 1.0)))
-    goal = draw(array_like(dof, st.floats(-1.0, 1.0)))
+        opts["collision_check_resolution"] = draw(option([0.02], [1e-12, 0.0, float("nan")]))
+    start = draw(mostly_valid(dof))
+    goal = draw(mostly_valid(dof))
     return spec, draw(scene_spec(3)), start, goal, opts
 
 
