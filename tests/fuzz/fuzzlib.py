@@ -185,8 +185,9 @@ def _check_result(res, robot, start, goal, time_limit, out, check_limits=True):
             return
         if start is not None and not np.allclose(traj[0], start, atol=1e-9):
             out.append("success=True but the trajectory does not start at start")
-        if goal is not None and not np.allclose(traj[-1], goal, atol=1e-6):
-            out.append("success=True but the trajectory does not end at the goal")
+        goals = None if goal is None else np.asarray(goal, float).reshape(-1, traj.shape[1])
+        if goals is not None and not any(np.allclose(traj[-1], g, atol=1e-6) for g in goals):
+            out.append("success=True but the trajectory does not end at the goal (or any goal of the set)")
         if check_limits:
             lo, hi = (np.asarray(x) for x in robot.joint_limits)
             if traj.shape[1] == lo.size and ((traj < lo - 1e-9) | (traj > hi + 1e-9)).any():

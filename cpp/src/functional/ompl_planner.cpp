@@ -335,18 +335,19 @@ Result OmplPlanner::planToAny(const Vector& start, const RowMatrix& goals,
                           std::to_string(kMinJointResolution) + " rad");
   // After planning, the result is re-checked at verify_resolution and every waypoint is
   // measured; that must fit in the budget too. Estimated from one check and one distance
-  // query: the waypoints plus the checks along a path three times the straight line, with a
-  // 2x margin.
+  // query: the waypoints plus the checks along a path 1.5 times the straight line. If that
+  // alone exceeds the limit the call stops now; otherwise up to half the budget is reserved.
   double span = 0.0;
   for (const auto& g : free_goals) span = std::max(span, (g - start).lpNorm<Eigen::Infinity>());
-  const double verify_checks = options.n_waypoints + 3.0 * span / verify_resolution;
+  const double verify_checks = options.n_waypoints + 1.5 * span / verify_resolution;
   const double verify_estimate =
-      2.0 * (verify_checks * check_s + options.n_waypoints * distance_s);
-  if (verify_estimate > 0.5 * options.time_limit)
+      std::min(verify_checks * check_s + options.n_waypoints * distance_s, 0.5 * options.time_limit);
+  if (verify_checks * check_s + options.n_waypoints * distance_s > options.time_limit)
     return finish(PlanStatus::TimeLimit,
                   "verifying the path (" + std::to_string(options.n_waypoints) +
-                      " waypoints) takes about " + std::to_string(verify_estimate) +
-                      " s, more than half the time limit of " + std::to_string(options.time_limit) +
+                      " waypoints) takes about " +
+                      std::to_string(verify_checks * check_s + options.n_waypoints * distance_s) +
+                      " s, more than the time limit of " + std::to_string(options.time_limit) +
                       " s: use fewer waypoints, a coarser verify_resolution or more time");
 
   ompl::msg::setLogLevel(options.verbose ? ompl::msg::LOG_INFO : ompl::msg::LOG_NONE);
