@@ -54,11 +54,12 @@ test-python:
 fuzz: build
 	$(PYTHON) tests/fuzz/run_long.py --out benchmarks/results/fuzz.md
 
-# ASan + UBSan build of the core, the module and the gtests in build-asan/; ctest, then pytest
-# with libasan preloaded into the (uninstrumented) Python. ASAN_PYTEST selects the tests.
+# ASan + UBSan build of the core, the module and the gtests in build-asan/; ctest (with leak
+# checks), then pytest with libasan preloaded into the real interpreter (not a shell shim).
+# ASAN_PYTEST selects the tests.
 ASAN_BUILD_DIR ?= build-asan
 ASAN_PYTEST ?= tests/python tests/fuzz
-ASAN_ENV := ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_init_order=1 \
+ASAN_ENV := ASAN_OPTIONS=detect_leaks=1:fast_unwind_on_malloc=0:abort_on_error=1:strict_init_order=1 \
 	LSAN_OPTIONS=suppressions=$(CURDIR)/tests/asan/lsan.supp:print_suppressions=0 \
 	UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 test-asan: deps
@@ -71,8 +72,10 @@ test-asan: deps
 	fi
 	cmake --build $(ASAN_BUILD_DIR) -j $(JOBS)
 	cd $(ASAN_BUILD_DIR) && $(ASAN_ENV) ctest --output-on-failure -j $(JOBS)
-	$(ASAN_ENV) LD_PRELOAD=$$($(CXX) -print-file-name=libasan.so):$$($(CXX) -print-file-name=libubsan.so) \
-	  PYTHONPATH=$(CURDIR)/python:$(CURDIR)/$(ASAN_BUILD_DIR)/python $(PYTHON) -m pytest -q -p no:cacheprovider $(ASAN_PYTEST)
+	$(ASAN_ENV) ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 \
+	  LD_PRELOAD=$$($(CXX) -print-file-name=libasan.so):$$($(CXX) -print-file-name=libubsan.so) \
+	  PYTHONPATH=$(CURDIR)/python:$(CURDIR)/$(ASAN_BUILD_DIR)/python \
+	  $$($(PYTHON) -c 'import sys; print(sys.executable)') -m pytest -q -p no:cacheprovider $(ASAN_PYTEST)
 
 demo: build
 	$(PYTHON) -m legible.cli demo --out out

@@ -208,8 +208,9 @@ def test_planners_brought_back_solve_the_wam_around_a_wall(planner):
         r = runs[0]
         c = lg.CollisionChecker(wam, s)
         assert c.in_collision(0.5 * (start + goal)), "the straight line must hit the wall"
-        print(r.success, r.status, c.check_path(r.trajectory, 0.002)["collision_free"] if r.success else None,
-              np.array_equal(r.trajectory[0], start), np.array_equal(r.trajectory[-1], goal))
+        ok = r.success and len(r.trajectory) == 30
+        print(r.success, r.status, c.check_path(r.trajectory, 0.002)["collision_free"] if ok else None,
+              ok and np.array_equal(r.trajectory[0], start), ok and np.array_equal(r.trajectory[-1], goal))
     """, timeout=120)
     success, status, free, starts, ends = out.split()
     assert success == "True" and status == "solved" and free == "True", out
