@@ -101,7 +101,9 @@ def test_scene_edited_while_another_thread_checks():
 
 
 def test_checks_release_the_gil():
-    # A Python thread keeps running while another one is inside a long check_path.
+    # A Python thread keeps running while another one is inside long checks: with the GIL held
+    # it would get control only between calls (a handful of ticks), not every millisecond.
+    import time
     c, _ = wall_checker()
     traj = np.linspace(np.full(7, -0.2), np.full(7, 0.2), 2000)
     ticks = []
@@ -110,16 +112,19 @@ def test_checks_release_the_gil():
     def ticker():
         while not done.is_set():
             ticks.append(1)
-            done.wait(0.001)
+            time.sleep(0.001)
 
     t = threading.Thread(target=ticker)
     t.start()
-    for _ in range(3):
-        c.check_path(traj, 0.0005)
+    calls, t0 = 0, time.monotonic()
+    while time.monotonic() - t0 < 0.3:
+        # Free segment (about 4e4 checks, tens of milliseconds per call).
+        assert c.check_segment(traj[0], traj[-1], 1e-5)["collision_free"]
         c.distance(np.zeros(7))
+        calls += 1
     done.set()
     t.join()
-    assert len(ticks) > 3
+    assert len(ticks) > 3 * calls + 20, (len(ticks), calls)
 
 
 @pytest.mark.parametrize("kind", ["self_parent", "loop"])
