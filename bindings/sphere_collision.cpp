@@ -17,13 +17,28 @@ namespace py = pybind11;
 
 namespace {
 
+/// As PyChecker in world.cpp: checks run on an immutable snapshot of the scene, so that a
+/// Python thread editing the scene cannot change it under a check running without the GIL.
 struct PySphereChecker {
   PySphereChecker(RobotHolder r, SceneHolder s, SphereCheckerOptions o)
-      : robot(std::move(r)), scene(std::move(s)), checker(robot, scene, o) {}
+      : robot(std::move(r)), scene(std::move(s)), options(o), snapshot(std::make_shared<const Scene>(*scene)),
+        checker(robot, snapshot, o) {}
   RobotHolder robot;
   SceneHolder scene;
+  SphereCheckerOptions options;
+  std::shared_ptr<const Scene> snapshot;  // read and replaced under the GIL only
   SphereCollisionChecker checker;
   std::mutex mutex;
+
+  /// Under the GIL, before a check: a new snapshot (and checker) after the scene was edited.
+  void sync() {
+    if (snapshot->version() == scene->version()) return;
+    auto current = std::make_shared<const Scene>(*scene);
+    SphereCollisionChecker fresh(robot, current, options);
+    std::lock_guard<std::mutex> lock(mutex);
+    snapshot = std::move(current);
+    checker = std::move(fresh);
+  }
 };
 
 SphereSource sourceArg(const std::string& s) {
@@ -73,11 +88,13 @@ void bindSphereCollision(py::module_& m) {
          py::arg("self_collision") = true)
       .def("in_collision", [](PySphereChecker& c, const py::object& q) {
         const Vector v = toVector(q, "q");
+        c.sync();
         std::lock_guard<std::mutex> lock(c.mutex);
         return c.checker.inCollision(v);
       }, py::arg("q"), "True if configuration q (dof,) overlaps the scene or the robot itself.")
       .def("distance", [](PySphereChecker& c, const py::object& q) {
         const Vector v = toVector(q, "q");
+        c.sync();
         std::lock_guard<std::mutex> lock(c.mutex);
         return c.checker.distance(v).distance;
       }, py::arg("q"), "Smallest signed distance (m) between a robot sphere and a primitive or another\n"
@@ -86,6 +103,7 @@ void bindSphereCollision(py::module_& m) {
         const Vector v = toVector(q, "q");
         DistanceReport r;
         {
+          c.sync();
           std::lock_guard<std::mutex> lock(c.mutex);
           r = c.checker.distance(v);
         }
@@ -104,6 +122,7 @@ void bindSphereCollision(py::module_& m) {
         const RowMatrix Q = rowsArg(qs, c.robot->dof(), "configurations");
         std::vector<bool> flags;
         {
+          c.sync();
           py::gil_scoped_release release;
           std::lock_guard<std::mutex> lock(c.mutex);
           flags = c.checker.inCollisionBatch(Q);
@@ -116,6 +135,7 @@ void bindSphereCollision(py::module_& m) {
         const Vector a = toVector(q0, "q0"), b = toVector(q1, "q1");
         PathCheckReport r;
         {
+          c.sync();
           py::gil_scoped_release release;
           std::lock_guard<std::mutex> lock(c.mutex);
           r = c.checker.checkSegment(a, b, resolution);
@@ -127,6 +147,7 @@ void bindSphereCollision(py::module_& m) {
         const RowMatrix T = rowsArg(traj, c.robot->dof(), "trajectory");
         PathCheckReport r;
         {
+          c.sync();
           py::gil_scoped_release release;
           std::lock_guard<std::mutex> lock(c.mutex);
           r = c.checker.checkPath(T, resolution);
@@ -135,28 +156,34 @@ void bindSphereCollision(py::module_& m) {
       }, py::arg("trajectory"), py::arg("resolution") = 0.01,
          "Checks every waypoint and segment of a trajectory (N, dof); dict as check_segment.")
       .def_property_readonly("kind", [](PySphereChecker& c) {
+        c.sync();
         std::lock_guard<std::mutex> lock(c.mutex);
         return toString(c.checker.kind());
       }, "'exact', 'covering' or 'body_spheres': what a free answer promises (see the class doc).")
       .def_property_readonly("num_spheres", [](PySphereChecker& c) {
+        c.sync();
         std::lock_guard<std::mutex> lock(c.mutex);
         return c.checker.model().numSpheres();
       })
       .def_property_readonly("num_self_link_pairs", [](PySphereChecker& c) {
+        c.sync();
         std::lock_guard<std::mutex> lock(c.mutex);
         return c.checker.model().numSelfLinkPairs();
       }, "Link pairs checked for self-collision (adjacent and disabled pairs excluded).")
       .def_property_readonly("num_checks", [](PySphereChecker& c) {
+        c.sync();
         std::lock_guard<std::mutex> lock(c.mutex);
         return c.checker.numChecks();
       }, "Configurations checked so far.")
       .def("reset_counters", [](PySphereChecker& c) {
+        c.sync();
         std::lock_guard<std::mutex> lock(c.mutex);
         c.checker.resetCounters();
       })
       .def_property_readonly("robot", [](const PySphereChecker& c) { return c.robot; })
       .def_property_readonly("scene", [](const PySphereChecker& c) { return c.scene; })
       .def("__repr__", [](PySphereChecker& c) {
+        c.sync();
         std::lock_guard<std::mutex> lock(c.mutex);
         std::ostringstream os;
         os << "SphereCollisionChecker(robot=" << c.robot->name() << ", kind=" << toString(c.checker.kind())

@@ -13,13 +13,19 @@
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/PathSimplifier.h>
+#include <ompl/base/ProjectionEvaluator.h>
+#include <ompl/geometric/planners/informedtrees/BITstar.h>
+#include <ompl/geometric/planners/kpiece/BKPIECE1.h>
+#include <ompl/geometric/planners/kpiece/KPIECE1.h>
 #include <ompl/geometric/planners/prm/LazyPRMstar.h>
 #include <ompl/geometric/planners/prm/PRM.h>
 #include <ompl/geometric/planners/prm/PRMstar.h>
+#include <ompl/geometric/planners/rrt/InformedRRTstar.h>
 #include <ompl/geometric/planners/rrt/RRT.h>
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
 #include <ompl/geometric/planners/rrt/RRTstar.h>
 #include <ompl/util/Console.h>
+#include <ompl/util/Exception.h>
 #include <ompl/util/RandomNumbers.h>
 
 #include "legible/sphere_collision.hpp"
@@ -35,6 +41,10 @@ using functional::CheckStats;
 using functional::JointSpace;
 
 namespace {
+
+/// Finest motion-check step (rad): finer steps would make every motion need more checks than
+/// CollisionChecker::kMaxPathChecks (a 2 pi motion at 1e-6 rad is 6.3e6 checks).
+constexpr double kMinJointResolution = 1e-6;
 
 /// Share of the time budget an anytime planner may spend before path simplification.
 constexpr double kAnytimePlanningShare = 0.8;
@@ -58,8 +68,61 @@ std::string joinNames(const std::vector<std::string>& names) {
   return out;
 }
 
+/// KPIECE's grid: the first (up to) three joints, cells of a twentieth of their range (of
+/// 2 pi for continuous joints). A compound space (continuous joints) has no default projection
+/// in OMPL, and this one does not depend on OMPL's random linear projection.
+class LeadingJointsProjection : public ob::ProjectionEvaluator {
+ public:
+  LeadingJointsProjection(const JointSpace& joints, const RobotModel& robot)
+      : ob::ProjectionEvaluator(joints.space()), joints_(joints), q_(joints.dof()),
+        dim_(std::min(3, joints.dof())) {
+    for (int j = 0; j < dim_; ++j) {
+      const JointInfo& joint = robot.joints()[j];
+      const double range = std::isfinite(joint.upper - joint.lower) ? joint.upper - joint.lower : 2.0 * M_PI;
+      sizes_.push_back(std::max(range / 20.0, 1e-3));
+    }
+  }
+  unsigned int getDimension() const override { return static_cast<unsigned int>(dim_); }
+  void defaultCellSizes() override { cellSizes_ = sizes_; }
+  void project(const ob::State* state, Eigen::Ref<Eigen::VectorXd> projection) const override {
+    joints_.fromState(state, q_);  // KPIECE projects from its planning thread only
+    projection = q_.head(dim_);
+  }
+
+ private:
+  const JointSpace& joints_;
+  mutable Vector q_;
+  int dim_;
+  std::vector<double> sizes_;
+};
+
 ob::PlannerPtr makePlanner(const std::string& name, const ob::SpaceInformationPtr& si,
-                           const FunctionalOptions& o) {
+                           const FunctionalOptions& o, const JointSpace& joints,
+                           const RobotModel& robot) {
+  if ((name == "informed_rrt_star" || name == "bit_star") && joints.hasContinuous())
+    throw InvalidArgument("planner '" + name + "' samples an informed set that OMPL defines for "
+                          "bounded joints only; robot '" + robot.name() + "' has continuous joints");
+  if (name == "informed_rrt_star") {
+    auto p = std::make_shared<og::InformedRRTstar>(si);
+    if (o.range > 0) p->setRange(o.range);
+    p->setGoalBias(o.goal_bias);
+    return p;
+  }
+  if (name == "bit_star") return std::make_shared<og::BITstar>(si);
+  if (name == "kpiece" || name == "bkpiece") {
+    auto projection = std::make_shared<LeadingJointsProjection>(joints, robot);
+    if (name == "kpiece") {
+      auto p = std::make_shared<og::KPIECE1>(si);
+      if (o.range > 0) p->setRange(o.range);
+      p->setGoalBias(o.goal_bias);
+      p->setProjectionEvaluator(projection);
+      return p;
+    }
+    auto p = std::make_shared<og::BKPIECE1>(si);
+    if (o.range > 0) p->setRange(o.range);
+    p->setProjectionEvaluator(projection);
+    return p;
+  }
   if (name == "rrt_connect") {
     auto p = std::make_shared<og::RRTConnect>(si);
     if (o.range > 0) p->setRange(o.range);
@@ -107,8 +170,9 @@ void validateOptions(const FunctionalOptions& o) {
   nonNegative(o.range, "range");
   if (!(o.goal_bias >= 0.0 && o.goal_bias <= 1.0))
     throw InvalidArgument("goal_bias must be in [0, 1], got " + std::to_string(o.goal_bias));
-  if (o.n_waypoints < 2)
-    throw InvalidArgument("n_waypoints must be >= 2, got " + std::to_string(o.n_waypoints));
+  if (o.n_waypoints < 2 || o.n_waypoints > kMaxWaypoints)
+    throw InvalidArgument("n_waypoints must lie in [2, " + std::to_string(kMaxWaypoints) + "], got " +
+                          std::to_string(o.n_waypoints));
 }
 
 /// Path states -> rows, continuous joints unwrapped along the path; row 0 is `start` exactly.
@@ -165,11 +229,11 @@ OmplPlanner::OmplPlanner(RobotModelPtr robot, ScenePtr scene)
 }
 
 std::vector<std::string> OmplPlanner::plannerNames() {
-  // Not offered: InformedRRT* and BIT* (their informed sampler, PathLengthDirectInfSampler,
-  // crashes in this Debian build: liborocos-kdl exports Eigen template instantiations that
-  // the dynamic linker binds in place of libompl's own ones) and the KPIECE family (its
-  // default projection trips an Eigen assertion inside libompl).
-  return {"rrt_connect", "rrt_star", "rrt", "prm", "prm_star", "lazy_prm_star"};
+  // InformedRRT*, BIT* and KPIECE crashed in round 1: the module exported its Eigen template
+  // instantiations and libompl bound to them. The module now exports PyInit__core only
+  // (hidden visibility plus a version script, CMakeLists.txt).
+  return {"rrt_connect", "rrt_star", "rrt", "prm", "prm_star", "lazy_prm_star",
+          "informed_rrt_star", "bit_star", "kpiece", "bkpiece"};
 }
 
 double OmplPlanner::jointResolution(double workspace_step) const {
@@ -194,14 +258,24 @@ Result OmplPlanner::planToRegion(const Vector& start, const GoalRegion& region,
   validateOptions(options);
   robot_->checkConfiguration(start, "start", true);
   CollisionChecker checker(robot_, scene_);
-  const RowMatrix goals = sampleGoalConfigurations(checker, region, start, sampling);
+  // IK gets at most half of the budget (the rest is for planning).
+  GoalSamplingOptions bounded = sampling;
+  bounded.time_limit = sampling.time_limit > 0.0 ? std::min(sampling.time_limit, 0.5 * options.time_limit)
+                                                 : 0.5 * options.time_limit;
+  const RowMatrix goals = sampleGoalConfigurations(checker, region, start, bounded);
   if (goals.rows() == 0) {
     Result result;
-    result.status = PlanStatus::GoalUnreachable;
     result.trajectory = Trajectory(0, robot_->dof());
-    result.message = "no collision-free IK solution in the goal region after " +
-                     std::to_string(sampling.attempts) + " sampled poses";
     result.time_s = secondsSince(t0);
+    if (result.time_s >= bounded.time_limit) {
+      result.status = PlanStatus::NoSolution;
+      result.message = "no collision-free IK solution in the goal region within the sampling budget of " +
+                       std::to_string(bounded.time_limit) + " s (half the time limit)";
+    } else {
+      result.status = PlanStatus::GoalUnreachable;
+      result.message = "no collision-free IK solution in the goal region after " +
+                       std::to_string(sampling.attempts) + " sampled poses";
+    }
     return result;
   }
   // The IK time counts against the budget.
@@ -252,7 +326,13 @@ Result OmplPlanner::planToAny(const Vector& start, const RowMatrix& goals,
   // Covering spheres may touch where the exact shapes do not: say so rather than blame the input.
   const std::string covering_note =
       plan_with_spheres && !exact_spheres ? " under the covering spheres (collision_checker='spheres')" : "";
+  const auto t_check = Clock::now();
   if (inCollision(start)) return finish(PlanStatus::StartInCollision, "start is in collision" + covering_note);
+  const double check_s = secondsSince(t_check);
+  const auto t_distance = Clock::now();
+  if (exact_spheres) spheres->distance(start); else checker.distance(start);
+  const double distance_s = secondsSince(t_distance);
+
   std::vector<Vector> free_goals;
   for (Eigen::Index i = 0; i < goals.rows(); ++i) {
     Vector g = goals.row(i).transpose();
@@ -267,6 +347,26 @@ Result OmplPlanner::planToAny(const Vector& start, const RowMatrix& goals,
       options.resolution > 0 ? options.resolution : jointResolution(options.workspace_resolution);
   const double verify_resolution =
       options.verify_resolution > 0 ? options.verify_resolution : 0.5 * resolution;
+  if (!(verify_resolution >= kMinJointResolution))
+    throw InvalidArgument("the motion-check step " + std::to_string(verify_resolution) +
+                          " rad (from resolution / workspace_resolution) is below the minimum of " +
+                          std::to_string(kMinJointResolution) + " rad");
+  // After planning, the result is re-checked at verify_resolution and every waypoint is
+  // measured; that must fit in the budget too. Estimated from one check and one distance
+  // query: the waypoints plus the checks along a path 1.5 times the straight line. If that
+  // alone exceeds the limit the call stops now; otherwise up to half the budget is reserved.
+  double span = 0.0;
+  for (const auto& g : free_goals) span = std::max(span, (g - start).lpNorm<Eigen::Infinity>());
+  const double verify_checks = options.n_waypoints + 1.5 * span / verify_resolution;
+  const double verify_estimate =
+      std::min(verify_checks * check_s + options.n_waypoints * distance_s, 0.5 * options.time_limit);
+  if (verify_checks * check_s + options.n_waypoints * distance_s > options.time_limit)
+    return finish(PlanStatus::TimeLimit,
+                  "verifying the path (" + std::to_string(options.n_waypoints) +
+                      " waypoints) takes about " +
+                      std::to_string(verify_checks * check_s + options.n_waypoints * distance_s) +
+                      " s, more than the time limit of " + std::to_string(options.time_limit) +
+                      " s: use fewer waypoints, a coarser verify_resolution or more time");
 
   ompl::msg::setLogLevel(options.verbose ? ompl::msg::LOG_INFO : ompl::msg::LOG_NONE);
   CheckStats stats;
@@ -314,25 +414,37 @@ Result OmplPlanner::planToAny(const Vector& start, const RowMatrix& goals,
         if (first_solution_s < 0) first_solution_s = secondsSince(t0);
       });
 
-  ob::PlannerPtr planner = makePlanner(options.planner, si, options);
+  ob::PlannerPtr planner = makePlanner(options.planner, si, options, space, *robot_);
   planner->setProblemDefinition(pdef);
-  planner->setup();
+  try {
+    planner->setup();
+  } catch (const ompl::Exception& e) {
+    throw PlanningError("OMPL could not set up planner '" + options.planner + "': " + e.what());
+  }
   og::PathSimplifier simplifier(si, pdef->getGoal(), objective);
   seed_lock.unlock();
 
-  const double budget = options.time_limit;
+  // Planning and simplification stop 5 % early: OMPL's termination checks and the final
+  // conversions take a few milliseconds.
+  const double budget = 0.95 * options.time_limit - verify_estimate;
   // Anytime planners (RRT*, the PRMs) plan until their deadline; a fifth of the budget stays
   // for shortcutting, which validates at the fine re-check step, so their edges get re-checked.
-  const bool anytime = options.planner != "rrt_connect" && options.planner != "rrt";
+  const bool anytime = options.planner != "rrt_connect" && options.planner != "rrt" &&
+                       options.planner != "kpiece" && options.planner != "bkpiece";
   const double planning_budget = options.simplify && anytime ? kAnytimePlanningShare * budget : budget;
-  const ob::PlannerStatus status = planner->solve(
-      ob::timedPlannerTerminationCondition(std::max(0.0, planning_budget - secondsSince(t0))));
+  ob::PlannerStatus status;
+  try {
+    status = planner->solve(
+        ob::timedPlannerTerminationCondition(std::max(0.0, planning_budget - secondsSince(t0))));
+  } catch (const ompl::Exception& e) {
+    throw PlanningError("OMPL planner '" + options.planner + "' failed: " + e.what());
+  }
   const bool solved = status == ob::PlannerStatus::EXACT_SOLUTION && pdef->hasExactSolution();
   if (!solved) {
     result.collision_checks = stats.checks;
     result.us_per_check = stats.checks > 0 ? 1e6 * stats.seconds / stats.checks : 0.0;
     return finish(PlanStatus::NoSolution,
-                  std::string("no exact solution within ") + std::to_string(budget) +
+                  std::string("no exact solution within ") + std::to_string(options.time_limit) +
                       " s (OMPL status: " + status.asString() + ")");
   }
   if (first_solution_s < 0) first_solution_s = secondsSince(t0);
@@ -381,6 +493,7 @@ Result OmplPlanner::planToAny(const Vector& start, const RowMatrix& goals,
     }
   }
   result.scores["simplified_path_length"] = pathLength(vertices);
+  if (stats.invalid_samples > 0) result.scores["non_finite_samples"] = static_cast<double>(stats.invalid_samples);
   result.collision_checks = stats.checks;
   result.us_per_check = stats.checks > 0 ? 1e6 * stats.seconds / stats.checks : 0.0;
   result.collision_free = report.collision_free;

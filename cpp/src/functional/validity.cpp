@@ -14,6 +14,10 @@ CheckerValidity::CheckerValidity(const JointSpace& space, CollisionTest in_colli
 bool CheckerValidity::valid(const ob::State* state) {
   std::lock_guard<std::mutex> lock(mutex_);
   space_.fromState(state, q_);
+  if (!q_.allFinite()) {  // a planner's sampler produced NaN: not a valid state
+    ++stats_.invalid_samples;
+    return false;
+  }
   const auto t0 = std::chrono::steady_clock::now();
   const bool free = !in_collision_(q_);
   stats_.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -23,6 +27,10 @@ bool CheckerValidity::valid(const ob::State* state) {
 
 bool CheckerValidity::valid(const Eigen::Ref<const Vector>& q) {
   std::lock_guard<std::mutex> lock(mutex_);
+  if (!q.allFinite()) {
+    ++stats_.invalid_samples;
+    return false;
+  }
   const auto t0 = std::chrono::steady_clock::now();
   const bool free = !in_collision_(q);
   stats_.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -50,7 +58,10 @@ int ResolutionMotionValidator::prepare(const ob::State* s1, const ob::State* s2,
   space.fromState(s2, q1);
   space.unwrapNear(q0, q1);
   const double span = (q1 - q0).lpNorm<Eigen::Infinity>();
-  return std::max(1, static_cast<int>(std::ceil(span / resolution_)));
+  // In double: an int cast overflows for fine resolutions or long prismatic motions.
+  const double steps = std::max(1.0, std::ceil(span / resolution_));
+  if (!(steps <= static_cast<double>(CollisionChecker::kMaxPathChecks))) return -1;
+  return static_cast<int>(steps);
 }
 
 namespace {
@@ -69,7 +80,7 @@ bool ResolutionMotionValidator::checkMotion(const ob::State* s1, const ob::State
   MotionScratch& m = scratch();
   Vector &q0 = m.q0, &q1 = m.q1, &q = m.q;
   const int n = prepare(s1, s2, q0, q1);
-  if (!validity_.valid(q1)) {
+  if (n < 0 || !validity_.valid(q1)) {
     ++invalid_;
     return false;
   }
@@ -98,6 +109,12 @@ bool ResolutionMotionValidator::checkMotion(const ob::State* s1, const ob::State
   MotionScratch& m = scratch();
   Vector &q0 = m.q0, &q1 = m.q1, &q = m.q;
   const int n = prepare(s1, s2, q0, q1);
+  if (n < 0) {
+    last_valid.second = 0.0;
+    if (last_valid.first != nullptr) validity_.space().toState(q0, last_valid.first);
+    ++invalid_;
+    return false;
+  }
   q.resize(q0.size());
   // Walk from s1 so that the last valid state is the one just before the first collision.
   for (int i = 1; i <= n; ++i) {

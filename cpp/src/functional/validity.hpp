@@ -20,6 +20,7 @@ namespace legible::functional {
 struct CheckStats {
   std::int64_t checks = 0;
   double seconds = 0.0;
+  std::int64_t invalid_samples = 0;  ///< non-finite states a planner asked about (rejected)
 };
 
 /// The collision test of one configuration: the planner's choice of checker (FCL's
@@ -70,7 +71,8 @@ class ResolutionMotionValidator : public ompl::base::MotionValidator {
   void setResolution(double resolution) { resolution_ = resolution; }
 
  private:
-  /// Fills q0, q1 (q1 unwrapped near q0) and returns the number of steps.
+  /// Fills q0, q1 (q1 unwrapped near q0) and returns the number of steps, or -1 when the motion
+  /// needs more than CollisionChecker::kMaxPathChecks (it is then invalid: never checked coarser).
   int prepare(const ompl::base::State* s1, const ompl::base::State* s2, Vector& q0, Vector& q1) const;
 
   CheckerValidity& validity_;
