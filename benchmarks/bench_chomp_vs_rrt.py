@@ -19,9 +19,9 @@ What it measures, in one process (planners interleaved problem by problem):
   CHOMP also with seeded randomized restarts (one run per seed).
 * Collision-check cost in the RRT runs (thesis: 444 µs per OpenRAVE check).
 
-* Equal work, not only equal seconds: each RRT run's collision checks charged at the thesis's
-  444 µs per OpenRAVE check, i.e. the success rate the same runs would have had on the thesis's
-  checker at its budgets (checks counted over the whole run, planning and shortcutting).
+* Equal work, not only equal seconds: per RRT budget, the median number of collision checks a
+  run made (planning and shortcutting, both of which run to the budget) and what that work
+  would have cost at the thesis's 444 µs per OpenRAVE check.
 * ``--suite hard`` runs all of it on ``scenes.grasp_in_clutter_hard`` (170 test problems at
   ``--full``, clutter around the target and across the reach) instead of the round-1 suite, and
   reports the suite's difficulty (``scenes.suite_difficulty``: straight-line penetration depth,
@@ -236,9 +236,11 @@ def main(argv=None):
     rrt_runs = [r for name in ("rrt_connect", "rrt_star") for per in runs[name].values() for r in per]
     total_checks = sum(r["checks"] for r in rrt_runs)
     check_us = (sum(r["checks"] * r["us_per_check"] for r in rrt_runs) / total_checks) if total_checks else None
-    equal_work = {name: {str(b): 100.0 * float(np.mean([r["success"] and r["checks"] * THESIS_US_PER_CHECK * 1e-6 <= b
-                                                          for r in runs[name][max(runs[name])]]))
-                         for b in THESIS_BUDGETS}
+    equal_work = {name: {str(b): dict(success_pct=_summary(per)["success_pct"],
+                                      median_checks=float(np.median([r["checks"] for r in per])),
+                                      thesis_equivalent_s=float(np.median([r["checks"] for r in per]))
+                                      * THESIS_US_PER_CHECK * 1e-6)
+                         for b, per in runs[name].items()}
                   for name in ("rrt_connect", "rrt_star")}
     feasible = [h for h in h2 if h["chomp_feasible"]]
     shorter = [1.0 - h["chomp_length"] / h["rrt_length"] for h in feasible if h["rrt_length"] > 0]
@@ -255,7 +257,7 @@ def main(argv=None):
         microwave={name: dict(**_summary(v), time=_stats([r["time_s"] for r in v if r["success"]]))
                    for name, v in micro.items()},
         collision_checks=dict(total=total_checks, us_per_check=check_us, thesis_us_per_check=THESIS_US_PER_CHECK),
-        equal_work_success_pct=equal_work, suite=args.suite,
+        equal_work=equal_work, suite=args.suite,
         difficulty={k: v for k, v in difficulty.items() if not isinstance(v, list)},
         thesis_table_4_1={str(k): v for k, v in THESIS_TABLE_4_1.items()},
         wall_time_s=time.perf_counter() - started,
@@ -330,15 +332,16 @@ def _markdown(r, budgets, star_budgets):
     lines += ["", "## Collision checks in the RRT runs", "",
               f"{c['total']} checks, {_fmt(c['us_per_check'], 1)} µs per check (FCL; thesis: 444 µs "
               "per OpenRAVE check).", "",
-              "## Equal work: RRT success if every check cost the thesis's 444 µs", "",
-              "Runs at the largest budget; a run counts as solved within T if it succeeded and its "
-              "collision checks (planning and shortcutting) times 444 µs fit in T.", "",
-              "| thesis-equivalent budget (s) | RRT-Connect success % | RRT* success % | thesis RRT success % |",
-              "|---|---|---|---|"]
-    for b in THESIS_BUDGETS:
-        ew = r["equal_work_success_pct"]
-        lines.append(f"| {b:g} | {_fmt(ew['rrt_connect'][str(b)], 1)} | {_fmt(ew['rrt_star'][str(b)], 1)} | "
-                     f"{THESIS_TABLE_4_1[b][0]} |")
+              "## Equal work: collision checks per RRT run, at the thesis's 444 µs per check", "",
+              "Median checks of a run at each budget (planning and shortcutting run to the budget), "
+              "and the time that work would have taken on the thesis's checker. Success at a budget "
+              "here corresponds to the thesis's success at the equivalent time, not at the budget.", "",
+              "| planner | budget (s) | success % | median checks | thesis-equivalent time (s) |",
+              "|---|---|---|---|---|"]
+    for name, per in r["equal_work"].items():
+        for b, e in sorted(per.items(), key=lambda kv: float(kv[0])):
+            lines.append(f"| {name} | {float(b):g} | {_fmt(e['success_pct'], 1)} | {e['median_checks']:.0f} | "
+                         f"{_fmt(e['thesis_equivalent_s'], 2)} |")
     lines.append("")
     return "\n".join(lines)
 
