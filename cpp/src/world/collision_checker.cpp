@@ -10,6 +10,7 @@
 #include <limits>
 #include <sstream>
 
+#include "path_sampling.hpp"
 #include "sphere_pair_distance.hpp"
 
 namespace legible {
@@ -351,58 +352,13 @@ std::vector<bool> CollisionChecker::inCollisionBatch(const Eigen::Ref<const RowM
   return out;
 }
 
-namespace {
-void checkResolution(double resolution) {
-  if (!(resolution > 0.0) || !std::isfinite(resolution)) {
-    std::ostringstream os;
-    os << "resolution must be positive and finite (radians), got " << resolution;
-    throw InvalidArgument(os.str());
-  }
-}
-
-/// Steps of one segment, in double: an int cast of span / resolution overflows (to a negative
-/// or tiny count) for fine resolutions, which would skip checks silently.
-double segmentSteps(double span, double resolution) {
-  return std::max(1.0, std::ceil(span / resolution - 1e-12));
-}
-
-/// A path needing more checks than the cap is an input error: a coarser check would skip
-/// configurations, and checking them all would hang the caller.
-void checkStepBudget(double checks, double resolution) {
-  if (checks > static_cast<double>(CollisionChecker::kMaxPathChecks)) {
-    std::ostringstream os;
-    os << "resolution " << resolution << " rad is too fine for this path: it needs " << checks
-       << " collision checks, more than the limit of " << CollisionChecker::kMaxPathChecks
-       << " per call (use a coarser resolution or split the path)";
-    throw InvalidArgument(os.str());
-  }
-}
-}  // namespace
 
 PathCheckReport CollisionChecker::checkSegment(const Eigen::Ref<const Vector>& q0,
                                                const Eigen::Ref<const Vector>& q1, double resolution) {
   checkQ(q0, "q0");
   checkQ(q1, "q1");
-  checkResolution(resolution);
   impl_->refresh(*scene_);
-  PathCheckReport report;
-  const double span = (q1 - q0).cwiseAbs().maxCoeff();
-  const double steps_d = segmentSteps(span, resolution);
-  checkStepBudget(steps_d + 1.0, resolution);
-  const auto steps = static_cast<std::int64_t>(steps_d);
-  Vector& q = impl_->scratch;
-  for (std::int64_t k = 0; k <= steps; ++k) {
-    const double t = static_cast<double>(k) / steps;
-    q = q0 + t * (q1 - q0);
-    ++report.checks;
-    if (collides(q)) {
-      report.collision_free = false;
-      report.first_colliding_segment = 0;
-      report.first_colliding_fraction = t;
-      return report;
-    }
-  }
-  return report;
+  return world::sampleSegment(q0, q1, resolution, impl_->scratch, [this](const Vector& q) { return collides(q); });
 }
 
 PathCheckReport CollisionChecker::checkPath(const Eigen::Ref<const RowMatrix>& trajectory, double resolution) {
@@ -413,42 +369,8 @@ PathCheckReport CollisionChecker::checkPath(const Eigen::Ref<const RowMatrix>& t
     throw InvalidArgument(os.str());
   }
   requireFinite(trajectory, "trajectory");
-  checkResolution(resolution);
   impl_->refresh(*scene_);
-  PathCheckReport report;
-  Vector& q = impl_->scratch;
-  if (trajectory.rows() == 1) {
-    ++report.checks;
-    if (collides(trajectory.row(0).transpose())) {
-      report.collision_free = false;
-      report.first_colliding_segment = 0;
-      report.first_colliding_fraction = 0.0;
-    }
-    return report;
-  }
-  double total = 1.0;
-  for (Eigen::Index i = 0; i + 1 < trajectory.rows(); ++i)
-    total += segmentSteps((trajectory.row(i + 1) - trajectory.row(i)).cwiseAbs().maxCoeff(), resolution);
-  checkStepBudget(total, resolution);
-  for (Eigen::Index i = 0; i + 1 < trajectory.rows(); ++i) {
-    const auto a = trajectory.row(i).transpose();
-    const auto b = trajectory.row(i + 1).transpose();
-    const double span = (b - a).cwiseAbs().maxCoeff();
-    const auto steps = static_cast<std::int64_t>(segmentSteps(span, resolution));
-    // The first sample of a segment is the last of the previous one.
-    for (std::int64_t k = i == 0 ? 0 : 1; k <= steps; ++k) {
-      const double t = static_cast<double>(k) / steps;
-      q = a + t * (b - a);
-      ++report.checks;
-      if (collides(q)) {
-        report.collision_free = false;
-        report.first_colliding_segment = static_cast<int>(i);
-        report.first_colliding_fraction = t;
-        return report;
-      }
-    }
-  }
-  return report;
+  return world::samplePath(trajectory, resolution, impl_->scratch, [this](const Vector& q) { return collides(q); });
 }
 
 }  // namespace legible

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "legible/body_spheres.hpp"
+#include "path_sampling.hpp"
 
 namespace legible {
 namespace {
@@ -632,21 +633,6 @@ void checkSize(const Eigen::Ref<const Vector>& q, int dof, const char* arg) {
   }
   if (!q.allFinite()) throw InvalidArgument(std::string(arg) + " contains NaN or inf");
 }
-void checkResolution(double resolution) {
-  if (!(resolution > 0.0) || !std::isfinite(resolution)) {
-    std::ostringstream os;
-    os << "resolution must be positive and finite (radians), got " << resolution;
-    throw InvalidArgument(os.str());
-  }
-}
-/// Samples of a segment at a max-norm step; bounded so that a huge span cannot overflow.
-std::int64_t segmentSteps(double span, double resolution) {
-  const double steps = std::ceil(span / resolution - 1e-12);
-  constexpr double kMax = 1e9;
-  if (!(steps <= kMax))
-    throw InvalidArgument("segment needs more than 1e9 checks at resolution " + std::to_string(resolution));
-  return std::max<std::int64_t>(1, static_cast<std::int64_t>(steps));
-}
 }  // namespace
 
 bool SphereCollisionChecker::collides(const Eigen::Ref<const Vector>& q) {
@@ -688,22 +674,8 @@ PathCheckReport SphereCollisionChecker::checkSegment(const Eigen::Ref<const Vect
                                                      const Eigen::Ref<const Vector>& q1, double resolution) {
   checkSize(q0, robot_->dof(), "q0");
   checkSize(q1, robot_->dof(), "q1");
-  checkResolution(resolution);
   refresh();
-  PathCheckReport report;
-  const std::int64_t steps = segmentSteps((q1 - q0).cwiseAbs().maxCoeff(), resolution);
-  for (std::int64_t k = 0; k <= steps; ++k) {
-    const double t = static_cast<double>(k) / static_cast<double>(steps);
-    scratch_ = q0 + t * (q1 - q0);
-    ++report.checks;
-    if (collides(scratch_)) {
-      report.collision_free = false;
-      report.first_colliding_segment = 0;
-      report.first_colliding_fraction = t;
-      return report;
-    }
-  }
-  return report;
+  return world::sampleSegment(q0, q1, resolution, scratch_, [this](const Vector& q) { return collides(q); });
 }
 
 PathCheckReport SphereCollisionChecker::checkPath(const Eigen::Ref<const RowMatrix>& trajectory,
@@ -715,36 +687,8 @@ PathCheckReport SphereCollisionChecker::checkPath(const Eigen::Ref<const RowMatr
     throw InvalidArgument(os.str());
   }
   requireFinite(trajectory, "trajectory");
-  checkResolution(resolution);
   refresh();
-  PathCheckReport report;
-  if (trajectory.rows() == 1) {
-    ++report.checks;
-    scratch_ = trajectory.row(0).transpose();
-    if (collides(scratch_)) {
-      report.collision_free = false;
-      report.first_colliding_segment = 0;
-      report.first_colliding_fraction = 0.0;
-    }
-    return report;
-  }
-  for (Eigen::Index i = 0; i + 1 < trajectory.rows(); ++i) {
-    const auto a = trajectory.row(i).transpose();
-    const auto b = trajectory.row(i + 1).transpose();
-    const std::int64_t steps = segmentSteps((b - a).cwiseAbs().maxCoeff(), resolution);
-    for (std::int64_t k = i == 0 ? 0 : 1; k <= steps; ++k) {
-      const double t = static_cast<double>(k) / static_cast<double>(steps);
-      scratch_ = a + t * (b - a);
-      ++report.checks;
-      if (collides(scratch_)) {
-        report.collision_free = false;
-        report.first_colliding_segment = static_cast<int>(i);
-        report.first_colliding_fraction = t;
-        return report;
-      }
-    }
-  }
-  return report;
+  return world::samplePath(trajectory, resolution, scratch_, [this](const Vector& q) { return collides(q); });
 }
 
 // ------------------------------------------------------------------ checker choice
