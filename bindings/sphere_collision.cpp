@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "bindings.hpp"
+#include "collision_dicts.hpp"
 #include "conversions.hpp"
 #include "legible/sphere_collision.hpp"
 
@@ -45,15 +46,6 @@ SphereSource sourceArg(const std::string& s) {
   if (s == "geometry") return SphereSource::Geometry;
   if (s == "body_spheres") return SphereSource::BodySpheres;
   throw InvalidArgument("source must be 'geometry' or 'body_spheres', got '" + s + "'");
-}
-
-py::dict pathReport(const PathCheckReport& r) {
-  py::dict d;
-  d["collision_free"] = r.collision_free;
-  d["first_colliding_segment"] = r.first_colliding_segment;
-  d["first_colliding_fraction"] = r.first_colliding_fraction;
-  d["checks"] = r.checks;
-  return d;
 }
 
 RowMatrix rowsArg(const py::object& obj, int dof, const std::string& arg) {
@@ -107,16 +99,7 @@ void bindSphereCollision(py::module_& m) {
           std::lock_guard<std::mutex> lock(c.mutex);
           r = c.checker.distance(v);
         }
-        py::dict d;
-        d["distance"] = r.distance;
-        d["link"] = r.link;
-        d["other"] = r.other;
-        d["self"] = r.self;
-        RowMatrix pts(2, 3);
-        pts.row(0) = r.point_on_link.transpose();
-        pts.row(1) = r.point_on_other.transpose();
-        d["points"] = pts;
-        return d;
+        return distanceDict(r);
       }, py::arg("q"), "The closest (or deepest) pair, as CollisionChecker.closest.")
       .def("in_collision_batch", [](PySphereChecker& c, const py::object& qs) {
         const RowMatrix Q = rowsArg(qs, c.robot->dof(), "configurations");
@@ -140,7 +123,7 @@ void bindSphereCollision(py::module_& m) {
           std::lock_guard<std::mutex> lock(c.mutex);
           r = c.checker.checkSegment(a, b, resolution);
         }
-        return pathReport(r);
+        return pathDict(r);
       }, py::arg("q0"), py::arg("q1"), py::arg("resolution") = 0.01,
          "Checks the straight joint-space segment at `resolution` rad (max-norm step), from q0.")
       .def("check_path", [](PySphereChecker& c, const py::object& traj, double resolution) {
@@ -152,7 +135,7 @@ void bindSphereCollision(py::module_& m) {
           std::lock_guard<std::mutex> lock(c.mutex);
           r = c.checker.checkPath(T, resolution);
         }
-        return pathReport(r);
+        return pathDict(r);
       }, py::arg("trajectory"), py::arg("resolution") = 0.01,
          "Checks every waypoint and segment of a trajectory (N, dof); dict as check_segment.")
       .def_property_readonly("kind", [](PySphereChecker& c) {

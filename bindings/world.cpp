@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "bindings.hpp"
+#include "collision_dicts.hpp"
 #include "conversions.hpp"
 #include "legible/collision_checker.hpp"
 #include "legible/distance_field.hpp"
@@ -179,15 +180,6 @@ struct PyChecker {
   }
 };
 
-py::dict pathDict(const PathCheckReport& r) {
-  py::dict d;
-  d["collision_free"] = r.collision_free;
-  d["first_colliding_segment"] = r.first_colliding_segment;
-  d["first_colliding_fraction"] = r.first_colliding_fraction;
-  d["checks"] = r.checks;
-  return d;
-}
-
 Broadphase broadphaseArg(const std::string& s) {
   if (s == "manager") return Broadphase::Manager;
   if (s == "loop") return Broadphase::AabbLoop;
@@ -305,16 +297,7 @@ void bindWorld(py::module_& m) {
       .def("closest", [](PyChecker& c, const py::object& q) {
         const Vector v = dynamicVector(q, "q");
         const DistanceReport r = c.run([&](CollisionChecker& k) { return k.distance(v); });
-        py::dict d;
-        d["distance"] = r.distance;
-        d["link"] = r.link;
-        d["other"] = r.other;
-        d["self"] = r.self;
-        RowMatrix pts(2, 3);
-        pts.row(0) = r.point_on_link.transpose();
-        pts.row(1) = r.point_on_other.transpose();
-        d["points"] = pts;
-        return d;
+        return distanceDict(r);
       }, py::arg("q"), "The closest (or deepest) pair: dict with distance, link, other (object or link\n"
                        "name), self (bool) and points (2, 3): on the link, on the other.")
       .def("in_collision_batch", [](PyChecker& c, const py::object& qs) {
