@@ -41,21 +41,34 @@ def goal_features(problem, goals, *, n_waypoints=50, target_waypoints=10, epsilo
                   elbow_link="", tip_link=""):
     """The raw (n_goals, 6) features of §4.3.2 for the candidate ``goals`` of ``problem``.
 
-    problem : any object with ``robot``, ``scene``, ``start`` (dof,), ``region`` (the
+    Parameters
+    ----------
+    problem
+        Any object with ``robot``, ``scene``, ``start`` (dof,), ``region`` (the
         :class:`legible.GoalRegion` the goals belong to, whose free direction the goal radius
         steps along) and ``target`` (name of the target object in the scene), e.g. a
         :class:`legible.learning.GoalSetProblem`.
-    goals : (n_goals, dof) goal configurations, one per row.
-    n_waypoints : N samples of the straight line (columns 2 and 5); target_waypoints : m.
-    epsilon, sdf_resolution : Eq. 4.1's band and the SDF voxel size (CHOMP's defaults).
-    radius_steps, radius_step, free_axis : the goal radius search (column 3): at most
-        ``radius_steps`` neighbours per side, ``radius_step`` apart (0: the free axis's span /
-        (2 radius_steps)), along region axis ``free_axis`` (-1: the free rotation, yaw first).
-    elbow_link : link whose origin is the elbow ('': the child link of joint dof/2, the middle of
-        the chain: ``wam_link4`` for the WAM).
+    goals
+        (n_goals, dof) goal configurations, one per row.
+    n_waypoints, target_waypoints
+        N samples of the straight line (columns 2 and 5), and m.
+    epsilon, sdf_resolution
+        Eq. 4.1's band and the SDF voxel size (CHOMP's defaults).
+    radius_steps, radius_step, free_axis
+        The goal radius search (column 3): at most ``radius_steps`` neighbours per side,
+        ``radius_step`` apart (0: the free axis's span / (2 radius_steps)), along region axis
+        ``free_axis`` (-1: the free rotation, yaw first).
+    elbow_link
+        Link whose origin is the elbow ('': the child link of joint dof/2, the middle of the
+        chain: ``wam_link4`` for the WAM).
 
-    Raises InvalidArgumentError (a ValueError) for an empty goal set, goals of the wrong width,
-    non-finite values, an unknown target object or invalid options; ModelError for unknown links.
+    Raises
+    ------
+    InvalidArgumentError
+        (a ValueError) for an empty goal set, goals of the wrong width, non-finite values, an
+        unknown target object or invalid options.
+    ModelError
+        For unknown links.
     """
     for attr in ("robot", "scene", "start", "region", "target"):
         if not hasattr(problem, attr):
