@@ -9,6 +9,7 @@
 
 #include "bindings.hpp"
 #include "conversions.hpp"
+#include "iteration_callback.hpp"
 #include "legible/chomp_solver.hpp"
 #include "legible/distance_field_cache.hpp"
 #include "legible/metric.hpp"
@@ -96,6 +97,7 @@ void bindChomp(py::module_& m) {
       .value("CONSTRAINTS_INFEASIBLE", PlanStatus::ConstraintsInfeasible)
       .value("TRUST_REGION_INFEASIBLE", PlanStatus::TrustRegionInfeasible)
       .value("STALLED", PlanStatus::Stalled)
+      .value("STOPPED", PlanStatus::Stopped)
       .def("__str__", [](PlanStatus s) { return toString(s); });
 
   py::class_<Result>(m, "Result", "What every planner returns; failure to plan is a status here.")
@@ -195,6 +197,23 @@ void bindChomp(py::module_& m) {
       .def_property_readonly("differencing_rows", &Metric::differencingRows)
       .def("__repr__", &metricRepr);
 
+  py::class_<IterationInfo>(m, "IterationInfo", "What a CHOMP callback sees after each accepted step.")
+      .def_readonly("iteration", &IterationInfo::iteration, "Accepted steps so far (1, 2, ...).")
+      .def_readonly("attempt", &IterationInfo::attempt, "Restart attempt (0 = the first run).")
+      .def_readonly("cost", &IterationInfo::cost, "U at the new iterate (cost_history['total']).")
+      .def_readonly("terms", &IterationInfo::terms, "Unweighted value of each term at the new iterate.")
+      .def_readonly("stationarity", &IterationInfo::stationarity,
+                    "Stationarity residual at the iterate the step left.")
+      .def_readonly("eta", &IterationInfo::eta, "eta_k of the accepted step (step size 1/eta_k).")
+      .def_readonly("rejected_trials", &IterationInfo::rejected_trials,
+                    "Backtracking trials rejected before the step was accepted.")
+      .def("__repr__", [](const IterationInfo& i) {
+        std::ostringstream os;
+        os << "IterationInfo(iteration=" << i.iteration << ", cost=" << i.cost
+           << ", stationarity=" << i.stationarity << ", eta=" << i.eta << ")";
+        return os.str();
+      });
+
   py::class_<ChompOptions>(m, "ChompOptions", "CHOMP settings (see legible.ChompOptions).")
       .def(py::init<>())
       .def_readwrite("max_iterations", &ChompOptions::max_iterations)
@@ -218,6 +237,11 @@ void bindChomp(py::module_& m) {
           "step_control", [](const ChompOptions& o) { return toString(o.step_control); },
           [](ChompOptions& o, const std::string& name) { o.step_control = stepControlFromString(name); },
           "'safeguarded' (adaptive 1/eta with backtracking, default) or 'fixed' (the thesis's step).")
+      .def("_set_on_iteration",
+           [](ChompOptions& o, const py::object& callback) { o.on_iteration = iterationObserver(callback); },
+           py::arg("callback"),
+           "Per-iteration observer: callback(IterationInfo) after each accepted step; a falsy\n"
+           "return other than None stops the solve ('stopped'). None removes it (use legible.chomp).")
       .def("validate", [](const ChompOptions& o) { validate(o); },
            "Raises InvalidArgumentError naming the first invalid option.")
       .def("__repr__", &optionsRepr);

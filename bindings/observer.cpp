@@ -252,6 +252,10 @@ void bindObserver(py::module_& m) {
            py::arg("trajectory"), "The observed points y_i = T(xi_i), (N, observed_dim).")
       .def("__repr__", &observerRepr);
 
+  m.def("_default_observer_optimizer", &ObserverPlanOptions::defaultObserverOptimizer,
+        "The default CHOMP settings of the observer-aware solve (plan_legible's options=None).");
+  m.def("_default_predictable_options", &ObserverPlanOptions::defaultPredictableOptions,
+        "The default CHOMP settings of the predictable solve.");
   m.def("_plan_predictable",
         [](const py::object& robot, const py::object& scene, const py::object& start, const py::object& goal,
            int n, const py::object& options, const py::object& observer) {

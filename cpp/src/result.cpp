@@ -15,6 +15,7 @@ std::string toString(PlanStatus status) {
     case PlanStatus::ConstraintsInfeasible: return "constraints_infeasible";
     case PlanStatus::TrustRegionInfeasible: return "trust_region_infeasible";
     case PlanStatus::Stalled: return "stalled";
+    case PlanStatus::Stopped: return "stopped";
   }
   return "unknown";
 }

@@ -5,7 +5,10 @@ is silent by default (a ``NullHandler``; OMPL's own output is off in the core). 
 the standard library (``logging.basicConfig(level=logging.INFO)``) or with
 :func:`set_verbose` (``legible -v`` / ``-vv`` on the command line): 1 = INFO (what is planned,
 files written, the viewer's address), 2 = DEBUG (per-iteration records where a loop reports
-them, e.g. :func:`log_history`).
+them: CHOMP's live iterations through :func:`iteration_callback`).
+
+``verbose=True`` on :func:`legible.chomp` and the observer planners logs each solver iteration
+at DEBUG and makes the records visible for that call (:func:`verbose_scope`).
 
 :func:`progress` wraps an iterable in a tqdm bar on stderr when tqdm is installed and the loop
 is long (``total`` above ``min_items``), and returns the iterable unchanged otherwise.
@@ -13,10 +16,12 @@ is long (``total`` above ``min_items``), and returns the iterable unchanged othe
 
 from __future__ import annotations
 
+import contextlib
 import logging
-from typing import Iterable, Optional, TypeVar
+from typing import Callable, Iterable, Iterator, Optional, TypeVar
 
-__all__ = ["logger", "set_verbose", "progress", "log_history"]
+__all__ = ["logger", "set_verbose", "progress", "log_history", "iteration_callback", "verbose_scope",
+           "attach_callback"]
 
 logger = logging.getLogger("legible")
 logger.addHandler(logging.NullHandler())
@@ -66,3 +71,51 @@ def log_history(result, name: str = "solve") -> None:
             logger.debug("%s iteration %d: %s", name, i, terms)
     logger.info("%s: %s, success=%s, %d iterations, %.3f s", name, result.status, result.success,
                 result.iterations, result.time_s)
+
+
+def iteration_callback(name: str = "chomp", callback: Optional[Callable] = None) -> Callable:
+    """A CHOMP per-iteration callback that logs each accepted iteration (a
+    ``legible.IterationInfo``) at DEBUG on the ``legible`` logger, then returns what
+    ``callback(info)`` returns (None without one: never stops the solve)."""
+    def hook(info):
+        if logger.isEnabledFor(logging.DEBUG):
+            terms = " ".join(f"{k}={v:.6g}" for k, v in sorted(info.terms.items()))
+            logger.debug("%s iteration %d: U=%.6g %s stationarity=%.3g eta=%.3g rejected=%d", name,
+                         info.iteration, info.cost, terms, info.stationarity, info.eta, info.rejected_trials)
+        return None if callback is None else callback(info)
+    return hook
+
+
+def attach_callback(options, callback: Optional[Callable], name: str) -> None:
+    """Sets the per-iteration observer of ``options`` (a ChompOptions): the user's ``callback``
+    (TypeError unless None or callable) wrapped by :func:`iteration_callback`; none at all when
+    there is no callback and DEBUG is off (the solve then never takes the GIL)."""
+    if callback is not None and not callable(callback):
+        raise TypeError(f"callback must be callable or None, got {type(callback).__name__}")
+    if callback is None and not logger.isEnabledFor(logging.DEBUG):
+        options._set_on_iteration(None)
+    else:
+        options._set_on_iteration(iteration_callback(name, callback))
+
+
+@contextlib.contextmanager
+def verbose_scope(verbose: bool) -> Iterator[None]:
+    """With ``verbose``: the ``legible`` logger at DEBUG for the block, plus a stderr handler at
+    DEBUG unless :func:`set_verbose` already installed one; both restored afterwards."""
+    if not verbose:
+        yield
+        return
+    old_level = logger.level
+    handler = None
+    if not any(getattr(h, "_legible_verbose", False) for h in logger.handlers):
+        handler = logging.StreamHandler()
+        handler.setLevel(logging.DEBUG)
+        handler.setFormatter(logging.Formatter("%(name)s %(levelname)s: %(message)s"))
+        logger.addHandler(handler)
+    logger.setLevel(logging.DEBUG)
+    try:
+        yield
+    finally:
+        logger.setLevel(old_level)
+        if handler is not None:
+            logger.removeHandler(handler)

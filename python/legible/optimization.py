@@ -115,7 +115,8 @@ def _resolve_options(options, overrides):
 
 
 def chomp(robot, scene, start, goal=None, n_waypoints=100, init=None, options=None, goal_set=None,
-          constraints=None, projection="kkt", metric=None, **option_overrides):
+          constraints=None, projection="kkt", metric=None, callback=None, verbose=False,
+          **option_overrides):
     """Plans a smooth collision-free trajectory from ``start`` to ``goal`` with CHOMP.
 
     Parameters
@@ -145,6 +146,14 @@ def chomp(robot, scene, start, goal=None, n_waypoints=100, init=None, options=No
         gives ``Metric.velocity(N - 2).with_joint_weights(w)``: the prior becomes
         ``1/2 integral |xi'|_W^2 dt`` and the step ``-(1/eta) (A W)^-1 grad U``. Not combined with
         ``goal_set``/``constraints`` (InvalidArgumentError).
+    callback : optional callable ``callback(info)`` called after each accepted iteration with a
+        :class:`legible.IterationInfo` (``iteration``, ``cost`` = U, ``terms``, ``stationarity``,
+        ``eta``, ``rejected_trials``); returning a falsy value other than None stops the solve
+        with ``status == 'stopped'`` (``success`` then says whether the returned iterate, the best
+        collision-free one so far, is usable). Exceptions it raises propagate out of ``chomp``.
+        It runs with the GIL, so it costs the solve a Python call per iteration.
+    verbose : True logs every iteration at DEBUG on the ``legible`` logger and shows the records
+        on stderr for this call (:func:`legible.log.verbose_scope`).
 
     Returns
     -------
@@ -157,6 +166,14 @@ def chomp(robot, scene, start, goal=None, n_waypoints=100, init=None, options=No
     if not isinstance(robot, _core.Robot):
         raise TypeError(f"robot must be a legible.Robot, got {type(robot).__name__}")
     opts = _resolve_options(options, option_overrides)
+    from .log import attach_callback, verbose_scope
+    with verbose_scope(verbose):
+        attach_callback(opts, callback, "chomp")
+        return _chomp(robot, scene, start, goal, n_waypoints, init, opts, goal_set, constraints, projection,
+                      metric)
+
+
+def _chomp(robot, scene, start, goal, n_waypoints, init, opts, goal_set, constraints, projection, metric):
     region = as_goal_region(goal)
     if region is not None:  # a tip pose or GoalRegion as the goal is a goal set (legible.goals)
         if goal_set is not None:

@@ -12,6 +12,8 @@ objective ("legibility" = -LEGIBILITY or "deception") and the observer's C
 ("predictability_cost") per iteration.
 """
 
+import logging
+
 import numpy as np
 
 from . import _core
@@ -70,15 +72,37 @@ def _options(options):
     return _resolve_options(options, {})
 
 
+def _observed_options(options, default, callback, name):
+    """``_options(options)`` with the per-iteration callback attached (legible.log.attach_callback);
+    None (the core's defaults) when there is nothing to attach."""
+    from .log import attach_callback, logger
+    if callback is None and not logger.isEnabledFor(logging.DEBUG):
+        return _options(options)
+    from .optimization import _resolve_options
+    opts = _resolve_options(default() if options is None else options, {})
+    attach_callback(opts, callback, name)
+    return opts
+
+
 def plan_predictable(robot, start, goals, goal_index=0, scene=None, n_waypoints=100, space="configuration",
-                     options=None, observer=None):
+                     options=None, observer=None, callback=None, verbose=False):
     """The trajectory the observer expects (Eq. 3.10): CHOMP from ``start`` to goal
     ``goal_index`` on the observer's own cost C in its observed space (for an end-effector or
     camera observer C(T(xi)) through FK), with the scene's obstacles. ``observer`` (a
     :class:`legible.Observer`, e.g. with ``weights``) overrides ``space``; otherwise one is built
     over ``goals`` per ``space``. Goals may be tip poses or GoalRegions (``legible.goals``).
     Returns a ``Result`` whose ``scores`` hold the observer's view of it;
-    ``cost_history["predictability_cost"]`` is C per iteration."""
+    ``cost_history["predictability_cost"]`` is C per iteration. ``callback``/``verbose`` as in
+    :func:`legible.chomp` (called at each iteration of the predictable solve)."""
+    if callback is not None and not callable(callback):
+        raise TypeError(f"callback must be callable or None, got {type(callback).__name__}")
+    from .log import verbose_scope
+    with verbose_scope(verbose):
+        return _plan_predictable(robot, start, goals, goal_index, scene, n_waypoints, space, options, observer,
+                                 callback)
+
+
+def _plan_predictable(robot, start, goals, goal_index, scene, n_waypoints, space, options, observer, callback):
     start = np.asarray(start, dtype=float)
     if observer is not None and not isinstance(observer, _core.Observer):
         raise TypeError("observer must be a legible.Observer or None")
@@ -91,7 +115,8 @@ def plan_predictable(robot, start, goals, goal_index=0, scene=None, n_waypoints=
         observer = Observer(goals, space=space, robot=None if space == "configuration" else robot)
     q_goal = goal_configuration(robot, goals[goal_index] if targets is None else targets[goal_index],
                                 observer.space, start, scene=scene)
-    res = _core._plan_predictable(robot, scene, start, q_goal, int(n_waypoints), _options(options), observer)
+    options = _observed_options(options, _core._default_predictable_options, callback, "plan_predictable")
+    res = _core._plan_predictable(robot, scene, start, q_goal, int(n_waypoints), options, observer)
     _score(res, observer, goal_index)
     return res
 
@@ -109,7 +134,20 @@ def _score(res, obs, goal_index, threshold=0.8):
 
 def _plan(strategy, robot, start, goals, goal_index, scene, trust_region, n_waypoints, observer, space,
           weighting, multi_start, seed, decoy_index, perturbation, initial, options, predictable_options,
-          constraints=None):
+          constraints=None, callback=None, verbose=False):
+    if callback is not None and not callable(callback):
+        raise TypeError(f"callback must be callable or None, got {type(callback).__name__}")
+    from .log import verbose_scope
+    with verbose_scope(verbose):
+        options = _observed_options(options, _core._default_observer_optimizer, callback, f"plan_{strategy}")
+        return _plan_observer(strategy, robot, start, goals, goal_index, scene, trust_region, n_waypoints,
+                              observer, space, weighting, multi_start, seed, decoy_index, perturbation, initial,
+                              options, predictable_options, constraints)
+
+
+def _plan_observer(strategy, robot, start, goals, goal_index, scene, trust_region, n_waypoints, observer, space,
+                   weighting, multi_start, seed, decoy_index, perturbation, initial, options, predictable_options,
+                   constraints):
     goals, targets = observer_goals(robot, goals, space if observer is None else observer.space,
                                     np.asarray(start, dtype=float), seed, scene)
     goals = _goals_array(goals)
@@ -138,12 +176,12 @@ def _plan(strategy, robot, start, goals, goal_index, scene, trust_region, n_wayp
     return _core._plan_observer(robot, scene, start, q_goal, observer, goal_index, strategy,
                                 -1 if decoy_index is None else int(decoy_index), int(n_waypoints), trust_region,
                                 int(multi_start), int(seed), float(perturbation), initial,
-                                _options(predictable_options), _options(options), constraints)
+                                _options(predictable_options), options, constraints)
 
 
 def plan_legible(robot, start, goals, goal_index, scene=None, trust_region=None, n_waypoints=100, observer=None,
                  space="configuration", weighting="linear", multi_start=0, seed=0, perturbation=0.2, initial=None,
-                 options=None, predictable_options=None, constraints=None):
+                 options=None, predictable_options=None, constraints=None, callback=None, verbose=False):
     """Legible motion toward ``goals[goal_index]`` (Eq. 6.10; with ``scene`` Eq. 6.11).
 
     ``observer`` (a :class:`legible.Observer`) overrides ``space``/``weighting``; otherwise one is
@@ -157,17 +195,19 @@ def plan_legible(robot, start, goals, goal_index, scene=None, trust_region=None,
     ``predictable_options`` those of the predictable solve. ``constraints`` (a list of legible
     Constraints, e.g. ``OrientationConstraint``) are projected with the joint limits and the
     trust region (as a ``CostBoundConstraint``) in one sparse KKT system per step (Eq. 4.16);
-    status ``constraints_infeasible`` when they end violated.
+    status ``constraints_infeasible`` when they end violated. ``callback``/``verbose`` as in
+    :func:`legible.chomp`, at each iteration of the legibility solve (not of the predictable
+    one); a stop ends the multi-start loop too.
     """
     return _plan("legible", robot, start, goals, goal_index, scene, trust_region, n_waypoints, observer, space,
                  weighting, multi_start, seed, None, perturbation, initial, options, predictable_options,
-                 constraints)
+                 constraints, callback, verbose)
 
 
 def plan_deceptive(robot, start, goals, goal_index, scene=None, strategy="decoy", decoy_index=None,
                    trust_region=None, n_waypoints=100, observer=None, space="configuration", weighting="linear",
                    multi_start=0, seed=0, perturbation=0.2, initial=None, options=None, predictable_options=None,
-                   constraints=None):
+                   constraints=None, callback=None, verbose=False):
     """Deceptive motion toward ``goals[goal_index]`` (§8.2). ``strategy``: ``"decoy"`` (Eq. 8.1,
     convey ``decoy_index``), ``"switching"`` (Eq. 8.2, alternate other/actual over t in
     [0,.25), [.25,.5), [.5,.75), [.75,1]), ``"ambiguity"`` (Eq. 8.3, keep the two goals equally
@@ -178,4 +218,4 @@ def plan_deceptive(robot, start, goals, goal_index, scene=None, strategy="decoy"
             f"strategy must be 'decoy', 'switching', 'ambiguity' or 'max_entropy', got {strategy!r}")
     return _plan(strategy, robot, start, goals, goal_index, scene, trust_region, n_waypoints, observer, space,
                  weighting, multi_start, seed, decoy_index, perturbation, initial, options, predictable_options,
-                 constraints)
+                 constraints, callback, verbose)

@@ -34,6 +34,8 @@
 
 #include <chrono>
 #include <cstdint>
+#include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <optional>
@@ -60,6 +62,23 @@ std::string toString(StepControl control);
 /// "safeguarded" or "fixed"; throws InvalidArgument naming `step_control` otherwise.
 StepControl stepControlFromString(const std::string& name);
 
+/// What the iteration observer (ChompOptions::on_iteration) sees after each accepted step.
+struct IterationInfo {
+  int iteration = 0;  ///< accepted steps so far in this call (1, 2, ...; = Result::iterations)
+  int attempt = 0;    ///< restart attempt (0 = the first run)
+  double cost = 0.0;  ///< U at the new iterate (the value cost_history["total"] records)
+  std::map<std::string, double> terms;  ///< unweighted value of each term at the new iterate
+  /// Stationarity residual r measured at the start of this iteration, i.e. at the iterate the
+  /// step left (the new iterate's r is measured at the next iteration).
+  double stationarity = -1.0;
+  double eta = 0.0;        ///< eta_k of the accepted step (step size 1/eta_k)
+  int rejected_trials = 0;  ///< backtracking trials rejected before this step was accepted
+};
+
+/// Called after each accepted iteration; returning false stops the solve with
+/// PlanStatus::Stopped (the best feasible iterate so far, or the current one, comes back).
+using IterationObserver = std::function<bool(const IterationInfo&)>;
+
 /// Solver settings. Units: radians, metres, seconds. With the discretisation of metric.hpp the
 /// prior's Hessian is A itself, so eta = 1 is a full Newton step on the smoothness prior.
 struct ChompOptions {
@@ -85,6 +104,7 @@ struct ChompOptions {
   bool verify_with_fcl = true;       ///< false: feasibility = every body sphere clears the SDF
   double sdf_resolution = 0.02;      ///< voxel size of the SDF built when none is given (m)
   int joint_limit_iterations = 10;   ///< smoothed joint-limit corrections per step (>= 0)
+  IterationObserver on_iteration;    ///< optional per-iteration observer (empty: none)
 };
 
 /// One planning problem. Trajectories follow DESIGN.md: (N, dof), row 0 the start, row N-1

@@ -25,6 +25,7 @@ enum class PlanStatus {
   /// No progress possible: every backtracking trial was rejected, or CHOMP became stationary
   /// at an infeasible iterate and returned an earlier feasible one
   Stalled,
+  Stopped,  ///< the per-iteration observer (ChompOptions::on_iteration) returned false
 };
 
 std::string toString(PlanStatus status);

@@ -233,7 +233,7 @@ Result solveChomp(const ChompProblem& problem, const ChompOptions& options) {
   bool have_feasible = false;
   double best_cost = std::numeric_limits<double>::infinity();
   int last_check = 0;
-  bool converged = false, out_of_time = false, stalled = false;
+  bool converged = false, out_of_time = false, stalled = false, stopped = false;
   bool best_is_current = false;  // ws.best is the current iterate ws.xi
   double residual = -1.0, tolerance = -1.0;
   std::mt19937_64 rng(options.seed);
@@ -314,7 +314,20 @@ Result solveChomp(const ChompProblem& problem, const ChompOptions& options) {
     return r;
   };
 
-  for (int attempt = 0; attempt <= options.restarts && !have_feasible && !out_of_time; ++attempt) {
+  // The per-iteration observer: the values of the last evaluation are those of ws.xi here.
+  auto notify = [&](int attempt, double u, double r, double eta_used, int trials) {
+    IterationInfo info;
+    info.iteration = result.iterations;
+    info.attempt = attempt;
+    info.cost = u;
+    for (const Term& t : ws.terms) info.terms[t.cost->name()] = t.trial_value;
+    info.stationarity = r;
+    info.eta = eta_used;
+    info.rejected_trials = trials;
+    return options.on_iteration(info);
+  };
+
+  for (int attempt = 0; attempt <= options.restarts && !have_feasible && !out_of_time && !stopped; ++attempt) {
     ws.xi = init;
     if (attempt > 0 && options.perturbation > 0.0) {
       // Smooth random offset: Gaussian noise shaped by A^-1, scaled to `perturbation` rad.
@@ -396,7 +409,12 @@ Result solveChomp(const ChompProblem& problem, const ChompOptions& options) {
       u = u_trial;
       v_now = rule.violation(ws.xi);
       // Lengthen the step again only after a first-trial success (no reject/accept cycling).
+      const double eta_used = eta_k;
       if (safeguarded && trials == 0) eta_k = std::max(options.eta, eta_k / 1.5);
+      if (options.on_iteration && !notify(attempt, u, residual, eta_used, trials)) {
+        stopped = true;
+        break;
+      }
     }
     // The final iterate is checked even if the schedule skipped it.
     if (!checked && u < best_cost && feasible()) {
@@ -418,7 +436,8 @@ Result solveChomp(const ChompProblem& problem, const ChompOptions& options) {
   result.trajectory = have_feasible ? ws.best : ws.xi;
   result.collision_free = have_feasible;
   result.success = have_feasible;
-  result.status = out_of_time ? PlanStatus::TimeLimit
+  result.status = stopped       ? PlanStatus::Stopped
+                 : out_of_time ? PlanStatus::TimeLimit
                  : stalled    ? PlanStatus::Stalled
                  : converged  ? PlanStatus::Converged
                               : PlanStatus::IterationLimit;
@@ -439,7 +458,8 @@ Result solveChomp(const ChompProblem& problem, const ChompOptions& options) {
                                     : std::numeric_limits<double>::infinity();
   }
   const std::string why =
-      out_of_time ? "time limit reached"
+      stopped       ? "stopped by the iteration observer after iteration " + std::to_string(result.iterations)
+      : out_of_time ? "time limit reached"
       : stationary_but_infeasible
           ? "stalled: the stationary iterate (||A^-1 grad U||_A = " + std::to_string(residual) +
                 ") is not collision-free or violates the constraints"

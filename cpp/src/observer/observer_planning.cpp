@@ -130,11 +130,13 @@ Result optimizeFromPredictable(const RobotModelPtr& robot, const ScenePtr& scene
                                            options.optimizer);
     const double u = objective->value(r.trajectory);
     const bool ok = r.success && r.constraint_violation <= 1e-6;
+    const bool stopped = r.status == PlanStatus::Stopped;  // the iteration observer said stop
     if (!have || (ok && (!best.success || u < best_u)) || (!best.success && !ok && u < best_u)) {
       best = std::move(r);
       best_u = u;
       have = true;
     }
+    if (stopped) break;
   }
   best.time_s += predictable.time_s;
   best.cost_history["predictable_iterations"] = {static_cast<double>(predictable.iterations)};
