@@ -174,8 +174,8 @@ def _plan_one(lg, mode, robot, scene, start, goals, goal_index, observer, trust_
         plan = lg.plan_legible if mode == "legible" else lg.plan_deceptive
         res = plan(robot, start, goals, goal_index, scene=scene, trust_region=beta, n_waypoints=n_waypoints,
                    observer=observer, initial=pred.trajectory)
-    from .log import log_history
-    log_history(res, mode)
+    from .log import log_summary
+    log_summary(res, mode)  # -vv: the planners log each iteration live (legible.log.iteration_callback)
     xi = res.trajectory
     scores = {"legibility": float(observer.legibility(xi, goal_index)),
               "predictability": float(observer.predictability(xi)),

@@ -21,7 +21,7 @@ import logging
 from typing import Callable, Iterable, Iterator, Optional, TypeVar
 
 __all__ = ["logger", "set_verbose", "progress", "log_history", "iteration_callback", "verbose_scope",
-           "attach_callback"]
+           "attach_callback", "log_summary"]
 
 logger = logging.getLogger("legible")
 logger.addHandler(logging.NullHandler())
@@ -60,15 +60,20 @@ def progress(iterable: Iterable[T], total: Optional[int] = None, desc: str = "",
 
 
 def log_history(result, name: str = "solve") -> None:
-    """DEBUG records of a planner ``Result``'s per-iteration cost history (the cores solve in C++
-    with the GIL released and report their iterations in ``cost_history``), then one INFO
-    summary line."""
+    """DEBUG records of a planner ``Result``'s per-iteration cost history after the solve, then
+    :func:`log_summary` (for results from elsewhere; the planners log live with ``verbose``)."""
     if logger.isEnabledFor(logging.DEBUG):
         history = {k: list(v) for k, v in dict(result.cost_history).items()}
         n = max((len(v) for v in history.values()), default=0)
         for i in range(n):
             terms = " ".join(f"{k}={v[i]:.6g}" for k, v in history.items() if i < len(v))
             logger.debug("%s iteration %d: %s", name, i, terms)
+    log_summary(result, name)
+
+
+def log_summary(result, name: str = "solve") -> None:
+    """One INFO line for a planner ``Result`` (status, success, iterations, time); the iterations
+    themselves are logged live at DEBUG by the solvers' callback (:func:`iteration_callback`)."""
     logger.info("%s: %s, success=%s, %d iterations, %.3f s", name, result.status, result.success,
                 result.iterations, result.time_s)
 

@@ -140,3 +140,14 @@ def test_bench_runs_a_benchmark_script(tmp_path):
     assert r.returncode == 0, r.stderr
     rows = json.loads((tmp_path / "timing.json").read_text())
     assert {r["case"] for r in rows} == {"point", "wam"}
+
+
+def test_vv_logs_solver_iterations_live(tmp_path):
+    r = run("-vv", "plan", "--robot", "point2", "--start", "0,0", "--goals", "0.4,1", "-0.4,1", "--mode",
+            "legible", "--out", str(tmp_path / "p.json"))
+    assert r.returncode == 0, r.stderr
+    live = [ln for ln in r.stderr.splitlines() if "plan_legible iteration" in ln and "U=" in ln]
+    summary = [ln for ln in r.stderr.splitlines() if ln.startswith("legible INFO: legible: ")]
+    assert live and len(summary) == 1
+    # One record per accepted iteration of the legibility solve, as the summary counts them.
+    assert f", {len(live)} iterations," in summary[0]
