@@ -12,10 +12,10 @@ from __future__ import annotations
 import numpy as np
 
 from . import _core
-from ._core import Metric, PlanStatus, Result, path_length
+from ._core import IterationInfo, Metric, PlanStatus, Result, path_length
 from .goals import as_goal_region, initial_goal
 
-__all__ = ["chomp", "ChompOptions", "Result", "Metric", "PlanStatus", "path_length", "straight_line"]
+__all__ = ["chomp", "ChompOptions", "Result", "Metric", "PlanStatus", "IterationInfo", "path_length", "straight_line"]
 
 
 class ChompOptions(_core.ChompOptions):

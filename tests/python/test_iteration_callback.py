@@ -122,3 +122,19 @@ def test_observer_planners_take_callback_and_verbose(caplog):
     assert len(pred_seen) == pred.iterations
     dec = lg.plan_deceptive(robot, [0, 0], GOALS_2D, 0, n_waypoints=30, verbose=True)
     assert len([r for r in caplog.records if r.getMessage().startswith("plan_decoy iteration")]) == dec.iterations
+
+
+def test_constrained_and_goal_set_paths_call_back_too():
+    robot = lg.robots.wam7()
+    init = lg.straight_line(START, GOAL, 20)
+    init[1:-1] += 0.3 * np.sin(np.linspace(0, np.pi, 20))[1:-1, None]
+    # START and GOAL differ by a base yaw, which keeps the hand's angle to the world z axis.
+    tip_axis = robot.fk(START)[:3, :3].T @ np.array([0.0, 0.0, 1.0])
+    upright = lg.OrientationConstraint(robot, tip_axis=tip_axis, world_axis=(0, 0, 1))
+    for kwargs in (dict(goal=GOAL, goal_set=[GOAL + 0.2, GOAL - 0.2]),
+                   dict(goal=GOAL, init=init, constraints=[upright])):
+        seen = []
+        res = lg.chomp(robot, None, START, n_waypoints=20, max_iterations=30, callback=seen.append, **kwargs)
+        assert len(seen) == res.iterations > 0, res.message
+        assert all(isinstance(i, lg.IterationInfo) for i in seen)
+        np.testing.assert_array_equal([i.cost for i in seen], res.cost_history["total"][1:])
