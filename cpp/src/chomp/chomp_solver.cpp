@@ -313,6 +313,38 @@ Result solveChomp(const ChompProblem& problem, const ChompOptions& options) {
     slope = ws.delta.middleRows(first, n_free).cwiseProduct(ws.gradient.middleRows(first, n_free)).sum();
     return r;
   };
+  // Second-order correction (safeguarded step only): a trial that leaves the constraint
+  // manifold by more than the feasibility threshold (the linearisation error of Eq. 4.16 grows
+  // with the square of the step) is moved back by the rule's step with a zero gradient, i.e.
+  // the minimum-A-norm move onto the constraints linearised at the trial, at most kCorrections
+  // times while the violation keeps falling. The filter then judges the corrected trial, so a
+  // full step is not rejected only because of curvature (the Maratos effect). Updates ws.trial,
+  // ws.delta and the slope; unconstrained rules (violation 0) never get here.
+  constexpr int kCorrections = 3;
+  Trajectory zero_gradient, correction, candidate;  // sized on first use
+  auto correct = [&](double eta_k, double& slope) {
+    double v_trial = rule.violation(ws.trial);
+    if (!safeguarded || !(v_trial > kViolationTolerance)) return;
+    if (zero_gradient.rows() != n_points) {
+      zero_gradient.setZero(n_points, dof);
+      correction.setZero(n_points, dof);
+    }
+    bool moved = false;
+    for (int pass = 0; pass < kCorrections && v_trial > kViolationTolerance; ++pass) {
+      StepContext context{ws.trial, zero_gradient, metric, eta_k, first, last};
+      rule.step(context, correction);
+      candidate = ws.trial + correction;
+      enforceJointLimits(candidate, ws, metric, lower, upper, first, n_free, options.joint_limit_iterations);
+      const double v_corrected = rule.violation(candidate);
+      if (!(v_corrected < v_trial)) break;
+      ws.trial.swap(candidate);
+      v_trial = v_corrected;
+      moved = true;
+    }
+    if (!moved) return;
+    ws.delta.middleRows(first, n_free) = ws.trial.middleRows(first, n_free) - ws.xi.middleRows(first, n_free);
+    slope = ws.delta.middleRows(first, n_free).cwiseProduct(ws.gradient.middleRows(first, n_free)).sum();
+  };
 
   for (int attempt = 0; attempt <= options.restarts && !have_feasible && !out_of_time; ++attempt) {
     ws.xi = init;
@@ -369,6 +401,7 @@ Result solveChomp(const ChompProblem& problem, const ChompOptions& options) {
       int trials = 0;
       for (int trial = 0;; ++trial, ++trials) {
         if (trial > 0) propose(eta_k, slope, false);
+        correct(eta_k, slope);
         u_trial = evaluate(ws, ws.trial, ws.trial_gradient);
         if (!safeguarded) { accepted = true; break; }
         const double v_trial = rule.violation(ws.trial);
