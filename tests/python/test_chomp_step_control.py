@@ -48,3 +48,24 @@ def test_step_control_option_is_checked():
     assert lg.ChompOptions().step_control == "safeguarded"
     with pytest.raises(ValueError, match="eta"):
         lg.ChompOptions(eta=5e-324).validate()
+
+
+@pytest.mark.parametrize("name", ["grasp-test-s4-t9-low-0", "grasp-test-s5-t9-low-0"])
+def test_safeguarded_step_takes_full_steps_along_a_pose_goal(suite, name):
+    # A pose goal is a curved constraint: the projected step (Eq. 4.16) meets it only to first
+    # order, so a full step leaves it by ~|delta|^2. Without the second-order correction the
+    # filter rejected such steps (here ~140 of them, 370+ iterations against the fixed step's
+    # 17); with it the safeguarded step follows the fixed one where that one converges, and U
+    # still never rises.
+    p = next(q for q in suite if q.name == name)
+    target = p.robot.fk(p.goal)
+    opts = dict(max_iterations=500)
+    fixed = lg.chomp(p.robot, p.scene, p.start, target, n_waypoints=40, options=dict(step_control="fixed", **opts))
+    assert fixed.status == "converged" and np.all(np.diff(fixed.cost_history["total"]) <= 0.0)
+    res = lg.chomp(p.robot, p.scene, p.start, target, n_waypoints=40, options=opts)
+    assert res.success and res.status == "converged", res.message
+    assert 0.0 <= res.stationarity <= res.stationarity_tolerance
+    assert np.all(np.diff(res.cost_history["total"]) <= 0.0)
+    assert res.constraint_violation <= 1e-6
+    assert res.iterations <= fixed.iterations + 5
+    assert res.rejected_steps <= 2

@@ -57,10 +57,11 @@ def test_mbm_panda_pose_goal(tmp_path):
         pytest.skip(str(e))
     # One IK from the start alone does not reach this shelf pose; the seeded restarts do.
     target = p.robot.fk(p.goal)
-    # The safeguarded step needs ~270 iterations here (the thesis's fixed step 32): above the
-    # default cap of 200, so the test raises it.
-    res = lg.chomp(p.robot, p.scene, p.start, target, options=dict(max_iterations=500))
-    assert res.success
+    # With the safeguarded step's second-order correction this takes ~33 iterations (the fixed
+    # step 32; ~270 without the correction), well inside the default cap.
+    res = lg.chomp(p.robot, p.scene, p.start, target)
+    assert res.success and res.status == "converged"
+    assert res.iterations <= 60
     position, angle = _pose_error(p.robot, res.trajectory[-1], target)
     assert position <= POS_TOL and angle <= ANGLE_TOL
 

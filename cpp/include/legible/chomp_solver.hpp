@@ -18,6 +18,14 @@
 //   condition U_trial <= U + 1e-4 min(0, g . d) (d the step taken, g = dU/dxi), so U never rises
 //   between feasible accepted iterates; a trial with v_trial > 1e-6 only if it lowers v by a
 //   factor (1 - 1e-4). Without constraints (v = 0) this is plain backtracking on U.
+//   second-order correction: the projected step of Eq. 4.16 meets the constraints only to first
+//   order, so a full step from a feasible iterate along a curved constraint (a pose goal) lands
+//   at v ~ |delta|^2 > 1e-6 and would be rejected however much it lowers U (the Maratos effect;
+//   without the correction eta_k had to grow ~64x on MotionBenchMaker pose goals, and the solve
+//   took ~8x the iterations of the fixed step). Before the filter, a trial with v_trial > 1e-6 is
+//   moved by the rule's step at the trial with a zero gradient (the least-A-norm move onto the
+//   constraints linearised there), up to 3 times while v falls; the filter then judges the
+//   corrected trial, with d the whole corrected displacement. The filter itself is unchanged.
 //
 // Stationarity. At each iterate the solver measures r = eta_k ||d(eta_k)||_A, where d(eta_k) is
 // the rule's proposed step at eta_k: for the plain step r = ||A^-1 g||_A = sqrt(g^T A^-1 g) (the
