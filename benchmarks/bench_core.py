@@ -4,6 +4,10 @@ Cases (one process; the compared variants run interleaved problem by problem):
 - ``step_control``: the 32 grasp-in-clutter test problems (WAM, N = 100, the tuned eta = 5,
   alpha = 20), the thesis's fixed step vs the safeguarded step, both capped at 1000 iterations:
   status, iterations, time, final U, and how many accepted iterates raised U.
+- ``pose_goals``: the same two step controls with a tip pose (4x4) as the goal, a curved
+  constraint the projected step meets only to first order: the 8 low-clutter grasp test problems
+  (WAM, N = 40) and, when the MotionBenchMaker data is present (``LEGIBLE_MBM_DIR``), problems 1
+  and 2 of the 7 Panda scenarios (N = 100); cap 500 iterations.
 - ``per_iteration``: microseconds per CHOMP iteration for the WAM at N = 100 on a high-clutter
   problem (tolerances 0, so every solve runs its 200 iterations; median of repeats), per step
   control; the safeguarded figure includes its rejected trials.
@@ -60,6 +64,33 @@ def step_control(max_iterations=1000):
     summary["time_ratio_safeguarded_over_fixed"] = (summary["safeguarded"]["total_time_s"]
                                                    / summary["fixed"]["total_time_s"])
     return rows, summary
+
+
+MBM_SCENARIOS = ("bookshelf_small", "bookshelf_tall", "bookshelf_thin", "box", "cage", "table_pick",
+                 "table_under_pick")
+
+
+def pose_goals(max_iterations=500):
+    cases = [(p.name, p, 40) for p in lg.scenes.grasp_in_clutter(split="test", levels=("low",))[:8]]
+    for scenario in MBM_SCENARIOS:
+        for index in (1, 2):
+            try:
+                p = lg.scenes.motion_bench_maker(robot="panda", scenario=scenario, index=index)
+            except lg.FileError:
+                continue
+            cases.append((f"mbm-panda-{scenario}-{index}", p, 100))
+    rows = []
+    for name, p, n in cases:
+        target = p.robot.fk(p.goal)
+        row = {"problem": name}
+        for control in ("fixed", "safeguarded"):
+            r = lg.chomp(p.robot, p.scene, p.start, target, n_waypoints=n,
+                         options=dict(step_control=control, max_iterations=max_iterations))
+            u = r.cost_history["total"]
+            row[control] = {"status": r.status, "success": bool(r.success), "iterations": r.iterations,
+                            "rejected_steps": r.rejected_steps, "U_increases": int(np.sum(np.diff(u) > 0))}
+        rows.append(row)
+    return rows
 
 
 def per_iteration(repeats=5):
@@ -125,7 +156,25 @@ def matrix():
     return rows
 
 
-def _markdown(step_rows, step_summary, per_it, mrows, thr):
+def _pose_markdown(rows):
+    lines = ["", "## CHOMP step control with pose goals (cap 500 iterations)", "",
+             "| problem | fixed: status, success, it, U rose | safeguarded: status, success, it, rejected |",
+             "|---|---|---|"]
+    for r in rows:
+        f, s = r["fixed"], r["safeguarded"]
+        lines.append(f"| {r['problem']} | {f['status']}, {f['success']}, {f['iterations']}, {f['U_increases']} | "
+                     f"{s['status']}, {s['success']}, {s['iterations']}, {s['rejected_steps']} |")
+    for c in ("fixed", "safeguarded"):
+        cs = [r[c] for r in rows]
+        lines.append("")
+        lines.append(f"{c}: converged {sum(x['status'] == 'converged' for x in cs)}/{len(cs)}, success "
+                     f"{sum(x['success'] for x in cs)}/{len(cs)}, median iterations "
+                     f"{statistics.median(x['iterations'] for x in cs):.0f}, problems where U rose "
+                     f"{sum(x['U_increases'] > 0 for x in cs)}.")
+    return lines
+
+
+def _markdown(step_rows, step_summary, per_it, mrows, thr, pose_rows=()):
     lines = ["# Planning core (issue 10)", "",
              "Machine shared with other jobs while this ran: compare ratios, not seconds.",
              "Command: `PYTHONPATH=python:build/python python3 benchmarks/bench_core.py`.", "",
@@ -145,6 +194,8 @@ def _markdown(step_rows, step_summary, per_it, mrows, thr):
         f, s = r["fixed"], r["safeguarded"]
         lines.append(f"| {r['problem']} | {f['status']}, {f['iterations']}, {f['final_U']:.4f} | "
                      f"{s['status']}, {s['iterations']}, {s['rejected_steps']}, {s['final_U']:.4f} |")
+    if pose_rows:
+        lines += _pose_markdown(pose_rows)
     lines += ["", "## Per-iteration cost, WAM, N = 100 (" + per_it["problem"] + ")", "",
               "| step | us / accepted iteration (median) | iterations | rejected trials |", "|---|---|---|---|"]
     for c in ("fixed", "safeguarded"):
@@ -183,15 +234,16 @@ def main(argv=None):
     args = ap.parse_args(argv)
     os.makedirs(args.out, exist_ok=True)
     step_rows, step_summary = step_control()
+    pose_rows = pose_goals()
     per_it = per_iteration(2 if args.quick else 5)
     thr = threads(2 if args.quick else 5)
     mrows = matrix()
     summary = {"step_control": {"summary": step_summary, "problems": step_rows}, "per_iteration": per_it,
-               "threads": thr, "matrix": mrows}
+               "threads": thr, "matrix": mrows, "pose_goals": pose_rows}
     with open(os.path.join(args.out, "core.json"), "w") as fh:
         json.dump(summary, fh, indent=2)
     with open(os.path.join(args.out, "core.md"), "w") as fh:
-        fh.write(_markdown(step_rows, step_summary, per_it, mrows, thr))
+        fh.write(_markdown(step_rows, step_summary, per_it, mrows, thr, pose_rows))
     print(json.dumps({"step_control": step_summary, "per_iteration": per_it, "threads": thr}, indent=2))
     return summary
 
