@@ -10,6 +10,8 @@
 
 #include "legible/builtin_robots.hpp"
 #include "legible/chomp_solver.hpp"
+#include "legible/constrained_chomp.hpp"
+#include "legible/goal_set.hpp"
 #include "legible/trajectory_init.hpp"
 
 namespace legible {
@@ -131,6 +133,45 @@ TEST(ChompStepControl, ExtremeOptions) {
   EXPECT_EQ(r.status, PlanStatus::Converged) << r.message;
   EXPECT_THROW(stepControlFromString("newton"), InvalidArgument);
   EXPECT_EQ(stepControlFromString(toString(StepControl::Fixed)), StepControl::Fixed);
+}
+
+// A curved goal set: the end of a point robot's path on the circle |q - (2, 0)| = 1, started at
+// its top (2, 1); the smoothness prior slides the end toward (1, 0). The projected step of
+// Eq. 4.16 meets the circle only to first order, so a full step from the circle leaves it by
+// ~|delta|^2: without the second-order correction the filter rejected every full step (500
+// iterations, 192 rejected trials, not converged; the fixed step converges in 29). With it the
+// safeguarded step keeps pace with the fixed step and ends on the circle.
+TEST(ChompStepControl, CurvedGoalSetTakesFullSteps) {
+  auto circle = std::make_shared<ConfigurationGoalConstraint>(
+      [](const Vector& q, Vector& value, RowMatrix& jacobian) {
+        value.resize(1);
+        jacobian.resize(1, 2);
+        value[0] = (q[0] - 2.0) * (q[0] - 2.0) + q[1] * q[1] - 1.0;
+        jacobian << 2.0 * (q[0] - 2.0), 2.0 * q[1];
+      },
+      1, 2);
+  Vector start = Vector::Zero(2), goal(2);
+  goal << 2.0, 1.0;
+  auto solve = [&](StepControl control) {
+    ChompProblem problem;
+    problem.robot = robots::pointRobot(2);
+    ChompOptions o;
+    o.step_control = control;
+    o.max_iterations = 500;
+    return solveGoalSetChomp(problem, start, goal, 30, {circle}, true, Projection::Kkt, o);
+  };
+  const Result fixed = solve(StepControl::Fixed);
+  const Result safe = solve(StepControl::Safeguarded);
+  ASSERT_EQ(fixed.status, PlanStatus::Converged) << fixed.message;
+  ASSERT_EQ(safe.status, PlanStatus::Converged) << safe.message;
+  EXPECT_LE(safe.constraint_violation, 1e-6);
+  EXPECT_LE(safe.iterations, fixed.iterations + 5);
+  EXPECT_LE(safe.rejected_steps, 2);
+  const Vector end = safe.trajectory.row(29).transpose();
+  EXPECT_NEAR((end - Vector((Vector(2) << 2.0, 0.0).finished())).norm(), 1.0, 1e-3);
+  EXPECT_LT(end[0], 1.5);  // it slid from the top toward (1, 0)
+  const std::vector<double>& u = safe.cost_history.at("total");
+  for (size_t i = 1; i < u.size(); ++i) EXPECT_LE(u[i], u[i - 1]);
 }
 
 }  // namespace
