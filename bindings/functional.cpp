@@ -52,7 +52,7 @@ void bindFunctional(py::module_& m) {
                      "largest motion (m) of any robot point between checked states")
       .def_readwrite("verify_resolution", &FunctionalOptions::verify_resolution,
                      "simplification and final re-check step (rad); 0 is half the validation step")
-      .def_readwrite("range", &FunctionalOptions::range, "planner step size (rad); 0 is OMPL's default")
+      .def_readwrite("range", &FunctionalOptions::range, "planner step size (rad); 0 derives it: 0.075 x the joint-space extent for rrt_connect, OMPL's 0.2 x for the others")
       .def_readwrite("goal_bias", &FunctionalOptions::goal_bias, "goal bias of RRT / RRT*")
       .def_readwrite("goal_tolerance", &FunctionalOptions::goal_tolerance,
                      "distance within which a state reaches the goal")

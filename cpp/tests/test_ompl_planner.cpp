@@ -129,6 +129,34 @@ TEST(OmplPlanner, SameSeedSamePathOtherSeedOtherPath) {
   EXPECT_NE(a.trajectory, c.trajectory);
 }
 
+// FunctionalOptions::range = 0: RRT-Connect steps 0.075 of the joint-limit box diagonal, the
+// other planners keep OMPL's 0.2. Same seed and same step give the same path bit for bit, so
+// the derived default must reproduce the explicit value exactly.
+TEST(OmplPlanner, DefaultRangeIsAShareOfTheJointBoxDiagonal) {
+  auto robot = robots::pointRobot(2, 0.05, 1.0);
+  auto scene = mazeScene();
+  const Vector start = vec({-0.8, -0.8}), goal = vec({0.8, 0.8});
+  const double diagonal = (robot->upperLimits() - robot->lowerLimits()).norm();
+  auto run = [&](const std::string& planner, double range) {
+    FunctionalOptions o = quick(planner);
+    o.seed = 3;
+    o.range = range;
+    const Result r = planFunctional(robot, scene, start, goal, o);
+    EXPECT_TRUE(r.success) << planner << " range " << range << ": " << r.message;
+    return r;
+  };
+  const Result derived = run("rrt_connect", 0.0);
+  const Result share = run("rrt_connect", 0.075 * diagonal);
+  const Result ompl = run("rrt_connect", 0.2 * diagonal);
+  EXPECT_EQ(derived.trajectory, share.trajectory);
+  EXPECT_EQ(derived.collision_checks, share.collision_checks);
+  EXPECT_NE(derived.collision_checks, ompl.collision_checks);
+  const Result rrt = run("rrt", 0.0);
+  const Result rrt_ompl = run("rrt", 0.2 * diagonal);
+  EXPECT_EQ(rrt.trajectory, rrt_ompl.trajectory);
+  EXPECT_EQ(rrt.collision_checks, rrt_ompl.collision_checks);
+}
+
 TEST(OmplPlanner, EveryPlannerSolvesTheMaze) {
   auto robot = robots::pointRobot(2, 0.05, 1.0);
   auto scene = mazeScene();

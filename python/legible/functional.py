@@ -71,8 +71,13 @@ def plan_functional(robot, scene, start, goal, planner="rrt_connect", time_limit
     resolution : motion-validation step in joint space (rad, max-norm); ``None`` derives it
         from ``workspace_resolution`` (m, thesis: 2 cm) with a bound on the robot's lever arms.
     verbose : print OMPL's log.
-    workspace_resolution, verify_resolution, range, goal_bias, goal_tolerance : see
+    workspace_resolution, verify_resolution, goal_bias, goal_tolerance : see
         ``FunctionalOptions`` (``None`` / 0 derive the value).
+    range : the planner's step (rad, longest tree extension). ``None``: for "rrt_connect"
+        0.075 x the joint-space extent (the diagonal of the joint-limit box: 1.0 rad on the
+        Panda, 0.99 rad on the WAM), which solved as many or more problems, sooner, with
+        shorter paths than OMPL's default 0.2 x on MotionBenchMaker and the WAM grasp suites
+        (``benchmarks/results/rrt_range.md``); OMPL's default for the other planners.
     goal_samples : goal configurations drawn from a ``GoalRegion``.
     collision_checker : "auto" (the ``SphereCollisionChecker`` when every collision shape of
         the robot is a sphere, e.g. a spherized URDF, and the scene has no mesh; FCL

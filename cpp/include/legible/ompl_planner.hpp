@@ -41,7 +41,14 @@ struct FunctionalOptions {
   /// planner path were validated at the coarser step only: if one of them fails this check
   /// the Result says Solved but not collision_free (and not success).
   double verify_resolution = 0.0;
-  /// Planner step size (rad, OMPL's "range"); 0 keeps OMPL's default (20% of the space extent).
+  /// Planner step size (rad, OMPL's "range": the longest tree extension). 0 derives it from the
+  /// state space's maximum extent E (for joints that all have limits, the diagonal of the
+  /// joint-limit box): RRT-Connect takes 0.075 E (1.0 rad on the Panda, 0.99 rad on the WAM),
+  /// the other planners OMPL's default 0.2 E. Long steps reach far in open space but, among
+  /// obstacles, most long extensions end in collision; with 0.075 E RRT-Connect solved as many
+  /// or more problems, sooner and with shorter paths, than with 0.2 E on both robots measured
+  /// (MotionBenchMaker Panda and the WAM grasp suites, benchmarks/results/rrt_range.md; the MBM
+  /// cage scenario most: 93% -> 100% in 1 s, 7% -> 57% in 0.1 s).
   double range = 0.0;
   /// Goal bias of RRT / RRT* (probability of sampling the goal), in [0, 1].
   double goal_bias = 0.05;

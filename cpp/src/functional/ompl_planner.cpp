@@ -49,6 +49,10 @@ constexpr double kMinJointResolution = 1e-6;
 /// Share of the time budget an anytime planner may spend before path simplification.
 constexpr double kAnytimePlanningShare = 0.8;
 
+/// RRT-Connect's default step: this share of the state space's maximum extent (OMPL's own
+/// default is 0.2 of it). See FunctionalOptions::range for the measurements behind it.
+constexpr double kRrtConnectRangeShare = 0.075;
+
 using Clock = std::chrono::steady_clock;
 
 double secondsSince(Clock::time_point t0) {
@@ -125,7 +129,7 @@ ob::PlannerPtr makePlanner(const std::string& name, const ob::SpaceInformationPt
   }
   if (name == "rrt_connect") {
     auto p = std::make_shared<og::RRTConnect>(si);
-    if (o.range > 0) p->setRange(o.range);
+    p->setRange(o.range > 0 ? o.range : kRrtConnectRangeShare * si->getMaximumExtent());
     return p;
   }
   if (name == "rrt") {
