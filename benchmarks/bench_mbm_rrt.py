@@ -50,9 +50,9 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SCENARIOS = ["bookshelf_small", "bookshelf_tall", "bookshelf_thin", "box", "cage", "table_pick",
              "table_under_pick"]
 TARGETS = {"check_us": 1.0, "solved": 0.99, "time_ratio": 20.0}
-# Our planner with other settings, on the same problems: VAMP's RRT range (OMPL's default is 20%
-# of the joint-space extent, 2.7 rad on the Panda) at our edge resolution, and VAMP's range and
-# edge resolution. The final verification stays at our fine default, so a coarse edge that clips
+# Our planner with other settings, on the same problems: VAMP's RRT range at our edge resolution
+# (our RRT-Connect default is 0.075 of the joint-space extent, 1.0 rad on the Panda, since
+# bench_rrt_range.py; before it, OMPL's 0.2, 2.7 rad), and VAMP's range and edge resolution. The final verification stays at our fine default, so a coarse edge that clips
 # an obstacle makes the run fail (Solved but not collision-free).
 VARIANTS = {
     "range_1": ({"range": 1.0}, "range 1.0 (VAMP's), our edge resolution"),

@@ -112,6 +112,7 @@ def summarise(runs):
             "first_median_s": median([r["first_s"] for r in rs]),
             "checks_median": median([r["checks"] for r in rs]),
             "solved_not_verified": int(sum(r["status"] == "solved" and not r["success"] for r in rs)),
+            "stopped_before_planning": int(sum(r["status"] == "time_limit" for r in rs)),
         }
     both = [r for r in runs if all(r[v]["success"] for v in VARIANTS)]
     row["both_solved"] = len(both)
@@ -198,8 +199,8 @@ def markdown(r):
         f"| suite | n | range (rad) {a} / {b} | solved in {r['quick_budget_s']} s | "
         f"solved in {r['time_limit_s']} s | median first solution | {b}/{a} first solution "
         "(median of ratios, both solved) | raw path length (both solved) | returned path length | "
-        "checks per plan | solved, not verified free |",
-        "|---|---|---|---|---|---|---|---|---|---|---|",
+        "checks per plan | solved, not verified free | stopped before planning |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for name, row in r["suites"].items():
         x, y = row[a], row[b]
@@ -212,7 +213,8 @@ def markdown(r):
             f"{_f(x['raw_length_median_both'])} / {_f(y['raw_length_median_both'])} | "
             f"{_f(x['length_median_both'])} / {_f(y['length_median_both'])} | "
             f"{_f(x['checks_median'], 1, 0)} / {_f(y['checks_median'], 1, 0)} | "
-            f"{x['solved_not_verified']} / {y['solved_not_verified']} |")
+            f"{x['solved_not_verified']} / {y['solved_not_verified']} | "
+            f"{x['stopped_before_planning']} / {y['stopped_before_planning']} |")
     lines += [
         "",
         "Cells are `ompl_default / diag_0075`. Success = a collision-free path (re-verified at the "
@@ -220,7 +222,10 @@ def markdown(r):
         "time counts from the start of the call. Path lengths (rad, joint space) are medians over "
         "the runs both variants solved. 'Solved, not verified free': the planner's path, "
         "validated at the motion-check step, failed the final check at half that step (counted "
-        "as a failure).",
+        "as a failure). 'Stopped before planning': status TimeLimit from OmplPlanner's estimate of "
+        "the final verification's cost, made from one timed check before the planner exists; a "
+        "check slowed by the loaded machine pushes it over the budget. It does not depend on the "
+        "range (counted as a failure).",
         "",
     ]
     return "\n".join(lines)

@@ -75,9 +75,9 @@ def plan_functional(robot, scene, start, goal, planner="rrt_connect", time_limit
         ``FunctionalOptions`` (``None`` / 0 derive the value).
     range : the planner's step (rad, longest tree extension). ``None``: for "rrt_connect"
         0.075 x the joint-space extent (the diagonal of the joint-limit box: 1.0 rad on the
-        Panda, 0.99 rad on the WAM), which solved as many or more problems, sooner, with
-        shorter paths than OMPL's default 0.2 x on MotionBenchMaker and the WAM grasp suites
-        (``benchmarks/results/rrt_range.md``); OMPL's default for the other planners.
+        Panda, 0.99 rad on the WAM): against OMPL's default 0.2 x it found first paths sooner
+        and shorter on MotionBenchMaker and the WAM grasp suites, solved more MBM problems and
+        as many WAM ones (``benchmarks/results/rrt_range.md``). Other planners: OMPL's default.
     goal_samples : goal configurations drawn from a ``GoalRegion``.
     collision_checker : "auto" (the ``SphereCollisionChecker`` when every collision shape of
         the robot is a sphere, e.g. a spherized URDF, and the scene has no mesh; FCL

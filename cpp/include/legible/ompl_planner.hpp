@@ -45,10 +45,10 @@ struct FunctionalOptions {
   /// state space's maximum extent E (for joints that all have limits, the diagonal of the
   /// joint-limit box): RRT-Connect takes 0.075 E (1.0 rad on the Panda, 0.99 rad on the WAM),
   /// the other planners OMPL's default 0.2 E. Long steps reach far in open space but, among
-  /// obstacles, most long extensions end in collision; with 0.075 E RRT-Connect solved as many
-  /// or more problems, sooner and with shorter paths, than with 0.2 E on both robots measured
-  /// (MotionBenchMaker Panda and the WAM grasp suites, benchmarks/results/rrt_range.md; the MBM
-  /// cage scenario most: 93% -> 100% in 1 s, 7% -> 57% in 0.1 s).
+  /// obstacles, most long extensions end in collision. Against 0.2 E, 0.075 E found its first
+  /// path 1.3 to 1.8 times sooner (median of paired ratios) with about 25% shorter raw paths
+  /// on MotionBenchMaker Panda and the WAM grasp suites, solved more MBM problems (cage in 0.1 s:
+  /// 27% -> 77%) and as many WAM ones within one run in 432 (benchmarks/results/rrt_range.md).
   double range = 0.0;
   /// Goal bias of RRT / RRT* (probability of sampling the goal), in [0, 1].
   double goal_bias = 0.05;
