@@ -59,6 +59,19 @@ double secondsSince(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
+/// Median wall time of `repeats` calls of f.
+template <typename F>
+double medianSeconds(int repeats, F&& f) {
+  std::vector<double> times(static_cast<std::size_t>(repeats));
+  for (double& t : times) {
+    const auto t0 = Clock::now();
+    f();
+    t = secondsSince(t0);
+  }
+  std::nth_element(times.begin(), times.begin() + repeats / 2, times.end());
+  return times[static_cast<std::size_t>(repeats / 2)];
+}
+
 // ompl::RNG::setSeed acts on a process-wide seed generator: hold this lock from setSeed until
 // every OMPL object that draws a seed at construction (planners, simplifier) exists.
 std::mutex& seedMutex() {
@@ -330,12 +343,13 @@ Result OmplPlanner::planToAny(const Vector& start, const RowMatrix& goals,
   // Covering spheres may touch where the exact shapes do not: say so rather than blame the input.
   const std::string covering_note =
       plan_with_spheres && !exact_spheres ? " under the covering spheres (collision_checker='spheres')" : "";
-  const auto t_check = Clock::now();
   if (inCollision(start)) return finish(PlanStatus::StartInCollision, "start is in collision" + covering_note);
-  const double check_s = secondsSince(t_check);
-  const auto t_distance = Clock::now();
-  if (exact_spheres) spheres->distance(start); else checker.distance(start);
-  const double distance_s = secondsSince(t_distance);
+  // The cost of one check and of one distance query, for the verification estimate below: a
+  // median of a few timings, as one timing on a loaded machine can be many times too slow.
+  const double check_s = medianSeconds(5, [&] { inCollision(start); });
+  const double distance_s = medianSeconds(3, [&] {
+    if (exact_spheres) spheres->distance(start); else checker.distance(start);
+  });
 
   std::vector<Vector> free_goals;
   for (Eigen::Index i = 0; i < goals.rows(); ++i) {
