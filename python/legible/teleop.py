@@ -196,6 +196,26 @@ class SimulatedUser:
         raise NotImplementedError
 
 
+class _GoalDirectedUser(SimulatedUser):
+    """What the two operator models share: a goal, a skill, an optional reach, a seed, and the
+    correlated Gaussian jitter added to the intended input (clipped to the reach)."""
+
+    def __init__(self, goal, skill: "UserSkill", reach: "ReachLimit | None" = None, seed: int = 0):
+        self.goal = np.asarray(goal, dtype=float)
+        self.skill = skill
+        self.reach = reach
+        self.seed = int(seed)
+
+    def _jittered(self, u):
+        s = self.skill
+        innovation = self.rng.standard_normal(u.shape) * s.noise * np.sqrt(1 - s.noise_memory ** 2)
+        self.jitter = s.noise_memory * self.jitter + innovation
+        out = u + self.jitter
+        if self.reach is not None:
+            out = np.clip(out, self.reach.lower, self.reach.upper)
+        return out
+
+
 @dataclasses.dataclass(frozen=True)
 class UserSkill:
     """Skill parameters of a simulated operator.
@@ -241,19 +261,13 @@ class ReachLimit:
     upper: np.ndarray
 
 
-class NoisyDelayedOperator(SimulatedUser):
+class NoisyDelayedOperator(_GoalDirectedUser):
     """A noisy, delayed operator moving their input toward their own goal configuration.
 
     Each tick the user aims at ``goal + compensation (goal - q_seen)`` (q_seen: the robot as
     seen ``delay`` seconds ago, so a lagging or misled robot makes the user push further),
     moves the input toward it at ``speed`` (slowed by ``strain`` outside the comfortable
     reach, clipped to the reach), and adds correlated Gaussian jitter."""
-
-    def __init__(self, goal, skill: UserSkill, reach: ReachLimit | None = None, seed: int = 0):
-        self.goal = np.asarray(goal, dtype=float)
-        self.skill = skill
-        self.reach = reach
-        self.seed = int(seed)
 
     def reset(self, start, dt):
         self.dt = float(dt)
@@ -286,15 +300,10 @@ class NoisyDelayedOperator(SimulatedUser):
             self.u = self.u + step
             if self.reach is not None:
                 self.u = np.clip(self.u, self.reach.lower, self.reach.upper)
-        innovation = self.rng.standard_normal(self.u.shape) * s.noise * np.sqrt(1 - s.noise_memory ** 2)
-        self.jitter = s.noise_memory * self.jitter + innovation
-        out = self.u + self.jitter
-        if self.reach is not None:
-            out = np.clip(out, self.reach.lower, self.reach.upper)
-        return out
+        return self._jittered(self.u)
 
 
-class LeadingOperator(SimulatedUser):
+class LeadingOperator(_GoalDirectedUser):
     """An operator who commands *relative to the robot*: the input leads the robot they see
     (``delay`` seconds ago) by a lead of ``speed * delay`` rad toward their goal, and while the
     robot is not getting closer to the goal they push harder, growing the lead at ``speed``
@@ -302,12 +311,6 @@ class LeadingOperator(SimulatedUser):
     the lead gets through; the input stays within the reach. Correlated jitter as
     :class:`NoisyDelayedOperator`. A misled robot under aggressive assistance therefore costs
     this user the time to push far enough to change the robot's mind."""
-
-    def __init__(self, goal, skill: UserSkill, reach: ReachLimit | None = None, seed: int = 0):
-        self.goal = np.asarray(goal, dtype=float)
-        self.skill = skill
-        self.reach = reach
-        self.seed = int(seed)
 
     def reset(self, start, dt):
         self.dt = float(dt)
@@ -343,12 +346,7 @@ class LeadingOperator(SimulatedUser):
                 hi, lo = self.reach.comfort_upper, self.reach.comfort_lower
                 u = np.where(u > hi, np.maximum(hi, q_seen) + s.strain * (u - np.maximum(hi, q_seen)), u)
                 u = np.where(u < lo, np.minimum(lo, q_seen) + s.strain * (u - np.minimum(lo, q_seen)), u)
-        innovation = self.rng.standard_normal(u.shape) * s.noise * np.sqrt(1 - s.noise_memory ** 2)
-        self.jitter = s.noise_memory * self.jitter + innovation
-        out = u + self.jitter
-        if self.reach is not None:
-            out = np.clip(out, self.reach.lower, self.reach.upper)
-        return out
+        return self._jittered(u)
 
 
 # ----------------------------------------------------------------------------- the §8.4.3 study
