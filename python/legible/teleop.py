@@ -206,6 +206,14 @@ class _GoalDirectedUser(SimulatedUser):
         self.reach = reach
         self.seed = int(seed)
 
+    def _see(self, report):
+        """Records the robot's configuration of this tick (the start before the first report)
+        and keeps the last delay_ticks + 1 of them: seen[0] is what the user sees now."""
+        self.seen.append(self.start if report is None else np.asarray(report["q"]))
+        if len(self.seen) > self.delay_ticks + 1:
+            self.seen.pop(0)
+        self.tick += 1
+
     def _jittered(self, u):
         s = self.skill
         innovation = self.rng.standard_normal(u.shape) * s.noise * np.sqrt(1 - s.noise_memory ** 2)
@@ -281,12 +289,8 @@ class NoisyDelayedOperator(_GoalDirectedUser):
 
     def __call__(self, report):
         s = self.skill
-        q = self.start if report is None else np.asarray(report["q"])
-        self.seen.append(q)
-        if len(self.seen) > self.delay_ticks + 1:
-            self.seen.pop(0)
+        self._see(report)
         q_seen = self.seen[0]
-        self.tick += 1
         if self.tick > self.delay_ticks:
             aim = self.goal + s.compensation * (self.goal - q_seen)
             step = aim - self.u
@@ -325,12 +329,8 @@ class LeadingOperator(_GoalDirectedUser):
 
     def __call__(self, report):
         s = self.skill
-        q = self.start if report is None else np.asarray(report["q"])
-        self.seen.append(q)
-        if len(self.seen) > self.delay_ticks + 1:
-            self.seen.pop(0)
+        self._see(report)
         q_seen, q_before = self.seen[0], self.seen[min(1, len(self.seen) - 1)]
-        self.tick += 1
         u = q_seen.copy()
         if self.tick > self.delay_ticks:
             error = self.goal - q_seen
