@@ -338,13 +338,7 @@ DistanceReport CollisionChecker::distance(const Eigen::Ref<const Vector>& q) {
 }
 
 std::vector<bool> CollisionChecker::inCollisionBatch(const Eigen::Ref<const RowMatrix>& configurations) {
-  if (configurations.cols() != robot_->dof()) {
-    std::ostringstream os;
-    os << "configurations must have " << robot_->dof() << " columns (the robot's dof), got "
-       << configurations.cols();
-    throw InvalidArgument(os.str());
-  }
-  requireFinite(configurations, "configurations");
+  world::checkConfigurations(configurations, robot_->dof());
   impl_->refresh(*scene_);
   std::vector<bool> out(configurations.rows());
   for (Eigen::Index i = 0; i < configurations.rows(); ++i)
@@ -362,13 +356,7 @@ PathCheckReport CollisionChecker::checkSegment(const Eigen::Ref<const Vector>& q
 }
 
 PathCheckReport CollisionChecker::checkPath(const Eigen::Ref<const RowMatrix>& trajectory, double resolution) {
-  if (trajectory.rows() < 1 || trajectory.cols() != robot_->dof()) {
-    std::ostringstream os;
-    os << "trajectory must have shape (N >= 1, " << robot_->dof() << "), got (" << trajectory.rows()
-       << ", " << trajectory.cols() << ")";
-    throw InvalidArgument(os.str());
-  }
-  requireFinite(trajectory, "trajectory");
+  world::checkTrajectory(trajectory, robot_->dof());
   impl_->refresh(*scene_);
   return world::samplePath(trajectory, resolution, impl_->scratch, [this](const Vector& q) { return collides(q); });
 }

@@ -10,11 +10,13 @@
 #pragma once
 
 #include <cmath>
+#include <algorithm>
 #include <cstdint>
 #include <sstream>
 
 #include "legible/collision_checker.hpp"
 #include "legible/errors.hpp"
+#include "legible/types.hpp"
 
 namespace legible::world {
 
@@ -24,6 +26,27 @@ inline void checkResolution(double resolution) {
     os << "resolution must be positive and finite (radians), got " << resolution;
     throw InvalidArgument(os.str());
   }
+}
+
+/// Configurations (N, dof) for a batch check: the right width, finite.
+inline void checkConfigurations(const Eigen::Ref<const RowMatrix>& configurations, int dof) {
+  if (configurations.cols() != dof) {
+    std::ostringstream os;
+    os << "configurations must have " << dof << " columns (the robot's dof), got " << configurations.cols();
+    throw InvalidArgument(os.str());
+  }
+  requireFinite(configurations, "configurations");
+}
+
+/// A trajectory (N >= 1, dof) for a path check: the right shape, finite.
+inline void checkTrajectory(const Eigen::Ref<const RowMatrix>& trajectory, int dof) {
+  if (trajectory.rows() < 1 || trajectory.cols() != dof) {
+    std::ostringstream os;
+    os << "trajectory must have shape (N >= 1, " << dof << "), got (" << trajectory.rows() << ", "
+       << trajectory.cols() << ")";
+    throw InvalidArgument(os.str());
+  }
+  requireFinite(trajectory, "trajectory");
 }
 
 inline double segmentSteps(double span, double resolution) {

@@ -654,13 +654,7 @@ DistanceReport SphereCollisionChecker::distance(const Eigen::Ref<const Vector>& 
 }
 
 std::vector<bool> SphereCollisionChecker::inCollisionBatch(const Eigen::Ref<const RowMatrix>& configurations) {
-  if (configurations.cols() != robot_->dof()) {
-    std::ostringstream os;
-    os << "configurations must have " << robot_->dof() << " columns (the robot's dof), got "
-       << configurations.cols();
-    throw InvalidArgument(os.str());
-  }
-  requireFinite(configurations, "configurations");
+  world::checkConfigurations(configurations, robot_->dof());
   refresh();
   std::vector<bool> out(configurations.rows());
   for (Eigen::Index i = 0; i < configurations.rows(); ++i) {
@@ -680,13 +674,7 @@ PathCheckReport SphereCollisionChecker::checkSegment(const Eigen::Ref<const Vect
 
 PathCheckReport SphereCollisionChecker::checkPath(const Eigen::Ref<const RowMatrix>& trajectory,
                                                   double resolution) {
-  if (trajectory.rows() < 1 || trajectory.cols() != robot_->dof()) {
-    std::ostringstream os;
-    os << "trajectory must have shape (N >= 1, " << robot_->dof() << "), got (" << trajectory.rows()
-       << ", " << trajectory.cols() << ")";
-    throw InvalidArgument(os.str());
-  }
-  requireFinite(trajectory, "trajectory");
+  world::checkTrajectory(trajectory, robot_->dof());
   refresh();
   return world::samplePath(trajectory, resolution, scratch_, [this](const Vector& q) { return collides(q); });
 }
