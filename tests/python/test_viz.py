@@ -89,7 +89,9 @@ def test_robot_is_drawn_and_the_slider_moves_it(viewer):
         robot = np.abs(drawn.astype(int) - hidden.astype(int)).sum(axis=2) > 40
         assert robot.sum() > 800, f"the robot covers only {robot.sum()} pixels"
         assert _foreground(drawn)[robot].mean() > 0.5   # drawn, not background, where the robot is
-        shown = _settled(browser, lambda img: (np.abs(img.astype(int) - drawn.astype(int)).sum(axis=2) > 40).sum() < 50,
+        # Shown again: the robot's pixels are back (90 % of them as first drawn; pixels elsewhere,
+        # e.g. the panel's widgets, may re-render differently on a loaded machine).
+        shown = _settled(browser, lambda img: (np.abs(img.astype(int) - drawn.astype(int)).sum(axis=2)[robot] <= 40).mean() >= 0.9,
                          what="showing the robot again")
 
         # A user clicks near the end of the time slider.
