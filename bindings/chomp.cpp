@@ -10,10 +10,10 @@
 #include "bindings.hpp"
 #include "conversions.hpp"
 #include "iteration_callback.hpp"
-#include "legible/chomp_solver.hpp"
-#include "legible/distance_field_cache.hpp"
-#include "legible/metric.hpp"
-#include "legible/result.hpp"
+#include "legible/chomp/chomp_solver.hpp"
+#include "legible/chomp/distance_field_cache.hpp"
+#include "legible/norms/metric.hpp"
+#include "legible/core/result.hpp"
 
 namespace py = pybind11;
 

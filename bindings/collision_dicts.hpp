@@ -4,7 +4,7 @@
 #include <pybind11/eigen.h>
 #include <pybind11/pybind11.h>
 
-#include "legible/collision_checker.hpp"
+#include "legible/world/collision_checker.hpp"
 
 namespace legible::python {
 

@@ -9,17 +9,17 @@
 
 #include "bindings.hpp"
 #include "conversions.hpp"
-#include "legible/chomp_solver.hpp"
-#include "legible/constrained_chomp.hpp"
-#include "legible/discrete_goal_set.hpp"
-#include "legible/distance_field_cache.hpp"
-#include "legible/goal_region.hpp"
-#include "legible/goal_set.hpp"
-#include "legible/joint_limit_constraint.hpp"
-#include "legible/kkt_projection_step.hpp"
-#include "legible/linear_constraint.hpp"
-#include "legible/metric.hpp"
-#include "legible/path_constraints.hpp"
+#include "legible/chomp/chomp_solver.hpp"
+#include "legible/constraints/constrained_chomp.hpp"
+#include "legible/constraints/discrete_goal_set.hpp"
+#include "legible/chomp/distance_field_cache.hpp"
+#include "legible/constraints/goal_region.hpp"
+#include "legible/constraints/goal_set.hpp"
+#include "legible/constraints/joint_limit_constraint.hpp"
+#include "legible/constraints/kkt_projection_step.hpp"
+#include "legible/constraints/linear_constraint.hpp"
+#include "legible/norms/metric.hpp"
+#include "legible/constraints/path_constraints.hpp"
 
 namespace py = pybind11;
 

@@ -8,9 +8,9 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
-#include "legible/robot_model.hpp"
-#include "legible/scene.hpp"
-#include "legible/types.hpp"
+#include "legible/robot/robot_model.hpp"
+#include "legible/world/scene.hpp"
+#include "legible/core/types.hpp"
 
 namespace legible::python {
 

@@ -5,11 +5,11 @@
 #include <memory>
 
 #include "bindings.hpp"
-#include "legible/adaptation_prior_cost.hpp"
-#include "legible/chomp_solver.hpp"
-#include "legible/dmp.hpp"
-#include "legible/hilbert_adaptation.hpp"
-#include "legible/trajectory_norm.hpp"
+#include "legible/demonstrations/adaptation_prior_cost.hpp"
+#include "legible/chomp/chomp_solver.hpp"
+#include "legible/demonstrations/dmp.hpp"
+#include "legible/demonstrations/hilbert_adaptation.hpp"
+#include "legible/norms/trajectory_norm.hpp"
 
 namespace legible::python {
 

@@ -2,7 +2,7 @@
 // class InvalidArgument is registered before its subclass ModelError.
 #include "bindings.hpp"
 
-#include "legible/errors.hpp"
+#include "legible/core/errors.hpp"
 
 namespace legible::python {
 

@@ -1,4 +1,4 @@
-// Bindings of the OMPL functional baseline (legible/ompl_planner.hpp). The Python entry point
+// Bindings of the OMPL functional baseline (legible/functional/ompl_planner.hpp). The Python entry point
 // is legible.plan_functional (python/legible/functional.py), which builds FunctionalOptions.
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "bindings.hpp"
-#include "legible/ompl_planner.hpp"
+#include "legible/functional/ompl_planner.hpp"
 
 namespace legible::python {
 

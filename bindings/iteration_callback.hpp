@@ -11,7 +11,7 @@
 #include <memory>
 #include <string>
 
-#include "legible/chomp_solver.hpp"
+#include "legible/chomp/chomp_solver.hpp"
 
 namespace legible::python {
 

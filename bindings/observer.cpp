@@ -8,11 +8,11 @@
 
 #include "bindings.hpp"
 #include "conversions.hpp"
-#include "legible/deception_cost.hpp"
-#include "legible/legibility_cost.hpp"
-#include "legible/observer.hpp"
-#include "legible/observer_planning.hpp"
-#include "legible/predictability.hpp"
+#include "legible/observer/deception_cost.hpp"
+#include "legible/observer/legibility_cost.hpp"
+#include "legible/observer/observer.hpp"
+#include "legible/observer/observer_planning.hpp"
+#include "legible/observer/predictability.hpp"
 
 namespace py = pybind11;
 

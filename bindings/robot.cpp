@@ -8,10 +8,10 @@
 
 #include "bindings.hpp"
 #include "conversions.hpp"
-#include "legible/builtin_robots.hpp"
-#include "legible/inverse_kinematics.hpp"
-#include "legible/robot_model.hpp"
-#include "legible/srdf.hpp"
+#include "legible/robot/builtin_robots.hpp"
+#include "legible/robot/inverse_kinematics.hpp"
+#include "legible/robot/robot_model.hpp"
+#include "legible/robot/srdf.hpp"
 
 namespace py = pybind11;
 

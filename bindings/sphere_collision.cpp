@@ -11,7 +11,7 @@
 #include "bindings.hpp"
 #include "collision_dicts.hpp"
 #include "conversions.hpp"
-#include "legible/sphere_collision.hpp"
+#include "legible/world/sphere_collision.hpp"
 
 namespace legible::python {
 namespace py = pybind11;

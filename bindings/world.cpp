@@ -10,11 +10,11 @@
 #include "bindings.hpp"
 #include "collision_dicts.hpp"
 #include "conversions.hpp"
-#include "legible/collision_checker.hpp"
-#include "legible/distance_field.hpp"
-#include "legible/mesh_io.hpp"
-#include "legible/scene.hpp"
-#include "legible/world_scenes.hpp"
+#include "legible/world/collision_checker.hpp"
+#include "legible/world/distance_field.hpp"
+#include "legible/robot/mesh_io.hpp"
+#include "legible/world/scene.hpp"
+#include "legible/world/world_scenes.hpp"
 
 namespace py = pybind11;
 

@@ -10,12 +10,12 @@
 #include <string>
 #include <vector>
 
-#include "legible/builtin_robots.hpp"
-#include "legible/chomp_solver.hpp"
-#include "legible/natural_gradient_step.hpp"
-#include "legible/obstacle_cost.hpp"
-#include "legible/smoothness_cost.hpp"
-#include "legible/trajectory_init.hpp"
+#include "legible/robot/builtin_robots.hpp"
+#include "legible/chomp/chomp_solver.hpp"
+#include "legible/chomp/natural_gradient_step.hpp"
+#include "legible/chomp/obstacle_cost.hpp"
+#include "legible/chomp/smoothness_cost.hpp"
+#include "legible/chomp/trajectory_init.hpp"
 #include "bench_util.hpp"
 
 using namespace legible;

@@ -17,11 +17,11 @@
 #include <string>
 #include <vector>
 
-#include "legible/adaptation_prior_cost.hpp"
-#include "legible/dmp.hpp"
-#include "legible/hilbert_adaptation.hpp"
-#include "legible/metric.hpp"
-#include "legible/trajectory_norm.hpp"
+#include "legible/demonstrations/adaptation_prior_cost.hpp"
+#include "legible/demonstrations/dmp.hpp"
+#include "legible/demonstrations/hilbert_adaptation.hpp"
+#include "legible/norms/metric.hpp"
+#include "legible/norms/trajectory_norm.hpp"
 #include "bench_util.hpp"
 
 using namespace legible;

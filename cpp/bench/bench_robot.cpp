@@ -7,8 +7,8 @@
 #include <random>
 #include <vector>
 
-#include "legible/builtin_robots.hpp"
-#include "legible/inverse_kinematics.hpp"
+#include "legible/robot/builtin_robots.hpp"
+#include "legible/robot/inverse_kinematics.hpp"
 #include "bench_util.hpp"
 
 using namespace legible;

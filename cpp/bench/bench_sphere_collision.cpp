@@ -21,10 +21,10 @@
 #include <string>
 #include <vector>
 
-#include "legible/builtin_robots.hpp"
-#include "legible/collision_checker.hpp"
-#include "legible/sphere_collision.hpp"
-#include "legible/world_scenes.hpp"
+#include "legible/robot/builtin_robots.hpp"
+#include "legible/world/collision_checker.hpp"
+#include "legible/world/sphere_collision.hpp"
+#include "legible/world/world_scenes.hpp"
 #include "bench_util.hpp"
 
 using namespace legible;

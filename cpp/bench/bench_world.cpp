@@ -10,10 +10,10 @@
 #include <random>
 #include <vector>
 
-#include "legible/builtin_robots.hpp"
-#include "legible/collision_checker.hpp"
-#include "legible/distance_field.hpp"
-#include "legible/world_scenes.hpp"
+#include "legible/robot/builtin_robots.hpp"
+#include "legible/world/collision_checker.hpp"
+#include "legible/world/distance_field.hpp"
+#include "legible/world/world_scenes.hpp"
 #include "bench_util.hpp"
 
 using namespace legible;

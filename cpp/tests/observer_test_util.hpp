@@ -4,8 +4,8 @@
 #include <functional>
 #include <random>
 
-#include "legible/cost.hpp"
-#include "legible/types.hpp"
+#include "legible/core/cost.hpp"
+#include "legible/core/types.hpp"
 
 namespace legible::testing {
 

@@ -6,9 +6,9 @@
 
 #include <random>
 
-#include "legible/adaptation_prior_cost.hpp"
-#include "legible/hilbert_adaptation.hpp"
-#include "legible/trajectory_norm.hpp"
+#include "legible/demonstrations/adaptation_prior_cost.hpp"
+#include "legible/demonstrations/hilbert_adaptation.hpp"
+#include "legible/norms/trajectory_norm.hpp"
 
 namespace legible {
 namespace {

@@ -7,9 +7,9 @@
 #include <cmath>
 #include <vector>
 
-#include "legible/builtin_robots.hpp"
-#include "legible/chomp_solver.hpp"
-#include "legible/trajectory_init.hpp"
+#include "legible/robot/builtin_robots.hpp"
+#include "legible/chomp/chomp_solver.hpp"
+#include "legible/chomp/trajectory_init.hpp"
 
 namespace legible {
 namespace {

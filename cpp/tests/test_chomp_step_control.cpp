@@ -8,11 +8,11 @@
 #include <climits>
 #include <cmath>
 
-#include "legible/builtin_robots.hpp"
-#include "legible/chomp_solver.hpp"
-#include "legible/constrained_chomp.hpp"
-#include "legible/goal_set.hpp"
-#include "legible/trajectory_init.hpp"
+#include "legible/robot/builtin_robots.hpp"
+#include "legible/chomp/chomp_solver.hpp"
+#include "legible/constraints/constrained_chomp.hpp"
+#include "legible/constraints/goal_set.hpp"
+#include "legible/chomp/trajectory_init.hpp"
 
 namespace legible {
 namespace {

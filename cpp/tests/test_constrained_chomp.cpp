@@ -6,12 +6,12 @@
 
 #include <cmath>
 
-#include "legible/builtin_robots.hpp"
-#include "legible/constrained_chomp.hpp"
-#include "legible/discrete_goal_set.hpp"
-#include "legible/goal_region.hpp"
-#include "legible/path_constraints.hpp"
-#include "legible/trajectory_init.hpp"
+#include "legible/robot/builtin_robots.hpp"
+#include "legible/constraints/constrained_chomp.hpp"
+#include "legible/constraints/discrete_goal_set.hpp"
+#include "legible/constraints/goal_region.hpp"
+#include "legible/constraints/path_constraints.hpp"
+#include "legible/chomp/trajectory_init.hpp"
 
 namespace legible {
 namespace {

@@ -4,10 +4,10 @@
 
 #include <random>
 
-#include "legible/builtin_robots.hpp"
-#include "legible/cost_bound_constraint.hpp"
-#include "legible/goal_region.hpp"
-#include "legible/path_constraints.hpp"
+#include "legible/robot/builtin_robots.hpp"
+#include "legible/constraints/cost_bound_constraint.hpp"
+#include "legible/constraints/goal_region.hpp"
+#include "legible/constraints/path_constraints.hpp"
 
 namespace legible {
 namespace {

@@ -1,9 +1,9 @@
 // Deception (thesis §8.2, Fig. 8.6) and occlusion (§8.1, Fig. 8.2) with the point robot.
 #include <gtest/gtest.h>
 
-#include "legible/builtin_robots.hpp"
-#include "legible/observer_planning.hpp"
-#include "legible/trajectory_init.hpp"
+#include "legible/robot/builtin_robots.hpp"
+#include "legible/observer/observer_planning.hpp"
+#include "legible/chomp/trajectory_init.hpp"
 
 using namespace legible;
 

@@ -12,7 +12,7 @@
 #include <random>
 
 #include "../src/world/distance_transform.hpp"
-#include "legible/distance_field.hpp"
+#include "legible/world/distance_field.hpp"
 
 using namespace legible;
 

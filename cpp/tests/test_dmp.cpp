@@ -4,8 +4,8 @@
 
 #include <Eigen/Dense>
 
-#include "legible/dmp.hpp"
-#include "legible/hilbert_adaptation.hpp"
+#include "legible/demonstrations/dmp.hpp"
+#include "legible/demonstrations/hilbert_adaptation.hpp"
 
 namespace legible {
 namespace {

@@ -2,8 +2,8 @@
 // the x axis, a wall whose face is at x = 0.425 and a target sphere between start and goals.
 #include <gtest/gtest.h>
 
-#include "legible/builtin_robots.hpp"
-#include "legible/errors.hpp"
+#include "legible/robot/builtin_robots.hpp"
+#include "legible/core/errors.hpp"
 #include "legible/learning/goal_features.hpp"
 
 namespace legible::learning {

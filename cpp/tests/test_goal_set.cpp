@@ -4,9 +4,9 @@
 
 #include <random>
 
-#include "legible/goal_set.hpp"
-#include "legible/kkt_projection_step.hpp"
-#include "legible/metric.hpp"
+#include "legible/constraints/goal_set.hpp"
+#include "legible/constraints/kkt_projection_step.hpp"
+#include "legible/norms/metric.hpp"
 #include "test_util.hpp"
 
 namespace legible {

@@ -3,12 +3,12 @@
 // than CHOMP to the fixed goal it started from.
 #include <gtest/gtest.h>
 
-#include "legible/builtin_robots.hpp"
-#include "legible/chomp_solver.hpp"
-#include "legible/collision_checker.hpp"
-#include "legible/goal_region.hpp"
-#include "legible/joint_limit_constraint.hpp"
-#include "legible/kkt_projection_step.hpp"
+#include "legible/robot/builtin_robots.hpp"
+#include "legible/chomp/chomp_solver.hpp"
+#include "legible/world/collision_checker.hpp"
+#include "legible/constraints/goal_region.hpp"
+#include "legible/constraints/joint_limit_constraint.hpp"
+#include "legible/constraints/kkt_projection_step.hpp"
 
 namespace legible {
 namespace {

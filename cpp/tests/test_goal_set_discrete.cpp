@@ -11,16 +11,16 @@
 #include <limits>
 #include <random>
 
-#include "legible/builtin_robots.hpp"
-#include "legible/chomp_solver.hpp"
-#include "legible/collision_checker.hpp"
-#include "legible/discrete_goal_set.hpp"
-#include "legible/goal_region.hpp"
-#include "legible/goal_set.hpp"
-#include "legible/joint_limit_constraint.hpp"
-#include "legible/kkt_projection_step.hpp"
-#include "legible/metric.hpp"
-#include "legible/path_constraints.hpp"
+#include "legible/robot/builtin_robots.hpp"
+#include "legible/chomp/chomp_solver.hpp"
+#include "legible/world/collision_checker.hpp"
+#include "legible/constraints/discrete_goal_set.hpp"
+#include "legible/constraints/goal_region.hpp"
+#include "legible/constraints/goal_set.hpp"
+#include "legible/constraints/joint_limit_constraint.hpp"
+#include "legible/constraints/kkt_projection_step.hpp"
+#include "legible/norms/metric.hpp"
+#include "legible/constraints/path_constraints.hpp"
 
 namespace legible {
 namespace {

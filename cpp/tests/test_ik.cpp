@@ -5,8 +5,8 @@
 
 #include <random>
 
-#include "legible/builtin_robots.hpp"
-#include "legible/inverse_kinematics.hpp"
+#include "legible/robot/builtin_robots.hpp"
+#include "legible/robot/inverse_kinematics.hpp"
 #include "test_util.hpp"
 
 using namespace legible;

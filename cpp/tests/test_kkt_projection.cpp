@@ -4,11 +4,11 @@
 #include <Eigen/Dense>
 #include <random>
 
-#include "legible/cost_bound_constraint.hpp"
-#include "legible/joint_limit_constraint.hpp"
-#include "legible/kkt_projection_step.hpp"
-#include "legible/linear_constraint.hpp"
-#include "legible/metric.hpp"
+#include "legible/constraints/cost_bound_constraint.hpp"
+#include "legible/constraints/joint_limit_constraint.hpp"
+#include "legible/constraints/kkt_projection_step.hpp"
+#include "legible/constraints/linear_constraint.hpp"
+#include "legible/norms/metric.hpp"
 #include "test_util.hpp"
 
 namespace legible {

@@ -3,12 +3,12 @@
 
 #include <cmath>
 
-#include "legible/builtin_robots.hpp"
-#include "legible/legibility_cost.hpp"
-#include "legible/observer.hpp"
-#include "legible/observer_planning.hpp"
-#include "legible/predictability.hpp"
-#include "legible/trajectory_init.hpp"
+#include "legible/robot/builtin_robots.hpp"
+#include "legible/observer/legibility_cost.hpp"
+#include "legible/observer/observer.hpp"
+#include "legible/observer/observer_planning.hpp"
+#include "legible/observer/predictability.hpp"
+#include "legible/chomp/trajectory_init.hpp"
 
 using namespace legible;
 

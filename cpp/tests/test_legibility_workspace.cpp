@@ -2,13 +2,13 @@
 // projection Jacobian, extra DOFs, the viewpoint finding, and legible planning for the WAM.
 #include <gtest/gtest.h>
 
-#include "legible/builtin_robots.hpp"
-#include "legible/deception_cost.hpp"
-#include "legible/legibility_cost.hpp"
-#include "legible/observer.hpp"
-#include "legible/observer_planning.hpp"
-#include "legible/predictability.hpp"
-#include "legible/trajectory_init.hpp"
+#include "legible/robot/builtin_robots.hpp"
+#include "legible/observer/deception_cost.hpp"
+#include "legible/observer/legibility_cost.hpp"
+#include "legible/observer/observer.hpp"
+#include "legible/observer/observer_planning.hpp"
+#include "legible/observer/predictability.hpp"
+#include "legible/chomp/trajectory_init.hpp"
 #include "observer_test_util.hpp"
 
 using namespace legible;

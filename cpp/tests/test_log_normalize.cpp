@@ -5,7 +5,7 @@
 #include <cmath>
 #include <limits>
 
-#include "legible/log_normalize.hpp"
+#include "legible/core/log_normalize.hpp"
 
 using namespace legible;
 

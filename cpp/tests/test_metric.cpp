@@ -5,7 +5,7 @@
 #include <Eigen/Dense>
 #include <random>
 
-#include "legible/metric.hpp"
+#include "legible/norms/metric.hpp"
 
 namespace legible {
 namespace {

@@ -3,10 +3,10 @@
 
 #include <cmath>
 
-#include "legible/deception_cost.hpp"
-#include "legible/legibility_cost.hpp"
-#include "legible/observer.hpp"
-#include "legible/predictability.hpp"
+#include "legible/observer/deception_cost.hpp"
+#include "legible/observer/legibility_cost.hpp"
+#include "legible/observer/observer.hpp"
+#include "legible/observer/predictability.hpp"
 #include "observer_test_util.hpp"
 
 using namespace legible;

@@ -4,8 +4,8 @@
 
 #include <iostream>
 
-#include "legible/observer.hpp"
-#include "legible/soft_value_iteration.hpp"
+#include "legible/observer/observer.hpp"
+#include "legible/observer/soft_value_iteration.hpp"
 #include "observer_test_util.hpp"
 
 using namespace legible;
@@ -56,7 +56,7 @@ TEST(SoftValueIteration, PotentialChangesTheInference) {
   EXPECT_THROW(SoftValueIteration(goals, grid, n, Vector(), RowMatrix::Ones(3, 3)), InvalidArgument);
 }
 
-#include "legible/laplace_inference.hpp"
+#include "legible/observer/laplace_inference.hpp"
 
 // Eq. 3.17 against the exact Eq. 3.13: a general C' = C + U with a smooth bump potential.
 TEST(LaplaceInference, AgreesWithValueIterationForASmoothPotential) {

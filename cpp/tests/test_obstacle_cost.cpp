@@ -6,9 +6,9 @@
 #include <cstdio>
 #include <random>
 
-#include "legible/builtin_robots.hpp"
-#include "legible/obstacle_cost.hpp"
-#include "legible/trajectory_init.hpp"
+#include "legible/robot/builtin_robots.hpp"
+#include "legible/chomp/obstacle_cost.hpp"
+#include "legible/chomp/trajectory_init.hpp"
 
 namespace legible {
 namespace {

@@ -6,10 +6,10 @@
 #include <cmath>
 #include <random>
 
-#include "legible/builtin_robots.hpp"
-#include "legible/collision_checker.hpp"
-#include "legible/goal_region.hpp"
-#include "legible/ompl_planner.hpp"
+#include "legible/robot/builtin_robots.hpp"
+#include "legible/world/collision_checker.hpp"
+#include "legible/constraints/goal_region.hpp"
+#include "legible/functional/ompl_planner.hpp"
 
 namespace legible {
 namespace {

@@ -5,8 +5,8 @@
 #include <random>
 #include <thread>
 
-#include "legible/builtin_robots.hpp"
-#include "legible/path_constraints.hpp"
+#include "legible/robot/builtin_robots.hpp"
+#include "legible/constraints/path_constraints.hpp"
 
 using namespace legible;
 

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <random>
 
-#include "legible/builtin_robots.hpp"
-#include "legible/collision_checker.hpp"
+#include "legible/robot/builtin_robots.hpp"
+#include "legible/world/collision_checker.hpp"
 #include "legible/pointing/pointing_model.hpp"
 #include "legible/pointing/pointing_search.hpp"
 #include "legible/pointing/ray_scene.hpp"

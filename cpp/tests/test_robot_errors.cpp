@@ -2,9 +2,9 @@
 // that names the offending argument or link.
 #include <gtest/gtest.h>
 
-#include "legible/builtin_robots.hpp"
-#include "legible/mesh_io.hpp"
-#include "legible/robot_model.hpp"
+#include "legible/robot/builtin_robots.hpp"
+#include "legible/robot/mesh_io.hpp"
+#include "legible/robot/robot_model.hpp"
 
 using namespace legible;
 

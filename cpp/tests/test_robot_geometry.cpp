@@ -5,10 +5,10 @@
 #include <filesystem>
 #include <random>
 
-#include "legible/body_spheres.hpp"
-#include "legible/builtin_robots.hpp"
-#include "legible/mesh_io.hpp"
-#include "legible/robot_model.hpp"
+#include "legible/robot/body_spheres.hpp"
+#include "legible/robot/builtin_robots.hpp"
+#include "legible/robot/mesh_io.hpp"
+#include "legible/robot/robot_model.hpp"
 
 using namespace legible;
 

@@ -8,8 +8,8 @@
 #include <cmath>
 #include <random>
 
-#include "legible/builtin_robots.hpp"
-#include "legible/robot_model.hpp"
+#include "legible/robot/builtin_robots.hpp"
+#include "legible/robot/robot_model.hpp"
 #include "test_util.hpp"
 
 using namespace legible;

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <limits>
 
-#include "legible/scene.hpp"
+#include "legible/world/scene.hpp"
 
 using namespace legible;
 

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <random>
 
-#include "legible/smoothness_cost.hpp"
-#include "legible/trajectory_init.hpp"
+#include "legible/chomp/smoothness_cost.hpp"
+#include "legible/chomp/trajectory_init.hpp"
 
 namespace legible {
 namespace {

@@ -8,10 +8,10 @@
 #include <sstream>
 #include <thread>
 
-#include "legible/builtin_robots.hpp"
-#include "legible/collision_checker.hpp"
-#include "legible/ompl_planner.hpp"
-#include "legible/sphere_collision.hpp"
+#include "legible/robot/builtin_robots.hpp"
+#include "legible/world/collision_checker.hpp"
+#include "legible/functional/ompl_planner.hpp"
+#include "legible/world/sphere_collision.hpp"
 #include "test_util.hpp"
 
 namespace legible {

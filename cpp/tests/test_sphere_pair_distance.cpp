@@ -8,7 +8,7 @@
 #include <random>
 
 #include "../src/world/sphere_pair_distance.hpp"
-#include "legible/scene.hpp"
+#include "legible/world/scene.hpp"
 
 using namespace legible;
 

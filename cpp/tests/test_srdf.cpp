@@ -1,9 +1,9 @@
 // SRDF parsing, group resolution and application to a RobotModel, on the built-in planar arm.
 #include <gtest/gtest.h>
 
-#include "legible/builtin_robots.hpp"
-#include "legible/errors.hpp"
-#include "legible/srdf.hpp"
+#include "legible/robot/builtin_robots.hpp"
+#include "legible/core/errors.hpp"
+#include "legible/robot/srdf.hpp"
 
 namespace legible {
 namespace {

@@ -5,8 +5,8 @@
 
 #include <random>
 
-#include "legible/builtin_robots.hpp"
-#include "legible/observer.hpp"
+#include "legible/robot/builtin_robots.hpp"
+#include "legible/observer/observer.hpp"
 #include "legible/teleop/arbitration.hpp"
 #include "legible/teleop/goal_predictor.hpp"
 #include "legible/teleop/teleop_controller.hpp"

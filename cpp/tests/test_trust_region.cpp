@@ -2,14 +2,14 @@
 // (Eq. 6.18); active it lands on C = beta (Eq. 6.20 plus the exact-C correction).
 #include <gtest/gtest.h>
 
-#include "legible/builtin_robots.hpp"
-#include "legible/legibility_cost.hpp"
-#include "legible/observer_planning.hpp"
-#include "legible/metric.hpp"
-#include "legible/natural_gradient_step.hpp"
-#include "legible/predictability.hpp"
-#include "legible/trajectory_init.hpp"
-#include "legible/trust_region_step.hpp"
+#include "legible/robot/builtin_robots.hpp"
+#include "legible/observer/legibility_cost.hpp"
+#include "legible/observer/observer_planning.hpp"
+#include "legible/norms/metric.hpp"
+#include "legible/chomp/natural_gradient_step.hpp"
+#include "legible/observer/predictability.hpp"
+#include "legible/chomp/trajectory_init.hpp"
+#include "legible/observer/trust_region_step.hpp"
 
 using namespace legible;
 

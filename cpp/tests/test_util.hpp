@@ -4,8 +4,8 @@
 #include <cmath>
 #include <random>
 
-#include "legible/robot_model.hpp"
-#include "legible/types.hpp"
+#include "legible/robot/robot_model.hpp"
+#include "legible/core/types.hpp"
 
 namespace legible::test {
 

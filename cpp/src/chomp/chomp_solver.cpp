@@ -1,4 +1,4 @@
-#include "legible/chomp_solver.hpp"
+#include "legible/chomp/chomp_solver.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -9,10 +9,10 @@
 
 #include <Eigen/Cholesky>
 
-#include "legible/collision_checker.hpp"
-#include "legible/natural_gradient_step.hpp"
-#include "legible/obstacle_cost.hpp"
-#include "legible/smoothness_cost.hpp"
+#include "legible/world/collision_checker.hpp"
+#include "legible/chomp/natural_gradient_step.hpp"
+#include "legible/chomp/obstacle_cost.hpp"
+#include "legible/chomp/smoothness_cost.hpp"
 
 namespace legible {
 namespace {

@@ -1,8 +1,8 @@
-#include "legible/distance_field_cache.hpp"
+#include "legible/chomp/distance_field_cache.hpp"
 
 #include <algorithm>
 
-#include "legible/chomp_solver.hpp"
+#include "legible/chomp/chomp_solver.hpp"
 
 namespace legible {
 

@@ -1,4 +1,4 @@
-#include "legible/natural_gradient_step.hpp"
+#include "legible/chomp/natural_gradient_step.hpp"
 
 namespace legible {
 

@@ -1,4 +1,4 @@
-#include "legible/obstacle_cost.hpp"
+#include "legible/chomp/obstacle_cost.hpp"
 
 #include <chrono>
 #include <limits>

@@ -1,4 +1,4 @@
-#include "legible/smoothness_cost.hpp"
+#include "legible/chomp/smoothness_cost.hpp"
 
 #include <utility>
 

@@ -1,4 +1,4 @@
-#include "legible/trajectory_init.hpp"
+#include "legible/chomp/trajectory_init.hpp"
 
 namespace legible {
 

@@ -1,15 +1,15 @@
-#include "legible/constrained_chomp.hpp"
+#include "legible/constraints/constrained_chomp.hpp"
 
 #include <sstream>
 
-#include "legible/discrete_goal_set.hpp"
-#include "legible/goal_region.hpp"
-#include "legible/trajectory_init.hpp"
-#include "legible/goal_set.hpp"
-#include "legible/joint_limit_constraint.hpp"
-#include "legible/kkt_projection_step.hpp"
-#include "legible/path_constraints.hpp"
-#include "legible/robot_model.hpp"
+#include "legible/constraints/discrete_goal_set.hpp"
+#include "legible/constraints/goal_region.hpp"
+#include "legible/chomp/trajectory_init.hpp"
+#include "legible/constraints/goal_set.hpp"
+#include "legible/constraints/joint_limit_constraint.hpp"
+#include "legible/constraints/kkt_projection_step.hpp"
+#include "legible/constraints/path_constraints.hpp"
+#include "legible/robot/robot_model.hpp"
 
 namespace legible {
 

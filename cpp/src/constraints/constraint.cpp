@@ -1,4 +1,4 @@
-#include "legible/constraint.hpp"
+#include "legible/constraints/constraint.hpp"
 
 #include <algorithm>
 #include <cmath>

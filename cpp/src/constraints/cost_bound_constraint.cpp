@@ -1,4 +1,4 @@
-#include "legible/cost_bound_constraint.hpp"
+#include "legible/constraints/cost_bound_constraint.hpp"
 
 #include <cmath>
 

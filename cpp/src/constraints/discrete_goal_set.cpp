@@ -1,8 +1,8 @@
-#include "legible/discrete_goal_set.hpp"
+#include "legible/constraints/discrete_goal_set.hpp"
 
 #include <limits>
 
-#include "legible/goal_set.hpp"
+#include "legible/constraints/goal_set.hpp"
 
 namespace legible {
 

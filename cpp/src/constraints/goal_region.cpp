@@ -1,4 +1,4 @@
-#include "legible/goal_region.hpp"
+#include "legible/constraints/goal_region.hpp"
 
 #include <Eigen/Cholesky>
 #include <algorithm>

@@ -1,10 +1,10 @@
-#include "legible/goal_set.hpp"
+#include "legible/constraints/goal_set.hpp"
 
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 
-#include "legible/metric.hpp"
+#include "legible/norms/metric.hpp"
 
 namespace legible {
 

@@ -1,4 +1,4 @@
-#include "legible/joint_limit_constraint.hpp"
+#include "legible/constraints/joint_limit_constraint.hpp"
 
 #include <cmath>
 

@@ -1,10 +1,10 @@
-#include "legible/kkt_projection_step.hpp"
+#include "legible/constraints/kkt_projection_step.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-#include "legible/metric.hpp"
+#include "legible/norms/metric.hpp"
 
 namespace legible {
 

@@ -1,4 +1,4 @@
-#include "legible/linear_constraint.hpp"
+#include "legible/constraints/linear_constraint.hpp"
 
 namespace legible {
 

@@ -1,4 +1,4 @@
-#include "legible/path_constraints.hpp"
+#include "legible/constraints/path_constraints.hpp"
 
 #include <optional>
 

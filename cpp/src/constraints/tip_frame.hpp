@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "legible/robot_model.hpp"
+#include "legible/robot/robot_model.hpp"
 
 namespace legible::detail {
 

@@ -1,4 +1,4 @@
-#include "legible/adaptation_prior_cost.hpp"
+#include "legible/demonstrations/adaptation_prior_cost.hpp"
 
 #include <utility>
 

@@ -1,11 +1,11 @@
-#include "legible/dmp.hpp"
+#include "legible/demonstrations/dmp.hpp"
 
 #include <Eigen/Cholesky>
 
 #include <cmath>
 #include <sstream>
 
-#include "legible/hilbert_adaptation.hpp"
+#include "legible/demonstrations/hilbert_adaptation.hpp"
 
 namespace legible {
 

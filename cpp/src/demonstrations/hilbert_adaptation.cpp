@@ -1,4 +1,4 @@
-#include "legible/hilbert_adaptation.hpp"
+#include "legible/demonstrations/hilbert_adaptation.hpp"
 
 #include <string>
 

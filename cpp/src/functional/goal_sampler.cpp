@@ -1,11 +1,11 @@
-#include "legible/goal_sampler.hpp"
+#include "legible/functional/goal_sampler.hpp"
 
 #include <chrono>
 #include <random>
 #include <string>
 #include <vector>
 
-#include "legible/inverse_kinematics.hpp"
+#include "legible/robot/inverse_kinematics.hpp"
 
 namespace legible {
 

@@ -7,7 +7,7 @@
 
 #include <ompl/base/StateSpace.h>
 
-#include "legible/robot_model.hpp"
+#include "legible/robot/robot_model.hpp"
 
 namespace legible::functional {
 

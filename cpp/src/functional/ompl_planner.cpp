@@ -1,4 +1,4 @@
-#include "legible/ompl_planner.hpp"
+#include "legible/functional/ompl_planner.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -28,7 +28,7 @@
 #include <ompl/util/Exception.h>
 #include <ompl/util/RandomNumbers.h>
 
-#include "legible/sphere_collision.hpp"
+#include "legible/world/sphere_collision.hpp"
 #include "joint_space.hpp"
 #include "resample.hpp"
 #include "validity.hpp"

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "legible/ompl_planner.hpp"
+#include "legible/functional/ompl_planner.hpp"
 
 namespace legible {
 

@@ -1,8 +1,8 @@
 // Path resampling helpers of the functional planner (resampleUniform is public, in
-// legible/ompl_planner.hpp).
+// legible/functional/ompl_planner.hpp).
 #pragma once
 
-#include "legible/types.hpp"
+#include "legible/core/types.hpp"
 
 namespace legible::functional {
 

@@ -12,7 +12,7 @@
 #include <ompl/base/StateValidityChecker.h>
 
 #include "joint_space.hpp"
-#include "legible/collision_checker.hpp"
+#include "legible/world/collision_checker.hpp"
 
 namespace legible::functional {
 

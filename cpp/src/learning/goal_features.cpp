@@ -5,10 +5,10 @@
 #include <memory>
 #include <optional>
 
-#include "legible/chomp_solver.hpp"
-#include "legible/collision_checker.hpp"
-#include "legible/distance_field.hpp"
-#include "legible/errors.hpp"
+#include "legible/chomp/chomp_solver.hpp"
+#include "legible/world/collision_checker.hpp"
+#include "legible/world/distance_field.hpp"
+#include "legible/core/errors.hpp"
 
 namespace legible::learning {
 namespace {

@@ -1,4 +1,4 @@
-#include "legible/observation_model.hpp"
+#include "legible/observer/observation_model.hpp"
 
 namespace legible {
 

@@ -1,4 +1,4 @@
-#include "legible/deception_cost.hpp"
+#include "legible/observer/deception_cost.hpp"
 
 #include <cmath>
 #include <limits>

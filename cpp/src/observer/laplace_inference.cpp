@@ -1,4 +1,4 @@
-#include "legible/laplace_inference.hpp"
+#include "legible/observer/laplace_inference.hpp"
 
 #include <Eigen/Cholesky>
 #include <cmath>

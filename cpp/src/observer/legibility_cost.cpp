@@ -1,4 +1,4 @@
-#include "legible/legibility_cost.hpp"
+#include "legible/observer/legibility_cost.hpp"
 
 namespace legible {
 

@@ -1,4 +1,4 @@
-#include "legible/observer.hpp"
+#include "legible/observer/observer.hpp"
 
 #include <algorithm>
 #include <cmath>

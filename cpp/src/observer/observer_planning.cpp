@@ -1,14 +1,14 @@
-#include "legible/observer_planning.hpp"
+#include "legible/observer/observer_planning.hpp"
 
 #include <cmath>
 #include <random>
 
-#include "legible/constrained_chomp.hpp"
-#include "legible/cost_bound_constraint.hpp"
-#include "legible/legibility_cost.hpp"
-#include "legible/predictability.hpp"
-#include "legible/trajectory_init.hpp"
-#include "legible/trust_region_step.hpp"
+#include "legible/constraints/constrained_chomp.hpp"
+#include "legible/constraints/cost_bound_constraint.hpp"
+#include "legible/observer/legibility_cost.hpp"
+#include "legible/observer/predictability.hpp"
+#include "legible/chomp/trajectory_init.hpp"
+#include "legible/observer/trust_region_step.hpp"
 
 namespace legible {
 namespace {

@@ -1,4 +1,4 @@
-#include "legible/predictability.hpp"
+#include "legible/observer/predictability.hpp"
 
 #include <cmath>
 

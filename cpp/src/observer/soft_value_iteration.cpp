@@ -1,4 +1,4 @@
-#include "legible/soft_value_iteration.hpp"
+#include "legible/observer/soft_value_iteration.hpp"
 
 #include <cmath>
 #include <limits>

@@ -1,4 +1,4 @@
-#include "legible/time_weighting.hpp"
+#include "legible/observer/time_weighting.hpp"
 
 #include <cmath>
 

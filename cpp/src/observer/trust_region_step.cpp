@@ -1,4 +1,4 @@
-#include "legible/trust_region_step.hpp"
+#include "legible/observer/trust_region_step.hpp"
 
 #include <algorithm>
 #include <cmath>

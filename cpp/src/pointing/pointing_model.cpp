@@ -3,7 +3,7 @@
 #include <cmath>
 #include <limits>
 
-#include "legible/log_normalize.hpp"
+#include "legible/core/log_normalize.hpp"
 
 namespace legible {
 namespace {

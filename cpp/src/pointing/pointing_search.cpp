@@ -7,8 +7,8 @@
 #include <random>
 #include <vector>
 
-#include "legible/collision_checker.hpp"
-#include "legible/inverse_kinematics.hpp"
+#include "legible/world/collision_checker.hpp"
+#include "legible/robot/inverse_kinematics.hpp"
 
 namespace legible {
 

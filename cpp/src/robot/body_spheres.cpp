@@ -1,10 +1,10 @@
-#include "legible/body_spheres.hpp"
+#include "legible/robot/body_spheres.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-#include "legible/errors.hpp"
+#include "legible/core/errors.hpp"
 
 namespace legible {
 namespace {

@@ -1,10 +1,10 @@
-#include "legible/builtin_robots.hpp"
+#include "legible/robot/builtin_robots.hpp"
 
 #include <cmath>
 #include <sstream>
 
 #include "legible/embedded_wam7_urdf.hpp"
-#include "legible/errors.hpp"
+#include "legible/core/errors.hpp"
 
 namespace legible::robots {
 namespace {

@@ -1,4 +1,4 @@
-#include "legible/inverse_kinematics.hpp"
+#include "legible/robot/inverse_kinematics.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 
 #include <Eigen/Cholesky>
 
-#include "legible/errors.hpp"
+#include "legible/core/errors.hpp"
 
 namespace legible {
 namespace {

@@ -1,4 +1,4 @@
-#include "legible/mesh_io.hpp"
+#include "legible/robot/mesh_io.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -9,7 +9,7 @@
 #include <sstream>
 #include <vector>
 
-#include "legible/errors.hpp"
+#include "legible/core/errors.hpp"
 
 namespace legible {
 namespace {

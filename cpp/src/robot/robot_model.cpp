@@ -1,11 +1,11 @@
 // RobotModel queries, forward kinematics and geometric Jacobians over the precomputed LinkInfo
 // (joint origins and axes); the URDF side lives in urdf_loader.cpp.
-#include "legible/robot_model.hpp"
+#include "legible/robot/robot_model.hpp"
 
 #include <cmath>
 #include <sstream>
 
-#include "legible/errors.hpp"
+#include "legible/core/errors.hpp"
 
 namespace legible {
 

@@ -1,6 +1,6 @@
 // SRDF parsing (TinyXML, the parser urdfdom itself uses), planning-group resolution against the
 // URDF tree, and applying the self-collision matrix and group states to a RobotModel.
-#include "legible/srdf.hpp"
+#include "legible/robot/srdf.hpp"
 
 #include <tinyxml.h>
 #include <urdf_parser/urdf_parser.h>
@@ -13,7 +13,7 @@
 #include <set>
 #include <sstream>
 
-#include "legible/errors.hpp"
+#include "legible/core/errors.hpp"
 
 namespace legible {
 namespace {

@@ -11,12 +11,12 @@
 #include <set>
 #include <sstream>
 
-#include "legible/body_spheres.hpp"
-#include "legible/errors.hpp"
-#include "legible/mesh_io.hpp"
-#include "legible/robot_model.hpp"
-#include "legible/scene.hpp"
-#include "legible/urdf_messages.hpp"
+#include "legible/robot/body_spheres.hpp"
+#include "legible/core/errors.hpp"
+#include "legible/robot/mesh_io.hpp"
+#include "legible/robot/robot_model.hpp"
+#include "legible/world/scene.hpp"
+#include "legible/robot/urdf_messages.hpp"
 
 namespace legible {
 

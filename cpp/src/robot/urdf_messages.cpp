@@ -1,6 +1,6 @@
 // A console_bridge OutputHandler that appends to a string, installed for the capture's
 // lifetime under a process-wide mutex (console_bridge's handler is a global).
-#include "legible/urdf_messages.hpp"
+#include "legible/robot/urdf_messages.hpp"
 
 #include <console_bridge/console.h>
 

@@ -1,4 +1,4 @@
-#include "legible/collision_checker.hpp"
+#include "legible/world/collision_checker.hpp"
 
 #include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
 #include <fcl/narrowphase/collision.h>

@@ -1,4 +1,4 @@
-#include "legible/distance_field.hpp"
+#include "legible/world/distance_field.hpp"
 
 #include <algorithm>
 #include <chrono>

@@ -14,9 +14,9 @@
 #include <cstdint>
 #include <sstream>
 
-#include "legible/collision_checker.hpp"
-#include "legible/errors.hpp"
-#include "legible/types.hpp"
+#include "legible/world/collision_checker.hpp"
+#include "legible/core/errors.hpp"
+#include "legible/core/types.hpp"
 
 namespace legible::world {
 

@@ -1,4 +1,4 @@
-#include "legible/scene.hpp"
+#include "legible/world/scene.hpp"
 
 #include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/geometry/shape/box.h>

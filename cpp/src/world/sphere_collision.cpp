@@ -1,6 +1,6 @@
 // Sphere checker: model construction (spheres grouped by link, scene primitives as columns),
 // the FK-interleaved collision pass with its vectorised kernels, and the signed distance.
-#include "legible/sphere_collision.hpp"
+#include "legible/world/sphere_collision.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +8,7 @@
 #include <numeric>
 #include <sstream>
 
-#include "legible/body_spheres.hpp"
+#include "legible/robot/body_spheres.hpp"
 #include "path_sampling.hpp"
 
 namespace legible {

@@ -5,8 +5,8 @@
 // pair that has a sphere and a primitive.
 #pragma once
 
-#include "legible/geometry.hpp"
-#include "legible/types.hpp"
+#include "legible/core/geometry.hpp"
+#include "legible/core/types.hpp"
 
 namespace legible::detail {
 

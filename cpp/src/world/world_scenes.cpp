@@ -1,4 +1,4 @@
-#include "legible/world_scenes.hpp"
+#include "legible/world/world_scenes.hpp"
 
 #include <random>
 

@@ -23,10 +23,10 @@
 
 #include <string>
 
-#include "legible/goal_region.hpp"
-#include "legible/robot_model.hpp"
-#include "legible/scene.hpp"
-#include "legible/types.hpp"
+#include "legible/constraints/goal_region.hpp"
+#include "legible/robot/robot_model.hpp"
+#include "legible/world/scene.hpp"
+#include "legible/core/types.hpp"
 
 namespace legible::learning {
 

@@ -23,8 +23,8 @@
 
 #include "legible/pointing/ray_scene.hpp"
 #include "legible/pointing/ray_set.hpp"
-#include "legible/robot_model.hpp"
-#include "legible/scene.hpp"
+#include "legible/robot/robot_model.hpp"
+#include "legible/world/scene.hpp"
 
 namespace legible {
 

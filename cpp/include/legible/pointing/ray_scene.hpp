@@ -9,7 +9,7 @@
 #include <limits>
 #include <vector>
 
-#include "legible/scene.hpp"
+#include "legible/world/scene.hpp"
 
 namespace legible {
 

@@ -17,7 +17,7 @@
 #include <cstdint>
 #include <string>
 
-#include "legible/types.hpp"
+#include "legible/core/types.hpp"
 
 namespace legible {
 

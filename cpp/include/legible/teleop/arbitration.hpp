@@ -19,7 +19,7 @@
 #include <memory>
 #include <string>
 
-#include "legible/types.hpp"
+#include "legible/core/types.hpp"
 
 namespace legible::teleop {
 

@@ -23,9 +23,9 @@
 #include <string>
 #include <vector>
 
-#include "legible/observer.hpp"
-#include "legible/robot_model.hpp"
-#include "legible/types.hpp"
+#include "legible/observer/observer.hpp"
+#include "legible/robot/robot_model.hpp"
+#include "legible/core/types.hpp"
 
 namespace legible::teleop {
 

@@ -28,9 +28,9 @@
 #include <string>
 #include <vector>
 
-#include "legible/collision_checker.hpp"
-#include "legible/robot_model.hpp"
-#include "legible/scene.hpp"
+#include "legible/world/collision_checker.hpp"
+#include "legible/robot/robot_model.hpp"
+#include "legible/world/scene.hpp"
 #include "legible/teleop/arbitration.hpp"
 #include "legible/teleop/goal_predictor.hpp"
 

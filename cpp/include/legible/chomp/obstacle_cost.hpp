@@ -1,0 +1,73 @@
+// ObstacleCost: CHOMP's obstacle functional (Eqs. 4.1-4.2) over every body sphere of a robot.
+//
+// Workspace cost (Eq. 4.1) of a sphere of radius r centred at x, with D the scene's signed
+// distance field and d = D(x) - r its clearance:
+//   c = -d + eps/2 (d < 0),  (d - eps)^2 / (2 eps) (0 <= d <= eps),  0 (d > eps).
+// Discrete arc-length integral (Eq. 4.2): with x_i the sphere centre at waypoint i,
+//   U_obs = sum_spheres sum_i c(x_i) s_i,   s_i = |x_{i+1} - x_{i-1}| / 2
+// (one-sided at the two ends), i.e. c times the workspace arc length each waypoint stands for,
+// which makes U_obs invariant to re-timing as in the thesis. The gradient is the exact
+// derivative of this sum: per waypoint J^T (s_i grad c + sum of c_k ds_k/dx_i). The second part
+// is the discrete form of Eq. 4.3's velocity-orthogonal projection and curvature term (its
+// tangential parts cancel between neighbours), so it converges to Eq. 4.3 as N grows while
+// matching finite differences of U_obs exactly at any N.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "legible/core/cost.hpp"
+#include "legible/world/distance_field.hpp"
+#include "legible/robot/robot_model.hpp"
+
+namespace legible {
+
+/// Wall time spent inside ObstacleCost since the last reset (filled only when profiling).
+struct ObstacleCostTimings {
+  double kinematics_s = 0.0;  ///< forward kinematics and sphere Jacobians
+  double distance_s = 0.0;    ///< signed distance field queries
+  std::int64_t calls = 0;     ///< valueAndGradient calls
+};
+
+class ObstacleCost : public Cost {
+ public:
+  /// `epsilon` (m, > 0) is the clearance band of Eq. 4.1. `sdf` must not be null.
+  ObstacleCost(RobotModelPtr robot, std::shared_ptr<const DistanceField> sdf, double epsilon);
+
+  std::string name() const override { return "obstacle"; }
+  double value(const Trajectory& trajectory) override;
+  double valueAndGradient(const Trajectory& trajectory, Trajectory& gradient) override;
+
+  /// Smallest sphere clearance d = D(x) - r over the trajectory of the last evaluation (m).
+  double lastMinClearance() const { return last_min_clearance_; }
+  /// Smallest sphere clearance per waypoint of the last evaluation (m).
+  const std::vector<double>& lastWaypointClearance() const { return waypoint_clearance_; }
+  double epsilon() const { return epsilon_; }
+  const RobotModel& robot() const { return *robot_; }
+
+  void setProfiling(bool on) { profiling_ = on; }
+  const ObstacleCostTimings& timings() const { return timings_; }
+  void resetTimings() { timings_ = {}; }
+
+ private:
+  /// Evaluates positions, costs and SDF gradients at every waypoint; returns U_obs.
+  double evaluate(const Trajectory& trajectory, bool with_gradient);
+  double workspaceCost(double clearance, double* slope) const;
+
+  RobotModelPtr robot_;
+  std::shared_ptr<const DistanceField> sdf_;
+  double epsilon_;
+  std::vector<BodySphere> spheres_;
+  double last_min_clearance_ = 0.0;
+  bool profiling_ = false;
+  ObstacleCostTimings timings_;
+  // Scratch, sized on first use: per (waypoint, sphere) centre, cost, cost gradient, force.
+  std::vector<KinematicsData> kinematics_;
+  std::vector<Eigen::Vector3d> centers_, cost_grad_, force_;
+  std::vector<double> cost_, waypoint_clearance_;
+  // Per link: force and moment about the world origin, accumulated over its subtree.
+  std::vector<Eigen::Vector3d> link_force_, link_moment_;
+};
+
+}  // namespace legible

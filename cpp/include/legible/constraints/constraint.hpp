@@ -1,0 +1,107 @@
+// Constraint: a trajectory-wide constraint H[xi] of thesis §4.2.1 (Eq. 4.13). It reports its
+// value h(xi) in R^k and the sparse Jacobian B = dH/dxi over the free variables, so that the
+// projection step (kkt_projection_step.hpp) can linearise it as B (xi - xi_i) + b (Eq. 4.15).
+// Rows are equalities (h = 0) or inequalities (h <= 0, handled by an active set: the thesis's
+// margin note to §4.2.1). A Constraint may keep scratch buffers (FK frames, Jacobians), so one
+// instance serves one solve at a time, like a Cost.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/SparseCore>
+
+#include "legible/core/types.hpp"
+
+namespace legible {
+
+class RobotModel;
+
+using SparseMatrix = Eigen::SparseMatrix<double, Eigen::RowMajor>;
+using Triplet = Eigen::Triplet<double>;
+
+/// The free variables of a trajectory: rows [first, last] of an (rows, dof) trajectory. Free
+/// variable (i, j) (waypoint i, joint j) has column index (i - first) * dof + j in every
+/// Jacobian, so B is block-sparse in time.
+struct FreeRows {
+  int rows = 0;   ///< N, waypoints of the whole trajectory
+  int dof = 0;    ///< columns of the trajectory
+  int first = 1;  ///< first free waypoint
+  int last = 0;   ///< last free waypoint (N - 1 for goal sets, N - 2 otherwise)
+
+  int count() const { return last >= first ? last - first + 1 : 0; }
+  int variables() const { return count() * dof; }
+  int column(int waypoint, int joint) const { return (waypoint - first) * dof + joint; }
+  bool goalFree() const { return last == rows - 1; }
+  /// Free rows of a trajectory with a fixed start and, unless `free_goal`, a fixed goal.
+  static FreeRows of(const Trajectory& trajectory, bool free_goal);
+  /// Throws InvalidArgument unless the range fits an (rows, dof) trajectory and is non-empty.
+  void check() const;
+};
+
+/// Kind of one constraint row.
+enum class ConstraintKind : unsigned char {
+  Equality,    ///< h = 0
+  Inequality,  ///< h <= 0
+};
+
+/// Value and Jacobian of one constraint at one trajectory. `clear()` keeps the capacity, so a
+/// block reused every iteration does not allocate after the first one.
+struct ConstraintBlock {
+  Vector value;                      ///< h(xi), k entries
+  std::vector<ConstraintKind> kind;  ///< k entries
+  std::vector<Triplet> jacobian;     ///< (row in [0, k), free-variable column) entries of B
+
+  void clear() { jacobian.clear(); }
+};
+
+class Constraint {
+ public:
+  virtual ~Constraint() = default;
+  /// Short name used in messages ("upright", "goal_region", "joint_limits", ...).
+  virtual std::string name() const = 0;
+  /// Number of rows k for this trajectory layout. Throws InvalidArgument if the constraint
+  /// cannot act on it (wrong dof for its robot, a goal constraint without a free goal).
+  virtual int size(const FreeRows& free) const = 0;
+  /// Writes h(xi), the row kinds and the Jacobian triplets into `out` (value resized to k).
+  virtual void evaluate(const Trajectory& trajectory, const FreeRows& free,
+                        ConstraintBlock& out) = 0;
+  /// True if the constraint linearises about a target it picks from where the step is heading
+  /// (a finite goal set); projection rules then compute the unconstrained step first.
+  virtual bool usesTrial() const { return false; }
+  /// Linearisation used inside a projection step: h and B at `trajectory`, where `trial` is
+  /// `trajectory` plus the unconstrained natural-gradient step (Eq. 4.12). A constraint over a
+  /// finite set linearises about the member nearest the trial (the Euclidean projection onto
+  /// the set, Eq. 4.19); the default ignores `trial` and calls evaluate().
+  virtual void evaluateTowards(const Trajectory& trajectory, const Trajectory& trial,
+                               const FreeRows& free, ConstraintBlock& out) {
+    (void)trial;
+    evaluate(trajectory, free, out);
+  }
+  /// The robot a kinematic constraint was built for (nullptr for configuration-space ones),
+  /// so planners can reject constraints meant for another robot.
+  virtual const RobotModel* robotModel() const { return nullptr; }
+};
+
+using ConstraintPtr = std::shared_ptr<Constraint>;
+
+/// Sparse Jacobian B (k x free.variables()) of `constraint` at `trajectory`.
+SparseMatrix constraintJacobian(Constraint& constraint, const Trajectory& trajectory,
+                                const FreeRows& free);
+
+/// Largest violation: max |h| over equality rows and max(h, 0) over inequality rows.
+double constraintViolation(const ConstraintBlock& block);
+
+/// Largest violation over all `constraints` at `trajectory` (checked against `free`), each
+/// evaluated into its entry of `blocks` (one per constraint, reused as scratch).
+double worstViolation(const std::vector<ConstraintPtr>& constraints,
+                      const Trajectory& trajectory, const FreeRows& free,
+                      std::vector<ConstraintBlock>& blocks);
+
+/// Throws InvalidArgument naming `arg` unless the trajectory is a finite (free.rows, free.dof)
+/// matrix.
+void checkTrajectoryLayout(const Trajectory& trajectory, const FreeRows& free,
+                           const std::string& arg);
+
+}  // namespace legible
