@@ -21,5 +21,6 @@ void bindTeleop(pybind11::module_& m);
 void bindPointing(pybind11::module_& m);
 void bindLearning(pybind11::module_& m);
 void bindSphereCollision(pybind11::module_& m);
+void bindOpenProblems(pybind11::module_& m);
 
 }  // namespace legible::python

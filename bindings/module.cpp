@@ -16,4 +16,5 @@ PYBIND11_MODULE(_core, m) {
   bindPointing(m);
   bindLearning(m);
   bindSphereCollision(m);
+  bindOpenProblems(m);
 }
