@@ -162,7 +162,8 @@ def random_table_scene(rng, separation, n_objects=3):
 def evaluate_scene(positions, attributes, target=0, costs=ChannelCosts(), n_waypoints=40, trust_ratio=1.3,
                    weights=30.0, robot=None):
     """One scene of the experiment (module doc) on the WAM: returns a dict with the channels'
-    distributions, the choice, its table and the time to confidence of motion alone. The motion
+    distributions, the choice, its table, the time to confidence of motion alone, and the choice
+    when no word channel is available (``choice_without_words``). The motion
     observer watches the tip with C_W, W = ``weights`` (m^-2) per axis (Eq. 5.20): the scale of
     C sets how sharply the observer tells goals apart (W = 1 barely separates bottles 0.45 m apart
     from a 0.9 m reach; the benchmark reports W = 10 and 30)."""
@@ -189,6 +190,9 @@ def evaluate_scene(positions, attributes, target=0, costs=ChannelCosts(), n_wayp
     word_p = language.listener(language.LanguageScene.from_scene(scene, attrs), said["expression"])
     n_words = said["expression"].length
     best, table = choose_channels(motion_log_p, target, pointing_p, word_p, n_words, costs)
+    # Without a shared vocabulary (no word channel): motion alone or with the gesture.
+    best_nw, table_nw = choose_channels(motion_log_p, target, pointing_p, None, 0, costs)
     return dict(choice=best, table=table, motion_time=table[("motion",)][0], chosen_time=table[best][0],
+                choice_without_words=best_nw, chosen_time_without_words=table_nw[best_nw][0],
                 pointing_p=pointing_p, word_p=np.asarray(word_p), utterance=said["text"], n_words=n_words,
                 motion_success=bool(leg.success), motion_trajectory=motion.trajectory)
