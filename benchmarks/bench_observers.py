@@ -34,8 +34,13 @@ def scenarios():
     t, l, r = [0.75, 0.0, -0.2], [0.75, -0.25, -0.2], [0.8, 0.25, -0.2]
     wa = lg.Observer([t, l], space="end_effector", robot=wam)
     wb = lg.Observer([t, r], space="end_effector", robot=wam)
+    # Variant: both see the same two goals, A only the first half of the motion, B only the second.
+    goals = [[0.0, 1.0], [-0.35, 1.0]]
+    ha = lg.Observer(goals, occluders=[([-5, 0.5], [5, 5])])
+    hb = lg.Observer(goals, occluders=[([-5, -5], [5, 0.5])])
     return [("point_2d", lg.PointRobot(2), np.zeros(2), [a, b], 40),
-            ("wam_end_effector", wam, WAM_START, [wa, wb], 40)]
+            ("wam_end_effector", wam, WAM_START, [wa, wb], 40),
+            ("point_2d_halves", lg.PointRobot(2), np.zeros(2), [ha, hb], 40)]
 
 
 def run_case(name, robot, start, obs, n, n_pareto):
@@ -47,8 +52,12 @@ def run_case(name, robot, start, obs, n, n_pareto):
                                                      trust_region=RHO * o.cost(pred.trajectory))
     for mode in ("expected", "worst"):
         plans[mode] = mo.plan_legible_multi(robot, start, obs, 0, mode=mode, trust_ratio=RHO, n_waypoints=n, goal=goal)
+    plans["worst_T0.002"] = mo.plan_legible_multi(robot, start, obs, 0, mode="worst", temperature=0.002,
+                                                  trust_ratio=RHO, n_waypoints=n, goal=goal)
     score = mo.MultiObserverLegibility(obs, [0, 0])
-    rows = []
+    w = plans["worst"].scores
+    rows = [dict(setting=name, plan="predictable", success=True, status="-", legibility_A=w["predictable_legibility_0"],
+                 legibility_B=w["predictable_legibility_1"], min=w["predictable_min_legibility"])]
     for key, res in plans.items():
         l = np.asarray(score.legibilities(res.trajectory))
         rows.append(dict(setting=name, plan=key, success=bool(res.success), status=str(res.status),
@@ -59,6 +68,7 @@ def run_case(name, robot, start, obs, n, n_pareto):
     best_single = max(r["min"] for r in rows if r["plan"].startswith("single"))
     worst = next(r for r in rows if r["plan"] == "worst")
     return dict(setting=name, rows=rows, pareto=pareto, worst_min_minus_best_single_min=worst["min"] - best_single,
+                worst_min_minus_predictable_min=worst["min"] - rows[0]["min"],
                 trajectories={k: np.asarray(v.trajectory).tolist() for k, v in plans.items()})
 
 
@@ -68,7 +78,8 @@ def _figure(out, cases):
     import matplotlib.pyplot as plt
     fig, axes = plt.subplots(1, 3, figsize=(14, 4.2))
     c = cases[0]
-    colors = dict(single_A="tab:blue", single_B="tab:green", expected="tab:purple", worst="tab:red")
+    colors = dict(predictable="0.3", single_A="tab:blue", single_B="tab:green", expected="tab:purple", worst="tab:red")
+    colors["worst_T0.002"] = "tab:orange"
     for key, xi in c["trajectories"].items():
         xi = np.array(xi)
         axes[0].plot(xi[:, 0], xi[:, 1], color=colors[key], label=key)
@@ -79,12 +90,16 @@ def _figure(out, cases):
     axes[0].set_aspect("equal")
     axes[0].legend(fontsize=7)
     axes[0].set_title("2-D: two people, different distractors")
-    for ax, case in zip(axes[1:], cases):
+    for ax, case in zip(axes[1:], cases[:2]):
         pa = np.array([[p["legibility_A"], p["legibility_B"]] for p in case["pareto"]])
         ax.plot(pa[:, 0], pa[:, 1], "o-", color="0.5", label="weighted (w, 1-w)")
         for r in case["rows"]:
-            ax.plot(r["legibility_A"], r["legibility_B"], "*", ms=12, color=colors[r["plan"]], label=r["plan"])
-        ax.plot([0, 1], [0, 1], "k:", lw=0.5)
+            ax.plot(r["legibility_A"], r["legibility_B"], "*", ms=9, color=colors[r["plan"]], label=r["plan"])
+        pts = np.vstack([pa, [[r["legibility_A"], r["legibility_B"]] for r in case["rows"]]])
+        lo, hi = pts.min() - 0.01, pts.max() + 0.01
+        ax.plot([lo, hi], [lo, hi], "k:", lw=0.5)
+        ax.set_xlim(lo, hi)
+        ax.set_ylim(lo, hi)
         ax.set_xlabel("LEGIBILITY to A")
         ax.set_ylabel("LEGIBILITY to B")
         ax.set_title(f"{case['setting']}: Pareto front")
@@ -110,14 +125,18 @@ def main(argv=None):
                        elapsed_s=elapsed, quick=args.quick), f, indent=1)
     lines = ["# Several observers (issue 15)", "",
              f"`python benchmarks/bench_observers.py{' --quick' if args.quick else ''}`; {elapsed:.0f} s on a shared "
-             f"2-core machine. Trust region rho = {RHO} in each observer's own C. Worst = soft-min, T = 0.02.", "",
+             f"2-core machine. Trust region rho = {RHO} in each observer's own C. Worst = soft-min, T = 0.02 "
+             "(and T = 0.002). `point_2d_halves`: both see the same goals, A only the first half of the motion, B "
+             "only the second.", "",
              "| setting | plan | success | status | LEG to A | LEG to B | min |", "|---|---|---|---|---|---|---|"]
     for c in cases:
         for r in c["rows"]:
             lines.append(f"| {r['setting']} | {r['plan']} | {r['success']} | {r['status']} | {r['legibility_A']:.3f} "
                          f"| {r['legibility_B']:.3f} | {r['min']:.3f} |")
     lines += ["", "min(worst plan) - max over single plans of their min: " +
-              ", ".join(f"{c['setting']} {c['worst_min_minus_best_single_min']:+.3f}" for c in cases), "",
+              ", ".join(f"{c['setting']} {c['worst_min_minus_best_single_min']:+.3f}" for c in cases) +
+              "; min(worst plan) - min(predictable): " +
+              ", ".join(f"{c['setting']} {c['worst_min_minus_predictable_min']:+.4f}" for c in cases), "",
               "## Pareto front (weighted, w on A)", "", "| setting | w | LEG to A | LEG to B | dominated |",
               "|---|---|---|---|---|"]
     for c in cases:
