@@ -103,3 +103,39 @@ def test_pareto_front_trades_one_observer_for_the_other():
         mo.plan_legible_multi(lg.PointRobot(2), [0, 0], [A, B], [0])
     with pytest.raises(lg.InvalidArgumentError, match="temperature"):
         mo.plan_legible_multi(lg.PointRobot(2), [0, 0], [A, B], 0, mode="worst", temperature=0)
+
+
+def _fd(f, x, h=1e-6):
+    g = np.zeros_like(x)
+    for i in range(x.shape[0]):
+        for j in range(x.shape[1]):
+            xp, xm = x.copy(), x.copy()
+            xp[i, j] += h
+            xm[i, j] -= h
+            g[i, j] = (f(xp) - f(xm)) / (2 * h)
+    return g
+
+
+@pytest.mark.parametrize("space", ["configuration", "end_effector"])
+@pytest.mark.parametrize("weights", ["uniform", "skewed"])
+@pytest.mark.parametrize("kind", ["box", "segment", "circle", "sampled"])
+def test_region_legibility_gradient_matrix(space, weights, kind):
+    """Central differences over spaces x observer weights x region kinds (Eq. 3.19 over regions)."""
+    if space == "configuration":
+        robot, dim, c = None, 3, np.array([0.9, 0.3, 0.2])
+        xi = _line([0, 0, 0], c, n=12, bump=0.15)
+    else:
+        robot, dim = lg.robots.wam7(), 3
+        c = np.array([0.6, 0.2, -0.2])
+        xi = _line(WAM_START, WAM_START + np.array([0.4, 0.8, 0, -0.3, 0, 0.4, 0]), n=10, bump=0.1)
+    w = np.ones(dim) if weights == "uniform" else np.array([0.5, 2.0, 4.0])
+    other = rg.box(c - [0.0, 0.6, 0.0] - 0.05, c - [0.0, 0.6, 0.0] + 0.05)
+    target = {"box": rg.box(c - 0.1, c + 0.1), "segment": rg.segment(c - [0.1, 0, 0], c + [0.1, 0.05, 0]),
+              "circle": rg.circle(c, 0.1, nodes=24),
+              "sampled": rg.sampled(c + np.random.default_rng(0).normal(0, 0.05, (7, 3)))}[kind]
+    kwargs = dict(space=space, weights=w) if robot is None else dict(space=space, robot=robot, weights=w)
+    ro = rg.region_observer([target, other], **kwargs)
+    leg, grad = ro.legibility_gradient(xi, 0)
+    fd = _fd(lambda x: ro.legibility(x, 0), xi)
+    assert np.max(np.abs(grad - fd)) <= 1e-5 * max(np.max(np.abs(fd)), 1e-3)
+    assert 0.0 < leg < 1.0
