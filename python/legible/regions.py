@@ -32,7 +32,7 @@ gauss_legendre = _core.gauss_legendre
 gauss_legendre_box = _core.gauss_legendre_box
 
 __all__ = ["ObserverRegion", "BoxRegion", "SampledRegion", "CircleRegion", "RegionObserver", "box", "segment",
-           "circle", "sampled", "gauss_legendre", "gauss_legendre_box", "region_observer", "region_goal_configuration",
+           "circle", "sampled", "tsr", "gauss_legendre", "gauss_legendre_box", "region_observer", "region_goal_configuration",
            "plan_predictable_region", "plan_legible_region"]
 
 
@@ -64,6 +64,22 @@ def sampled(points, weights=None):
     """A set of goals (e.g. sampled goal configurations of a TSR) with quadrature weights
     (default equal)."""
     return SampledRegion(np.atleast_2d(np.asarray(points, float)), None if weights is None else np.asarray(weights, float))
+
+
+def tsr(goal_region, n=64, seed=0):
+    """The tip positions of a ``legible.GoalRegion`` (a TSR) as a SampledRegion for an
+    end-effector observer: ``n`` seeded uniform samples of its bounded axes (free rotations
+    included; the observer watches positions, so orientations only move the offset tip).
+    Quadrature by equal weights: a Monte Carlo estimate of the marginal, error O(n^-1/2)."""
+    from .goals import GoalRegion
+    if not isinstance(goal_region, GoalRegion):
+        raise TypeError(f"goal_region must be a legible.GoalRegion, got {type(goal_region).__name__}")
+    if int(n) < 1:
+        raise _core.InvalidArgumentError(f"n must be >= 1, got {n}")
+    if goal_region.empty:
+        raise _core.InvalidArgumentError("goal_region is empty (a lower bound exceeds its upper bound)")
+    u = np.random.default_rng(int(seed)).uniform(0.0, 1.0, (int(n), 6))
+    return SampledRegion(np.array([np.asarray(goal_region.sample(x))[:3, 3] for x in u]), None)
 
 
 def region_observer(regions, prior=None, base=None, **observer_options):

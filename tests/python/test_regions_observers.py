@@ -139,3 +139,18 @@ def test_region_legibility_gradient_matrix(space, weights, kind):
     fd = _fd(lambda x: ro.legibility(x, 0), xi)
     assert np.max(np.abs(grad - fd)) <= 1e-5 * max(np.max(np.abs(fd)), 1e-3)
     assert 0.0 < leg < 1.0
+
+
+def test_tsr_samples_give_a_sampled_region_of_tip_positions():
+    pose = np.eye(4)
+    pose[:3, 3] = [0.7, 0.1, -0.2]
+    bounds = np.zeros((6, 2))
+    bounds[5] = [-np.pi, np.pi]  # free yaw: a grasp circle around the region's z axis
+    offset = np.eye(4)
+    offset[0, 3] = -0.1
+    r = rg.tsr(lg.GoalRegion(pose, bounds, offset), n=40)
+    pts = np.asarray(r.points)
+    assert pts.shape == (40, 3)
+    np.testing.assert_allclose(np.linalg.norm(pts[:, :2] - [0.7, 0.1], axis=1), 0.1, atol=1e-9)
+    with pytest.raises(TypeError):
+        rg.tsr(pose)
