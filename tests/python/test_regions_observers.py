@@ -154,3 +154,32 @@ def test_tsr_samples_give_a_sampled_region_of_tip_positions():
     np.testing.assert_allclose(np.linalg.norm(pts[:, :2] - [0.7, 0.1], axis=1), 0.1, atol=1e-9)
     with pytest.raises(TypeError):
         rg.tsr(pose)
+
+
+def test_point_regions_plan_the_discrete_legible_trajectory():
+    """Collapsed regions: the inference is the discrete one to 1e-9 (above); planning with a free
+    end pinned by the point's membership rows (KKT projection) lands on plan_legible's trajectory
+    (trust-region step) to the solvers' tolerance."""
+    goals = np.array([[-0.4, 1.0], [0.4, 1.0]])
+    obs = lg.Observer(goals)
+    ro = rg.region_observer([rg.box(g, g) for g in goals], base=obs)
+    pred = lg.plan_predictable(lg.PointRobot(2), [0, 0], goals, 1, n_waypoints=40, observer=obs)
+    beta = 1.4 * obs.cost(pred.trajectory)
+    a = lg.plan_legible(lg.PointRobot(2), [0, 0], goals, 1, observer=obs, trust_region=beta, n_waypoints=40)
+    b = rg.plan_legible_region(lg.PointRobot(2), [0, 0], ro, 1, trust_region=beta, n_waypoints=40)
+    assert a.success and b.success
+    np.testing.assert_allclose(b.trajectory[-1], goals[1], atol=1e-9)
+    np.testing.assert_allclose(b.trajectory, a.trajectory, atol=1e-4)
+    assert b.scores["region_legibility"] == pytest.approx(obs.legibility(a.trajectory, 1), abs=1e-6)
+
+
+def test_multi_with_two_camera_viewpoints_on_the_wam():
+    robot = lg.robots.wam7()
+    goals = [[0.75, -0.25, -0.2], [0.75, 0.0, -0.2], [0.8, 0.25, -0.2]]
+    cams = [lg.Camera.look_at([0.75, -1.5, 0.4], [0.75, 0, -0.2]), lg.Camera.look_at([1.8, 0.3, 0.4], [0.75, 0, -0.2])]
+    obs = [lg.Observer(goals, space="camera", robot=robot, camera=c) for c in cams]
+    res = mo.plan_legible_multi(robot, WAM_START, obs, 2, mode="worst", trust_ratio=1.5, n_waypoints=30)
+    assert res.success
+    for k, o in enumerate(obs):
+        assert res.scores[f"legibility_{k}"] == pytest.approx(o.legibility(res.trajectory, 2))
+    assert res.scores["combined"] >= res.scores["predictable_combined"] - 1e-12  # U never rises (safeguarded CHOMP)
