@@ -24,6 +24,8 @@ from legible import channels as ch
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 SEPARATIONS = (0.08, 0.12, 0.2, 0.3, 0.45)
+#: Sensitivity: a quick, cheap gesture (0.5 s, effort 0.2 s) and no word channel.
+QUICK_GESTURE = ch.ChannelCosts(point_duration=0.5, effort={"motion": 0.0, "word": 0.4, "point": 0.2})
 WEIGHTS = (10.0, 30.0)
 
 
@@ -44,7 +46,11 @@ def experiment(n_seeds):
                 except lg.PlanningError as e:
                     runs.append(dict(weights=w, separation=sep, seed=seed, failed=str(e)))
                     continue
+                quick_choice, quick_table = ch.choose_channels(r["motion_log_p"], 0, r["pointing_p"], None, 0,
+                                                               QUICK_GESTURE)
                 runs.append(dict(weights=w, separation=sep, seed=seed, choice=_name(r["choice"]),
+                                 choice_quick_gesture=_name(quick_choice),
+                                 chosen_time_quick_gesture=quick_table[quick_choice][0],
                                  choice_without_words=_name(r["choice_without_words"]),
                                  chosen_time_without_words=r["chosen_time_without_words"],
                                  motion_time=r["motion_time"], chosen_time=r["chosen_time"],
@@ -67,6 +73,8 @@ def summarise(runs):
                 row[_name(s)] = sum(r["choice"] == _name(s) for r in rs) / len(rs)
             row["point_without_words"] = sum(r["choice_without_words"] == "motion+point" for r in rs) / len(rs)
             row["t_chosen_without_words"] = float(np.median([r["chosen_time_without_words"] for r in rs]))
+            row["point_quick_gesture"] = sum(r["choice_quick_gesture"] == "motion+point" for r in rs) / len(rs)
+            row["t_chosen_quick_gesture"] = float(np.median([r["chosen_time_quick_gesture"] for r in rs]))
             row["t_motion"] = float(np.median([r["motion_time"] for r in rs]))
             row["t_chosen"] = float(np.median([r["chosen_time"] for r in rs]))
             row["p_word"] = float(np.median([r["p_word"] for r in rs]))
@@ -127,15 +135,17 @@ def main(argv=None):
              "2-core machine. Fractions of scenes choosing each channel set; median times to P(target) > 0.8 "
              "(s, the reach takes 2 s, so 2.0 = only at the end); median P(target) of the word and the gesture "
              "alone. `no words`: the choice when the word channel is unavailable (motion alone or with the "
-             "gesture).", "",
+             "gesture). `quick gesture`: no words, and a gesture of 0.5 s with effort 0.2 s.", "",
              "| W | separation (m) | scenes | failed | " + " | ".join(names) + " | t motion only | t chosen "
-             "| P word | P point | no words: point chosen | no words: t chosen |",
-             "|---|---|---|---|" + "---|" * len(names) + "---|---|---|---|---|---|"]
+             "| P word | P point | no words: point chosen | no words: t chosen | quick gesture: point chosen "
+             "| quick gesture: t chosen |",
+             "|---|---|---|---|" + "---|" * len(names) + "---|---|---|---|---|---|---|---|"]
     for r in rows:
         lines.append(f"| {r['weights']:g} | {r['separation']:.2f} | {r['scenes']} | {r['failed']} | " +
                      " | ".join(f"{r[n]:.2f}" for n in names) +
                      f" | {r['t_motion']:.2f} | {r['t_chosen']:.2f} | {r['p_word']:.2f} | {r['p_point']:.2f} "
-                     f"| {r['point_without_words']:.2f} | {r['t_chosen_without_words']:.2f} |")
+                     f"| {r['point_without_words']:.2f} | {r['t_chosen_without_words']:.2f} "
+                     f"| {r['point_quick_gesture']:.2f} | {r['t_chosen_quick_gesture']:.2f} |")
     lines += ["", "![channels](channels.png)", ""]
     with open(os.path.join(args.out, "channels.md"), "w") as f:
         f.write("\n".join(lines))

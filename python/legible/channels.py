@@ -195,4 +195,4 @@ def evaluate_scene(positions, attributes, target=0, costs=ChannelCosts(), n_wayp
     return dict(choice=best, table=table, motion_time=table[("motion",)][0], chosen_time=table[best][0],
                 choice_without_words=best_nw, chosen_time_without_words=table_nw[best_nw][0],
                 pointing_p=pointing_p, word_p=np.asarray(word_p), utterance=said["text"], n_words=n_words,
-                motion_success=bool(leg.success), motion_trajectory=motion.trajectory)
+                motion_success=bool(leg.success), motion_trajectory=motion.trajectory, motion_log_p=motion_log_p)
