@@ -183,3 +183,25 @@ def test_multi_with_two_camera_viewpoints_on_the_wam():
     for k, o in enumerate(obs):
         assert res.scores[f"legibility_{k}"] == pytest.approx(o.legibility(res.trajectory, 2))
     assert res.scores["combined"] >= res.scores["predictable_combined"] - 1e-12  # U never rises (safeguarded CHOMP)
+
+
+@pytest.mark.parametrize("temperature", [0.02, 0.002])
+def test_occluded_halves_soft_min_is_within_its_bias_of_every_single_plan(temperature):
+    """Both see the same goals, A only the first half of the motion, B only the second. Every
+    single-person plan is feasible for the worst-case problem, so at the soft-min optimum
+    min_k L_k >= softmin_T >= softmin_T(single) >= min(single), minus the bias T log 2 of the
+    soft-min of two equal-weight observers (the committed benchmark shows the claim 'strictly
+    above' fails here at T = 0.02: B's own plan is already max-min)."""
+    goals = [[0.0, 1.0], [-0.35, 1.0]]
+    obs = [lg.Observer(goals, occluders=[([-5, 0.5], [5, 5])]), lg.Observer(goals, occluders=[([-5, -5], [5, 0.5])])]
+    robot = lg.PointRobot(2)
+    score = mo.MultiObserverLegibility(obs, [0, 0])
+    best_single = 0.0
+    for o in obs:
+        pred = lg.plan_predictable(robot, [0, 0], goals, 0, n_waypoints=40, observer=o)
+        r = lg.plan_legible(robot, [0, 0], goals, 0, observer=o, n_waypoints=40, trust_region=1.6 * o.cost(pred.trajectory))
+        best_single = max(best_single, float(np.min(score.legibilities(r.trajectory))))
+    w = mo.plan_legible_multi(robot, [0, 0], obs, 0, mode="worst", temperature=temperature, trust_ratio=1.6,
+                              n_waypoints=40)
+    assert w.success
+    assert w.scores["min_legibility"] >= best_single - temperature * np.log(2) - 1e-4
