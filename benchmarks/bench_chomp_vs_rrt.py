@@ -124,6 +124,45 @@ def run_chomp(problem, budget, params, restarts=0, seed=0):
                 time_s=float(res.time_s), first_feasible_s=float(res.time_to_first_feasible_s))
 
 
+def _total_cost(res, params):
+    """The CHOMP objective U = C + alpha U_obs of a result (its final trajectory)."""
+    alpha = params.get("obstacle_weight", lg.ChompOptions().obstacle_weight)
+    return float(res.scores.get("smoothness", 0.0) + alpha * res.scores.get("obstacle", 0.0))
+
+
+def goal_set_comparison(problems, params, budget):
+    """Goal Set CHOMP (thesis §4.2.3-4.2.4) against CHOMP to the suite's fixed pre-grasp goal on
+    the same problems: the goal set is the circle of grasps around the bottle
+    (``lg.grasp_circle``, radius ``learning.GRASP_RADIUS``, yaw free, horizontal approach), the
+    initial goal the suite's; the final objective U of both, paired."""
+    from legible.learning.situations import GRASP_RADIUS
+    rows = []
+    for p in problems:
+        bottle = np.asarray(p.scene.object("bottle")["pose"])[:3, 3]
+        region = lg.grasp_circle(bottle, GRASP_RADIUS, approach=(bottle[0], bottle[1], 0.0))
+        options = lg.ChompOptions(**params, time_limit_s=budget)
+        fixed = lg.chomp(p.robot, p.scene, p.start, p.goal, n_waypoints=N_WAYPOINTS, options=options)
+        free = lg.chomp(p.robot, p.scene, p.start, p.goal, n_waypoints=N_WAYPOINTS, options=options,
+                        goal_set=region)
+        rows.append(dict(problem=p.name, chomp_cost=_total_cost(fixed, params), goal_set_cost=_total_cost(free, params),
+                         chomp_success=bool(fixed.success), goal_set_success=bool(free.success),
+                         in_region=bool(region.contains(p.robot.fk(free.trajectory[-1]), 1e-4))))
+
+    def reduction(sel):
+        if not sel:
+            return dict(runs=0, chomp_mean=None, goal_set_mean=None, reduction_pct=None, median_paired_reduction_pct=None)
+        a = np.array([r["chomp_cost"] for r in sel])
+        b = np.array([r["goal_set_cost"] for r in sel])
+        return dict(runs=len(sel), chomp_mean=float(a.mean()), goal_set_mean=float(b.mean()),
+                    reduction_pct=float(100 * (1 - b.mean() / a.mean())),
+                    median_paired_reduction_pct=float(100 * np.median(1 - b / a)))
+    both = [r for r in rows if r["chomp_success"] and r["goal_set_success"]]
+    return dict(both_succeed=reduction(both), pooled=reduction(rows),
+                chomp_success=sum(r["chomp_success"] for r in rows),
+                goal_set_success=sum(r["goal_set_success"] for r in rows),
+                goal_set_in_region=sum(r["in_region"] for r in rows), runs=rows)
+
+
 def _score(runs, by):
     """Tuning score: success rate first, then the median of `by` over successes (smaller wins)."""
     ok = [r for r in runs if r["success"]]
@@ -219,6 +258,8 @@ def main(argv=None):
                                chomp_length=c["path_length"], budget=r["first_feasible_s"]))
             progress.update(1)
 
+    goal_sets = goal_set_comparison(test, params["chomp"], budgets[-1])
+
     micro = {"rrt_connect": [], "chomp": [], "chomp_randomized": []}
     for problem in microwave:
         for s in range(size["microwave_seeds"]):
@@ -257,7 +298,7 @@ def main(argv=None):
         microwave={name: dict(**_summary(v), time=_stats([r["time_s"] for r in v if r["success"]]))
                    for name, v in micro.items()},
         collision_checks=dict(total=total_checks, us_per_check=check_us, thesis_us_per_check=THESIS_US_PER_CHECK),
-        equal_work=equal_work, suite=args.suite,
+        equal_work=equal_work, suite=args.suite, goal_sets=goal_sets,
         difficulty={k: v for k, v in difficulty.items() if not isinstance(v, list)},
         thesis_table_4_1={str(k): v for k, v in THESIS_TABLE_4_1.items()},
         wall_time_s=time.perf_counter() - started,
@@ -323,7 +364,19 @@ def _markdown(r, budgets, star_budgets):
               "RRT path as returned (shortcut within its budget), and "
               f"{_fmt(h['chomp_shorter_than_unshortcut_pct_mean'], 1)} % shorter than the RRT's "
               "first solution before shortcutting.", "",
-              "## Microwave in a corner (Fig. 4.7)", "",
+              "## Goal Set CHOMP vs CHOMP (thesis §4.2.4: 43 % lower cost)", "",
+              "On the same test problems: CHOMP to the suite's fixed pre-grasp goal against Goal Set CHOMP over "
+              "the circle of grasps around the bottle (yaw free), both from the straight line to that goal, "
+              f"budget {budgets[-1]:g} s; final objective U = C + alpha U_obs. Goal Set CHOMP succeeded on "
+              f"{r['goal_sets']['goal_set_success']} / {len(r['goal_sets']['runs'])}, CHOMP on "
+              f"{r['goal_sets']['chomp_success']} / {len(r['goal_sets']['runs'])}.", "",
+              "| runs | n | CHOMP mean U | Goal Set mean U | reduction of the mean | median paired reduction |",
+              "|---|---|---|---|---|---|"]
+    for label, key in (("both succeed", "both_succeed"), ("pooled (all runs)", "pooled")):
+        g = r["goal_sets"][key]
+        lines.append(f"| {label} | {g['runs']} | {_fmt(g['chomp_mean'], 3)} | {_fmt(g['goal_set_mean'], 3)} | "
+                     f"{_fmt(g['reduction_pct'], 1)} % | {_fmt(g['median_paired_reduction_pct'], 1)} % |")
+    lines += ["", "## Microwave in a corner (Fig. 4.7)", "",
               f"CHOMP randomized: {MICROWAVE_RESTARTS} seeded restarts per run, one run per seed.", "",
               "| planner | runs | success % | median time (s) |", "|---|---|---|---|"]
     for name, m in r["microwave"].items():

@@ -64,7 +64,7 @@ from .functional import plan_functional
 from .optimization import ChompOptions, chomp, straight_line
 
 __all__ = ["solve", "PipelineResult", "pipeline_methods", "trajectory_quality", "ik_goal_set",
-           "smooth_perturbation", "momentum_kick", "DEFAULT_OPTIONS"]
+           "smooth_perturbation", "momentum_kick", "verify_trajectory", "DEFAULT_OPTIONS"]
 
 METHODS = ("chomp", "restarts", "hmc", "goal_set", "rrt_init", "portfolio")
 #: CHOMP settings of every pipeline run unless ``options=`` says otherwise, against
@@ -101,7 +101,8 @@ class PipelineResult:
     or "" when none did; then ``trajectory`` is the last CHOMP iterate, or empty).
     ``timings``: seconds per phase (``chomp_s``, ``rrt_s``, ``ik_s``, ``verify_s``).
     ``attempts``: CHOMP runs made. ``time_to_solution_s``: from the call's start to the end
-    of the run that produced the returned path (before verification). ``rrt_result``: the
+    of the run that produced the returned path, without the time spent in the independent
+    verification (``time_s`` includes it). ``rrt_result``: the
     RRT-Connect ``Result`` of "rrt_init" / "portfolio" (None otherwise), ``rrt_verified``
     whether its path passed the same check, ``rrt_quality`` its :func:`trajectory_quality`.
     """
@@ -223,6 +224,35 @@ def _pose_error(robot, q, target):
     return dp, float(np.arccos(np.clip(c, -1.0, 1.0)))
 
 
+# ----------------------------------------------------------------------------- verification
+def verify_trajectory(robot, scene, start, goal, trajectory, resolution=0.0025, free_goal=False,
+                      pose_tolerance=1e-3, checker=None):
+    """Whether ``trajectory`` solves the problem, decided independently of the planner: finite,
+    first row ``start``, last row ``goal`` (``free_goal``: a configuration whose tip pose is
+    within ``pose_tolerance`` m and rad of the goal's), inside the joint limits, and free of
+    collision (scene and self) under FCL ``CollisionChecker.check_path`` with at most
+    ``resolution`` rad between checked configurations. ``checker``: an existing
+    ``CollisionChecker`` of the same robot and scene to reuse."""
+    xi = np.asarray(trajectory, dtype=float)
+    start, goal = np.asarray(start, dtype=float), np.asarray(goal, dtype=float)
+    if xi.ndim != 2 or xi.shape[0] < 2 or xi.shape[1] != robot.dof or not np.all(np.isfinite(xi)):
+        return False
+    if not np.allclose(xi[0], start, rtol=0.0, atol=1e-9):
+        return False
+    if free_goal:
+        dp, dr = _pose_error(robot, xi[-1], robot.fk(goal))
+        if dp > pose_tolerance or dr > pose_tolerance:
+            return False
+    elif not np.allclose(xi[-1], goal, rtol=0.0, atol=1e-9):
+        return False
+    lower, upper = robot.joint_limits
+    if np.any(xi < lower - 1e-9) or np.any(xi > upper + 1e-9):
+        return False
+    if checker is None:
+        checker = _core.CollisionChecker(robot, scene if scene is not None else _core.Scene())
+    return bool(checker.check_path(xi, float(resolution))["collision_free"])
+
+
 # ----------------------------------------------------------------------------- the pipeline
 class _Run:
     """State of one ``solve`` call: the clock, the checker, the record of every CHOMP run."""
@@ -239,9 +269,14 @@ class _Run:
         self.refused = 0  # paths a planner called successful that the check refused
         self.rrt_verified = False
         self.last = None  # the last CHOMP iterate (for a failed result)
+        self.mark = 0.0  # planning_time() at the end of the last CHOMP run
 
     def elapsed(self):
         return time.perf_counter() - self.t0
+
+    def planning_time(self):
+        """Time since the call's start without the independent verification so far."""
+        return self.elapsed() - self.timings["verify_s"]
 
     def remaining(self):
         return self.time_limit - self.elapsed()
@@ -259,6 +294,7 @@ class _Run:
         res = chomp(self.robot, self.scene, self.start, goal, n_waypoints=self.n, init=init, options=opts,
                     goal_set=goal_set)
         self.timings["chomp_s"] += time.perf_counter() - t
+        self.mark = self.planning_time()
         self.chomp_results.append(res)
         self.last = np.asarray(res.trajectory)
         ok = bool(res.success) and self.verify(res.trajectory, free_goal=goal_set is not None)
@@ -267,24 +303,11 @@ class _Run:
         return res, ok
 
     def verify(self, trajectory, free_goal=False):
-        """The independent check of the module docs."""
+        """The independent check of the module docs (timed into ``verify_s``)."""
         t = time.perf_counter()
         try:
-            xi = np.asarray(trajectory, dtype=float)
-            if xi.ndim != 2 or xi.shape[0] < 2 or not np.all(np.isfinite(xi)):
-                return False
-            if not np.allclose(xi[0], self.start, atol=1e-9):
-                return False
-            if free_goal:
-                dp, dr = _pose_error(self.robot, xi[-1], self.robot.fk(self.goal))
-                if dp > self.pose_tolerance or dr > self.pose_tolerance:
-                    return False
-            elif not np.allclose(xi[-1], self.goal, atol=1e-9):
-                return False
-            lower, upper = self.robot.joint_limits
-            if np.any(xi < lower - 1e-9) or np.any(xi > upper + 1e-9):
-                return False
-            return bool(self.checker.check_path(xi, self.verify_resolution)["collision_free"])
+            return verify_trajectory(self.robot, self.scene, self.start, self.goal, trajectory,
+                                     self.verify_resolution, free_goal, self.pose_tolerance, self.checker)
         finally:
             self.timings["verify_s"] += time.perf_counter() - t
 
@@ -311,7 +334,7 @@ class _Run:
 def _straight(run):
     out = run.chomp()
     if out is not None and out[1]:
-        return run.result("solved", "chomp", out[0].trajectory, run.elapsed())
+        return run.result("solved", "chomp", out[0].trajectory, run.mark)
     return run.result("failed", message="CHOMP from the straight line ended in collision"
                       if out is not None else "no time left for a CHOMP run")
 
@@ -327,7 +350,7 @@ def _restarts(run, max_attempts, perturbation):
         if out is None:
             break
         if out[1]:
-            return run.result("solved", "chomp", out[0].trajectory, run.elapsed(),
+            return run.result("solved", "chomp", out[0].trajectory, run.mark,
                               message=f"solved by run {attempt + 1}")
     return run.result("failed", message=f"{len(run.chomp_results)} CHOMP runs ended in collision")
 
@@ -341,7 +364,7 @@ def _hmc(run, max_attempts, perturbation):
         if out is None:
             break
         if out[1]:
-            return run.result("solved", "chomp", out[0].trajectory, run.elapsed(),
+            return run.result("solved", "chomp", out[0].trajectory, run.mark,
                               message=f"solved after {attempt} momentum kicks")
         stuck = np.asarray(out[0].trajectory, dtype=float)
         temperature = lo * (1.0 + 0.5 * attempt)
@@ -360,7 +383,7 @@ def _goal_set(run, max_attempts, goal_set_size):
         if out is None:
             break
         if out[1]:
-            return run.result("solved", "chomp", out[0].trajectory, run.elapsed(),
+            return run.result("solved", "chomp", out[0].trajectory, run.mark,
                               message=f"goal set of {len(members)} IK solutions")
     return run.result("failed", message=f"{len(run.chomp_results)} goal-set CHOMP runs over {len(members)} "
                       "IK solutions ended in collision")
@@ -377,7 +400,7 @@ def _rrt_init(run):
     run.rrt_result = rrt
     if not rrt.success:
         return run.result("failed", message=f"RRT-Connect: {rrt.status}")
-    rrt_at = run.elapsed()
+    rrt_at = run.planning_time()
     rrt_ok = run.verify(rrt.trajectory)
     run.rrt_verified = rrt_ok
     if not rrt_ok:
@@ -388,7 +411,7 @@ def _rrt_init(run):
         if np.array_equal(np.asarray(out[0].trajectory), init):
             return run.result("solved", "rrt", init, rrt_at, message="CHOMP found no collision-free iterate of "
                               "lower cost: the RRT path is returned")
-        return run.result("solved", "chomp", out[0].trajectory, run.elapsed(), message="CHOMP smoothed the RRT path")
+        return run.result("solved", "chomp", out[0].trajectory, run.mark, message="CHOMP smoothed the RRT path")
     if rrt_ok:
         why = "no time left to smooth" if out is None else "CHOMP from the RRT path ended in collision"
         return run.result("solved", "rrt", rrt.trajectory, rrt_at, message=f"{why}: the RRT path is returned")
