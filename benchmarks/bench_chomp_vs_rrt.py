@@ -131,21 +131,28 @@ def _total_cost(res, params):
 
 
 def goal_set_comparison(problems, params, budget):
-    """Goal Set CHOMP (thesis §4.2.3-4.2.4) against CHOMP to the suite's fixed pre-grasp goal on
-    the same problems: the goal set is the circle of grasps around the bottle
-    (``lg.grasp_circle``, radius ``learning.GRASP_RADIUS``, yaw free, horizontal approach), the
-    initial goal the suite's; the final objective U of both, paired."""
+    """Goal Set CHOMP (thesis §4.2.3-4.2.4) against CHOMP to a fixed goal on the same problems:
+    the goal set is the circle of grasps around the bottle (``lg.grasp_circle``, radius
+    ``learning.GRASP_RADIUS``, yaw free, horizontal approach); the fixed goal, which is also
+    the goal-set run's initial goal, is the IK solution into that circle seeded by the suite's
+    pre-grasp goal (the suite's goal itself may approach tilted, off the circle). Problems
+    where that IK fails or collides are skipped (counted). The final objective U of both, paired."""
     from legible.learning.situations import GRASP_RADIUS
-    rows = []
+    rows, skipped = [], 0
     for p in problems:
         bottle = np.asarray(p.scene.object("bottle")["pose"])[:3, 3]
         region = lg.grasp_circle(bottle, GRASP_RADIUS, approach=(bottle[0], bottle[1], 0.0))
+        goal = lg.GoalRegionConstraint(p.robot, region).ik(p.goal)
+        if goal is None or lg.CollisionChecker(p.robot, p.scene).in_collision(goal):
+            skipped += 1
+            continue
         options = lg.ChompOptions(**params, time_limit_s=budget)
-        fixed = lg.chomp(p.robot, p.scene, p.start, p.goal, n_waypoints=N_WAYPOINTS, options=options)
-        free = lg.chomp(p.robot, p.scene, p.start, p.goal, n_waypoints=N_WAYPOINTS, options=options,
+        fixed = lg.chomp(p.robot, p.scene, p.start, goal, n_waypoints=N_WAYPOINTS, options=options)
+        free = lg.chomp(p.robot, p.scene, p.start, goal, n_waypoints=N_WAYPOINTS, options=options,
                         goal_set=region)
         rows.append(dict(problem=p.name, chomp_cost=_total_cost(fixed, params), goal_set_cost=_total_cost(free, params),
                          chomp_success=bool(fixed.success), goal_set_success=bool(free.success),
+                         goal_set_status=str(free.status),
                          in_region=bool(region.contains(p.robot.fk(free.trajectory[-1]), 1e-4))))
 
     def reduction(sel):
@@ -160,7 +167,7 @@ def goal_set_comparison(problems, params, budget):
     return dict(both_succeed=reduction(both), pooled=reduction(rows),
                 chomp_success=sum(r["chomp_success"] for r in rows),
                 goal_set_success=sum(r["goal_set_success"] for r in rows),
-                goal_set_in_region=sum(r["in_region"] for r in rows), runs=rows)
+                goal_set_in_region=sum(r["in_region"] for r in rows), skipped=skipped, runs=rows)
 
 
 def _score(runs, by):
@@ -365,9 +372,11 @@ def _markdown(r, budgets, star_budgets):
               f"{_fmt(h['chomp_shorter_than_unshortcut_pct_mean'], 1)} % shorter than the RRT's "
               "first solution before shortcutting.", "",
               "## Goal Set CHOMP vs CHOMP (thesis §4.2.4: 43 % lower cost)", "",
-              "On the same test problems: CHOMP to the suite's fixed pre-grasp goal against Goal Set CHOMP over "
-              "the circle of grasps around the bottle (yaw free), both from the straight line to that goal, "
-              f"budget {budgets[-1]:g} s; final objective U = C + alpha U_obs. Goal Set CHOMP succeeded on "
+              "On the same test problems: CHOMP to a fixed grasp against Goal Set CHOMP over the circle of grasps "
+              "around the bottle (yaw free), both from the straight line to that grasp (the IK solution into the "
+              "circle seeded by the suite's pre-grasp goal), "
+              f"budget {budgets[-1]:g} s; final objective U = C + alpha U_obs; {r['goal_sets']['skipped']} problems "
+              "skipped (no collision-free IK into the circle). Goal Set CHOMP succeeded on "
               f"{r['goal_sets']['goal_set_success']} / {len(r['goal_sets']['runs'])}, CHOMP on "
               f"{r['goal_sets']['chomp_success']} / {len(r['goal_sets']['runs'])}.", "",
               "| runs | n | CHOMP mean U | Goal Set mean U | reduction of the mean | median paired reduction |",

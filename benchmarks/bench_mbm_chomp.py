@@ -70,6 +70,7 @@ def run_method(name, p, budget, seed, n_waypoints):
     row = {"status": r.status, "success": bool(r.success), "source": r.source,
            "time_to_solution_s": None if not r.success else float(r.time_to_solution_s),
            "time_s": float(r.time_s), "verify_s": float(r.timings["verify_s"]), "attempts": r.attempts,
+           "refused": int(r.refused),
            "quality": r.quality}
     extra = None
     if name == "rrt_init":
@@ -101,6 +102,8 @@ def summarise(runs, names):
                      "median_verify_s": _median([r["verify_s"] for r in ok]),
                      "median_attempts": _median([r.get("attempts", 0) for r in rows]),
                      "from_chomp": sum(r.get("source") == "chomp" for r in ok),
+                     "refused": sum(r.get("refused", 0) for r in rows),
+                     "problems_with_refused": sum(r.get("refused", 0) > 0 for r in rows),
                      "statuses": {s: sum(r["status"] == s for r in rows) for s in sorted({r["status"] for r in rows})}}
         # Median over all problems with unsolved ones at +inf (the median time a user waits
         # for an answer that counts): finite only if more than half are solved.
@@ -128,7 +131,11 @@ def per_scenario(runs, names):
 
 
 def _f(x, digits=2, suffix=""):
-    return "-" if x is None or (isinstance(x, float) and not np.isfinite(x)) else f"{x:.{digits}f}{suffix}"
+    if x is None:
+        return "-"
+    if isinstance(x, float) and not np.isfinite(x):
+        return "inf"
+    return f"{x:.{digits}f}{suffix}"
 
 
 def markdown(result):
@@ -148,15 +155,16 @@ def markdown(result):
         "the call's start to the end of the run that produced the path (CHOMP's own collision checks "
         "included, the independent verification not; its median is its own column).", "",
         "| method | solved | solved within 0.5 s | median time to solution (s) | p90 (s) | median with verification (s) "
-        "| median over all, unsolved = inf (s) | median CHOMP runs | path from CHOMP |",
-        "|---|---|---|---|---|---|---|---|---|",
+        "| median over all, unsolved = inf (s) | median CHOMP runs | path from CHOMP | planner paths refused by the check |",
+        "|---|---|---|---|---|---|---|---|---|---|",
     ]
     for name in names:
         r = s[name]
         lines.append(f"| {name} | {r['solved']} / {r['n']} ({r['solved_pct']:.0f} %) | {r['solved_within_0.5s_pct']:.0f} % | "
                      f"{_f(r['median_time_to_solution_s'], 3)} | {_f(r['p90_time_to_solution_s'], 3)} | "
                      f"{_f(r['median_time_with_verification_s'], 3)} | {_f(r['median_time_unsolved_as_inf_s'], 3)} | "
-                     f"{_f(r['median_attempts'], 0)} | {r['from_chomp'] if name != 'rrt_shortcut' else '-'} |")
+                     f"{_f(r['median_attempts'], 0)} | {r['from_chomp'] if name != 'rrt_shortcut' else '-'} | "
+                     f"{r['refused']} on {r['problems_with_refused']} problems |")
     g = result["goal"]
     lines += ["", f"Goal of issue 11: >= {100 * GOAL['solved']:.0f} % of MBM solved by a CHOMP-based pipeline "
               f"within {GOAL['median_s']} s median. Best joint-goal pipeline: **{g['best']}**, "
@@ -260,8 +268,12 @@ def main(argv=None):
     b = summary[best]
     met = b["solved_pct"] >= 100 * GOAL["solved"] and (b["median_time_to_solution_s"] or np.inf) <= GOAL["median_s"]
     chomp_only = max(["chomp_default", "chomp", "restarts", "hmc"], key=lambda n: summary[n]["solved_pct"])
-    note = (f"Of the pipelines whose every path is CHOMP's own (no RRT), the best is {chomp_only} with "
-            f"{summary[chomp_only]['solved_pct']:.0f} % solved.")
+    meeting = [n for n in joint if summary[n]["solved_pct"] >= 100 * GOAL["solved"]
+               and (summary[n]["median_time_to_solution_s"] or np.inf) <= GOAL["median_s"]]
+    note = (f"Joint-goal pipelines that meet it: {', '.join(meeting) if meeting else 'none'}. Of the pipelines "
+            f"whose every path is CHOMP's own from the straight line (no RRT), the best is {chomp_only}: "
+            f"{summary[chomp_only]['solved_pct']:.0f} % solved, median "
+            f"{_f(summary[chomp_only]['median_time_to_solution_s'], 3)} s.")
     ri = summary["rrt_init"]
     rrt_solved = {(r["scenario"], r["index"]) for r in runs if r["rrt_shortcut"]["success"]}
     init_solved = {(r["scenario"], r["index"]) for r in runs if r["rrt_init"]["success"]}

@@ -105,6 +105,8 @@ class PipelineResult:
     verification (``time_s`` includes it). ``rrt_result``: the
     RRT-Connect ``Result`` of "rrt_init" / "portfolio" (None otherwise), ``rrt_verified``
     whether its path passed the same check, ``rrt_quality`` its :func:`trajectory_quality`.
+    ``refused``: paths a planner reported collision-free that the independent check refused
+    (the pipeline then went on as after a failed run).
     """
 
     method: str
@@ -123,6 +125,7 @@ class PipelineResult:
     chomp_results: list = dataclasses.field(default_factory=list, repr=False)
     rrt_result: object = dataclasses.field(default=None, repr=False)
     rrt_verified: bool = False
+    refused: int = 0
 
     def __repr__(self):
         return (f"PipelineResult(method={self.method!r}, status={self.status!r}, source={self.source!r}, "
@@ -328,7 +331,8 @@ class _Run:
                               attempts=len(self.chomp_results), timings=dict(self.timings), message=message,
                               goal=(traj[-1].copy() if len(traj) else goal), quality=quality,
                               rrt_quality=rrt_quality, chomp_results=self.chomp_results,
-                              rrt_result=self.rrt_result, rrt_verified=self.rrt_verified)
+                              rrt_result=self.rrt_result, rrt_verified=self.rrt_verified,
+                              refused=self.refused)
 
 
 def _straight(run):
