@@ -309,6 +309,7 @@ def main(argv=None):
         difficulty={k: v for k, v in difficulty.items() if not isinstance(v, list)},
         thesis_table_4_1={str(k): v for k, v in THESIS_TABLE_4_1.items()},
         wall_time_s=time.perf_counter() - started,
+        load=", ".join(f"{x:.1f}" for x in os.getloadavg()),
     )
     stem = "chomp_vs_rrt" if args.suite == "easy" else "chomp_vs_rrt_hard"
     with open(os.path.join(args.out, f"{stem}.json"), "w") as f:
@@ -330,7 +331,9 @@ def _markdown(r, budgets, star_budgets):
         f"Size `{r['size']}`: {r['n_test_problems']} test problems (parameters tuned on "
         f"{r['n_train_problems']} training problems), {r['size_settings']['seeds']} seeds per RRT "
         f"run; wall time {r['wall_time_s']:.0f} s. Written by `benchmarks/bench_chomp_vs_rrt.py"
-        f"{' --suite hard' if r['suite'] == 'hard' else ''}`.", "",
+        f"{' --suite hard' if r['suite'] == 'hard' else ''}`."
+        + (f" Machine: 2 CPUs shared with other jobs (load average {r['load']} at the end): small budgets "
+           "are pessimistic." if r.get("load") else ""), "",
         "Suite: " + ("`scenes.grasp_in_clutter_hard`" if r["suite"] == "hard" else "`scenes.grasp_in_clutter`")
         + f"; its difficulty on the test problems: the straight joint line collides in "
         f"{100 * r['difficulty']['fraction_colliding']:.0f} % of problems, median "

@@ -27,7 +27,8 @@ observer's C (``lg.pipelines.trajectory_quality``); all trajectories have ``--wa
 
 Subset (default): ``--per-scenario 15`` problems of each of the 7 scenarios (105), indices
 spread evenly over 1..100 and moved off the tuning indices 10 and 60. ``--quick``: 2 per
-scenario. Writes ``mbm_chomp.json`` and ``mbm_chomp.md`` to ``--out`` (default
+scenario; ``--full``: all 100 of each (the tuning indices included). Writes ``mbm_chomp.json`` (summary),
+``mbm_chomp.json.raw`` (every run, not committed) and ``mbm_chomp.md`` to ``--out`` (default
 benchmarks/results); needs ``make bench-data`` (or ``$LEGIBLE_MBM_DIR``).
 """
 
@@ -144,8 +145,8 @@ def markdown(result):
         "# CHOMP-based pipelines on MotionBenchMaker (Panda)", "",
         f"`PYTHONPATH=python:build/python python3 benchmarks/bench_mbm_chomp.py{' --quick' if result['quick'] else ''}`"
         f" (after `make bench-data`). {result['n_problems']} problems: {result['per_scenario']} per scenario x "
-        f"{len(result['scenarios'])} scenarios, indices {result['indices']} (the tuning indices "
-        f"{list(TUNING_INDICES)} left out); budget {result['time_limit']} s per method and problem, one thread, "
+        f"{len(result['scenarios'])} scenarios, indices {'1-100' if len(result['indices']) == 100 else result['indices']} (tuning indices "
+        f"{list(TUNING_INDICES)}{' included' if result['per_scenario'] == 100 else ' left out'}); budget {result['time_limit']} s per method and problem, one thread, "
         f"seed {result['seed']}, N = {result['waypoints']} waypoints. All methods in one process, interleaved "
         f"problem by problem with a rotating order; wall time {result['wall_time_s']:.0f} s. Machine: "
         f"{result['machine']}, 2 CPUs shared with other jobs (load average {result['load']} at the end): times "
@@ -225,6 +226,7 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", default=os.path.join(HERE, "results"))
     parser.add_argument("--quick", action="store_true", help="2 problems per scenario")
+    parser.add_argument("--full", action="store_true", help="all 100 problems of every scenario (about 2 h)")
     parser.add_argument("--per-scenario", type=int, default=15)
     parser.add_argument("--time-limit", type=float, default=1.0)
     parser.add_argument("--seed", type=int, default=0)
@@ -236,9 +238,9 @@ def main(argv=None):
     except lg.FileError as e:
         print(f"bench_mbm_chomp: {e}", file=sys.stderr)
         return None
-    per = 2 if args.quick else args.per_scenario
+    per = 2 if args.quick else (100 if args.full else args.per_scenario)
     scenarios = [s for s in args.scenarios.split(",") if s]
-    indices = problem_indices(per)
+    indices = list(range(1, 101)) if args.full else problem_indices(per)
     started = time.perf_counter()
     runs, skipped = [], []
     names = METHODS + ["rrt_shortcut"]
@@ -292,8 +294,11 @@ def main(argv=None):
         "wall_time_s": time.perf_counter() - started, "runs": runs,
     }
     os.makedirs(args.out, exist_ok=True)
+    # Per-run rows go to the uncommitted mbm_chomp.json.raw; the summary to mbm_chomp.json.
+    with open(os.path.join(args.out, "mbm_chomp.json.raw"), "w") as f:
+        json.dump(result, f, default=float)
     with open(os.path.join(args.out, "mbm_chomp.json"), "w") as f:
-        json.dump(result, f, indent=1, default=float)
+        json.dump({k: v for k, v in result.items() if k != "runs"}, f, indent=1, default=float)
     md = markdown(result)
     with open(os.path.join(args.out, "mbm_chomp.md"), "w") as f:
         f.write(md)

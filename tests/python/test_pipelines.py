@@ -207,3 +207,11 @@ def test_mbm_success_is_verified_and_budgets_hold(mbm_problems, method):
             _independent_check(p, r)
     if method in ("rrt_init", "portfolio"):
         assert solved >= 2  # RRT-Connect solves these three problems within 1 s
+
+
+@pytest.mark.parametrize("method", ALL)
+def test_every_method_on_the_point_robot_of_fig_4_15(method):
+    p, _ = lg.scenes.two_basins()
+    r = pipelines.solve(p.robot, p.scene, p.start, p.goal, method=method, time_limit=1.0, seed=0)
+    assert r.success, r.message
+    assert pipelines.verify_trajectory(p.robot, p.scene, p.start, p.goal, r.trajectory, 0.001)
