@@ -28,8 +28,10 @@ method=...)`` runs one such wrapper under one wall-time budget and returns a
   (``plan_functional(simplify=True)``) gives a collision-free path; CHOMP starts from it. When
   the smoothed path fails the check (or CHOMP ends in collision), the RRT path is returned
   (``source == "rrt"``), so the pipeline solves exactly what RRT-Connect solves.
-- ``"portfolio"``: ``"hmc"`` for a share of the budget (``chomp_share``), then ``"rrt_init"``
-  with the rest: CHOMP's own answer where it finds one, the smoothed RRT path otherwise.
+- ``"portfolio"``: ``"restarts"`` for a share of the budget (``chomp_share``), then
+  ``"rrt_init"`` with the rest: CHOMP's own answer where it finds one, the smoothed RRT path
+  otherwise. Restarts, not momentum kicks, because on the MBM tuning problems (10 and 60 of
+  each scenario) restarts solved 12 / 14 within 1 s and ``"hmc"`` 10-11 / 14.
 
 Every loop is bounded by a count (``max_attempts``) and by the wall-time budget
 ``time_limit``: each CHOMP call gets the remaining time as its own ``time_limit_s``, the RRT
@@ -438,12 +440,12 @@ def solve(robot, scene, start, goal, method="portfolio", time_limit=0.5, seed=0,
     n_waypoints : N of every CHOMP trajectory (and of the RRT path)
     options : ``ChompOptions`` or dict for every CHOMP run (``time_limit_s`` is overridden);
         None: :data:`DEFAULT_OPTIONS`
-    max_attempts : most CHOMP runs of "restarts", "hmc" (and its phase of "portfolio"),
+    max_attempts : most CHOMP runs of "restarts" (and its phase of "portfolio"), "hmc",
         goal-set members tried by "goal_set"
     perturbation : (low, high) peak joint offset in rad: restarts draw it uniformly; "hmc" uses
         ``low`` times 1, 1.5, 2, ... as its temperature
     goal_set_size : most IK solutions in the "goal_set" goal set
-    chomp_share : share of ``time_limit`` that "portfolio" gives its "hmc" phase
+    chomp_share : share of ``time_limit`` that "portfolio" gives its "restarts" phase
     verify_resolution : joint step (rad) of the independent FCL check
     pose_tolerance : tip position (m) and angle (rad) tolerance of a "goal_set" endpoint
     """
@@ -491,14 +493,14 @@ def solve(robot, scene, start, goal, method="portfolio", time_limit=0.5, seed=0,
         return _goal_set(run, attempts, int(goal_set_size))
     if method == "rrt_init":
         return _rrt_init(run)
-    # portfolio: the HMC chain within its share, then the smoothed RRT path.
+    # portfolio: restarts within their share, then the smoothed RRT path.
     full = run.time_limit
     run.time_limit = chomp_share * full
-    first = _hmc(run, attempts, bounds)
+    first = _restarts(run, attempts, bounds)
     if first.success:
         first.method = method
         return first
     run.time_limit = full
     out = _rrt_init(run)
-    out.message = "HMC phase failed; " + out.message
+    out.message = "restart phase failed; " + out.message
     return out
