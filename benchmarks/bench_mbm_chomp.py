@@ -213,11 +213,13 @@ def markdown(result):
               "run here.",
               "- `goal_set` changes the problem (any IK solution of the goal's tip pose) and is not counted for the "
               "goal; MBM's requests fix the joint goal.",
-              "- Learned initialisation (`legible.learning`, thesis §4.3) is not run: its features (§4.3.2) "
-              "describe candidate goals of a goal set around a named target object (goal radius along the "
-              "region's free direction, collision with the target), which MBM's joint-goal requests do not "
-              "have; two of its six features are undefined here and its choice (which goal) does not apply "
-              "to a fixed joint goal.",
+              "- Learned initialisation (`legible.learning`, thesis §4.3) is not run: it learns which goal of a "
+              "goal set to start Goal Set CHOMP at, and MBM's requests fix one joint goal, so there is no choice "
+              "to learn for them. Even for the relaxed `goal_set` problem its features (§4.3.2) do not transfer: "
+              "the goal radius steps along the region's free direction, which an exact pose goal does not have "
+              "(`learning.goal_features` on an MBM pose goal raises InvalidArgumentError: the goal region has no "
+              "bounded axis with a positive span), and the target-collision feature needs a target object, which "
+              "MBM scenes do not name; it would also need MBM training runs that do not exist yet.",
               ""]
     return "\n".join(lines)
 
