@@ -215,3 +215,15 @@ def test_every_method_on_the_point_robot_of_fig_4_15(method):
     r = pipelines.solve(p.robot, p.scene, p.start, p.goal, method=method, time_limit=1.0, seed=0)
     assert r.success, r.message
     assert pipelines.verify_trajectory(p.robot, p.scene, p.start, p.goal, r.trajectory, 0.001)
+
+
+@pytest.mark.parametrize("method", ALL)
+def test_a_tiny_budget_stops_every_method_early_with_an_honest_status(wam_problem, method):
+    p = wam_problem
+    r = pipelines.solve(p.robot, p.scene, p.start, p.goal, method=method, time_limit=0.02, seed=0)
+    assert r.time_s - r.timings["verify_s"] <= 0.02 + SLACK_S
+    assert r.status in ("solved", "failed", "verification_failed")
+    if r.success:
+        _independent_check(p, r, free_goal=method == "goal_set")
+    else:
+        assert r.quality == {} and r.source == ""
