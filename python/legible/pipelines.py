@@ -16,7 +16,7 @@ method=...)`` runs one such wrapper under one wall-time budget and returns a
   ``A^-1 p ~ N(0, A^-1)`` has kinetic energy ``1/2 p^T A^-1 p``, and the *stuck* iterate moves by
   ``tau_k A^-1 p`` (peak joint offset ``tau_k``); CHOMP's descent then plays the potential's
   part. A new momentum is drawn each time the chain is stuck, with a growing temperature
-  ``tau_k`` (``perturbation`` times 1, 1.5, 2, ...). Unlike exact HMC there is no leapfrog
+  ``tau_k`` (``perturbation[0]`` times 1, 1.5, 2, ...). Unlike exact HMC there is no leapfrog
   integration and no Metropolis test: the kick only moves the chain out of a basin.
 - ``"goal_set"``: several collision-free IK solutions of the goal configuration's tip pose
   form a finite goal set (``lg.chomp(goal_set=(k, dof))``, thesis §4.2.3); CHOMP starts from
@@ -44,8 +44,10 @@ Verification: ``success`` means the returned trajectory starts at ``start``, end
 (or, for ``"goal_set"``, at a configuration whose tip pose is within ``pose_tolerance`` of the
 goal's), stays within the joint limits, and passes ``CollisionChecker.check_path`` (FCL,
 scene and self-collision) at ``verify_resolution`` rad between checked configurations, finer
-than CHOMP's own 0.01 rad. A run whose planner reported success but whose path fails this
-check is reported with ``status == "verification_failed"``, never as solved.
+than CHOMP's own check (0.03 rad under :data:`DEFAULT_OPTIONS`, 0.01 rad by default). A path a
+planner reported collision-free that fails this check is never returned as solved: the
+pipeline goes on as after a failed run, and when nothing else is found the status is
+``"verification_failed"`` (``refused`` counts such paths).
 
 The result also carries the quality measures the MBM benchmark compares: joint path length
 (rad), the joint-space smoothness cost ``C = 1/2 integral |xi'|^2 dt`` of Eq. 3.7 (uniform
