@@ -24,8 +24,8 @@ from .goals import *  # noqa: F401,F403
 from . import norms, robots, scenes  # noqa: F401
 from . import io, language, pointing  # noqa: F401
 from . import collaboration, metrics, teleop  # noqa: F401
+from . import pipelines  # noqa: F401
 from . import learning  # noqa: F401
 from . import familiarity, sequences  # noqa: F401
-from . import pipelines  # noqa: F401
 
 __version__ = "0.1.0"
