@@ -204,7 +204,8 @@ def markdown(result):
               "OpenRAVE, 20 s budgets, 444 µs per check) and reported 80 % solved, 0.34 s mean; MBM's shelves, "
               "boxes and cages are harder for a local method (`chomp_default` row). The pipelines here "
               "(restarts, momentum kicks, goal sets, RRT initialisation) are what practitioners add; the "
-              "thesis only names the restart idea and, in Ch. 4.3, learning the initial goal.",
+              "thesis reports \"the deterministic version of CHOMP\" (so a randomized one exists) and, in §4.3, "
+              "learning the initial goal, but benchmarks neither wrapper on its suite.",
               "- The HMC variant is HMC-style: momentum drawn from the metric (velocity ~ N(0, A^-1)) and "
               "resampled when the chain is stuck, without leapfrog integration or a Metropolis test.",
               "- VAMP (`mbm_rrt.md`) solves all 699 valid problems with RRT-Connect in about 0.1 ms; nothing here "
