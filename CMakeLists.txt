@@ -79,12 +79,30 @@ if(LEGIBLE_BUILD_PYTHON)
   file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/core_exports.map "{ global: PyInit__core; local: *; };\n")
   target_link_options(_core PRIVATE "-Wl,--version-script=${CMAKE_CURRENT_BINARY_DIR}/core_exports.map")
   target_compile_options(_core PRIVATE -Wall -Wextra)
-  if(SKBUILD)
-    install(TARGETS _core LIBRARY DESTINATION legible)
-  else()
+  install(TARGETS _core LIBRARY DESTINATION legible)
+  if(NOT SKBUILD)
     # Developer build: the module lands in <build>/python/legible/, which the package's
     # __init__ joins to its __path__ (pkgutil.extend_path) when <build>/python is on sys.path.
     set_target_properties(_core PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/python/legible)
+  endif()
+  # Type stubs (PEP 561): pybind11-stubgen describes the freshly linked module in
+  # <build>/stubs/legible/_core.pyi, installed with py.typed next to the module, so a wheel is
+  # typed. Loading the module needs numpy; both come with the wheel's build requirements.
+  execute_process(COMMAND ${Python_EXECUTABLE} -c "import pybind11_stubgen, numpy"
+                  RESULT_VARIABLE LEGIBLE_STUBGEN_MISSING OUTPUT_QUIET ERROR_QUIET)
+  install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/python/legible/py.typed DESTINATION legible)
+  if(LEGIBLE_STUBGEN_MISSING EQUAL 0)
+    set(LEGIBLE_STUB ${CMAKE_CURRENT_BINARY_DIR}/stubs/legible/_core.pyi)
+    add_custom_command(OUTPUT ${LEGIBLE_STUB}
+      COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/generate_stubs.py
+              $<TARGET_FILE:_core> ${CMAKE_CURRENT_BINARY_DIR}/stubs
+      DEPENDS _core ${CMAKE_CURRENT_SOURCE_DIR}/cmake/generate_stubs.py
+      COMMENT "Type stubs of legible._core (pybind11-stubgen)" VERBATIM)
+    add_custom_target(legible_stubs ALL DEPENDS ${LEGIBLE_STUB})
+    install(FILES ${LEGIBLE_STUB} DESTINATION legible)
+  else()
+    message(WARNING "pybind11-stubgen or numpy is not importable by ${Python_EXECUTABLE}: "
+                   "legible._core gets no type stubs (pip install pybind11-stubgen numpy)")
   endif()
 endif()
 

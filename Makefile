@@ -50,16 +50,13 @@ test: build docs
 	@$(MAKE) --no-print-directory bench-data || echo "MotionBenchMaker data not fetched (offline?): the tests that need it skip"
 	$(MAKE) --no-print-directory test-cpp test-python
 
-# Type stubs of the compiled module (python/legible/_core.pyi, next to py.typed), regenerated
-# from the freshly built module by pybind11-stubgen; a failure is reported, not fatal.
+# Type stubs of the compiled module: the build writes them (CMake runs cmake/generate_stubs.py,
+# pybind11-stubgen, after linking _core); this copies them next to py.typed in the source tree,
+# where mypy finds them for the in-tree package.
 stubs:
-	@if $(PYTHON) -c "import pybind11_stubgen" 2>/dev/null; then \
-	  tmp=$$(mktemp -d); \
-	  if $(PYTHON) -m pybind11_stubgen legible._core -o "$$tmp" --ignore-all-errors >"$$tmp/log" 2>&1; then \
-	    cp "$$tmp"/legible/_core.pyi python/legible/_core.pyi; \
-	  else echo "pybind11-stubgen failed, no type stubs for legible._core:"; cat "$$tmp/log"; fi; \
-	  rm -rf "$$tmp"; \
-	else echo "pybind11-stubgen not installed: no type stubs for legible._core"; fi
+	@if [ -f $(BUILD_DIR)/stubs/legible/_core.pyi ]; then \
+	  cp $(BUILD_DIR)/stubs/legible/_core.pyi python/legible/_core.pyi; \
+	else echo "no $(BUILD_DIR)/stubs/legible/_core.pyi (pybind11-stubgen not installed when CMake configured?): no type stubs for legible._core"; fi
 
 # The documentation site (Sphinx + MyST + furo), warnings as errors; about 10 s, so make test
 # builds it too.
