@@ -31,13 +31,13 @@ MICROWAVE_PERTURBATIONS = (0.3, 0.8)
 
 def _warm_fields(problems, options):
     """Builds (and caches) each scene's SDF before timing, as the thesis excludes it."""
-    for p in problems:
+    for p in lg.log.progress(problems, desc="chomp: problems"):
         lg.chomp(p.robot, p.scene, p.start, p.start, n_waypoints=3, max_iterations=0, **options)
 
 
 def run_suite(problems, options, n_waypoints):
     rows = []
-    for p in problems:
+    for p in lg.log.progress(problems, desc="chomp: problems"):
         r = lg.chomp(p.robot, p.scene, p.start, p.goal, n_waypoints=n_waypoints, **options)
         checker = lg.CollisionChecker(p.robot, p.scene)
         line = lg.straight_line(p.start, p.goal, n_waypoints)
@@ -54,7 +54,7 @@ def microwave_restarts(problems, options, n_waypoints, seeds, restarts, perturba
     random perturbations of the initial line after an infeasible run), one run per seed and
     perturbation size."""
     rows = []
-    for p in problems:
+    for p in lg.log.progress(problems, desc="chomp: problems"):
         plain = lg.chomp(p.robot, p.scene, p.start, p.goal, n_waypoints=n_waypoints, **options)
         row = {"name": p.name, "plain_success": bool(plain.success),
                "plain_min_clearance": plain.min_clearance, "randomized": {}}
@@ -146,7 +146,7 @@ def main(argv=None):
               "restart perturbation size (rad), median time to first feasible (ms) in brackets.", "",
               "| pair | deterministic | " + " | ".join(f"perturbation {x}" for x in MICROWAVE_PERTURBATIONS) + " |",
               "|---|---|" + "---|" * len(MICROWAVE_PERTURBATIONS)]
-    for r in mw_pairs:
+    for r in lg.log.progress(mw_pairs, desc="chomp: microwave pairs"):
         cells = []
         for x in MICROWAVE_PERTURBATIONS:
             c = r["randomized"][str(x)]

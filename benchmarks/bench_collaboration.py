@@ -40,8 +40,8 @@ def main(argv=None):
     args = ap.parse_args(argv)
     n_scenes, per_model = (3, 2) if args.quick else ((40, 8) if args.full else (20, 6))
     people = C.sample_people(per_model, seed=0)
-    runs = {2: C.study(n_scenes=n_scenes, people=people, seed=0, n_cups=2, progress=not args.quick),
-            3: C.study(n_scenes=max(2, n_scenes // 2), people=people, seed=1, n_cups=3, progress=not args.quick)}
+    runs = {2: C.study(n_scenes=n_scenes, people=people, seed=0, n_cups=2, progress=False if args.quick else None),
+            3: C.study(n_scenes=max(2, n_scenes // 2), people=people, seed=1, n_cups=3, progress=False if args.quick else None)}
     summary = dict(note="simulated people, not a user study", people=len(people), runs={})
     lines = ["# Collaboration study (thesis Ch. 7) with SIMULATED people — not a user study", "",
              f"{len(people)} simulated people ({per_model} distance-Boltzmann, {per_model} heading), 3 motions of 4 s,",

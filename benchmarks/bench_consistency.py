@@ -55,7 +55,7 @@ def main(argv=None):
     args = ap.parse_args(argv)
     n, budget = (1, 0.3) if args.quick else ((8, 1.0) if args.full else (4, 1.0))
     rows = []
-    for name, problem in _problems(n):
+    for name, problem in lg.log.progress(_problems(n), desc="consistency: problems"):
         pred = lg.chomp(problem.robot, problem.scene, problem.start, problem.goal, n_waypoints=problem.n_waypoints)
         beta = 1.3 * lg.Observer(problem.goals).cost(pred.trajectory)
         perts = [M.move_goal(0.01, seed=s) for s in range(2)] + [M.move_start(0.01, seed=s) for s in range(2)]

@@ -51,7 +51,7 @@ def projection_scaling(robot, sizes, reps):
     # only the numeric LDL^T runs; the first step also pays the AMD ordering (reported apart).
     sparse, first = {}, {}
     rules = {n: lg.KktProjectionStep([upright]) for n, _, _, _ in problems}
-    for _ in range(reps):  # interleave sizes
+    for _ in lg.log.progress(range(reps), desc="constraints: rounds"):  # interleave sizes
         for n, traj, grad, metric in problems:
             fresh = lg.KktProjectionStep([upright])
             t0 = time.perf_counter()
@@ -135,7 +135,7 @@ def microwave(robot, reps):
     line = lg.straight_line(q0, q1, 100)
     unconstrained = lg.chomp(robot, scene, q0, q1, n_waypoints=100)
     times, res = [], None
-    for _ in range(reps):
+    for _ in lg.log.progress(range(reps), desc="constraints: rounds"):
         res = lg.chomp(robot, scene, q0, q1, n_waypoints=100, constraints=[upright])
         times.append(res.time_s)
     return {"time_s_median": statistics.median(times), "thesis_time_s": 17.02,

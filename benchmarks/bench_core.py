@@ -38,7 +38,7 @@ TUNED = dict(eta=5.0, obstacle_weight=20.0, n_waypoints=100)
 
 def step_control(max_iterations=1000):
     rows = []
-    for p in lg.scenes.grasp_in_clutter(split="test"):
+    for p in lg.log.progress(lg.scenes.grasp_in_clutter(split="test"), desc="core: grasp problems"):
         row = {"problem": p.name}
         for control in ("fixed", "safeguarded"):
             t0 = time.perf_counter()
@@ -72,7 +72,7 @@ MBM_SCENARIOS = ("bookshelf_small", "bookshelf_tall", "bookshelf_thin", "box", "
 
 def pose_goals(max_iterations=500):
     cases = [(p.name, p, 40) for p in lg.scenes.grasp_in_clutter(split="test", levels=("low",))[:8]]
-    for scenario in MBM_SCENARIOS:
+    for scenario in lg.log.progress(MBM_SCENARIOS, desc="core: MBM scenarios"):
         for index in (1, 2):
             try:
                 p = lg.scenes.motion_bench_maker(robot="panda", scenario=scenario, index=index)
@@ -98,7 +98,7 @@ def per_iteration(repeats=5):
     out = {"problem": p.name}
     times = {"fixed": [], "safeguarded": []}
     iters = {}
-    for _ in range(repeats):
+    for _ in lg.log.progress(range(repeats), desc="core: rounds"):
         for control in times:
             r = lg.chomp(p.robot, p.scene, p.start, p.goal, step_control=control, max_iterations=200,
                          relative_tolerance=0.0, absolute_tolerance=0.0, **TUNED)
@@ -138,7 +138,7 @@ def matrix():
     pm = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(pm)
     rows = []
-    for robot_name, space, w in pm.CASES:
+    for robot_name, space, w in lg.log.progress(pm.CASES, desc="core: cases"):
         robot, start, goals, obs, _ = pm.make_case(robot_name, space, w)
         pred = lg.plan_predictable(robot, start, goals, 0, observer=obs, n_waypoints=pm.N)
         c_pred, leg_pred = obs.cost(pred.trajectory), obs.legibility(pred.trajectory, 0)

@@ -24,12 +24,6 @@ import time
 
 import numpy as np
 
-try:
-    from tqdm import tqdm
-except ImportError:  # progress bars are optional
-    def tqdm(x, **_):
-        return x
-
 import legible as lg
 from legible import _core, norms
 
@@ -125,7 +119,7 @@ def ideal(count_norms, test_pairs):
     rows = {}
     for free, n_demos in ((True, 2), (False, 3)):
         wp, ne = [], []
-        for _ in tqdm(range(count_norms), desc=f"ideal free_translations={free}", leave=False):
+        for _ in lg.log.progress(range(count_norms), desc=f"ideal free_translations={free}"):
             true = random_norm(N_SYNTH, rng, free)
             demos = [lg.adapt(demo, rng.normal(size=2), rng.normal(size=2), true)
                      for _ in range(n_demos)]
@@ -159,7 +153,7 @@ def sweep(counts, scales, seeds, test_pairs):
     sigma0 = 0.5 * mean_dist / (np.sqrt(max(scales)) * unit)
     results = []
     jobs = [(c, s, seed) for c in counts for s in scales for seed in range(seeds)]
-    for count, scale, seed in tqdm(jobs, desc="noise sweep"):
+    for count, scale, seed in lg.log.progress(jobs, desc="noise sweep"):
         rng = np.random.default_rng(10_000 + seed)
         true = random_norm(N_SYNTH, rng)
         demos, noise = [], []

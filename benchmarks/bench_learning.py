@@ -149,7 +149,7 @@ def fig_4_25(train, test):
         ("all, wide", test + _subset(train, starts={2, 3}, targets={3, 4, 5})),
     ]
     out = []
-    for name, data in settings:
+    for name, data in lg.log.progress(settings, desc="learning: settings"):
         if not data:
             out.append({"setting": name, "n_train": 0})
             continue
@@ -165,7 +165,7 @@ def fig_4_25(train, test):
 def fig_4_26(train, test, train_charged, test_charged):
     table = {}
     timings = {}
-    for name in LEARNERS:
+    for name in lg.log.progress(LEARNERS, desc="learning: learners"):
         for efficient in (False, True):
             t0 = time.perf_counter()
             learner = L.make_learner(name, data_efficient=efficient).fit(train)
@@ -186,7 +186,7 @@ def fig_4_26(train, test, train_charged, test_charged):
     # Loss against the number of candidate goals: k evenly spaced members of each test goal set.
     ioc = table[("ioc", True)][1]
     by_k = []
-    for k in (2, 3, 5, 8, 12, None):
+    for k in lg.log.progress((2, 3, 5, 8, 12, None), desc="learning: k"):
         true_min, picked, rnd = [], [], []
         for s in test:
             n = len(s.costs)
@@ -209,7 +209,7 @@ def learned_vs_random_five(test_problems, test, learner, rows, seed=0):
     by_name = {s.name: s for s in test}
     time_of = {(r["situation"], r["goal_index"]): r["time_s"] for r in rows}
     ratios, learned_loss, five_loss = [], [], []
-    for p in test_problems:
+    for p in lg.log.progress(test_problems, desc="learning: test problems"):
         s = by_name.get(p.name)
         if s is None or len(s.costs) < 5:
             continue

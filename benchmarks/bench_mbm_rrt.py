@@ -42,7 +42,7 @@ import sys
 import time
 
 import numpy as np
-from tqdm import tqdm
+from legible.log import progress as tqdm  # tqdm behind the package-wide switch (legible.log)
 
 import legible as lg
 

@@ -61,7 +61,6 @@ def main(argv=None):
     ap.add_argument("--out", default=os.path.join("benchmarks", "results"))
     ap.add_argument("--quick", action="store_true", help="few repeats (smoke run)")
     args = ap.parse_args(argv)
-    from tqdm import tqdm
 
     cases, goals_s = _setup()
     repeats = {"legible_point": 5 if args.quick else 40, "legible_wam_ee": 2 if args.quick else 10,
@@ -74,7 +73,7 @@ def main(argv=None):
             info[k] = dict(iterations=r.iterations, status=str(r.status), success=bool(r.success),
                            legibility=r.scores["legibility"], cost=r.scores["cost"])
     rounds = max(repeats.values())
-    for i in tqdm(range(rounds), desc="observer bench", disable=args.quick):
+    for i in lg.log.progress(range(rounds), desc="observer bench", progress=False if args.quick else None):
         for k, f in cases.items():  # interleaved
             if i < repeats[k]:
                 t0 = time.perf_counter()

@@ -69,7 +69,7 @@ def familiarity_experiment(quick):
     runs = []
     settings = [("point", lg.PointRobot(2), "configuration", 2 if quick else 5, 4 if quick else 15, 3 if quick else 4)]
     settings.append(("wam_ee", lg.robots.wam7(), "end_effector", 1 if quick else 2, 3 if quick else 8, 2 if quick else 3))
-    for name, robot, space, n_seeds, n_trials, n_eval in settings:
+    for name, robot, space, n_seeds, n_trials, n_eval in lg.log.progress(settings, desc="open_problems: familiarity settings"):
         w_robot = W_ROBOT if space == "configuration" else np.full(3, 3.0)
         for seed in range(n_seeds):
             w_true = _true_weights(seed, w_robot.size, w_robot)
@@ -132,7 +132,7 @@ def sequences_experiment(quick):
     point = lg.PointRobot(2)
     cases = [dict(setting="trap", goals=TRAP.tolist(), **_compare(point, np.zeros(2), TRAP, "configuration"))]
     for m, n in ((4, 3 if quick else 12), (5, 0 if quick else 3)):
-        for k, g in enumerate(_layouts(n, m, seed=m)):
+        for k, g in lg.log.progress(enumerate(_layouts(n, m, seed=m)), desc="open_problems: sequence layouts"):
             cases.append(dict(setting=f"point_{m}", goals=g.tolist(), **_compare(point, np.zeros(2), g, "configuration")))
     wam = lg.robots.wam7()
     p0 = wam.fk(WAM_START)[:3, 3]

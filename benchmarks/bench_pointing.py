@@ -45,7 +45,7 @@ def _model(robot, bottles, **changes):
 
 def bench_time(robot, n_scenes):
     rows = []
-    for n in (2, 3, 4, 5):
+    for n in lg.log.progress((2, 3, 4, 5), desc="pointing: goal counts"):
         alone, full, evals, status = [], [], [], []
         for s in range(n_scenes):
             rng = np.random.default_rng(1000 * n + s)
@@ -70,7 +70,7 @@ def bench_time(robot, n_scenes):
 
 def bench_gain(robot, n_scenes):
     out = dict(scenes=n_scenes, model=[], independent=[], success=0, failures=[])
-    for s in range(n_scenes):
+    for s in lg.log.progress(range(n_scenes), desc="pointing: scenes"):
         rng = np.random.default_rng(s)
         n = int(rng.integers(2, 5))
         bottles = _bottles(rng, n)
@@ -110,7 +110,7 @@ def _random_language_scene(rng):
 
 def bench_language(n_scenes):
     p_leg, p_short, amb, words_leg, words_short, times = [], [], [], [], [], []
-    for s in range(n_scenes):
+    for s in lg.log.progress(range(n_scenes), desc="pointing: scenes"):
         rng = np.random.default_rng(5000 + s)
         sc = _random_language_scene(rng)
         t = int(rng.integers(len(sc.entities)))

@@ -16,6 +16,8 @@ import time
 
 import numpy as np
 
+import legible as lg
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 
@@ -62,7 +64,7 @@ def main(argv=None):
         "body_spheres(q)": lambda q: wam.body_spheres(q),
     }
     times = {name: [] for name in calls}
-    for _ in range(rounds):  # interleaved: every call sees the same machine load
+    for _ in lg.log.progress(range(rounds), desc="robot: rounds"):  # interleaved: every call sees the same machine load
         for name, call in calls.items():
             start = time.perf_counter()
             for r in range(reps):

@@ -138,7 +138,7 @@ def main(argv=None):
     args = parser.parse_args(argv)
     runs = {}
     todo = [t for t in tasks(args.mbm_problems, args.quick) if t[0] in args.suites.split(",")]
-    for k, (suite, label, loader) in enumerate(todo):
+    for k, (suite, label, loader) in lg.log.progress(enumerate(todo), desc="rrt_range: suites"):
         problem = loader()
         for j in range(args.seeds if suite == "mbm_panda" else args.wam_seeds):
             order = list(VARIANTS) if (k + j) % 2 == 0 else list(reversed(VARIANTS))

@@ -40,7 +40,7 @@ def _tick_cases(robot):
     free = lg.CollisionChecker(robot, scene)
     start = START if not free.in_collision(START) else np.array([0.0, -1.0, 0.0, 2.4, 0.0, 0.5, 0.0])
     cases = {}
-    for n in (2, 3, 5):
+    for n in lg.log.progress((2, 3, 5), desc="teleop: goal counts"):
         goals = _goal_configurations(robot, n)
         for pred in ("observer", "amnesic"):
             for with_scene in (False, True):

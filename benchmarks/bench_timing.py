@@ -59,7 +59,7 @@ def main(argv=None):
     ap.add_argument("--full", action="store_true", help="accepted for run_all.py; the cases are already small")
     args = ap.parse_args(argv)
     rows = []
-    for case, robot, obs, results in _cases():
+    for case, robot, obs, results in lg.log.progress(_cases(), desc="timing: cases"):
         for name, res in results.items():
             xi = res.trajectory
             row = {"case": case, "trajectory": name, "as_planned": _score(obs, xi, None)}

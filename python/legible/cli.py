@@ -419,11 +419,18 @@ def _bench(args):
     spec = importlib.util.spec_from_file_location(f"bench_{args.name}", os.path.join(folder, f"bench_{args.name}.py"))
     module = importlib.util.module_from_spec(spec)
     sys.path.insert(0, folder)
+    saved = os.environ.get("LEGIBLE_PROGRESS")
+    if args.progress is not None:
+        os.environ["LEGIBLE_PROGRESS"] = "1" if args.progress else "0"
     try:
         spec.loader.exec_module(module)
         module.main(args.args)
     finally:
         sys.path.remove(folder)
+        if saved is None:
+            os.environ.pop("LEGIBLE_PROGRESS", None)
+        else:
+            os.environ["LEGIBLE_PROGRESS"] = saved
     return EXIT_OK
 
 
@@ -514,6 +521,8 @@ def build_parser():
     bench = sub.add_parser("bench", help="run one benchmark script of benchmarks/ (source tree)",
                            epilog="examples:\n  legible bench list\n  legible bench timing --out /tmp/results",
                            formatter_class=argparse.RawDescriptionHelpFormatter)
+    bench.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
+                       help="progress bars on stderr (default: on a terminal unless CI or LEGIBLE_PROGRESS=0 is set)")
     bench.add_argument("name", nargs="?", help="benchmark name (bench_NAME.py), or 'list'")
     bench.add_argument("args", nargs=argparse.REMAINDER, help="arguments for the benchmark (e.g. --out DIR --quick)")
     bench.set_defaults(func=_bench)

@@ -35,10 +35,11 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+from typing import Optional
 
 import numpy as np
 
-from . import _core
+from . import _core, log
 
 __all__ = ["CollaborationScene", "make_scene", "MOTION_TYPES", "plan_motion", "PersonModel",
            "DistanceBoltzmannPerson", "HeadingPerson", "sample_people", "simulate_trial", "study",
@@ -330,17 +331,13 @@ class StudyResult:
 
 
 def study(n_scenes: int = 6, people=None, seed: int = 0, n_cups: int = 2, motions=MOTION_TYPES,
-          duration: float = 4.0, progress: bool = False, **plan_options) -> StudyResult:
+          duration: float = 4.0, progress: Optional[bool] = None, **plan_options) -> StudyResult:
     """The simulated Ch. 7 study over ``n_scenes`` seeded scenes and ``people`` (default
     :func:`sample_people` (4 per model)); ``plan_options`` go to :func:`plan_motion`."""
     people = sample_people(seed=seed) if people is None else list(people)
     trials, failures = [], []
     scenes = range(seed * 1000, seed * 1000 + int(n_scenes))
-    iterator = scenes
-    if progress:
-        from tqdm import tqdm
-        iterator = tqdm(scenes, desc="collaboration scenes")
-    for sid in iterator:
+    for sid in log.progress(scenes, desc="collaboration scenes", unit="scene", progress=progress):
         cs = make_scene(sid, n_cups)
         paths = {}
         try:

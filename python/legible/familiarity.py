@@ -46,7 +46,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import _core
+from . import _core, log
 from .observer import Observer
 from .optimization import ChompOptions
 
@@ -388,7 +388,7 @@ def simulate(strategy, robot, tasks, eval_tasks, true_weights, robot_weights, sp
     rob = None if space == "configuration" else robot
     out = dict(legibility=[], confident_time=[], trial_legibility=[], trial_confident_time=[], robot_weights=[],
                observer_weights=[], strategy=strategy)
-    for k, task in enumerate(tasks):
+    for k, task in enumerate(log.progress(tasks, desc=f"familiarity trials ({strategy})", unit="trial")):
         scores = [_score(person.weights, e, planner.plan(("eval", j), e, belief), space, robot)
                   for j, e in enumerate(eval_tasks)]
         out["legibility"].append(float(np.mean([s[0] for s in scores])))

@@ -10,17 +10,22 @@ them: CHOMP's live iterations through :func:`iteration_callback`).
 ``verbose=True`` on :func:`legible.chomp` and the observer planners logs each solver iteration
 at DEBUG and makes the records visible for that call (:func:`verbose_scope`).
 
-:func:`progress` wraps an iterable in a tqdm bar on stderr when tqdm is installed and the loop
-is long (``total`` above ``min_items``), and returns the iterable unchanged otherwise.
+:func:`progress` wraps an iterable in a tqdm bar on stderr (:func:`progress_bar` for a bar that is
+advanced by hand). One switch decides whether bars show (:func:`progress_enabled`): an explicit
+``progress=True/False`` of the caller, else the environment variable ``LEGIBLE_PROGRESS``
+(``0``/``1``), else on only when stderr is a terminal and ``CI`` is not set. A bar appears only
+once its loop has run for ``delay`` seconds (2 s), so short loops print nothing.
 """
 
 from __future__ import annotations
 
 import contextlib
 import logging
+import os
+import sys
 from typing import Callable, Iterable, Iterator, Optional, TypeVar
 
-__all__ = ["logger", "set_verbose", "progress", "log_history", "iteration_callback", "verbose_scope",
+__all__ = ["logger", "set_verbose", "progress", "progress_bar", "progress_enabled", "log_history", "iteration_callback", "verbose_scope",
            "attach_callback", "log_summary"]
 
 logger = logging.getLogger("legible")
@@ -41,22 +46,59 @@ def set_verbose(level=1) -> None:
         logger.addHandler(handler)
 
 
-def progress(iterable: Iterable[T], total: Optional[int] = None, desc: str = "", min_items: int = 20,
-             disable: Optional[bool] = None) -> Iterable[T]:
-    """``tqdm(iterable)`` for loops of more than ``min_items`` items (when tqdm is installed);
-    ``disable=True`` never shows a bar, ``None`` leaves tqdm's own choice (no bar off a terminal)."""
+_OFF = ("0", "false", "no", "off")
+
+
+def progress_enabled(progress: Optional[bool] = None) -> bool:
+    """Whether progress bars show: ``progress`` when it is True or False; else
+    ``LEGIBLE_PROGRESS`` (``0``/``false``/``no``/``off`` = never, any other value = always);
+    else only when stderr is a terminal and the ``CI`` variable is unset (or ``0``/``false``)."""
+    if progress is not None:
+        return bool(progress)
+    env = os.environ.get("LEGIBLE_PROGRESS", "").strip().lower()
+    if env:
+        return env not in _OFF
+    if os.environ.get("CI", "").strip().lower() not in ("",) + _OFF:
+        return False
+    stream = sys.stderr
+    return stream is not None and hasattr(stream, "isatty") and stream.isatty()
+
+
+def _tqdm_options(desc, unit, delay, leave, options):
+    return dict(dict(desc=desc or None, unit=unit, file=sys.stderr, delay=delay, leave=leave, dynamic_ncols=True),
+                **options)
+
+
+def progress_bar(total: Optional[int] = None, desc: str = "", unit: str = "it", progress: Optional[bool] = None,
+                 delay: float = 2.0, leave: bool = False, **tqdm_options):
+    """A tqdm bar on stderr advanced by hand (``bar.update(n)``, ``bar.close()`` or ``with``);
+    a disabled tqdm (same methods, prints nothing) when :func:`progress_enabled` says no.
+    ``tqdm_options`` go to tqdm as they are."""
+    from tqdm import tqdm
+    return tqdm(total=total, disable=not progress_enabled(progress),
+                **_tqdm_options(desc, unit, delay, leave, tqdm_options))
+
+
+def progress(iterable: Iterable[T], total: Optional[int] = None, desc: str = "", min_items: int = 1,
+             disable: Optional[bool] = None, progress: Optional[bool] = None, unit: str = "it",
+             delay: float = 2.0, leave: bool = False, **tqdm_options) -> Iterable[T]:
+    """``iterable`` under a tqdm bar on stderr when :func:`progress_enabled` (``progress``, or
+    ``disable`` inverted) says so and the loop has more than ``min_items`` items; else the
+    iterable itself, untouched. The bar shows once the loop has run ``delay`` seconds;
+    ``tqdm_options`` go to tqdm as they are."""
+    if disable is not None and progress is None:
+        progress = not disable
+    if not progress_enabled(progress):
+        return iterable
     if total is None:
         try:
             total = len(iterable)  # type: ignore[arg-type]
         except TypeError:
             total = None
-    if disable is True or (total is not None and total <= min_items):
+    if total is not None and total <= min_items:
         return iterable
-    try:
-        from tqdm.auto import tqdm
-    except ImportError:
-        return iterable
-    return tqdm(iterable, total=total, desc=desc, disable=disable, leave=False)
+    from tqdm import tqdm
+    return tqdm(iterable, total=total, **_tqdm_options(desc, unit, delay, leave, tqdm_options))
 
 
 def log_history(result, name: str = "solve") -> None:

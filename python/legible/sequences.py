@@ -36,7 +36,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import _core
+from . import _core, log
 from .observer import Observer
 
 __all__ = ["SequencePlan", "SegmentTable", "plan_sequence", "METHODS", "MAX_GOALS"]
@@ -180,7 +180,7 @@ def plan_sequence(robot, start, goals, method="optimal", scene=None, space="conf
     else:
         combos = [tuple([rho_u] * (m - 1))] if method == "best_order" else list(itertools.product(lv, repeat=m - 1))
         best_val, order, best_levels = -np.inf, None, None
-        for perm in itertools.permutations(range(m)):
+        for perm in log.progress(list(itertools.permutations(range(m))), desc=f"goal orders ({method})", unit="order"):
             pred = _walk(table, start, perm, [0.0] * m)
             c = np.array([s.predictable_cost for s in pred[:-1]])
             budget = rho_u * c.sum() * (1 + 1e-12)

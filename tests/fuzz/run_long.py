@@ -18,6 +18,7 @@ from hypothesis import seed as hseed
 
 sys.path.insert(0, os.path.dirname(__file__))
 import fuzzlib  # noqa: E402
+from legible.log import progress  # noqa: E402
 
 # Calls per entry point at --scale 1 (planners are slower per call).
 CALLS = {name: 900 for name in fuzzlib.ENTRY_POINTS}
@@ -57,7 +58,7 @@ def main():
     worker = fuzzlib.Worker(timeout=args.timeout)
     t0 = time.monotonic()
     try:
-        for entry in fuzzlib.ENTRY_POINTS:
+        for entry in progress(fuzzlib.ENTRY_POINTS, desc="fuzz entry points"):
             n = max(1, int(CALLS[entry] * args.scale))
             t = time.monotonic()
             run_entry(worker, entry, n, args.seed, stats, findings)

@@ -142,6 +142,24 @@ def test_bench_runs_a_benchmark_script(tmp_path):
     assert {r["case"] for r in rows} == {"point", "wam"}
 
 
+def test_bench_progress_switch(tmp_path, monkeypatch):
+    """--progress / --no-progress set the package-wide switch (legible.log) for the benchmark's run."""
+    from legible import cli
+
+    (tmp_path / "bench_probe.py").write_text(
+        "import sys\nfrom legible import log\n"
+        "def main(argv):\n    open(argv[0], 'a').write(str(log.progress_enabled()) + '\\n')\n")
+    monkeypatch.setattr(cli, "_bench_dir", lambda: str(tmp_path))
+    monkeypatch.setenv("LEGIBLE_PROGRESS", "0")
+    out = tmp_path / "seen.txt"
+    assert cli.main(["bench", "--progress", "probe", str(out)]) == 0
+    assert cli.main(["bench", "probe", str(out)]) == 0
+    monkeypatch.setenv("LEGIBLE_PROGRESS", "1")
+    assert cli.main(["bench", "--no-progress", "probe", str(out)]) == 0
+    assert out.read_text().split() == ["True", "False", "False"]
+    assert os.environ["LEGIBLE_PROGRESS"] == "1"
+
+
 def test_vv_logs_solver_iterations_live(tmp_path):
     r = run("-vv", "plan", "--robot", "point2", "--start", "0,0", "--goals", "0.4,1", "-0.4,1", "--mode",
             "legible", "--out", str(tmp_path / "p.json"))

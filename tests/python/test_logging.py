@@ -1,5 +1,6 @@
 """Logging and progress (legible.log) and urdfdom's messages captured into ModelError."""
 
+import io
 import logging
 
 import numpy as np
@@ -47,10 +48,41 @@ def test_log_history_writes_one_debug_record_per_iteration(caplog):
     assert any(r.levelno == logging.INFO and res.status in r.getMessage() for r in caplog.records)
 
 
-def test_progress_only_for_long_loops():
-    short = [1, 2, 3]
-    assert log.progress(short) is short
-    assert log.progress(range(100), disable=True) == range(100)
-    pytest.importorskip("tqdm")
-    bar = log.progress(range(100))
-    assert list(bar) == list(range(100)) and hasattr(bar, "close")
+def test_progress_switch(monkeypatch):
+    """progress= decides; else LEGIBLE_PROGRESS; else a terminal without CI (pytest's captured
+    stderr is no terminal)."""
+    monkeypatch.delenv("LEGIBLE_PROGRESS", raising=False)
+    monkeypatch.delenv("CI", raising=False)
+    assert log.progress_enabled(True) and not log.progress_enabled(False)
+    assert not log.progress_enabled()
+    monkeypatch.setattr(log.sys, "stderr", type("Tty", (io.StringIO,), {"isatty": lambda self: True})())
+    assert log.progress_enabled()
+    monkeypatch.setenv("CI", "true")
+    assert not log.progress_enabled() and log.progress_enabled(True)
+    monkeypatch.setenv("LEGIBLE_PROGRESS", "1")
+    assert log.progress_enabled()
+    monkeypatch.setenv("LEGIBLE_PROGRESS", "0")
+    assert not log.progress_enabled() and log.progress_enabled(True)
+
+
+def test_progress_wraps_only_when_enabled(monkeypatch):
+    monkeypatch.setenv("LEGIBLE_PROGRESS", "0")
+    items = list(range(100))
+    assert log.progress(items) is items
+    assert log.progress(items, progress=True) is not items
+    assert log.progress(items, disable=True) is items
+    short = [1]
+    assert log.progress(short, progress=True) is short
+    stream = io.StringIO()
+    monkeypatch.setattr(log.sys, "stderr", stream)
+    bar = log.progress(items, desc="loop", progress=True, delay=0)
+    assert list(bar) == items
+    bar.close()
+    assert "loop" in stream.getvalue() and "/100" in stream.getvalue()
+    with log.progress_bar(total=5, desc="manual", delay=0) as quiet:
+        quiet.update(5)
+    assert "manual" not in stream.getvalue()
+    with log.progress_bar(total=5, desc="manual", progress=True, delay=0) as shown:
+        shown.update(5)
+    assert "manual" in stream.getvalue()
+

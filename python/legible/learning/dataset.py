@@ -31,6 +31,7 @@ import platform
 import numpy as np
 
 from .. import _core
+from ..log import progress_bar
 from .features import FEATURE_NAMES, goal_features
 from .learners import Situation
 
@@ -185,11 +186,12 @@ def merge_datasets(paths, out):
 
 
 def build_dataset(spec, path=None, backend="process", workers=None, address=None, batch=8,
-                  progress=True):
+                  progress=None):
     """Runs every (situation, goal) of ``spec`` not already in ``path`` and returns all rows of
     the spec's configuration (sorted). ``path`` (Parquet) is rewritten after every finished
     batch of ``batch`` runs, so an interrupted build resumes. ``workers``: pool size (default
-    the CPU count); ``address``: the Ray cluster (None starts a local instance)."""
+    the CPU count); ``address``: the Ray cluster (None starts a local instance); ``progress``:
+    a bar on stderr (None: on a terminal only, :func:`legible.log.progress_enabled`)."""
     if backend not in BACKENDS:
         raise _core.InvalidArgumentError(f"backend must be one of {BACKENDS}, got {backend!r}")
     if int(batch) < 1:
@@ -206,16 +208,11 @@ def build_dataset(spec, path=None, backend="process", workers=None, address=None
             batches += [(payload, todo[k:k + int(batch)]) for k in range(0, len(todo), int(batch))]
     n_todo = sum(len(b[1]) for b in batches)
     rows = list(existing)
-    bar = None
-    if progress and n_todo:
-        from tqdm.auto import tqdm
-
-        bar = tqdm(total=n_todo, desc=f"goal-set CHOMP runs ({backend})", unit="run")
+    bar = progress_bar(total=n_todo, desc=f"goal-set CHOMP runs ({backend})", unit="run", progress=progress)
 
     def collect(new):
         rows.extend(new)
-        if bar is not None:
-            bar.update(len(new))
+        bar.update(len(new))
         if path:
             _write(rows, path)
 
@@ -234,8 +231,7 @@ def build_dataset(spec, path=None, backend="process", workers=None, address=None
         else:
             _run_ray(batches, workers, address, collect)
     finally:
-        if bar is not None:
-            bar.close()
+        bar.close()
     out = [r for r in rows if r["config"] == config]
     return sorted(out, key=lambda r: (r["situation_index"], r["goal_index"]))
 

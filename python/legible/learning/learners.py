@@ -27,7 +27,7 @@ import dataclasses
 
 import numpy as np
 
-from .. import _core
+from .. import _core, log
 from .features import FEATURE_NAMES, FeatureScaler, goal_features
 
 __all__ = ["Situation", "percent_loss", "expected_percent_loss", "GoalLearner", "GoalClassifier",
@@ -250,7 +250,7 @@ class GoalClassifier(GoalLearner):
         else:
             train, val = _split(len(situations), self.validation_fraction, self.seed)
             best = None
-            for pct in self.percents:
+            for pct in log.progress(self.percents, desc="validating percents", unit="fit"):
                 self.model_ = self._train([situations[i] for i in train], pct)
                 loss = np.mean([expected_percent_loss(situations[i].costs,
                                                       self.choice_probabilities(situations[i].features))
@@ -332,7 +332,7 @@ class MaxMarginIOC(GoalLearner):
         lam = self.lam * n  # the objective below is divided by n
         w = np.zeros(F.shape[2])
         best = (ioc_objective(w, F, L, expert, mask, lam), w.copy())
-        for t in range(1, self.iterations + 1):
+        for t in log.progress(range(1, self.iterations + 1), desc="IOC subgradient", unit="step"):
             w = w - self.step / np.sqrt(t) * ioc_subgradient(w, F, L, expert, mask, lam) / n
             obj = ioc_objective(w, F, L, expert, mask, lam)
             if obj < best[0]:
@@ -406,7 +406,7 @@ class CostRegressor(GoalLearner):
                 warnings.simplefilter("ignore", ConvergenceWarning)
                 if self.model == "mlp":
                     grid = [(h, a) for h in self.mlp_sizes for a in self.mlp_decays]
-                    errors = [np.mean((self._regressor(h, a).fit(xt, ct).predict(xv) - cv) ** 2) for h, a in grid]
+                    errors = [np.mean((self._regressor(h, a).fit(xt, ct).predict(xv) - cv) ** 2) for h, a in log.progress(grid, desc="MLP validation grid", unit="fit")]
                     self.size_, self.decay_ = grid[int(np.argmin(errors))]
                 if self.data_efficient and self.threshold is None:
                     low = cv <= np.median(cv)
