@@ -6,6 +6,8 @@ JOBS ?= $(shell nproc)
 APT_PACKAGES := libeigen3-dev libfcl-dev liborocos-kdl-dev liburdfdom-dev liburdfdom-headers-dev \
 	libompl-dev libgtest-dev pybind11-dev libboost-serialization-dev libboost-filesystem-dev \
 	libboost-system-dev ninja-build libtinyxml-dev
+# MathJax for the documentation site, copied into it (docs/conf.py): equations render offline.
+APT_PACKAGES += libjs-mathjax
 # Python packages as NAME or NAME=MODULE when the import name differs from the distribution's.
 PIP_PACKAGES := numpy scipy matplotlib tqdm pytest pybind11 scikit-build-core hypothesis PyYAML=yaml \
 	scikit-learn=sklearn pyarrow ray \

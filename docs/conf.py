@@ -33,7 +33,12 @@ MATHJAX_SOURCES = [os.environ.get("LEGIBLE_MATHJAX_DIR", ""), "/usr/share/javasc
 MATHJAX_PIECES = ["MathJax.js", "config/TeX-AMS_CHTML.js", "extensions", "jax/input/TeX", "jax/element",
                   "jax/output/CommonHTML", "fonts/HTML-CSS/TeX/woff"]
 mathjax_path = "mathjax/MathJax.js?config=TeX-AMS_CHTML"
-mathjax2_config = {"messageStyle": "none"}
+# MathJax 2's own settings. MyST marks its pages mathjax_ignore and writes the MathJax 3/4
+# setting that lifts this for class "math", which MathJax 2 would misread as its whole
+# configuration (window.MathJax); the same rule in MathJax 2's terms instead.
+myst_update_mathjax = False
+mathjax2_config = {"messageStyle": "none",
+                   "tex2jax": {"ignoreClass": "tex2jax_ignore|mathjax_ignore", "processClass": "math|mathjax_process"}}
 
 
 def _escape_norm_bars(app, what, name, obj, options, lines):
