@@ -22,6 +22,37 @@ def test_urdfdom_message_goes_into_the_error_not_onto_stderr(capfd):
     assert lg.Robot.from_urdf(lg._core.planar_arm_urdf([0.5, 0.4]), base="base", tip="tip").dof == 2
 
 
+_LINKS = "<link name='a'/><link name='b'/>"
+
+
+@pytest.mark.parametrize("urdf, message", [
+    ("<robot name='x'><link name='a'>", "Error reading Element value"),
+    ("<foo/>", "Could not find the 'robot' element"),
+    (f"<robot name='x'>{_LINKS}<joint name='j' type='spinny'><parent link='a'/><child link='b'/></joint></robot>",
+     "Joint [j] has no known type [spinny]"),
+    (f"<robot name='x'>{_LINKS}<joint name='j' type='fixed'><origin xyz='1 two 3'/><parent link='a'/>"
+     "<child link='b'/></joint></robot>", "Malformed parent origin element for joint [j]"),
+    (f"<robot name='x'>{_LINKS}<joint name='j' type='revolute'><axis xyz='0 0 1'/>"
+     "<limit lower='x' upper='1' effort='1' velocity='1'/><parent link='a'/><child link='b'/></joint></robot>",
+     "lower value (x) is not a valid float"),
+    ("<robot name='x'><link name='a'/><joint name='j' type='fixed'><parent link='a'/><child link='zz'/></joint>"
+     "</robot>", "child link [zz] of joint [j] not found"),
+    (f"<robot name='x'>{_LINKS}</robot>", "Two root links found"),
+])
+def test_every_urdfdom_complaint_is_in_the_error_and_none_on_stderr(capfd, tmp_path, urdf, message):
+    """urdfdom reports through console_bridge (stderr by default); each kind of broken URDF
+    raises ModelError carrying urdfdom's own words, from a string and from a file alike."""
+    path = tmp_path / "broken.urdf"
+    path.write_text(urdf)
+    for load in (lambda: lg.Robot.from_urdf(urdf, base="a", tip="b"),
+                 lambda: lg.Robot.from_urdf(str(path), base="a", tip="b")):
+        with pytest.raises(lg.ModelError) as info:
+            load()
+        assert message in str(info.value)
+    out, err = capfd.readouterr()
+    assert out == "" and err == ""
+
+
 def test_verbose_levels():
     try:
         log.set_verbose(0)
