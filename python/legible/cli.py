@@ -5,7 +5,7 @@ Subcommands::
     legible plan   --robot ROBOT --goal ... [--scene SCENE.yaml] --out result.json   plan and save
     legible view   result.json [--port P | --html F]  3-D viewer in the browser (lg.viz, viser)
     legible scenes [--write NAME FILE]             built-in and MotionBenchMaker problems
-    legible bench  NAME [ARGS ...]                 run benchmarks/bench_NAME.py (source tree)
+    legible bench  [--[no-]progress] NAME [ARGS ...]  run benchmarks/bench_NAME.py (source tree)
     legible demo   [--out DIR]                     the main job on the built-in scenes
     legible robots                                 the built-in robots
     legible info                                   versions
