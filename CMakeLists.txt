@@ -87,8 +87,9 @@ if(LEGIBLE_BUILD_PYTHON)
   endif()
   # Type stubs (PEP 561): pybind11-stubgen describes the freshly linked module in
   # <build>/stubs/legible/_core.pyi, installed with py.typed next to the module, so a wheel is
-  # typed. Loading the module needs numpy; both come with the wheel's build requirements.
-  execute_process(COMMAND ${Python_EXECUTABLE} -c "import pybind11_stubgen, numpy"
+  # typed. Loading the module needs numpy, and without scipy the stubs would name
+  # scipy.sparse unimported; all three come with the wheel's build requirements.
+  execute_process(COMMAND ${Python_EXECUTABLE} -c "import pybind11_stubgen, numpy, scipy.sparse"
                   RESULT_VARIABLE LEGIBLE_STUBGEN_MISSING OUTPUT_QUIET ERROR_QUIET)
   install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/python/legible/py.typed DESTINATION legible)
   if(LEGIBLE_STUBGEN_MISSING EQUAL 0)
@@ -101,8 +102,8 @@ if(LEGIBLE_BUILD_PYTHON)
     add_custom_target(legible_stubs ALL DEPENDS ${LEGIBLE_STUB})
     install(FILES ${LEGIBLE_STUB} DESTINATION legible)
   else()
-    message(WARNING "pybind11-stubgen or numpy is not importable by ${Python_EXECUTABLE}: "
-                   "legible._core gets no type stubs (pip install pybind11-stubgen numpy)")
+    message(WARNING "pybind11-stubgen, numpy or scipy is not importable by ${Python_EXECUTABLE}: "
+                   "legible._core gets no type stubs (pip install pybind11-stubgen numpy scipy)")
   endif()
 endif()
 

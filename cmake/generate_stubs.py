@@ -35,6 +35,9 @@ def main(argv):
     stub = os.path.join(out_dir, "legible", "_core.pyi")
     if not os.path.isfile(stub) or "class Robot" not in open(stub).read():
         sys.exit(f"pybind11-stubgen wrote no usable {stub}")
+    text = open(stub).read()
+    if "scipy.sparse." in text and "import scipy.sparse" not in text:
+        sys.exit(f"{stub} names scipy.sparse without importing it (scipy missing from the build's Python?)")
 
 
 if __name__ == "__main__":
