@@ -43,3 +43,24 @@ def test_deception_keeps_the_actual_goal_unlikely():
     out = run("deception.py")
     mean = {line.split()[0]: float(line.split("mean P(actual goal)")[1].split(",")[0]) for line in out.splitlines()}
     assert mean["deceptive"] < mean["predictable"] < mean["legible"]
+
+
+def test_quickstart_page_runs(tmp_path):
+    """The Python block of docs/quickstart.md runs as printed (the viewer is closed instead of
+    waited on) and its legible motion is more legible than the predictable one."""
+    import re
+
+    page = open(os.path.join(ROOT, "docs", "quickstart.md")).read()
+    code = re.search(r"```python\n(.*?)```", page, re.S).group(1)
+    assert code.count(".wait()") == 1
+    script = tmp_path / "quickstart.py"
+    script.write_text(code.replace(".wait()", ".close()"))
+    path = os.pathsep.join(os.path.abspath(p) for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p)
+    r = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, timeout=300, cwd=str(tmp_path),
+                       env=dict(os.environ, MPLBACKEND="Agg", PYTHONPATH=path))
+    assert r.returncode == 0, r.stdout + r.stderr
+    numbers = [line.split() for line in r.stdout.splitlines() if re.fullmatch(r"[-+.\de]+ [-+.\de]+", line.strip())]
+    assert len(numbers) == 1, r.stdout
+    pred, leg = map(float, numbers[0])
+    assert leg > pred
+    assert (tmp_path / "legible.yaml").stat().st_size > 1000
