@@ -35,7 +35,7 @@ from typing import Callable
 
 import numpy as np
 
-from . import _core
+from . import _core, log
 
 __all__ = [
     "TeleopController", "TeleopOptions", "GoalPredictor", "ObserverGoalPredictor",
@@ -449,7 +449,7 @@ def assistance_study(n_users: int = 8, seed: int = 0, max_time: float = 40.0, ra
         users = [(UserSkill.sample(rng), rng.uniform(0.05, 0.2)) for _ in range(int(n_users))]
     modes = {"timid": make_arbitration(timid or "timid"), "aggressive": make_arbitration(aggressive or "aggressive")}
     trials, times = [], []
-    for ui, (skill, margin) in enumerate(users):
+    for ui, (skill, margin) in enumerate(log.progress(users, desc="assistance study users", unit="user")):
         reach = _reach_for(robot, layouts, margin)
         per_user = {}
         for difficulty, layout in layouts.items():
