@@ -49,6 +49,7 @@ def test_every_urdfdom_complaint_is_in_the_error_and_none_on_stderr(capfd, tmp_p
         with pytest.raises(lg.ModelError) as info:
             load()
         assert message in str(info.value)
+    assert str(path) in str(info.value)  # the file's error names the file
     out, err = capfd.readouterr()
     assert out == "" and err == ""
 

@@ -377,7 +377,11 @@ RobotModel RobotModel::fromUrdfFile(const std::string& path, const std::string& 
   text << in.rdbuf();
   if (options.base_dir.empty())
     options.base_dir = std::filesystem::absolute(path).parent_path().string();
-  return fromUrdfString(text.str(), base, tips, options);
+  try {
+    return fromUrdfString(text.str(), base, tips, options);
+  } catch (const ModelError& e) {
+    throw ModelError("URDF file '" + path + "': " + e.what());  // the message names the file
+  }
 }
 
 }  // namespace legible
