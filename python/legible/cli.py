@@ -5,7 +5,7 @@ Subcommands::
     legible plan   --robot ROBOT --goal ... [--scene SCENE.yaml] --out result.json   plan and save
     legible view   result.json [--port P | --html F]  3-D viewer in the browser (lg.viz, viser)
     legible scenes [--write NAME FILE]             built-in and MotionBenchMaker problems
-    legible bench  NAME [ARGS ...]                 run benchmarks/bench_NAME.py (source tree)
+    legible bench  [--[no-]progress] NAME [ARGS ...]  run benchmarks/bench_NAME.py (source tree)
     legible demo   [--out DIR]                     the main job on the built-in scenes
     legible robots                                 the built-in robots
     legible info                                   versions
@@ -419,11 +419,18 @@ def _bench(args):
     spec = importlib.util.spec_from_file_location(f"bench_{args.name}", os.path.join(folder, f"bench_{args.name}.py"))
     module = importlib.util.module_from_spec(spec)
     sys.path.insert(0, folder)
+    saved = os.environ.get("LEGIBLE_PROGRESS")
+    if args.progress is not None:
+        os.environ["LEGIBLE_PROGRESS"] = "1" if args.progress else "0"
     try:
         spec.loader.exec_module(module)
         module.main(args.args)
     finally:
         sys.path.remove(folder)
+        if saved is None:
+            os.environ.pop("LEGIBLE_PROGRESS", None)
+        else:
+            os.environ["LEGIBLE_PROGRESS"] = saved
     return EXIT_OK
 
 
@@ -514,6 +521,8 @@ def build_parser():
     bench = sub.add_parser("bench", help="run one benchmark script of benchmarks/ (source tree)",
                            epilog="examples:\n  legible bench list\n  legible bench timing --out /tmp/results",
                            formatter_class=argparse.RawDescriptionHelpFormatter)
+    bench.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
+                       help="progress bars on stderr (default: on a terminal unless CI or LEGIBLE_PROGRESS=0 is set)")
     bench.add_argument("name", nargs="?", help="benchmark name (bench_NAME.py), or 'list'")
     bench.add_argument("args", nargs=argparse.REMAINDER, help="arguments for the benchmark (e.g. --out DIR --quick)")
     bench.set_defaults(func=_bench)
