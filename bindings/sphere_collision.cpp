@@ -138,6 +138,41 @@ void bindSphereCollision(py::module_& m) {
         return pathDict(r);
       }, py::arg("trajectory"), py::arg("resolution") = 0.01,
          "Checks every waypoint and segment of a trajectory (N, dof); dict as check_segment.")
+      .def("check_motion", [](PySphereChecker& c, const py::object& q0, const py::object& q1, double step,
+                              double tolerance) {
+        const Vector a = toVector(q0, "q0"), b = toVector(q1, "q1");
+        PathCheckReport r;
+        {
+          c.sync();
+          py::gil_scoped_release release;
+          std::lock_guard<std::mutex> lock(c.mutex);
+          r = c.checker.checkMotion(a, b, step, tolerance);
+        }
+        return pathDict(r);
+      }, py::arg("q0"), py::arg("q1"), py::arg("step") = 1.0 / 32.0,
+         py::arg("tolerance") = SphereCollisionChecker::kSweepTolerance,
+         "Continuous check of the straight motion q0 -> q1 (every configuration on it): pieces of\n"
+         "`step` rad with spheres grown by a bound on their travel, halved near obstacles down to\n"
+         "a growth of `tolerance` m (unprovable counts as colliding). first_colliding_fraction:\n"
+         "end of the part proven free.")
+      .def("check_path_swept", [](PySphereChecker& c, const py::object& traj, double step, double tolerance) {
+        const RowMatrix T = rowsArg(traj, c.robot->dof(), "trajectory");
+        PathCheckReport r;
+        {
+          c.sync();
+          py::gil_scoped_release release;
+          std::lock_guard<std::mutex> lock(c.mutex);
+          r = c.checker.checkPathSwept(T, step, tolerance);
+        }
+        return pathDict(r);
+      }, py::arg("trajectory"), py::arg("step") = 1.0 / 32.0,
+         py::arg("tolerance") = SphereCollisionChecker::kSweepTolerance,
+         "check_motion over every segment of a trajectory (N, dof); dict as check_path.")
+      .def_property_readonly("sweep_arms", [](PySphereChecker& c) {
+        c.sync();
+        std::lock_guard<std::mutex> lock(c.mutex);
+        return Eigen::MatrixXd(c.checker.model().sweepArms());
+      }, "(num_spheres, dof) bound: a sphere centre moves at most sweep_arms @ |dq| along q -> q + dq.")
       .def_property_readonly("kind", [](PySphereChecker& c) {
         c.sync();
         std::lock_guard<std::mutex> lock(c.mutex);

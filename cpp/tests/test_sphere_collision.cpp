@@ -3,6 +3,7 @@
 // stated margin of contact; on the primitive WAM the covering spheres must be conservative.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 #include <regex>
 #include <sstream>
@@ -245,6 +246,152 @@ TEST(SphereCollision, PlannerValidatesThroughSpheresAndItsPathsAreFreeUnderFcl) 
   FunctionalOptions bad;
   bad.collision_checker = "vamp";
   EXPECT_THROW(planner.plan(free[0], free[1], bad), InvalidArgument);
+}
+
+// sweepArms() bounds the travel of every sphere centre along a straight joint-space motion:
+// |c(q + t dq) - c(q)| <= t * sum_j arms(i, j) |dq_j| for t in [0, 1].
+TEST(SphereSweep, ArmsBoundTheTravelOfEveryCentre) {
+  const RobotModelPtr wam = spherizedWam();
+  SphereCollisionModel model(wam, Scene());
+  SphereCollisionData data(model);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-0.6, 0.6);
+  for (int t = 0; t < 50; ++t) {
+    const Vector q = test::randomConfiguration(*wam, rng);
+    Vector dq(wam->dof());
+    for (int j = 0; j < wam->dof(); ++j) dq[j] = u(rng);
+    // A configuration free of everything: the empty scene, self checks off by placing only.
+    sphereDistance(model, data, q);
+    const Eigen::MatrixXd c0 = data.centers;
+    const Eigen::VectorXd bound = model.sweepArms() * dq.cwiseAbs();
+    for (int k = 1; k <= 20; ++k) {
+      const double f = k / 20.0;
+      sphereDistance(model, data, q + f * dq);
+      for (int i = 0; i < model.numSpheres(); ++i)
+        EXPECT_LE((data.centers.row(i) - c0.row(i)).norm(), f * bound[i] + 1e-12) << "sphere " << i;
+    }
+  }
+}
+
+/// Random motions of the spherized WAM in the mixed scene, from a free start, up to `reach` rad per joint.
+std::vector<std::pair<Vector, Vector>> randomMotions(const RobotModel& robot, SphereCollisionChecker& checker,
+                                                     int count, double reach, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-reach, reach);
+  std::vector<std::pair<Vector, Vector>> out;
+  while (static_cast<int>(out.size()) < count) {
+    const Vector q0 = test::randomConfiguration(robot, rng);
+    if (checker.inCollision(q0)) continue;
+    Vector q1 = q0;
+    for (int j = 0; j < robot.dof(); ++j)
+      q1[j] = std::clamp(q0[j] + u(rng), robot.joints()[j].lower, robot.joints()[j].upper);
+    out.emplace_back(q0, q1);
+  }
+  return out;
+}
+
+// Soundness: a motion proven free has no colliding configuration at a fine step (1 mrad),
+// and in order the part [0, f] proven free ends before the first colliding sample. Not
+// too conservative: most motions free at the fine step are proven free.
+TEST(SphereSweep, ProvenFreeMotionsAreFreeAtEveryFineSample) {
+  const RobotModelPtr wam = spherizedWam();
+  const ScenePtr scene = mixedScene();
+  SphereCollisionChecker spheres(wam, scene);
+  int fine_free = 0, proven = 0, colliding = 0;
+  for (const auto& [q0, q1] : randomMotions(*wam, spheres, 300, 0.8, 7)) {
+    const PathCheckReport fine = spheres.checkSegment(q0, q1, 1e-3);
+    for (double step : {1.0 / 32.0, 1.0 / 8.0, 0.5}) {
+      const PathCheckReport swept = spheres.checkMotion(q0, q1, step);
+      if (swept.collision_free) {
+        EXPECT_TRUE(fine.collision_free) << "step " << step;
+      } else {
+        EXPECT_GE(swept.first_colliding_fraction, 0.0);
+        EXPECT_LT(swept.first_colliding_fraction, 1.0);
+        if (!fine.collision_free)
+          EXPECT_LE(swept.first_colliding_fraction, fine.first_colliding_fraction + 1e-12) << "step " << step;
+      }
+      if (step == 1.0 / 32.0) {
+        fine_free += fine.collision_free;
+        proven += swept.collision_free;
+        colliding += !fine.collision_free;
+      }
+    }
+  }
+  EXPECT_GT(colliding, 20);  // the scene makes many motions collide
+  EXPECT_GT(fine_free, 50);
+  EXPECT_GE(proven, 0.9 * fine_free);
+}
+
+// A grazing motion: the last part that cannot be proven free within the tolerance counts as
+// colliding, never as free; an unprovable piece costs a bounded number of checks.
+TEST(SphereSweep, NearContactIsRejectedWithBoundedWork) {
+  const RobotModelPtr wam = spherizedWam();
+  auto scene = std::make_shared<Scene>();
+  SphereCollisionChecker empty(wam, scene);
+  const Vector q0 = Vector::Zero(wam->dof());
+  Vector q1 = q0;
+  q1[0] = 1.0;
+  EXPECT_TRUE(empty.checkMotion(q0, q1, 1.0 / 16.0).collision_free);
+  // A ball touching the hand's path: the exact distance at q0 decides where to put it.
+  SphereCollisionModel model(wam, *scene);
+  SphereCollisionData data(model);
+  sphereDistance(model, data, q0);
+  int far = 0;
+  for (int i = 1; i < model.numSpheres(); ++i)
+    if (data.centers.row(i).norm() > data.centers.row(far).norm()) far = i;
+  const Eigen::Vector3d c = data.centers.row(far).transpose();
+  const double gap = 1e-5;  // below the tolerance: unprovable
+  const Eigen::Vector3d out = Eigen::Vector3d(c.x(), c.y(), 0).normalized();
+  scene->addSphere(0.05, poseFromPositionQuaternion(c + (model.sphereRadius(far) + 0.05 + gap) * out, {0, 0, 0, 1}), "ball");
+  SphereCollisionChecker near(wam, scene);
+  EXPECT_FALSE(near.inCollision(q0));
+  Vector back = q0;
+  back[0] = -1.0;
+  const PathCheckReport r = near.checkMotion(q0, back, 1.0 / 16.0);
+  EXPECT_FALSE(r.collision_free);
+  EXPECT_LT(r.checks, 2000);
+  // Moving away from it with room to spare is proven free once the first piece clears.
+  EXPECT_TRUE(near.checkMotion(back, Vector(0.5 * back), 1.0 / 16.0).collision_free);
+}
+
+// The planner with swept motion checks (the default for robots of spheres): paths, also
+// shortcut ones, are free at a fine step under FCL; "sampled" verifies shortcuts at the fine
+// verification step, so its simplified paths are free at verify_resolution.
+TEST(SphereSweep, PlannerPathsAreFreeBetweenSamples) {
+  const RobotModelPtr wam = spherizedWam();
+  const ScenePtr scene = mixedScene();
+  CollisionChecker fcl(wam, scene);
+  SphereCollisionChecker spheres(wam, scene);
+  const auto motions = randomMotions(*wam, spheres, 40, 3.0, 43);
+  OmplPlanner planner(wam, scene);
+  for (const std::string mode : {"auto", "sampled"}) {
+    int solved = 0;
+    for (std::size_t k = 0; k < motions.size() && solved < 3; ++k) {
+      const auto& [q0, q1] = motions[k];
+      if (spheres.inCollision(q1) || spheres.checkMotion(q0, q1, 1.0 / 16.0).collision_free) continue;
+      FunctionalOptions options;
+      options.motion_check = mode;
+      options.time_limit = 1.0;
+      options.simplify = true;
+      options.seed = static_cast<std::uint32_t>(k);
+      const Result r = planner.plan(q0, q1, options);
+      EXPECT_EQ(r.scores.at("swept_motion_check"), mode == "auto" ? 1.0 : 0.0);
+      if (!r.success) continue;
+      ++solved;
+      EXPECT_TRUE(fcl.checkPath(r.trajectory, 0.001).collision_free) << mode << " problem " << k;
+      if (mode == "auto") EXPECT_TRUE(spheres.checkPathSwept(r.trajectory, 0.5).collision_free);
+    }
+    EXPECT_GE(solved, 2) << mode;
+  }
+  FunctionalOptions bad;
+  bad.motion_check = "continuous";
+  EXPECT_THROW(planner.plan(motions[0].first, motions[0].first, bad), InvalidArgument);
+  bad.motion_check = "swept";
+  bad.collision_checker = "fcl";
+  EXPECT_THROW(planner.plan(motions[0].first, motions[0].first, bad), InvalidArgument);
+  EXPECT_THROW(spheres.checkMotion(motions[0].first, motions[0].second, 0.0), InvalidArgument);
+  EXPECT_THROW(spheres.checkMotion(motions[0].first, motions[0].second, 0.1, -1.0), InvalidArgument);
+  EXPECT_THROW(spheres.checkMotion(motions[0].first, Vector::Zero(3), 0.1), InvalidArgument);
 }
 
 TEST(SphereCollision, RejectsBadInput) {

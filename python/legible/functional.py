@@ -49,7 +49,7 @@ def plan_functional(robot, scene, start, goal, planner="rrt_connect", time_limit
                     workspace_resolution=0.02, verify_resolution=None, range=None,
                     goal_bias=0.05, goal_tolerance=1e-6, goal_samples=8,
                     select_least_legible=None, observer=None, goal_index=None,
-                    collision_checker="auto"):
+                    collision_checker="auto", motion_check="auto", sweep_step=None):
     """Plans functional (merely collision-free) motion with OMPL; returns a ``Result``.
 
     Parameters
@@ -83,6 +83,12 @@ def plan_functional(robot, scene, start, goal, planner="rrt_connect", time_limit
         the robot is a sphere, e.g. a spherized URDF, and the scene has no mesh; FCL
         otherwise), "fcl", or "spheres" (covering spheres for other robots: conservative).
         The final verification uses the exact model either way.
+    motion_check : "auto" ("swept" whenever the sphere checker plans), "swept" (every motion,
+        shortcut and the final verification proven free for every configuration on it: spheres
+        grown by a bound on their travel over pieces of ``sweep_step`` rad, halved near
+        obstacles; needs the sphere checker) or "sampled" (states at ``resolution``, final
+        check at ``verify_resolution``).
+    sweep_step : piece length (rad) of the swept test; ``None``: 1/16 rad.
     select_least_legible : k >= 1 plans k paths (seeds ``seed .. seed+k-1``) and keeps the
         successful one with the smallest legibility for ``observer`` and ``goal_index`` (the
         §7.3.3 selection rule, which emphasises functional paths that mislead an observer).
@@ -110,6 +116,8 @@ def plan_functional(robot, scene, start, goal, planner="rrt_connect", time_limit
     options.goal_tolerance = float(goal_tolerance)
     options.verbose = bool(verbose)
     options.collision_checker = str(collision_checker)
+    options.motion_check = str(motion_check)
+    options.sweep_step = 0.0 if sweep_step is None else float(sweep_step)
     start = np.ascontiguousarray(_real(start, "start"))
     if start.ndim != 1:
         raise _core.InvalidArgumentError(f"start must have shape ({robot.dof},), got {start.shape}")

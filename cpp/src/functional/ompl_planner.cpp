@@ -183,6 +183,9 @@ void validateOptions(const FunctionalOptions& o) {
   positive(o.workspace_resolution, "workspace_resolution");
   positive(o.goal_tolerance, "goal_tolerance");
   nonNegative(o.resolution, "resolution");
+  nonNegative(o.sweep_step, "sweep_step");
+  if (o.motion_check != "auto" && o.motion_check != "swept" && o.motion_check != "sampled")
+    throw InvalidArgument("motion_check must be one of auto, swept, sampled; got '" + o.motion_check + "'");
   nonNegative(o.verify_resolution, "verify_resolution");
   nonNegative(o.range, "range");
   if (!(o.goal_bias >= 0.0 && o.goal_bias <= 1.0))
@@ -331,6 +334,13 @@ Result OmplPlanner::planToAny(const Vector& start, const RowMatrix& goals,
                             !robot_->collisionGeometry().empty()))
     spheres.emplace(robot_, scene_);
   const bool exact_spheres = spheres && spheres->kind() == SphereModelKind::Exact;
+  // Continuous motion checks need the sphere checker and bounded sweep arms (no unbounded
+  // prismatic joint).
+  if (options.motion_check == "swept" && !(plan_with_spheres && spheres->sweepBounded()))
+    throw InvalidArgument(std::string("motion_check=\"swept\" needs the sphere checker (collision_checker ") +
+                          "\"auto\" on a robot of spheres, or \"spheres\") and joints of bounded travel");
+  const bool swept = options.motion_check != "sampled" && plan_with_spheres && spheres->sweepBounded();
+  const double sweep_step = options.sweep_step > 0 ? options.sweep_step : kDefaultSweepStep;
   auto inCollision = [&](const Eigen::Ref<const Vector>& q) {
     return plan_with_spheres ? spheres->inCollision(q) : checker.inCollision(q);
   };
@@ -375,7 +385,9 @@ Result OmplPlanner::planToAny(const Vector& start, const RowMatrix& goals,
   // alone exceeds the limit the call stops now; otherwise up to half the budget is reserved.
   double span = 0.0;
   for (const auto& g : free_goals) span = std::max(span, (g - start).lpNorm<Eigen::Infinity>());
-  const double verify_checks = options.n_waypoints + 1.5 * span / verify_resolution;
+  // A swept check costs about two configurations per piece of sweep_step.
+  const double verify_checks =
+      options.n_waypoints + (swept ? 3.0 * span / sweep_step : 1.5 * span / verify_resolution);
   const double verify_estimate =
       std::min(verify_checks * check_s + options.n_waypoints * distance_s, 0.5 * options.time_limit);
   if (verify_checks * check_s + options.n_waypoints * distance_s > options.time_limit)
@@ -404,7 +416,17 @@ Result OmplPlanner::planToAny(const Vector& start, const RowMatrix& goals,
   si->setStateValidityChecker(std::make_shared<functional::StateValidity>(si, validity));
   auto motion_validator =
       std::make_shared<functional::ResolutionMotionValidator>(si, validity, resolution);
-  si->setMotionValidator(motion_validator);
+  const double tolerance = SphereCollisionChecker::kSweepTolerance;
+  if (swept) {
+    SphereCollisionChecker& sc = *spheres;
+    si->setMotionValidator(std::make_shared<functional::SweptMotionValidator>(
+        si, validity, [&sc, sweep_step, tolerance](const Vector& q0, const Vector& q1, bool in_order,
+                                                   std::int64_t& checks) {
+          return sphereMotionCheck(sc.model(), sc.data(), q0, q1, sweep_step, tolerance, in_order, checks);
+        }));
+  } else {
+    si->setMotionValidator(motion_validator);
+  }
   si->setup();
 
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);
@@ -488,7 +510,10 @@ Result OmplPlanner::planToAny(const Vector& start, const RowMatrix& goals,
   // The exact checker once per candidate trajectory (see the class docs): spheres when they
   // are the robot's model; else FCL, skipped when covering spheres already find the path free.
   auto verify = [&](const Trajectory& t) {
-    if (spheres) {
+    if (swept) {
+      PathCheckReport r = spheres->checkPathSwept(t, sweep_step, tolerance);
+      if (exact_spheres || r.collision_free) return r;
+    } else if (spheres) {
       PathCheckReport r = spheres->checkPath(t, verify_resolution);
       if (exact_spheres || r.collision_free) return r;
     }
@@ -522,6 +547,7 @@ Result OmplPlanner::planToAny(const Vector& start, const RowMatrix& goals,
         result.min_clearance, exact_spheres ? spheres->distance(q).distance : checker.distance(q).distance);
   }
   result.scores["sphere_checker"] = plan_with_spheres ? 1.0 : 0.0;
+  result.scores["swept_motion_check"] = swept ? 1.0 : 0.0;
   result.success = report.collision_free;
   result.time_to_first_feasible_s = first_solution_s;
   result.path_length = pathLength(result.trajectory);
@@ -529,8 +555,9 @@ Result OmplPlanner::planToAny(const Vector& start, const RowMatrix& goals,
   return finish(PlanStatus::Solved,
                 report.collision_free
                     ? how
-                    : "solved, but the resampled path collides when re-checked at " +
-                          std::to_string(verify_resolution) + " rad (segment " +
+                    : "solved, but the resampled path collides when re-checked " +
+                          (swept ? std::string("continuously") : "at " + std::to_string(verify_resolution) + " rad") +
+                          " (segment " +
                           std::to_string(report.first_colliding_segment) + ")");
 }
 

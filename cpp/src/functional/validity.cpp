@@ -38,6 +38,16 @@ bool CheckerValidity::valid(const Eigen::Ref<const Vector>& q) {
   return free;
 }
 
+double CheckerValidity::motion(const MotionTest& test, const Vector& q0, const Vector& q1, bool in_order) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto t0 = std::chrono::steady_clock::now();
+  std::int64_t checks = 0;
+  const double free = test(q0, q1, in_order, checks);
+  stats_.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  stats_.checks += checks;
+  return free;
+}
+
 StateValidity::StateValidity(const ob::SpaceInformationPtr& si, CheckerValidity& validity)
     : ob::StateValidityChecker(si), validity_(validity) {}
 
@@ -131,6 +141,49 @@ bool ResolutionMotionValidator::checkMotion(const ob::State* s1, const ob::State
   }
   ++valid_;
   return true;
+}
+
+SweptMotionValidator::SweptMotionValidator(const ob::SpaceInformationPtr& si, CheckerValidity& validity,
+                                           MotionTest test)
+    : ob::MotionValidator(si), validity_(validity), test_(std::move(test)) {}
+
+bool SweptMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2) const {
+  MotionScratch& m = scratch();
+  const JointSpace& space = validity_.space();
+  m.q0.resize(space.dof());
+  m.q1.resize(space.dof());
+  space.fromState(s1, m.q0);
+  space.fromState(s2, m.q1);
+  space.unwrapNear(m.q0, m.q1);
+  if (!m.q1.allFinite() || validity_.motion(test_, m.q0, m.q1, false) < 1.0) {
+    ++invalid_;
+    return false;
+  }
+  ++valid_;
+  return true;
+}
+
+bool SweptMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2,
+                                       std::pair<ob::State*, double>& last_valid) const {
+  MotionScratch& m = scratch();
+  const JointSpace& space = validity_.space();
+  m.q0.resize(space.dof());
+  m.q1.resize(space.dof());
+  space.fromState(s1, m.q0);
+  space.fromState(s2, m.q1);
+  space.unwrapNear(m.q0, m.q1);
+  const double f = m.q1.allFinite() ? validity_.motion(test_, m.q0, m.q1, true) : 0.0;
+  if (f >= 1.0) {
+    ++valid_;
+    return true;
+  }
+  last_valid.second = f;
+  if (last_valid.first != nullptr) {
+    m.q = m.q0 + f * (m.q1 - m.q0);
+    space.toState(m.q, last_valid.first);
+  }
+  ++invalid_;
+  return false;
 }
 
 }  // namespace legible::functional

@@ -27,6 +27,11 @@ struct CheckStats {
 /// CollisionChecker or the SphereCollisionChecker, see FunctionalOptions::collision_checker).
 using CollisionTest = std::function<bool(const Eigen::Ref<const Vector>&)>;
 
+/// A continuous motion test (sphereMotionCheck through the call's SphereCollisionChecker): the
+/// fraction of q0 -> q1 proven free (1: all of it; in_order false: 1 or 0), adding the
+/// configurations it checked to `checks`.
+using MotionTest = std::function<double(const Vector& q0, const Vector& q1, bool in_order, std::int64_t& checks)>;
+
 /// A configuration is valid if it lies within the joint limits and the collision test finds
 /// no scene or self collision. The call's single checker (not thread-safe) is guarded
 /// by a mutex: RRT-Connect and RRT* check from the planning thread only, but PRM and PRM* grow
@@ -36,6 +41,8 @@ class CheckerValidity {
   CheckerValidity(const JointSpace& space, CollisionTest in_collision, CheckStats& stats);
   bool valid(const ompl::base::State* state);
   bool valid(const Eigen::Ref<const Vector>& q);
+  /// The fraction of q0 -> q1 that `test` proves free, counted and timed with the state checks.
+  double motion(const MotionTest& test, const Vector& q0, const Vector& q1, bool in_order);
   const JointSpace& space() const { return space_; }
 
  private:
@@ -77,6 +84,22 @@ class ResolutionMotionValidator : public ompl::base::MotionValidator {
 
   CheckerValidity& validity_;
   double resolution_;
+};
+
+/// A motion s1 -> s2 is valid if every configuration on it is proven free by a continuous
+/// test (MotionTest: spheres grown by their travel bound, sphere_collision.hpp), not only
+/// samples; continuous joints go the short way round. The last_valid form walks from s1 and
+/// reports the end of the part proven free.
+class SweptMotionValidator : public ompl::base::MotionValidator {
+ public:
+  SweptMotionValidator(const ompl::base::SpaceInformationPtr& si, CheckerValidity& validity, MotionTest test);
+  bool checkMotion(const ompl::base::State* s1, const ompl::base::State* s2) const override;
+  bool checkMotion(const ompl::base::State* s1, const ompl::base::State* s2,
+                   std::pair<ompl::base::State*, double>& last_valid) const override;
+
+ private:
+  CheckerValidity& validity_;
+  MotionTest test_;
 };
 
 }  // namespace legible::functional

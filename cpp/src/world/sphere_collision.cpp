@@ -182,6 +182,27 @@ SphereCollisionModel::SphereCollisionModel(RobotModelPtr robot, const Scene& sce
     l.bound_radius = ((block.rowwise() - l.bound_center.transpose()).rowwise().norm().array() + radii).maxCoeff();
     fk_links_ = i + 1;
   }
+  for (const Link& l : links_) bound_radii_.push_back(l.bound_radius);
+
+  // Sweep arms: walk up from each sphere's link; a joint at link k's frame carries the centre
+  // at a distance of at most |centre| + (offsets of the links from k's child down to its link).
+  sweep_arms_ = Eigen::MatrixXd::Zero(n, r.dof());
+  for (int i = 0; i < n; ++i) {
+    double down = local_.row(i).norm();
+    for (int k = sphere_link_[i]; k >= 0; k = r.links()[k].parent) {
+      const LinkInfo& link = r.links()[k];
+      if (link.joint >= 0) {
+        if (link.joint_type == JointType::Prismatic) {
+          sweep_arms_(i, link.joint) = 1.0;
+          const JointInfo& joint = r.joints()[link.joint];
+          down += std::max(std::abs(joint.lower), std::abs(joint.upper));  // inf if unbounded
+        } else {
+          sweep_arms_(i, link.joint) = std::max(sweep_arms_(i, link.joint), down);
+        }
+      }
+      down += link.origin.translation().norm();
+    }
+  }
 
   // Enabled self pairs grouped by their later link, so each is tested once both are placed.
   if (options_.self_collision) {
@@ -272,7 +293,12 @@ SphereCollisionData::SphereCollisionData(const SphereCollisionModel& model)
       centers(model.numSpheres(), 3),
       scratch(std::max(model.numSpheres(), model.numObstacles()) + 1),
       bound_centers(model.links_.size(), Eigen::Vector3d::Zero()),
-      broad(model.numObstacles() + 1) {}
+      broad(model.numObstacles() + 1),
+      sweep_margin(Eigen::ArrayXd::Zero(model.numSpheres())),
+      swept_radius(model.radius_),
+      link_margin(model.links_.size(), 0.0),
+      swept_bound(model.bound_radii_),
+      sweep_q(model.robot().dof()) {}
 
 /// The vectorised tests. Each "measure" is positive exactly when the spheres overlap the
 /// primitive: (r + R)^2 - |c - p|^2 for spheres and capsules (p the closest point of the
@@ -343,23 +369,24 @@ struct SphereKernels {
   /// sphere against every primitive's rounded box in one pass, then the exact test of the
   /// link's spheres against each primitive the bound touches. For a one-sphere link the bound
   /// is the sphere, and the rounded box is exact except for cylinders.
-  static bool linkHitsScene(const M& m, SphereCollisionData& d, int li) {
+  static bool linkHitsScene(const M& m, SphereCollisionData& d, int li, const Eigen::ArrayXd& radius,
+                            const std::vector<double>& bound) {
     const M::Link& l = m.links_[li];
     const auto n = m.bounds_.box.cx.size();
     if (n == 0) return false;
-    boundsOne(m.bounds_, d.bound_centers[li], l.bound_radius, d.broad);
+    boundsOne(m.bounds_, d.bound_centers[li], bound[li], d.broad);
     for (Eigen::Index k = 0; k < n; ++k)
-      if (d.broad[k] > 0.0 && narrow(m, d, l, static_cast<int>(k))) return true;
+      if (d.broad[k] > 0.0 && narrow(m, d, l, static_cast<int>(k), radius)) return true;
     return false;
   }
 
   /// The exact test of link l's spheres against primitive k of bounds_ (its broadphase hit).
-  static bool narrow(const M& m, SphereCollisionData& d, const M::Link& l, int k) {
+  static bool narrow(const M& m, SphereCollisionData& d, const M::Link& l, int k, const Eigen::ArrayXd& radius) {
     const int kind = m.bounds_.kind[k], i = m.bounds_.index[k];
     if (l.count == 1 && kind != 2) return true;
     const auto block = d.centers.middleRows(l.begin, l.count);
     const auto X = block.col(0).array(), Y = block.col(1).array(), Z = block.col(2).array();
-    const auto r = m.radius_.segment(l.begin, l.count);
+    const auto r = radius.segment(l.begin, l.count);
     switch (kind) {
       case 0: return boxMany(m.boxes_, i, X, Y, Z, r, d.scratch) > 0.0;
       case 1: return sphereMany(m.spheres_, i, X, Y, Z, r, d.scratch) > 0.0;
@@ -370,20 +397,21 @@ struct SphereKernels {
 
   /// Spheres of links a and b (both placed) overlap: bounding spheres first, then one
   /// vectorised test of each sphere of a against all of b's.
-  static bool linksOverlap(const M& m, SphereCollisionData& d, int a, int b) {
+  static bool linksOverlap(const M& m, SphereCollisionData& d, int a, int b, const Eigen::ArrayXd& radius,
+                           const std::vector<double>& bound) {
     const M::Link& la = m.links_[a];
     const M::Link& lb = m.links_[b];
-    const double rr = la.bound_radius + lb.bound_radius;
+    const double rr = bound[a] + bound[b];
     if ((d.bound_centers[a] - d.bound_centers[b]).squaredNorm() >= rr * rr) return false;
     const auto block = d.centers.middleRows(lb.begin, lb.count);
     const auto X = block.col(0).array(), Y = block.col(1).array(), Z = block.col(2).array();
-    const auto rb = m.radius_.segment(lb.begin, lb.count);
+    const auto rb = radius.segment(lb.begin, lb.count);
     const Eigen::Vector3d& cb = d.bound_centers[b];
     for (int i = la.begin; i < la.begin + la.count; ++i) {
-      const double ri = m.radius_[i];
+      const double ri = radius[i];
       const double cx = d.centers(i, 0), cy = d.centers(i, 1), cz = d.centers(i, 2);
       // Sphere i against b's bounding sphere first.
-      const double reach = ri + lb.bound_radius;
+      const double reach = ri + bound[b];
       if ((cx - cb.x()) * (cx - cb.x()) + (cy - cb.y()) * (cy - cb.y()) + (cz - cb.z()) * (cz - cb.z()) >= reach * reach)
         continue;
       d.scratch.head(lb.count) = (rb + ri).square() - (X - cx).square() - (Y - cy).square() - (Z - cz).square();
@@ -414,19 +442,37 @@ struct SphereKernels {
     d.bound_centers[i] += t;
   }
 
-  static bool collides(const M& m, SphereCollisionData& d, const Eigen::Ref<const Vector>& q) {
+  /// The robot at q with sphere radii `radius` and link bounds `bound` (the model's own, or
+  /// grown ones for a swept check) overlaps the scene or itself.
+  static bool collides(const M& m, SphereCollisionData& d, const Eigen::Ref<const Vector>& q,
+                       const Eigen::ArrayXd& radius, const std::vector<double>& bound) {
     d.placed_links = 0;
     for (int i = 0; i < m.fk_links_; ++i) {
       place(m, d, i, q);
       d.placed_links = i + 1;
       const M::Link& l = m.links_[i];
       if (l.count == 0) continue;
-      if (linkHitsScene(m, d, i)) return true;
+      if (linkHitsScene(m, d, i, radius, bound)) return true;
       for (int p = l.pairs_begin; p < l.pairs_end; ++p)
-        if (linksOverlap(m, d, m.self_pairs_[p].first, i)) return true;
+        if (linksOverlap(m, d, m.self_pairs_[p].first, i, radius, bound)) return true;
     }
     return false;
   }
+  static bool collides(const M& m, SphereCollisionData& d, const Eigen::Ref<const Vector>& q) {
+    return collides(m, d, q, m.radius_, m.bound_radii_);
+  }
+
+  /// The robot at q with every sphere grown by `scale` times its piece margin (data.sweep_margin).
+  static bool collidesGrown(const M& m, SphereCollisionData& d, const Eigen::Ref<const Vector>& q, double scale) {
+    d.swept_radius = m.radius_ + scale * d.sweep_margin;
+    for (std::size_t li = 0; li < m.links_.size(); ++li)
+      d.swept_bound[li] = m.bound_radii_[li] + scale * d.link_margin[li];
+    return collides(m, d, q, d.swept_radius, d.swept_bound);
+  }
+
+  static double motion(const M& m, SphereCollisionData& d, const Eigen::Ref<const Vector>& q0,
+                       const Eigen::Ref<const Vector>& q1, double step, double tolerance, bool in_order,
+                       std::int64_t& checks);
 
   /// Signed distance of sphere i (placed) to primitive `object` of a kind; n is the direction
   /// from the primitive to the sphere at the closest points.
@@ -587,6 +633,78 @@ DistanceReport sphereDistance(const SphereCollisionModel& model, SphereCollision
   return SphereKernels::distance(model, data, q);
 }
 
+double SphereKernels::motion(const M& m, SphereCollisionData& d, const Eigen::Ref<const Vector>& q0,
+                             const Eigen::Ref<const Vector>& q1, double step, double tolerance,
+                             bool in_order, std::int64_t& checks) {
+  const Vector delta = q1 - q0;
+  const double span = delta.lpNorm<Eigen::Infinity>();
+  const double pieces = std::max(1.0, std::ceil(span / step - 1e-12));
+  if (!(pieces <= static_cast<double>(CollisionChecker::kMaxPathChecks))) return 0.0;
+  const int n = static_cast<int>(pieces);
+  // Margins of a whole piece (half-width delta / 2n around its middle), per sphere and per link.
+  d.sweep_margin = (m.sweep_arms_ * (delta.cwiseAbs() * (0.5 / n))).array();
+  for (std::size_t li = 0; li < m.links_.size(); ++li) {
+    const M::Link& l = m.links_[li];
+    d.link_margin[li] = l.count > 0 ? d.sweep_margin.segment(l.begin, l.count).maxCoeff() : 0.0;
+  }
+  const double top = d.sweep_margin.size() > 0 ? d.sweep_margin.maxCoeff() : 0.0;
+  if (!std::isfinite(top)) return 0.0;
+  // Piece k of n proven free? Depth first over its halves: (middle fraction, scale of the
+  // margins); a half of a piece has half its width and half its margins.
+  struct Part {
+    double middle, scale;
+  };
+  Part stack[64];
+  auto pieceFree = [&](int k) {
+    int size = 0;
+    stack[size++] = {(k + 0.5) / n, 1.0};
+    while (size > 0) {
+      const Part p = stack[--size];
+      d.sweep_q = q0 + p.middle * delta;
+      ++checks;
+      if (!collidesGrown(m, d, d.sweep_q, p.scale)) continue;
+      ++checks;
+      if (collides(m, d, d.sweep_q)) return false;
+      if (0.5 * p.scale * top < tolerance || size + 2 > 64) return false;  // not provable: colliding
+      const double quarter = 0.25 * p.scale / n;
+      stack[size++] = {p.middle + quarter, 0.5 * p.scale};
+      stack[size++] = {p.middle - quarter, 0.5 * p.scale};
+    }
+    return true;
+  };
+  if (in_order) {
+    for (int k = 0; k < n; ++k)
+      if (!pieceFree(k)) return static_cast<double>(k) / n;
+    return 1.0;
+  }
+  // Bisection order over the pieces (a FIFO of index ranges), so a collision is met early.
+  std::pair<int, int> fifo_small[256];
+  std::vector<std::pair<int, int>> fifo_large;
+  const bool small = n <= 256;
+  if (!small) fifo_large.reserve(static_cast<std::size_t>(n));
+  std::size_t head = 0, tail = 0;
+  auto push = [&](int lo, int hi) {
+    if (small) fifo_small[tail] = {lo, hi}; else fifo_large.emplace_back(lo, hi);
+    ++tail;
+  };
+  push(0, n - 1);
+  while (head < tail) {
+    const auto [lo, hi] = small ? fifo_small[head] : fifo_large[head];
+    ++head;
+    const int mid = (lo + hi) / 2;
+    if (!pieceFree(mid)) return 0.0;
+    if (lo < mid) push(lo, mid - 1);
+    if (mid < hi) push(mid + 1, hi);
+  }
+  return 1.0;
+}
+
+double sphereMotionCheck(const SphereCollisionModel& model, SphereCollisionData& data,
+                         const Eigen::Ref<const Vector>& q0, const Eigen::Ref<const Vector>& q1,
+                         double step, double tolerance, bool in_order, std::int64_t& checks) {
+  return SphereKernels::motion(model, data, q0, q1, step, tolerance, in_order, checks);
+}
+
 // ------------------------------------------------------------------ SphereCollisionChecker
 
 SphereCollisionChecker::SphereCollisionChecker(RobotModelPtr robot, ScenePtr scene,
@@ -677,6 +795,65 @@ PathCheckReport SphereCollisionChecker::checkPath(const Eigen::Ref<const RowMatr
   world::checkTrajectory(trajectory, robot_->dof());
   refresh();
   return world::samplePath(trajectory, resolution, scratch_, [this](const Vector& q) { return collides(q); });
+}
+
+bool SphereCollisionChecker::sweepBounded() const { return model_->sweepArms().allFinite(); }
+
+namespace {
+void checkSweep(double step, double tolerance) {
+  if (!(step > 0.0 && std::isfinite(step)))
+    throw InvalidArgument("step must be positive and finite (radians), got " + std::to_string(step));
+  if (!(tolerance > 0.0 && std::isfinite(tolerance)))
+    throw InvalidArgument("tolerance must be positive and finite (metres), got " + std::to_string(tolerance));
+}
+}  // namespace
+
+PathCheckReport SphereCollisionChecker::checkMotion(const Eigen::Ref<const Vector>& q0,
+                                                    const Eigen::Ref<const Vector>& q1, double step,
+                                                    double tolerance) {
+  checkSize(q0, robot_->dof(), "q0");
+  checkSize(q1, robot_->dof(), "q1");
+  checkSweep(step, tolerance);
+  refresh();
+  PathCheckReport report;
+  const double f = sphereMotionCheck(*model_, *data_, q0, q1, step, tolerance, true, report.checks);
+  checks_ += report.checks;
+  if (f < 1.0) {
+    report.collision_free = false;
+    report.first_colliding_segment = 0;
+    report.first_colliding_fraction = f;
+  }
+  return report;
+}
+
+PathCheckReport SphereCollisionChecker::checkPathSwept(const Eigen::Ref<const RowMatrix>& trajectory,
+                                                       double step, double tolerance) {
+  world::checkTrajectory(trajectory, robot_->dof());
+  checkSweep(step, tolerance);
+  refresh();
+  PathCheckReport report;
+  const Eigen::Index n = trajectory.rows();
+  if (n == 1) {
+    ++report.checks;
+    scratch_ = trajectory.row(0).transpose();
+    if (sphereInCollision(*model_, *data_, scratch_)) {
+      report.collision_free = false;
+      report.first_colliding_segment = 0;
+      report.first_colliding_fraction = 0.0;
+    }
+  }
+  for (Eigen::Index i = 0; i + 1 < n && report.collision_free; ++i) {
+    const double f = sphereMotionCheck(*model_, *data_, trajectory.row(i).transpose(),
+                                       trajectory.row(i + 1).transpose(), step, tolerance, true,
+                                       report.checks);
+    if (f < 1.0) {
+      report.collision_free = false;
+      report.first_colliding_segment = static_cast<int>(i);
+      report.first_colliding_fraction = f;
+    }
+  }
+  checks_ += report.checks;
+  return report;
 }
 
 // ------------------------------------------------------------------ checker choice

@@ -61,7 +61,21 @@ struct FunctionalOptions {
   /// "fcl", or "spheres" (covering spheres for robots of other shapes: conservative). See
   /// sphere_collision.hpp and the final verification in OmplPlanner's docs.
   std::string collision_checker = "auto";
+  /// How motions (edges, shortcuts, the final verification) are checked: "swept" proves every
+  /// configuration of a motion free with the sphere checker's continuous test
+  /// (sphereMotionCheck: spheres grown by a bound on their travel over pieces of sweep_step
+  /// rad, halved near obstacles), so the returned path is free between samples too; "sampled"
+  /// checks states at `resolution` and verifies at verify_resolution; "auto" is "swept"
+  /// whenever the planner checks with spheres (collision_checker) and "sampled" otherwise.
+  /// "swept" with FCL checking is an InvalidArgument.
+  std::string motion_check = "auto";
+  /// Piece length (rad, max-norm) of the swept test; 0: kDefaultSweepStep. Longer pieces mean
+  /// fewer checks in free space and more halving near obstacles; every length is sound.
+  double sweep_step = 0.0;
 };
+
+/// Default FunctionalOptions::sweep_step (rad).
+constexpr double kDefaultSweepStep = 1.0 / 16.0;
 
 /// Plans collision-free joint-space paths with OMPL for one robot in one scene.
 ///

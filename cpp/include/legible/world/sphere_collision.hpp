@@ -93,6 +93,14 @@ class SphereCollisionModel {
   int sphereLink(int i) const { return sphere_link_[i]; }
   Eigen::Vector3d sphereCenter(int i) const { return local_.row(i).transpose(); }
   double sphereRadius(int i) const { return radius_[i]; }
+  /// Sweep bound (numSpheres x dof): along any straight joint-space motion q -> q + dq, the
+  /// centre of sphere i travels at most sum_j sweepArms()(i, j) |dq_j| (see sphereMotionCheck).
+  /// Entry (i, j) bounds the distance from joint j's axis to the centre over all
+  /// configurations: the norm of the centre in its link frame plus the link offsets from joint
+  /// j down to that link (plus the travel of prismatic joints in between); 1 for a prismatic
+  /// joint j itself; 0 for joints that do not carry the sphere. +inf for an unbounded
+  /// prismatic joint in between (then no motion can be proven free).
+  const Eigen::MatrixXd& sweepArms() const { return sweep_arms_; }
 
  private:
   friend struct SphereCollisionData;
@@ -136,6 +144,8 @@ class SphereCollisionModel {
   Eigen::Matrix<double, Eigen::Dynamic, 3> local_;  ///< sphere centres in their link frames (SoA)
   Eigen::ArrayXd radius_;
   std::vector<int> sphere_link_;
+  Eigen::MatrixXd sweep_arms_;
+  std::vector<double> bound_radii_;  ///< links_[i].bound_radius, as one array for the kernels
   std::vector<std::pair<int, int>> self_pairs_;  ///< (earlier link, later link), by later link
   int fk_links_ = 0;  ///< links FK has to visit (up to the last one carrying spheres)
   Boxes boxes_;
@@ -165,6 +175,10 @@ struct SphereCollisionData {
   Eigen::ArrayXd scratch;                            ///< narrow-phase measures, one per sphere
   std::vector<Eigen::Vector3d> bound_centers;        ///< world centres of the links' bounding spheres
   Eigen::ArrayXd broad;                              ///< broadphase measures, one per primitive
+  Eigen::ArrayXd sweep_margin;   ///< sphereMotionCheck: per-sphere travel bound of a whole piece
+  Eigen::ArrayXd swept_radius;   ///< radius + margin of the piece being checked
+  std::vector<double> link_margin, swept_bound;  ///< per link: largest margin, bound + margin
+  Vector sweep_q;                ///< the configuration being checked
   int placed_links = 0;  ///< links whose pose and spheres the last call computed
 };
 
@@ -173,6 +187,23 @@ struct SphereCollisionData {
 /// dof entries (not checked here; SphereCollisionChecker checks).
 bool sphereInCollision(const SphereCollisionModel& model, SphereCollisionData& data,
                        const Eigen::Ref<const Vector>& q);
+
+/// Continuous check of the straight joint-space motion q0 -> q1 (every configuration on it,
+/// not samples), sound for the sphere model: the motion is cut into n = ceil(|q1 - q0|_inf /
+/// step) pieces; a piece of half-width h (per joint) around its middle configuration c is free
+/// if the robot at c with every sphere i grown by sum_j sweepArms()(i, j) h_j is free, because
+/// no centre leaves its grown sphere while q stays in the piece (the bound of sweepArms), and
+/// disjoint grown spheres contain disjoint swept volumes (robot-scene and robot-robot alike).
+/// A piece whose grown check fails has its middle checked exactly (a collision ends the
+/// check) and is halved, down to pieces whose largest growth is below `tolerance` (m): a motion
+/// that cannot be proven free then counts as colliding (conservative, never a silent pass).
+/// `in_order` false: pieces in bisection order (collisions early), returns 1 if free, 0
+/// otherwise. `in_order` true: pieces from q0 on, returns the fraction f of the motion proven
+/// free ([0, f] is free; 1: all of it). `checks` is increased by the configurations checked
+/// (grown and exact). Sizes are not checked here; step and tolerance must be positive.
+double sphereMotionCheck(const SphereCollisionModel& model, SphereCollisionData& data,
+                         const Eigen::Ref<const Vector>& q0, const Eigen::Ref<const Vector>& q1,
+                         double step, double tolerance, bool in_order, std::int64_t& checks);
 
 /// Smallest signed distance (m) between a robot sphere and a primitive or another sphere of an
 /// enabled self pair, with the pair's names; exact for spheres against primitives (negative:
@@ -202,11 +233,25 @@ class SphereCollisionChecker {
                                const Eigen::Ref<const Vector>& q1, double resolution);
   /// As CollisionChecker::checkPath: every waypoint and every segment at `resolution`.
   PathCheckReport checkPath(const Eigen::Ref<const RowMatrix>& trajectory, double resolution);
+  /// Continuous check of the motion q0 -> q1 (sphereMotionCheck, pieces from q0 on): the
+  /// report's first_colliding_fraction is the end of the part proven free. Throws
+  /// InvalidArgument for wrong sizes, non-finite entries, a non-positive step or tolerance.
+  PathCheckReport checkMotion(const Eigen::Ref<const Vector>& q0, const Eigen::Ref<const Vector>& q1,
+                              double step, double tolerance = kSweepTolerance);
+  /// Continuous check of every segment of a trajectory (checkMotion, segment by segment).
+  PathCheckReport checkPathSwept(const Eigen::Ref<const RowMatrix>& trajectory, double step,
+                                 double tolerance = kSweepTolerance);
+  /// Default growth (m) below which sphereMotionCheck stops halving a piece.
+  static constexpr double kSweepTolerance = 1e-4;
+  /// True if every sweep arm is finite (no unbounded prismatic joint), so motions can be proven free.
+  bool sweepBounded() const;
 
   std::int64_t numChecks() const { return checks_; }
   void resetCounters() { checks_ = 0; }
   SphereModelKind kind() const { return model_->kind(); }
   const SphereCollisionModel& model() const;
+  /// The checker's scratch, for the model-level functions (sphereMotionCheck) on its model.
+  SphereCollisionData& data() { return *data_; }
   const RobotModel& robot() const { return *robot_; }
   const Scene& scene() const { return *scene_; }
 
