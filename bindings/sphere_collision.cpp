@@ -168,11 +168,20 @@ void bindSphereCollision(py::module_& m) {
       }, py::arg("trajectory"), py::arg("step") = 1.0 / 32.0,
          py::arg("tolerance") = SphereCollisionChecker::kSweepTolerance,
          "check_motion over every segment of a trajectory (N, dof); dict as check_path.")
-      .def_property_readonly("sweep_arms", [](PySphereChecker& c) {
+      .def("sweep_margins", [](PySphereChecker& c, const py::object& q, const py::object& h) {
+        const Vector a = toVector(q, "q"), b = toVector(h, "h");
+        const int dof = c.robot->dof();
+        if (a.size() != dof || b.size() != dof)
+          throw InvalidArgument("q and h must have " + std::to_string(dof) + " entries (the robot's dof)");
+        if (!a.allFinite() || !b.allFinite() || (b.array() < 0.0).any())
+          throw InvalidArgument("q must be finite and h finite and >= 0");
         c.sync();
         std::lock_guard<std::mutex> lock(c.mutex);
-        return Eigen::MatrixXd(c.checker.model().sweepArms());
-      }, "(num_spheres, dof) bound: a sphere centre moves at most sweep_arms @ |dq| along q -> q + dq.")
+        SphereCollisionData data(c.checker.model());
+        return Eigen::VectorXd(sphereSweepMargins(c.checker.model(), data, a, b).matrix());
+      }, py::arg("q"), py::arg("h"),
+         "(num_spheres,) bound (m) on how far each sphere centre gets from its place at q for any\n"
+         "configuration q' with |q'_j - q_j| <= h_j (the growth of the swept check).")
       .def_property_readonly("kind", [](PySphereChecker& c) {
         c.sync();
         std::lock_guard<std::mutex> lock(c.mutex);

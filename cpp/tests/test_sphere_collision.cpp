@@ -248,28 +248,35 @@ TEST(SphereCollision, PlannerValidatesThroughSpheresAndItsPathsAreFreeUnderFcl) 
   EXPECT_THROW(planner.plan(free[0], free[1], bad), InvalidArgument);
 }
 
-// sweepArms() bounds the travel of every sphere centre along a straight joint-space motion:
-// |c(q + t dq) - c(q)| <= t * sum_j arms(i, j) |dq_j| for t in [0, 1].
-TEST(SphereSweep, ArmsBoundTheTravelOfEveryCentre) {
+// sphereSweepMargins(c, h) bounds the travel of every sphere centre from its place at c over the
+// box |q - c| <= h: at the box's corners, on random points inside and along straight lines
+// through c; and the bound is not vacuous (at most a few times the largest travel seen).
+TEST(SphereSweep, MarginsBoundTheTravelOfEveryCentre) {
   const RobotModelPtr wam = spherizedWam();
   SphereCollisionModel model(wam, Scene());
-  SphereCollisionData data(model);
+  SphereCollisionData data(model), probe(model);
   std::mt19937_64 rng(5);
-  std::uniform_real_distribution<double> u(-0.6, 0.6);
-  for (int t = 0; t < 50; ++t) {
-    const Vector q = test::randomConfiguration(*wam, rng);
-    Vector dq(wam->dof());
-    for (int j = 0; j < wam->dof(); ++j) dq[j] = u(rng);
-    // A configuration free of everything: the empty scene, self checks off by placing only.
-    sphereDistance(model, data, q);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int t = 0; t < 40; ++t) {
+    const Vector c = test::randomConfiguration(*wam, rng);
+    Vector h(wam->dof());
+    const double width = t < 20 ? 0.03 : 0.4;
+    for (int j = 0; j < wam->dof(); ++j) h[j] = width * u(rng);
+    const Eigen::ArrayXd margin = sphereSweepMargins(model, data, c, h);
     const Eigen::MatrixXd c0 = data.centers;
-    const Eigen::VectorXd bound = model.sweepArms() * dq.cwiseAbs();
-    for (int k = 1; k <= 20; ++k) {
-      const double f = k / 20.0;
-      sphereDistance(model, data, q + f * dq);
-      for (int i = 0; i < model.numSpheres(); ++i)
-        EXPECT_LE((data.centers.row(i) - c0.row(i)).norm(), f * bound[i] + 1e-12) << "sphere " << i;
+    double seen = 0.0;
+    for (int k = 0; k < 200; ++k) {
+      Vector q = c;
+      for (int j = 0; j < wam->dof(); ++j)
+        q[j] += h[j] * (k < 64 ? ((k >> (j % 6)) & 1 ? 1.0 : -1.0) : 2.0 * u(rng) - 1.0);
+      sphereDistance(model, probe, q);  // places every link
+      for (int i = 0; i < model.numSpheres(); ++i) {
+        const double travel = (probe.centers.row(i) - c0.row(i)).norm();
+        EXPECT_LE(travel, margin[i] + 1e-12) << "sphere " << i;
+        seen = std::max(seen, travel);
+      }
     }
+    EXPECT_LE(margin.maxCoeff(), 4.0 * seen + 1e-9);
   }
 }
 

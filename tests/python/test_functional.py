@@ -181,3 +181,32 @@ def test_goal_region_with_ik():
     tip = robot.fk(res.trajectory[-1])
     assert region.contains(tip, 1e-4)
     assert res.scores["goal_samples"] >= 1
+
+
+@pytest.mark.parametrize("mode", ["auto", "swept", "sampled"])
+def test_motion_check_modes_give_paths_free_between_samples(point, mode):
+    # Shortcutting (simplify=True) re-checks every shortcut: continuously ("swept", the default
+    # for robots of spheres) or at the fine verification step ("sampled"); either way the
+    # returned path is free under an independent FCL check at 1 mm.
+    scene = maze()
+    res = lg.plan_functional(point, scene, START, GOAL, time_limit=2.0, seed=2, simplify=True,
+                             motion_check=mode, sweep_step=0.05 if mode == "swept" else None)
+    assert res.success, res.message
+    assert res.scores["swept_motion_check"] == (0.0 if mode == "sampled" else 1.0)
+    fcl = lg.CollisionChecker(point, scene)
+    assert fcl.check_path(res.trajectory, resolution=1e-3)["collision_free"]
+    if mode != "sampled":
+        assert lg.SphereCollisionChecker(point, scene).check_path_swept(res.trajectory)["collision_free"]
+
+
+def test_motion_check_errors(point):
+    wam = lg.robots.wam7()
+    q = np.zeros(7)
+    with pytest.raises(ValueError, match="motion_check"):
+        lg.plan_functional(point, maze(), START, GOAL, motion_check="continuous")
+    with pytest.raises(ValueError, match="sweep_step"):
+        lg.plan_functional(point, maze(), START, GOAL, sweep_step=-1.0)
+    with pytest.raises(ValueError, match="swept"):
+        lg.plan_functional(wam, lg.Scene(), q, q + 0.1, motion_check="swept")
+    res = lg.plan_functional(wam, lg.Scene(), q, q + 0.1, motion_check="swept", collision_checker="spheres")
+    assert res.success and res.scores["swept_motion_check"] == 1.0

@@ -126,3 +126,47 @@ def test_mbm_plan_uses_spheres_and_the_path_is_free_under_fcl():
     assert res.success, res.message
     assert lg.CollisionChecker(p.robot, p.scene).check_path(res.trajectory, resolution=0.002)["collision_free"]
     assert res.min_clearance >= 0.0
+
+
+def random_motions(robot, checker, n, reach, seed):
+    """n straight motions from free random configurations, up to `reach` rad per joint."""
+    lo, hi = robot.joint_limits
+    rng = np.random.default_rng(seed)
+    out = []
+    while len(out) < n:
+        q0 = rng.uniform(lo, hi)
+        if checker.in_collision(q0):
+            continue
+        out.append((q0, np.clip(q0 + rng.uniform(-reach, reach, robot.dof), lo, hi)))
+    return out
+
+
+@needs_mbm
+@pytest.mark.parametrize("scenario", ["cage", "bookshelf_thin"])
+def test_swept_motions_proven_free_are_free_under_fcl_at_a_fine_step(scenario):
+    p = lg.scenes.motion_bench_maker(robot="panda", scenario=scenario, index=3)
+    spheres = lg.SphereCollisionChecker(p.robot, p.scene)
+    fcl = lg.CollisionChecker(p.robot, p.scene)
+    proven = fine_free = 0
+    for q0, q1 in random_motions(p.robot, spheres, 40, 0.6, 1):
+        swept = spheres.check_motion(q0, q1, step=1 / 16)
+        fine = fcl.check_segment(q0, q1, resolution=0.001)
+        if swept["collision_free"]:
+            assert fine["collision_free"]
+        elif not fine["collision_free"]:
+            assert swept["first_colliding_fraction"] <= fine["first_colliding_fraction"] + 1e-9
+        proven += swept["collision_free"]
+        fine_free += fine["collision_free"]
+    assert fine_free > 5 and proven >= 0.8 * fine_free
+    path = np.array([q for q0, q1 in random_motions(p.robot, spheres, 3, 0.3, 2) for q in (q0, q1)])
+    report = spheres.check_path_swept(path, step=0.1)
+    if report["collision_free"]:
+        assert fcl.check_path(path, resolution=0.001)["collision_free"]
+    margins = spheres.sweep_margins(p.start, np.full(p.robot.dof, 0.01))
+    assert margins.shape == (spheres.num_spheres,) and np.all(margins >= 0) and margins.max() > 0
+    with pytest.raises(ValueError, match="step"):
+        spheres.check_motion(q0, q1, step=0.0)
+    with pytest.raises(ValueError, match="tolerance"):
+        spheres.check_motion(q0, q1, step=0.1, tolerance=float("nan"))
+    with pytest.raises(ValueError, match="h"):
+        spheres.sweep_margins(p.start, -np.ones(p.robot.dof))

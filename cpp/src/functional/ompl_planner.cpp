@@ -334,12 +334,11 @@ Result OmplPlanner::planToAny(const Vector& start, const RowMatrix& goals,
                             !robot_->collisionGeometry().empty()))
     spheres.emplace(robot_, scene_);
   const bool exact_spheres = spheres && spheres->kind() == SphereModelKind::Exact;
-  // Continuous motion checks need the sphere checker and bounded sweep arms (no unbounded
-  // prismatic joint).
-  if (options.motion_check == "swept" && !(plan_with_spheres && spheres->sweepBounded()))
+  // Continuous motion checks need the sphere checker.
+  if (options.motion_check == "swept" && !plan_with_spheres)
     throw InvalidArgument(std::string("motion_check=\"swept\" needs the sphere checker (collision_checker ") +
-                          "\"auto\" on a robot of spheres, or \"spheres\") and joints of bounded travel");
-  const bool swept = options.motion_check != "sampled" && plan_with_spheres && spheres->sweepBounded();
+                          "\"auto\" on a robot of spheres, or \"spheres\")");
+  const bool swept = options.motion_check != "sampled" && plan_with_spheres;
   const double sweep_step = options.sweep_step > 0 ? options.sweep_step : kDefaultSweepStep;
   auto inCollision = [&](const Eigen::Ref<const Vector>& q) {
     return plan_with_spheres ? spheres->inCollision(q) : checker.inCollision(q);

@@ -184,25 +184,10 @@ SphereCollisionModel::SphereCollisionModel(RobotModelPtr robot, const Scene& sce
   }
   for (const Link& l : links_) bound_radii_.push_back(l.bound_radius);
 
-  // Sweep arms: walk up from each sphere's link; a joint at link k's frame carries the centre
-  // at a distance of at most |centre| + (offsets of the links from k's child down to its link).
-  sweep_arms_ = Eigen::MatrixXd::Zero(n, r.dof());
-  for (int i = 0; i < n; ++i) {
-    double down = local_.row(i).norm();
-    for (int k = sphere_link_[i]; k >= 0; k = r.links()[k].parent) {
-      const LinkInfo& link = r.links()[k];
-      if (link.joint >= 0) {
-        if (link.joint_type == JointType::Prismatic) {
-          sweep_arms_(i, link.joint) = 1.0;
-          const JointInfo& joint = r.joints()[link.joint];
-          down += std::max(std::abs(joint.lower), std::abs(joint.upper));  // inf if unbounded
-        } else {
-          sweep_arms_(i, link.joint) = std::max(sweep_arms_(i, link.joint), down);
-        }
-      }
-      down += link.origin.translation().norm();
-    }
-  }
+  // For the sweep margins: the links with a joint from each link up to the root, leaf first.
+  for (int i = 0; i < r.numLinks(); ++i)
+    for (int k = i; k >= 0; k = r.links()[k].parent)
+      if (r.links()[k].joint >= 0) links_[i].chain.push_back(k);
 
   // Enabled self pairs grouped by their later link, so each is tested once both are placed.
   if (options_.self_collision) {
@@ -298,7 +283,8 @@ SphereCollisionData::SphereCollisionData(const SphereCollisionModel& model)
       swept_radius(model.radius_),
       link_margin(model.links_.size(), 0.0),
       swept_bound(model.bound_radii_),
-      sweep_q(model.robot().dof()) {}
+      sweep_q(model.robot().dof()),
+      sweep_h(model.robot().dof()) {}
 
 /// The vectorised tests. Each "measure" is positive exactly when the spheres overlap the
 /// primitive: (r + R)^2 - |c - p|^2 for spheres and capsules (p the closest point of the
@@ -462,12 +448,71 @@ struct SphereKernels {
     return collides(m, d, q, m.radius_, m.bound_radii_);
   }
 
-  /// The robot at q with every sphere grown by `scale` times its piece margin (data.sweep_margin).
-  static bool collidesGrown(const M& m, SphereCollisionData& d, const Eigen::Ref<const Vector>& q, double scale) {
-    d.swept_radius = m.radius_ + scale * d.sweep_margin;
-    for (std::size_t li = 0; li < m.links_.size(); ++li)
-      d.swept_bound[li] = m.bound_radii_[li] + scale * d.link_margin[li];
-    return collides(m, d, q, d.swept_radius, d.swept_bound);
+  /// As collides, on links already placed (placeAll).
+  static bool collidesPlaced(const M& m, SphereCollisionData& d, const Eigen::ArrayXd& radius,
+                             const std::vector<double>& bound) {
+    for (int i = 0; i < m.fk_links_; ++i) {
+      const M::Link& l = m.links_[i];
+      if (l.count == 0) continue;
+      if (linkHitsScene(m, d, i, radius, bound)) return true;
+      for (int p = l.pairs_begin; p < l.pairs_end; ++p)
+        if (linksOverlap(m, d, m.self_pairs_[p].first, i, radius, bound)) return true;
+    }
+    return false;
+  }
+  static void placeAll(const M& m, SphereCollisionData& d, const Eigen::Ref<const Vector>& q) {
+    for (int i = 0; i < m.fk_links_; ++i) place(m, d, i, q);
+    d.placed_links = m.fk_links_;
+  }
+
+  /// Sweep margins of the robot placed at c for the box of configurations |q_j - c_j| <= h_j:
+  /// margin_i bounds how far sphere i's centre is from its place at c anywhere in the box.
+  /// Walking a sphere's chain from the leaf, with acc = sum over the joints below of R_k h_k,
+  /// joint j moves the centre at a speed of at most R_j |dq_j|, where R_j = (distance of the
+  /// centre from j's axis at c) + acc bounds its distance from the axis in the whole box (the
+  /// axis is fixed in j's link frame, in which only the joints below move the centre); a
+  /// prismatic joint moves it at |dq_j|. So margin = acc after the root, with
+  /// acc <- acc (1 + h_j) + distance_j h_j (revolute) or acc + h_j (prismatic).
+  static void sweepMargins(const M& m, SphereCollisionData& d, const Vector& h) {
+    for (int li = 0; li < m.fk_links_; ++li) {
+      const M::Link& l = m.links_[li];
+      d.link_margin[li] = 0.0;
+      if (l.count == 0) continue;
+      auto acc = d.sweep_margin.segment(l.begin, l.count);
+      acc.setZero();
+      const auto C = d.centers.middleRows(l.begin, l.count).array();
+      for (int k : l.chain) {
+        const M::Link& joint_link = m.links_[k];
+        const double hj = h[joint_link.joint];
+        if (hj == 0.0) continue;
+        if (joint_link.joint_type == JointType::Prismatic) {
+          acc += hj;
+          continue;
+        }
+        const Eigen::Vector3d a = d.rotations[k] * joint_link.axis;
+        const Eigen::Vector3d& o = d.translations[k];
+        const auto vx = C.col(0) - o.x(), vy = C.col(1) - o.y(), vz = C.col(2) - o.z();
+        const auto along = vx * a.x() + vy * a.y() + vz * a.z();
+        const auto dist = (vx.square() + vy.square() + vz.square() - along.square()).max(0.0).sqrt();
+        acc = acc * (1.0 + hj) + dist * hj;
+      }
+      d.link_margin[li] = acc.maxCoeff();
+    }
+  }
+
+  /// Places the robot at q and tests it with every sphere grown by its sweep margin for the
+  /// half-widths h; the placement stays in data for an exact collidesPlaced after it.
+  static bool collidesGrown(const M& m, SphereCollisionData& d, const Eigen::Ref<const Vector>& q,
+                            const Vector& h, double& largest) {
+    placeAll(m, d, q);
+    sweepMargins(m, d, h);
+    d.swept_radius = m.radius_ + d.sweep_margin;
+    largest = 0.0;
+    for (std::size_t li = 0; li < m.links_.size(); ++li) {
+      d.swept_bound[li] = m.bound_radii_[li] + d.link_margin[li];
+      largest = std::max(largest, d.link_margin[li]);
+    }
+    return collidesPlaced(m, d, d.swept_radius, d.swept_bound);
   }
 
   static double motion(const M& m, SphereCollisionData& d, const Eigen::Ref<const Vector>& q0,
@@ -641,16 +686,9 @@ double SphereKernels::motion(const M& m, SphereCollisionData& d, const Eigen::Re
   const double pieces = std::max(1.0, std::ceil(span / step - 1e-12));
   if (!(pieces <= static_cast<double>(CollisionChecker::kMaxPathChecks))) return 0.0;
   const int n = static_cast<int>(pieces);
-  // Margins of a whole piece (half-width delta / 2n around its middle), per sphere and per link.
-  d.sweep_margin = (m.sweep_arms_ * (delta.cwiseAbs() * (0.5 / n))).array();
-  for (std::size_t li = 0; li < m.links_.size(); ++li) {
-    const M::Link& l = m.links_[li];
-    d.link_margin[li] = l.count > 0 ? d.sweep_margin.segment(l.begin, l.count).maxCoeff() : 0.0;
-  }
-  const double top = d.sweep_margin.size() > 0 ? d.sweep_margin.maxCoeff() : 0.0;
-  if (!std::isfinite(top)) return 0.0;
+  const Vector half = delta.cwiseAbs() * (0.5 / n);  // half-widths of a whole piece
   // Piece k of n proven free? Depth first over its halves: (middle fraction, scale of the
-  // margins); a half of a piece has half its width and half its margins.
+  // half-widths); a half of a piece has half its width.
   struct Part {
     double middle, scale;
   };
@@ -661,11 +699,13 @@ double SphereKernels::motion(const M& m, SphereCollisionData& d, const Eigen::Re
     while (size > 0) {
       const Part p = stack[--size];
       d.sweep_q = q0 + p.middle * delta;
+      d.sweep_h = p.scale * half;
+      double largest = 0.0;
       ++checks;
-      if (!collidesGrown(m, d, d.sweep_q, p.scale)) continue;
+      if (!collidesGrown(m, d, d.sweep_q, d.sweep_h, largest)) continue;
       ++checks;
-      if (collides(m, d, d.sweep_q)) return false;
-      if (0.5 * p.scale * top < tolerance || size + 2 > 64) return false;  // not provable: colliding
+      if (collidesPlaced(m, d, m.radius_, m.bound_radii_)) return false;
+      if (largest < tolerance || size + 2 > 64) return false;  // not provable: colliding
       const double quarter = 0.25 * p.scale / n;
       stack[size++] = {p.middle + quarter, 0.5 * p.scale};
       stack[size++] = {p.middle - quarter, 0.5 * p.scale};
@@ -697,6 +737,14 @@ double SphereKernels::motion(const M& m, SphereCollisionData& d, const Eigen::Re
     if (mid < hi) push(mid + 1, hi);
   }
   return 1.0;
+}
+
+const Eigen::ArrayXd& sphereSweepMargins(const SphereCollisionModel& model, SphereCollisionData& data,
+                                         const Eigen::Ref<const Vector>& q, const Eigen::Ref<const Vector>& h) {
+  SphereKernels::placeAll(model, data, q);
+  data.sweep_h = h;
+  SphereKernels::sweepMargins(model, data, data.sweep_h);
+  return data.sweep_margin;
 }
 
 double sphereMotionCheck(const SphereCollisionModel& model, SphereCollisionData& data,
@@ -796,8 +844,6 @@ PathCheckReport SphereCollisionChecker::checkPath(const Eigen::Ref<const RowMatr
   refresh();
   return world::samplePath(trajectory, resolution, scratch_, [this](const Vector& q) { return collides(q); });
 }
-
-bool SphereCollisionChecker::sweepBounded() const { return model_->sweepArms().allFinite(); }
 
 namespace {
 void checkSweep(double step, double tolerance) {

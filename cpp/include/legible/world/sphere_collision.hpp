@@ -93,14 +93,6 @@ class SphereCollisionModel {
   int sphereLink(int i) const { return sphere_link_[i]; }
   Eigen::Vector3d sphereCenter(int i) const { return local_.row(i).transpose(); }
   double sphereRadius(int i) const { return radius_[i]; }
-  /// Sweep bound (numSpheres x dof): along any straight joint-space motion q -> q + dq, the
-  /// centre of sphere i travels at most sum_j sweepArms()(i, j) |dq_j| (see sphereMotionCheck).
-  /// Entry (i, j) bounds the distance from joint j's axis to the centre over all
-  /// configurations: the norm of the centre in its link frame plus the link offsets from joint
-  /// j down to that link (plus the travel of prismatic joints in between); 1 for a prismatic
-  /// joint j itself; 0 for joints that do not carry the sphere. +inf for an unbounded
-  /// prismatic joint in between (then no motion can be proven free).
-  const Eigen::MatrixXd& sweepArms() const { return sweep_arms_; }
 
  private:
   friend struct SphereCollisionData;
@@ -119,6 +111,7 @@ class SphereCollisionModel {
     Eigen::Vector3d bound_center = Eigen::Vector3d::Zero();  ///< link frame
     double bound_radius = 0.0;                 ///< contains all of its spheres
     int pairs_begin = 0, pairs_end = 0;        ///< self pairs whose later link is this one
+    std::vector<int> chain;                    ///< links with a joint from this one to the root, leaf first
   };
   /// Primitives of one type as columns; row k is one object.
   struct Boxes {
@@ -144,7 +137,6 @@ class SphereCollisionModel {
   Eigen::Matrix<double, Eigen::Dynamic, 3> local_;  ///< sphere centres in their link frames (SoA)
   Eigen::ArrayXd radius_;
   std::vector<int> sphere_link_;
-  Eigen::MatrixXd sweep_arms_;
   std::vector<double> bound_radii_;  ///< links_[i].bound_radius, as one array for the kernels
   std::vector<std::pair<int, int>> self_pairs_;  ///< (earlier link, later link), by later link
   int fk_links_ = 0;  ///< links FK has to visit (up to the last one carrying spheres)
@@ -175,10 +167,11 @@ struct SphereCollisionData {
   Eigen::ArrayXd scratch;                            ///< narrow-phase measures, one per sphere
   std::vector<Eigen::Vector3d> bound_centers;        ///< world centres of the links' bounding spheres
   Eigen::ArrayXd broad;                              ///< broadphase measures, one per primitive
-  Eigen::ArrayXd sweep_margin;   ///< sphereMotionCheck: per-sphere travel bound of a whole piece
+  Eigen::ArrayXd sweep_margin;   ///< sphereMotionCheck: per-sphere travel bound of the piece
   Eigen::ArrayXd swept_radius;   ///< radius + margin of the piece being checked
   std::vector<double> link_margin, swept_bound;  ///< per link: largest margin, bound + margin
-  Vector sweep_q;                ///< the configuration being checked
+  Vector sweep_q;                ///< the middle of the piece being checked
+  Vector sweep_h;                ///< its half-widths (per joint)
   int placed_links = 0;  ///< links whose pose and spheres the last call computed
 };
 
@@ -188,15 +181,23 @@ struct SphereCollisionData {
 bool sphereInCollision(const SphereCollisionModel& model, SphereCollisionData& data,
                        const Eigen::Ref<const Vector>& q);
 
+/// Sweep margins for the box of configurations around q with half-widths h (|q'_j - q_j| <= h_j):
+/// entry i bounds the distance of sphere i's centre at any q' in the box from its centre at q.
+/// Derived from the lever arms at q (each centre's distance from each joint axis) and a bound
+/// on how much they grow in the box (see the kernel's docs); prismatic joints add their travel.
+/// Places the robot at q (data). Sizes are not checked here.
+const Eigen::ArrayXd& sphereSweepMargins(const SphereCollisionModel& model, SphereCollisionData& data,
+                                         const Eigen::Ref<const Vector>& q, const Eigen::Ref<const Vector>& h);
+
 /// Continuous check of the straight joint-space motion q0 -> q1 (every configuration on it,
 /// not samples), sound for the sphere model: the motion is cut into n = ceil(|q1 - q0|_inf /
-/// step) pieces; a piece of half-width h (per joint) around its middle configuration c is free
-/// if the robot at c with every sphere i grown by sum_j sweepArms()(i, j) h_j is free, because
-/// no centre leaves its grown sphere while q stays in the piece (the bound of sweepArms), and
-/// disjoint grown spheres contain disjoint swept volumes (robot-scene and robot-robot alike).
-/// A piece whose grown check fails has its middle checked exactly (a collision ends the
-/// check) and is halved, down to pieces whose largest growth is below `tolerance` (m): a motion
-/// that cannot be proven free then counts as colliding (conservative, never a silent pass).
+/// step) pieces; a piece with middle c and half-widths h is free if the robot at c with every
+/// sphere grown by its sweep margin (sphereSweepMargins(c, h)) is free, because no centre
+/// leaves its grown sphere while q stays in the piece, and disjoint grown spheres contain
+/// disjoint swept volumes (robot-scene and robot-robot alike). A piece whose grown check
+/// fails has its middle checked exactly (a collision ends the check, sharing that FK) and is
+/// halved, down to pieces whose largest margin is below `tolerance` (m): a motion that cannot
+/// be proven free then counts as colliding (conservative, never a silent pass).
 /// `in_order` false: pieces in bisection order (collisions early), returns 1 if free, 0
 /// otherwise. `in_order` true: pieces from q0 on, returns the fraction f of the motion proven
 /// free ([0, f] is free; 1: all of it). `checks` is increased by the configurations checked
@@ -241,10 +242,8 @@ class SphereCollisionChecker {
   /// Continuous check of every segment of a trajectory (checkMotion, segment by segment).
   PathCheckReport checkPathSwept(const Eigen::Ref<const RowMatrix>& trajectory, double step,
                                  double tolerance = kSweepTolerance);
-  /// Default growth (m) below which sphereMotionCheck stops halving a piece.
+  /// Default margin (m) below which sphereMotionCheck stops halving a piece.
   static constexpr double kSweepTolerance = 1e-4;
-  /// True if every sweep arm is finite (no unbounded prismatic joint), so motions can be proven free.
-  bool sweepBounded() const;
 
   std::int64_t numChecks() const { return checks_; }
   void resetCounters() { checks_ = 0; }
