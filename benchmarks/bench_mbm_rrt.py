@@ -16,15 +16,16 @@ solution, from the start of the call, including setup and the start/goal checks;
 median cost of one collision check of a random configuration: ours (the sphere checker's C++
 loop, ``in_collision_batch``), FCL's on the same spheres, and, from Python, one call of ours
 against one call of VAMP's ``validate`` (both include the binding's per-call overhead; VAMP
-exposes no batch check). VAMP's paths are re-checked with our exact checker at our
-verification resolution. Neither planner simplifies (VAMP's published 67 us is without).
+exposes no batch check). VAMP's paths are re-checked with our exact checker, sampled at the fine
+verification step and continuously (``check_path_swept``). Neither planner simplifies (VAMP's published 67 us is without).
 
 VAMP is a benchmark peer only: install its wheel (``pip install
 /work/shared/peers/vamp_planner-0.6.4-*.whl``); without it this script runs our side and says so.
 
 What differs between the two sides: VAMP vectorises the collision checks of 8 configurations
-of an edge at once (AVX2) and checks edges at 1/32 rad, ours checks one configuration at a
-time at a resolution derived from a 2 cm workspace step (``OmplPlanner.joint_resolution``);
+of an edge at once (AVX2) and samples edges at 1/32 rad, ours checks one configuration at a
+time and proves every motion free continuously (``motion_check="swept"``: a grown-sphere check
+per piece of 1/64 rad, more near obstacles), so our "free" claims more than VAMP's;
 VAMP over-approximates cylinders as capsules (as boxes in the ``box`` scenario, as its own
 MBM script does), ours tests cylinders exactly; VAMP uses a Halton sampler and its own RRT-
 Connect, ours OMPL's. The machine is shared: ratios from this interleaved run are meaningful,
@@ -54,9 +55,15 @@ TARGETS = {"check_us": 1.0, "solved": 0.99, "time_ratio": 20.0}
 # (our RRT-Connect default is 0.075 of the joint-space extent, 1.0 rad on the Panda, since
 # bench_rrt_range.py; before it, OMPL's 0.2, 2.7 rad), and VAMP's range and edge resolution. The final verification stays at our fine default, so a coarse edge that clips
 # an obstacle makes the run fail (Solved but not collision-free).
+# Our default checks every motion continuously (motion_check="swept": spheres grown by a bound
+# on their travel over pieces of 1/64 rad, so a path reported free has no gap between samples);
+# "sampled" is the previous default (states every 0.0042 rad, a 2 cm workspace step, verified at
+# 0.0021 rad), "vamp_settings" samples at VAMP's 1/32 rad (not sound: up to ~15 cm of hand travel
+# between samples) and is verified at the fine step, so a clipped corner fails the run.
 VARIANTS = {
-    "range_1": ({"range": 1.0}, "range 1.0 (VAMP's), our edge resolution"),
-    "vamp_settings": ({"range": 1.0, "resolution": 1.0 / 32.0}, "range 1.0 and edges at 1/32 rad (VAMP's)"),
+    "sampled": ({"motion_check": "sampled"}, "sampled motion checks (the previous default)"),
+    "vamp_settings": ({"motion_check": "sampled", "resolution": 1.0 / 32.0},
+                      "sampled motion checks at 1/32 rad (VAMP's resolution)"),
 }
 
 
@@ -130,6 +137,7 @@ def run_vamp(vamp, env, start, goal, budget, checker, verify_resolution):
     if result.solved:
         path = np.asarray(result.path.numpy(), float)
         out["exact_free"] = bool(checker.check_path(path, resolution=verify_resolution)["collision_free"])
+        out["proven_free"] = bool(checker.check_path_swept(path)["collision_free"])
     return out
 
 
@@ -256,6 +264,8 @@ def main(argv=None):
             row["vamp_first_median_s"] = median(vamp_first)
             row["vamp_paths_free_under_exact_check"] = float(np.mean(
                 [r["vamp"]["exact_free"] for r in runs if r["vamp"]["exact_free"] is not None] or [np.nan]))
+            row["vamp_paths_proven_free_by_swept_check"] = float(np.mean(
+                [r["vamp"]["proven_free"] for r in runs if r["vamp"]["exact_free"] is not None] or [np.nan]))
             both = [(r["ours"]["first_s"], r["vamp"]["first_s"]) for r in runs
                     if r["ours"]["first_s"] is not None and r["vamp"]["first_s"] is not None]
             row["time_ratio_median"] = median([a / b for a, b in both])
@@ -340,14 +350,15 @@ def markdown(r):
         "",
         f"Ours: `plan_functional(robot, scene, start, goal, planner='rrt_connect', simplify=False)` "
         f"on `panda_spherized.urdf` + SRDF disabled pairs, validated by the SphereCollisionChecker "
-        f"(exact spheres vs exact primitives), motion resolution {r['our_motion_resolution_rad']:.4f} rad "
-        f"(2 cm workspace bound), final verification at {r['our_verify_resolution_rad']:.4f} rad. "
+        f"(exact spheres vs exact primitives), every motion (edges and the final verification) checked "
+        f"continuously (`motion_check='swept'`, pieces of 1/64 rad, spheres grown by a bound on their "
+        f"travel, halved near obstacles: a path reported free is free between samples too). "
         + ("VAMP 0.6.4 (prebuilt AVX2 wheel) `panda.rrtc`, Halton sampler reset per problem, range 1.0, "
            "edges at 1/32 rad, 8 configurations per SIMD check, cylinders as capsules (boxes in `box`)."
            if has_vamp else "VAMP was not importable: only our side ran."),
         "",
-        "| scenario | n | ours solved | VAMP solved | ours median first solution | VAMP median | ours/VAMP (median of ratios) | ours: checks per plan, verification after planning | ours check (C++ loop) | FCL check | ours / VAMP per Python call | VAMP paths free under our exact check |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|",
+        "| scenario | n | ours solved | VAMP solved | ours median first solution | VAMP median | ours/VAMP (median of ratios) | ours: checks per plan, time after the first solution | ours per check in planning | ours check, random q (C++ loop) | FCL check | ours / VAMP per Python call | VAMP paths free under our exact check: sampled at 0.0021 rad / proven (swept) |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for name, row in r["scenarios"].items():
         c = row["check_costs"]
@@ -356,11 +367,13 @@ def markdown(r):
             f"{_f(row.get('vamp_solved'), 100, 0, '%')} | {_f(row['ours_first_median_s'], 1e3, 1, ' ms')} | "
             f"{_f(row.get('vamp_first_median_s'), 1e6, 0, ' us')} | {_f(row.get('time_ratio_median'), 1, 0, 'x')} | "
             f"{_f(row['ours_checks_median'], 1, 0)}, {_f(row['ours_after_planning_median_s'], 1e3, 1, ' ms')} | "
+            f"{_f(row['ours_us_per_check_median'], 1e3, 0, ' ns')} | "
             f"{_f(c['ours_us'], 1e3, 0, ' ns')} | {_f(c['fcl_us'], 1, 1, ' us')} | "
             f"{_f(c['ours_python_call_us'], 1, 2)} / {_f(c.get('vamp_python_call_us'), 1, 2)} us | "
-            f"{_f(row.get('vamp_paths_free_under_exact_check'), 100, 0, '%')} |")
+            f"{_f(row.get('vamp_paths_free_under_exact_check'), 100, 0, '%')} / "
+            f"{_f(row.get('vamp_paths_proven_free_by_swept_check'), 100, 0, '%')} |")
     for v, (options, label) in VARIANTS.items():
-        lines += ["", f"Our planner with {label} (`{options}`; final verification at "
+        lines += ["", f"Our planner with {label} (`{options}`; final verification sampled at "
                       f"{r['our_verify_resolution_rad']:.4f} rad):", "",
                   "| scenario | solved | median first solution | ours/VAMP (median of ratios) | checks per plan |",
                   "|---|---|---|---|---|"]

@@ -60,7 +60,7 @@ void bindFunctional(py::module_& m) {
       .def_readwrite("motion_check", &FunctionalOptions::motion_check,
                      "'auto', 'swept' (continuous sphere test of every motion) or 'sampled' (states at resolution)")
       .def_readwrite("sweep_step", &FunctionalOptions::sweep_step,
-                     "piece length (rad) of the swept motion test; 0: the default (1/16 rad)")
+                     "piece length (rad) of the swept motion test; 0: the default (1/64 rad)")
       .def_readwrite("collision_checker", &FunctionalOptions::collision_checker,
                      "validity checker: 'auto' (spheres for sphere robots in mesh-free scenes), 'fcl', 'spheres'")
       .def("__repr__", [](const FunctionalOptions& o) {

@@ -88,7 +88,8 @@ def plan_functional(robot, scene, start, goal, planner="rrt_connect", time_limit
         grown by a bound on their travel over pieces of ``sweep_step`` rad, halved near
         obstacles; needs the sphere checker) or "sampled" (states at ``resolution``, final
         check at ``verify_resolution``).
-    sweep_step : piece length (rad) of the swept test; ``None``: 1/16 rad.
+    sweep_step : piece length (rad) of the swept test; ``None``: 1/64 rad (fewest checks per
+        plan on MotionBenchMaker Panda among 1/128 .. 1/2, ``benchmarks/bench_mbm_rrt.py``).
     select_least_legible : k >= 1 plans k paths (seeds ``seed .. seed+k-1``) and keeps the
         successful one with the smallest legibility for ``observer`` and ``goal_index`` (the
         §7.3.3 selection rule, which emphasises functional paths that mislead an observer).

@@ -717,24 +717,34 @@ double SphereKernels::motion(const M& m, SphereCollisionData& d, const Eigen::Re
       if (!pieceFree(k)) return static_cast<double>(k) / n;
     return 1.0;
   }
-  // Bisection order over the pieces (a FIFO of index ranges), so a collision is met early.
-  std::pair<int, int> fifo_small[256];
-  std::vector<std::pair<int, int>> fifo_large;
-  const bool small = n <= 256;
-  if (!small) fifo_large.reserve(static_cast<std::size_t>(n));
-  std::size_t head = 0, tail = 0;
-  auto push = [&](int lo, int hi) {
-    if (small) fifo_small[tail] = {lo, hi}; else fifo_large.emplace_back(lo, hi);
-    ++tail;
-  };
-  push(0, n - 1);
-  while (head < tail) {
-    const auto [lo, hi] = small ? fifo_small[head] : fifo_large[head];
-    ++head;
+  // Breadth first over all parts, the pieces in bisection order (a FIFO of index ranges)
+  // ahead of their halves, so that coarse checks all along the motion come before fine ones
+  // and a collision anywhere is met early.
+  std::vector<std::pair<double, double>>& queue = d.sweep_queue;  // (middle fraction, scale)
+  queue.clear();
+  queue.emplace_back(0.0, static_cast<double>(n - 1));  // index ranges first, as doubles
+  for (std::size_t head = 0; head < queue.size(); ++head) {
+    const int lo = static_cast<int>(queue[head].first), hi = static_cast<int>(queue[head].second);
     const int mid = (lo + hi) / 2;
-    if (!pieceFree(mid)) return 0.0;
-    if (lo < mid) push(lo, mid - 1);
-    if (mid < hi) push(mid + 1, hi);
+    queue[head] = {(mid + 0.5) / n, 1.0};
+    if (lo < mid) queue.emplace_back(lo, mid - 1);
+    if (mid < hi) queue.emplace_back(mid + 1, hi);
+  }
+  for (std::size_t head = 0; head < queue.size(); ++head) {
+    const auto [middle, scale] = queue[head];
+    d.sweep_q = q0 + middle * delta;
+    d.sweep_h = scale * half;
+    double largest = 0.0;
+    ++checks;
+    if (!collidesGrown(m, d, d.sweep_q, d.sweep_h, largest)) continue;
+    ++checks;
+    if (collidesPlaced(m, d, m.radius_, m.bound_radii_)) return 0.0;
+    // Not provable within the tolerance or the check budget: colliding.
+    if (largest < tolerance || queue.size() + 2 > static_cast<std::size_t>(CollisionChecker::kMaxPathChecks))
+      return 0.0;
+    const double quarter = 0.25 * scale / n;
+    queue.emplace_back(middle - quarter, 0.5 * scale);
+    queue.emplace_back(middle + quarter, 0.5 * scale);
   }
   return 1.0;
 }

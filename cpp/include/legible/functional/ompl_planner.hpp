@@ -75,7 +75,7 @@ struct FunctionalOptions {
 };
 
 /// Default FunctionalOptions::sweep_step (rad).
-constexpr double kDefaultSweepStep = 1.0 / 16.0;
+constexpr double kDefaultSweepStep = 1.0 / 64.0;
 
 /// Plans collision-free joint-space paths with OMPL for one robot in one scene.
 ///
@@ -89,9 +89,12 @@ constexpr double kDefaultSweepStep = 1.0 / 16.0;
 /// line per other joint), in joint order. Returned trajectories unwrap continuous joints so that
 /// consecutive waypoints differ by less than pi.
 ///
-/// Motion validation: a segment is valid if every state on it at a max-norm joint step of
-/// `resolution` is collision-free (states checked in bisection order, as OMPL's
-/// DiscreteMotionValidator, so that collisions are found early).
+/// Motion validation (FunctionalOptions::motion_check): with the sphere checker, "swept" by
+/// default: every configuration of a motion is proven free (sphereMotionCheck), so edges,
+/// shortcuts and the final verification leave no gap between samples. Otherwise ("sampled") a
+/// segment is valid if every state on it at a max-norm joint step of `resolution` is
+/// collision-free (states checked in bisection order, as OMPL's DiscreteMotionValidator, so
+/// that collisions are found early); shortcuts and the final check use verify_resolution.
 ///
 /// Determinism: ompl::RNG::setSeed(seed + 1) runs, under a process-wide lock, before the OMPL
 /// objects are created; state samplers created later get local seeds derived from `seed`.
@@ -99,7 +102,7 @@ constexpr double kDefaultSweepStep = 1.0 / 16.0;
 /// (RRT-Connect, RRT) as long as simplification converges within the budget; planners cut by
 /// the clock (RRT*, PRM*) or multi-threaded ones (PRM) depend on timing.
 ///
-/// Final verification, once, at verify_resolution: with the sphere checker when the robot's
+/// Final verification, once, continuous (swept) or at verify_resolution: with the sphere checker when the robot's
 /// collision model is spheres (then it is the exact model), otherwise with FCL's checkPath
 /// after a covering-sphere pre-pass (a path free under covering spheres is free under the
 /// exact shapes, so FCL runs only when the pre-pass finds a contact; scenes with meshes go

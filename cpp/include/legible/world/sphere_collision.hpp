@@ -172,6 +172,7 @@ struct SphereCollisionData {
   std::vector<double> link_margin, swept_bound;  ///< per link: largest margin, bound + margin
   Vector sweep_q;                ///< the middle of the piece being checked
   Vector sweep_h;                ///< its half-widths (per joint)
+  std::vector<std::pair<double, double>> sweep_queue;  ///< parts still to check (middle, scale)
   int placed_links = 0;  ///< links whose pose and spheres the last call computed
 };
 
