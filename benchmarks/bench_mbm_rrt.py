@@ -307,6 +307,9 @@ def main(argv=None):
         "machine": {"platform": platform.platform(), "processor": platform.processor(),
                     "cpus": os.cpu_count(), "load_average": os.getloadavg()},
         "time_limit_s": args.time_limit,
+        "command": "PYTHONPATH=python:build/python python3 benchmarks/bench_mbm_rrt.py"
+                   + (f" --problems {n}" if n != 100 else "")
+                   + (f" --scenarios {args.scenarios}" if scenarios != SCENARIOS else ""),
         "our_motion_resolution_rad": engine_resolution,
         "our_verify_resolution_rad": verify_resolution,
         "vamp": None if vamp is None else {"version": getattr(vamp, "__version__", "0.6.4"),
@@ -340,7 +343,7 @@ def markdown(r):
     lines = [
         "# RRT-Connect on MotionBenchMaker (Panda): plan_functional vs VAMP",
         "",
-        f"`PYTHONPATH=python:build/python python3 benchmarks/bench_mbm_rrt.py` (after `make bench-data` "
+        f"`{r.get('command', 'PYTHONPATH=python:build/python python3 benchmarks/bench_mbm_rrt.py')}` (after `make bench-data` "
         f"and `pip install /work/shared/peers/vamp_planner-0.6.4-*.whl`), one run, both planners "
         f"interleaved problem by problem; "
         f"budget {r['time_limit_s']} s, one thread, no simplification on either side. "
