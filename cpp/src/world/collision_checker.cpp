@@ -10,6 +10,7 @@
 #include <limits>
 #include <sstream>
 
+#include "legible/world/sphere_collision.hpp"
 #include "path_sampling.hpp"
 #include "sphere_pair_distance.hpp"
 
@@ -54,6 +55,13 @@ struct CollisionChecker::Impl {
     bool self;
   };
   std::vector<Candidate> candidates;  // capacity kept across calls
+  // Covering-sphere pre-pass (CollisionCheckerOptions::sphere_prepass), built on first use for
+  // the scene version it was built for.
+  std::shared_ptr<const SphereCollisionModel> covering;
+  std::unique_ptr<SphereCollisionData> covering_data;
+  std::uint64_t covering_version = std::numeric_limits<std::uint64_t>::max();
+  bool covering_tried = false;
+  std::vector<std::pair<double, int>> bounds;  // minDistance: (lower bound, row)
 
   fcl::CollisionRequest<double> collision_request;
   fcl::CollisionResult<double> collision_result;
@@ -347,18 +355,78 @@ std::vector<bool> CollisionChecker::inCollisionBatch(const Eigen::Ref<const RowM
 }
 
 
+bool CollisionChecker::prepass() {
+  Impl& im = *impl_;
+  if (!options_.sphere_prepass) return false;
+  if (im.covering_tried && im.covering_version == scene_->version()) return im.covering != nullptr;
+  im.covering_tried = true;
+  im.covering_version = scene_->version();
+  im.covering.reset();
+  im.covering_data.reset();
+  const RobotModel& r = *robot_;
+  if (r.collisionGeometry().empty() || SphereCollisionModel::robotIsSpheres(r) ||
+      !SphereCollisionModel::supports(*scene_))
+    return false;
+  SphereCheckerOptions o;
+  o.self_collision = options_.self_collision;
+  im.covering = std::make_shared<const SphereCollisionModel>(robot_, *scene_, o);
+  im.covering_data = std::make_unique<SphereCollisionData>(*im.covering);
+  return true;
+}
+
+bool CollisionChecker::collidesWithPrepass(const Eigen::Ref<const Vector>& q) {
+  Impl& im = *impl_;
+  if (im.covering && !sphereInCollision(*im.covering, *im.covering_data, q)) {
+    ++checks_;
+    return false;
+  }
+  return collides(q);
+}
+
 PathCheckReport CollisionChecker::checkSegment(const Eigen::Ref<const Vector>& q0,
                                                const Eigen::Ref<const Vector>& q1, double resolution) {
   checkQ(q0, "q0");
   checkQ(q1, "q1");
   impl_->refresh(*scene_);
-  return world::sampleSegment(q0, q1, resolution, impl_->scratch, [this](const Vector& q) { return collides(q); });
+  prepass();
+  return world::sampleSegment(q0, q1, resolution, impl_->scratch,
+                              [this](const Vector& q) { return collidesWithPrepass(q); });
 }
 
 PathCheckReport CollisionChecker::checkPath(const Eigen::Ref<const RowMatrix>& trajectory, double resolution) {
   world::checkTrajectory(trajectory, robot_->dof());
   impl_->refresh(*scene_);
-  return world::samplePath(trajectory, resolution, impl_->scratch, [this](const Vector& q) { return collides(q); });
+  prepass();
+  return world::samplePath(trajectory, resolution, impl_->scratch,
+                           [this](const Vector& q) { return collidesWithPrepass(q); });
+}
+
+DistanceReport CollisionChecker::minDistance(const Eigen::Ref<const RowMatrix>& trajectory, int* row) {
+  world::checkTrajectory(trajectory, robot_->dof());
+  impl_->refresh(*scene_);
+  Impl& im = *impl_;
+  auto& order = im.bounds;
+  order.clear();
+  const bool bounded = prepass();
+  for (Eigen::Index i = 0; i < trajectory.rows(); ++i) {
+    const double lb = bounded ? sphereDistance(*im.covering, *im.covering_data, trajectory.row(i).transpose()).distance
+                              : -std::numeric_limits<double>::infinity();
+    order.emplace_back(lb, static_cast<int>(i));
+  }
+  std::stable_sort(order.begin(), order.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  DistanceReport best;
+  best.distance = std::numeric_limits<double>::infinity();
+  int best_row = -1;
+  for (const auto& [lb, i] : order) {
+    if (lb > 0.0 && lb >= best.distance) break;  // this and every later row: exact >= lb >= best
+    DistanceReport d = distance(trajectory.row(i).transpose());
+    if (best_row < 0 || d.distance < best.distance) {
+      best = std::move(d);
+      best_row = i;
+    }
+  }
+  if (row != nullptr) *row = best_row;
+  return best;
 }
 
 }  // namespace legible
