@@ -320,13 +320,6 @@ void bindWorld(py::module_& m) {
         return pathDict(r);
       }, py::arg("trajectory"), py::arg("resolution") = 0.01,
          "Checks every waypoint and segment of a trajectory (N, dof); dict as check_segment.")
-      .def("min_distance", [](PyChecker& c, const py::object& traj) {
-        const RowMatrix T = matrixArg(traj, c.robot->dof(), "trajectory");
-        int row = -1;
-        const DistanceReport r = c.run([&](CollisionChecker& k) { return k.minDistance(T, &row); });
-        return py::make_tuple(r.distance, row);
-      }, py::arg("trajectory"), "(smallest distance over the rows of a trajectory (N, dof), its row); rows\n"
-                                "pruned by covering-sphere lower bounds where they apply (same answer).")
       .def_property_readonly("num_checks", [](PyChecker& c) {
         std::lock_guard<std::mutex> lock(c.mutex);
         return c.checker.numChecks();

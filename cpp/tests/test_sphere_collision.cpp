@@ -401,6 +401,37 @@ TEST(SphereSweep, PlannerPathsAreFreeBetweenSamples) {
   EXPECT_THROW(spheres.checkMotion(motions[0].first, Vector::Zero(3), 0.1), InvalidArgument);
 }
 
+// CollisionChecker's covering-sphere pre-pass of path checks (the primitive WAM: boxes and
+// cylinders) changes no report: the same first collision, fraction and number of checks as
+// FCL alone, on random paths through the mixed scene.
+TEST(SphereCollision, PathPrepassGivesFclsReports) {
+  const RobotModelPtr wam = robots::wam7();
+  const ScenePtr scene = mixedScene();
+  CollisionCheckerOptions plain;
+  plain.sphere_prepass = false;
+  CollisionChecker with(wam, scene), without(wam, scene, plain);
+  std::mt19937_64 rng(29);
+  int free = 0, colliding = 0;
+  for (int t = 0; t < 60; ++t) {
+    RowMatrix path(3, wam->dof());
+    path.row(0) = test::randomConfiguration(*wam, rng).transpose();
+    for (int i = 1; i < 3; ++i)
+      path.row(i) = path.row(i - 1) + 0.3 * (test::randomConfiguration(*wam, rng).transpose() - path.row(i - 1));
+    const PathCheckReport a = with.checkPath(path, 0.01), b = without.checkPath(path, 0.01);
+    EXPECT_EQ(a.collision_free, b.collision_free);
+    EXPECT_EQ(a.first_colliding_segment, b.first_colliding_segment);
+    EXPECT_EQ(a.first_colliding_fraction, b.first_colliding_fraction);
+    EXPECT_EQ(a.checks, b.checks);
+    const PathCheckReport c = with.checkSegment(path.row(0).transpose(), path.row(2).transpose(), 0.01);
+    const PathCheckReport d = without.checkSegment(path.row(0).transpose(), path.row(2).transpose(), 0.01);
+    EXPECT_EQ(c.collision_free, d.collision_free);
+    EXPECT_EQ(c.first_colliding_fraction, d.first_colliding_fraction);
+    (a.collision_free ? free : colliding)++;
+  }
+  EXPECT_GT(free, 5);
+  EXPECT_GT(colliding, 5);
+}
+
 TEST(SphereCollision, RejectsBadInput) {
   const RobotModelPtr wam = spherizedWam();
   auto scene = std::make_shared<Scene>();

@@ -55,13 +55,12 @@ struct CollisionChecker::Impl {
     bool self;
   };
   std::vector<Candidate> candidates;  // capacity kept across calls
-  // Covering-sphere pre-pass (CollisionCheckerOptions::sphere_prepass), built on first use for
+  // Covering-sphere pre-pass of path checks (CollisionCheckerOptions::sphere_prepass), built on first use for
   // the scene version it was built for.
   std::shared_ptr<const SphereCollisionModel> covering;
   std::unique_ptr<SphereCollisionData> covering_data;
   std::uint64_t covering_version = std::numeric_limits<std::uint64_t>::max();
   bool covering_tried = false;
-  std::vector<std::pair<double, int>> bounds;  // minDistance: (lower bound, row)
 
   fcl::CollisionRequest<double> collision_request;
   fcl::CollisionResult<double> collision_result;
@@ -399,34 +398,6 @@ PathCheckReport CollisionChecker::checkPath(const Eigen::Ref<const RowMatrix>& t
   prepass();
   return world::samplePath(trajectory, resolution, impl_->scratch,
                            [this](const Vector& q) { return collidesWithPrepass(q); });
-}
-
-DistanceReport CollisionChecker::minDistance(const Eigen::Ref<const RowMatrix>& trajectory, int* row) {
-  world::checkTrajectory(trajectory, robot_->dof());
-  impl_->refresh(*scene_);
-  Impl& im = *impl_;
-  auto& order = im.bounds;
-  order.clear();
-  const bool bounded = prepass();
-  for (Eigen::Index i = 0; i < trajectory.rows(); ++i) {
-    const double lb = bounded ? sphereDistance(*im.covering, *im.covering_data, trajectory.row(i).transpose()).distance
-                              : -std::numeric_limits<double>::infinity();
-    order.emplace_back(lb, static_cast<int>(i));
-  }
-  std::stable_sort(order.begin(), order.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-  DistanceReport best;
-  best.distance = std::numeric_limits<double>::infinity();
-  int best_row = -1;
-  for (const auto& [lb, i] : order) {
-    if (lb > 0.0 && lb >= best.distance) break;  // this and every later row: exact >= lb >= best
-    DistanceReport d = distance(trajectory.row(i).transpose());
-    if (best_row < 0 || d.distance < best.distance) {
-      best = std::move(d);
-      best_row = i;
-    }
-  }
-  if (row != nullptr) *row = best_row;
-  return best;
 }
 
 }  // namespace legible

@@ -50,11 +50,11 @@ enum class Broadphase {
 struct CollisionCheckerOptions {
   Broadphase broadphase = Broadphase::Manager;
   bool self_collision = true;  ///< also check the enabled robot-robot pairs
-  /// Covering spheres as a pre-pass of checkSegment, checkPath and minDistance, for robots
-  /// whose collision shapes are not all spheres (meshes, boxes, cylinders) in scenes without
-  /// meshes: the robot's shapes lie inside the spheres (SphereModelKind::Covering), so a
-  /// configuration the spheres find free is free, and a sphere distance is a lower bound of the
-  /// exact one while positive. FCL decides every other case; answers equal FCL's alone.
+  /// Covering spheres as a pre-pass of checkSegment and checkPath, for robots whose collision
+  /// shapes are not all spheres (meshes, boxes, cylinders) in scenes without meshes: the
+  /// robot's shapes lie inside the spheres (SphereModelKind::Covering), so a configuration the
+  /// spheres find free is free; FCL decides every other one, so reports equal FCL's alone.
+  /// (Robots of spheres keep FCL alone: it stays the independent reference of the sphere checker.)
   bool sphere_prepass = true;
 };
 
@@ -89,12 +89,6 @@ class CollisionChecker {
                                const Eigen::Ref<const Vector>& q1, double resolution);
   /// Checks every waypoint and every segment of a trajectory at `resolution`.
   PathCheckReport checkPath(const Eigen::Ref<const RowMatrix>& trajectory, double resolution);
-  /// The smallest distance() over the rows of `trajectory` (N >= 1, dof), with its row in
-  /// `row` when given. With the sphere pre-pass, rows are measured by FCL in the order of
-  /// their covering-sphere lower bounds, stopping once the next positive bound is no smaller
-  /// than the best exact distance so far (rows with a bound <= 0 are always measured), so the
-  /// answer is the minimum over all rows up to FCL's own tolerance.
-  DistanceReport minDistance(const Eigen::Ref<const RowMatrix>& trajectory, int* row = nullptr);
 
   /// Configurations checked so far (every inCollision, distance, batch row, segment sample).
   std::int64_t numChecks() const { return checks_; }
