@@ -448,18 +448,6 @@ struct SphereKernels {
     return collides(m, d, q, m.radius_, m.bound_radii_);
   }
 
-  /// As collides, on links already placed (placeAll).
-  static bool collidesPlaced(const M& m, SphereCollisionData& d, const Eigen::ArrayXd& radius,
-                             const std::vector<double>& bound) {
-    for (int i = 0; i < m.fk_links_; ++i) {
-      const M::Link& l = m.links_[i];
-      if (l.count == 0) continue;
-      if (linkHitsScene(m, d, i, radius, bound)) return true;
-      for (int p = l.pairs_begin; p < l.pairs_end; ++p)
-        if (linksOverlap(m, d, m.self_pairs_[p].first, i, radius, bound)) return true;
-    }
-    return false;
-  }
   static void placeAll(const M& m, SphereCollisionData& d, const Eigen::Ref<const Vector>& q) {
     for (int i = 0; i < m.fk_links_; ++i) place(m, d, i, q);
     d.placed_links = m.fk_links_;
@@ -474,10 +462,14 @@ struct SphereKernels {
   /// prismatic joint moves it at |dq_j|. So margin = acc after the root, with
   /// acc <- acc (1 + h_j) + distance_j h_j (revolute) or acc + h_j (prismatic).
   static void sweepMargins(const M& m, SphereCollisionData& d, const Vector& h) {
-    for (int li = 0; li < m.fk_links_; ++li) {
+    for (int li = 0; li < m.fk_links_; ++li) linkMargins(m, d, li, h);
+  }
+  /// sweepMargins of link li's spheres (its chain placed), and their maximum in link_margin.
+  static void linkMargins(const M& m, SphereCollisionData& d, int li, const Vector& h) {
+    {
       const M::Link& l = m.links_[li];
       d.link_margin[li] = 0.0;
-      if (l.count == 0) continue;
+      if (l.count == 0) return;
       auto acc = d.sweep_margin.segment(l.begin, l.count);
       acc.setZero();
       const auto C = d.centers.middleRows(l.begin, l.count).array();
@@ -500,19 +492,45 @@ struct SphereKernels {
     }
   }
 
-  /// Places the robot at q and tests it with every sphere grown by its sweep margin for the
-  /// half-widths h; the placement stays in data for an exact collidesPlaced after it.
-  static bool collidesGrown(const M& m, SphereCollisionData& d, const Eigen::Ref<const Vector>& q,
-                            const Vector& h, double& largest) {
-    placeAll(m, d, q);
-    sweepMargins(m, d, h);
-    d.swept_radius = m.radius_ + d.sweep_margin;
+  /// The robot at q with every sphere grown by its sweep margin for the half-widths h, link by
+  /// link (place, margins, scene, self pairs with earlier links): the first link whose grown
+  /// spheres overlap something, or -1 if the grown robot is free. `largest` is the largest
+  /// margin of the links tested. The links before the one returned are free exactly too (grown
+  /// spheres contain the exact ones), so an exact test may start there (collidesFrom).
+  static int firstGrownHit(const M& m, SphereCollisionData& d, const Eigen::Ref<const Vector>& q,
+                           const Vector& h, double& largest) {
     largest = 0.0;
-    for (std::size_t li = 0; li < m.links_.size(); ++li) {
-      d.swept_bound[li] = m.bound_radii_[li] + d.link_margin[li];
-      largest = std::max(largest, d.link_margin[li]);
+    d.placed_links = 0;
+    for (int i = 0; i < m.fk_links_; ++i) {
+      place(m, d, i, q);
+      d.placed_links = i + 1;
+      const M::Link& l = m.links_[i];
+      if (l.count == 0) continue;
+      linkMargins(m, d, i, h);
+      d.swept_radius.segment(l.begin, l.count) = m.radius_.segment(l.begin, l.count) + d.sweep_margin.segment(l.begin, l.count);
+      d.swept_bound[i] = m.bound_radii_[i] + d.link_margin[i];
+      largest = std::max(largest, d.link_margin[i]);
+      if (linkHitsScene(m, d, i, d.swept_radius, d.swept_bound)) return i;
+      for (int p = l.pairs_begin; p < l.pairs_end; ++p)
+        if (linksOverlap(m, d, m.self_pairs_[p].first, i, d.swept_radius, d.swept_bound)) return i;
     }
-    return collidesPlaced(m, d, d.swept_radius, d.swept_bound);
+    return -1;
+  }
+  /// Exact test of the links from `from` on, the earlier ones known free; continues the
+  /// placement of firstGrownHit at the same q.
+  static bool collidesFrom(const M& m, SphereCollisionData& d, const Eigen::Ref<const Vector>& q, int from) {
+    for (int i = from; i < m.fk_links_; ++i) {
+      if (i >= d.placed_links) {
+        place(m, d, i, q);
+        d.placed_links = i + 1;
+      }
+      const M::Link& l = m.links_[i];
+      if (l.count == 0) continue;
+      if (linkHitsScene(m, d, i, m.radius_, m.bound_radii_)) return true;
+      for (int p = l.pairs_begin; p < l.pairs_end; ++p)
+        if (linksOverlap(m, d, m.self_pairs_[p].first, i, m.radius_, m.bound_radii_)) return true;
+    }
+    return false;
   }
 
   static double motion(const M& m, SphereCollisionData& d, const Eigen::Ref<const Vector>& q0,
@@ -702,9 +720,10 @@ double SphereKernels::motion(const M& m, SphereCollisionData& d, const Eigen::Re
       d.sweep_h = p.scale * half;
       double largest = 0.0;
       ++checks;
-      if (!collidesGrown(m, d, d.sweep_q, d.sweep_h, largest)) continue;
+      const int hit = firstGrownHit(m, d, d.sweep_q, d.sweep_h, largest);
+      if (hit < 0) continue;
       ++checks;
-      if (collidesPlaced(m, d, m.radius_, m.bound_radii_)) return false;
+      if (collidesFrom(m, d, d.sweep_q, hit)) return false;
       if (largest < tolerance || size + 2 > 64) return false;  // not provable: colliding
       const double quarter = 0.25 * p.scale / n;
       stack[size++] = {p.middle + quarter, 0.5 * p.scale};
@@ -736,9 +755,10 @@ double SphereKernels::motion(const M& m, SphereCollisionData& d, const Eigen::Re
     d.sweep_h = scale * half;
     double largest = 0.0;
     ++checks;
-    if (!collidesGrown(m, d, d.sweep_q, d.sweep_h, largest)) continue;
+    const int hit = firstGrownHit(m, d, d.sweep_q, d.sweep_h, largest);
+    if (hit < 0) continue;
     ++checks;
-    if (collidesPlaced(m, d, m.radius_, m.bound_radii_)) return 0.0;
+    if (collidesFrom(m, d, d.sweep_q, hit)) return 0.0;
     // Not provable within the tolerance or the check budget: colliding.
     if (largest < tolerance || queue.size() + 2 > static_cast<std::size_t>(CollisionChecker::kMaxPathChecks))
       return 0.0;
