@@ -39,7 +39,8 @@ struct FunctionalOptions {
   /// Resolution (rad, max-norm) of path simplification and of the final re-verification with
   /// CollisionChecker::checkPath; 0: half the motion-validation step. Edges of the raw
   /// planner path were validated at the coarser step only: if one of them fails this check
-  /// the Result says Solved but not collision_free (and not success).
+  /// the Result says Solved but not collision_free (and not success). Used with
+  /// motion_check "sampled" only (swept checks leave no gap to re-check).
   double verify_resolution = 0.0;
   /// Planner step size (rad, OMPL's "range": the longest tree extension). 0 derives it from the
   /// state space's maximum extent E (for joints that all have limits, the diagonal of the
