@@ -182,6 +182,12 @@ SphereCollisionModel::SphereCollisionModel(RobotModelPtr robot, const Scene& sce
     l.bound_radius = ((block.rowwise() - l.bound_center.transpose()).rowwise().norm().array() + radii).maxCoeff();
     fk_links_ = i + 1;
   }
+  for (const Link& l : links_) bound_radii_.push_back(l.bound_radius);
+
+  // For the sweep margins: the links with a joint from each link up to the root, leaf first.
+  for (int i = 0; i < r.numLinks(); ++i)
+    for (int k = i; k >= 0; k = r.links()[k].parent)
+      if (r.links()[k].joint >= 0) links_[i].chain.push_back(k);
 
   // Enabled self pairs grouped by their later link, so each is tested once both are placed.
   if (options_.self_collision) {
@@ -272,7 +278,13 @@ SphereCollisionData::SphereCollisionData(const SphereCollisionModel& model)
       centers(model.numSpheres(), 3),
       scratch(std::max(model.numSpheres(), model.numObstacles()) + 1),
       bound_centers(model.links_.size(), Eigen::Vector3d::Zero()),
-      broad(model.numObstacles() + 1) {}
+      broad(model.numObstacles() + 1),
+      sweep_margin(Eigen::ArrayXd::Zero(model.numSpheres())),
+      swept_radius(model.radius_),
+      link_margin(model.links_.size(), 0.0),
+      swept_bound(model.bound_radii_),
+      sweep_q(model.robot().dof()),
+      sweep_h(model.robot().dof()) {}
 
 /// The vectorised tests. Each "measure" is positive exactly when the spheres overlap the
 /// primitive: (r + R)^2 - |c - p|^2 for spheres and capsules (p the closest point of the
@@ -343,23 +355,24 @@ struct SphereKernels {
   /// sphere against every primitive's rounded box in one pass, then the exact test of the
   /// link's spheres against each primitive the bound touches. For a one-sphere link the bound
   /// is the sphere, and the rounded box is exact except for cylinders.
-  static bool linkHitsScene(const M& m, SphereCollisionData& d, int li) {
+  static bool linkHitsScene(const M& m, SphereCollisionData& d, int li, const Eigen::ArrayXd& radius,
+                            const std::vector<double>& bound) {
     const M::Link& l = m.links_[li];
     const auto n = m.bounds_.box.cx.size();
     if (n == 0) return false;
-    boundsOne(m.bounds_, d.bound_centers[li], l.bound_radius, d.broad);
+    boundsOne(m.bounds_, d.bound_centers[li], bound[li], d.broad);
     for (Eigen::Index k = 0; k < n; ++k)
-      if (d.broad[k] > 0.0 && narrow(m, d, l, static_cast<int>(k))) return true;
+      if (d.broad[k] > 0.0 && narrow(m, d, l, static_cast<int>(k), radius)) return true;
     return false;
   }
 
   /// The exact test of link l's spheres against primitive k of bounds_ (its broadphase hit).
-  static bool narrow(const M& m, SphereCollisionData& d, const M::Link& l, int k) {
+  static bool narrow(const M& m, SphereCollisionData& d, const M::Link& l, int k, const Eigen::ArrayXd& radius) {
     const int kind = m.bounds_.kind[k], i = m.bounds_.index[k];
     if (l.count == 1 && kind != 2) return true;
     const auto block = d.centers.middleRows(l.begin, l.count);
     const auto X = block.col(0).array(), Y = block.col(1).array(), Z = block.col(2).array();
-    const auto r = m.radius_.segment(l.begin, l.count);
+    const auto r = radius.segment(l.begin, l.count);
     switch (kind) {
       case 0: return boxMany(m.boxes_, i, X, Y, Z, r, d.scratch) > 0.0;
       case 1: return sphereMany(m.spheres_, i, X, Y, Z, r, d.scratch) > 0.0;
@@ -370,20 +383,21 @@ struct SphereKernels {
 
   /// Spheres of links a and b (both placed) overlap: bounding spheres first, then one
   /// vectorised test of each sphere of a against all of b's.
-  static bool linksOverlap(const M& m, SphereCollisionData& d, int a, int b) {
+  static bool linksOverlap(const M& m, SphereCollisionData& d, int a, int b, const Eigen::ArrayXd& radius,
+                           const std::vector<double>& bound) {
     const M::Link& la = m.links_[a];
     const M::Link& lb = m.links_[b];
-    const double rr = la.bound_radius + lb.bound_radius;
+    const double rr = bound[a] + bound[b];
     if ((d.bound_centers[a] - d.bound_centers[b]).squaredNorm() >= rr * rr) return false;
     const auto block = d.centers.middleRows(lb.begin, lb.count);
     const auto X = block.col(0).array(), Y = block.col(1).array(), Z = block.col(2).array();
-    const auto rb = m.radius_.segment(lb.begin, lb.count);
+    const auto rb = radius.segment(lb.begin, lb.count);
     const Eigen::Vector3d& cb = d.bound_centers[b];
     for (int i = la.begin; i < la.begin + la.count; ++i) {
-      const double ri = m.radius_[i];
+      const double ri = radius[i];
       const double cx = d.centers(i, 0), cy = d.centers(i, 1), cz = d.centers(i, 2);
       // Sphere i against b's bounding sphere first.
-      const double reach = ri + lb.bound_radius;
+      const double reach = ri + bound[b];
       if ((cx - cb.x()) * (cx - cb.x()) + (cy - cb.y()) * (cy - cb.y()) + (cz - cb.z()) * (cz - cb.z()) >= reach * reach)
         continue;
       d.scratch.head(lb.count) = (rb + ri).square() - (X - cx).square() - (Y - cy).square() - (Z - cz).square();
@@ -414,19 +428,114 @@ struct SphereKernels {
     d.bound_centers[i] += t;
   }
 
-  static bool collides(const M& m, SphereCollisionData& d, const Eigen::Ref<const Vector>& q) {
+  /// The robot at q with sphere radii `radius` and link bounds `bound` (the model's own, or
+  /// grown ones for a swept check) overlaps the scene or itself.
+  static bool collides(const M& m, SphereCollisionData& d, const Eigen::Ref<const Vector>& q,
+                       const Eigen::ArrayXd& radius, const std::vector<double>& bound) {
     d.placed_links = 0;
     for (int i = 0; i < m.fk_links_; ++i) {
       place(m, d, i, q);
       d.placed_links = i + 1;
       const M::Link& l = m.links_[i];
       if (l.count == 0) continue;
-      if (linkHitsScene(m, d, i)) return true;
+      if (linkHitsScene(m, d, i, radius, bound)) return true;
       for (int p = l.pairs_begin; p < l.pairs_end; ++p)
-        if (linksOverlap(m, d, m.self_pairs_[p].first, i)) return true;
+        if (linksOverlap(m, d, m.self_pairs_[p].first, i, radius, bound)) return true;
     }
     return false;
   }
+  static bool collides(const M& m, SphereCollisionData& d, const Eigen::Ref<const Vector>& q) {
+    return collides(m, d, q, m.radius_, m.bound_radii_);
+  }
+
+  static void placeAll(const M& m, SphereCollisionData& d, const Eigen::Ref<const Vector>& q) {
+    for (int i = 0; i < m.fk_links_; ++i) place(m, d, i, q);
+    d.placed_links = m.fk_links_;
+  }
+
+  /// Sweep margins of the robot placed at c for the box of configurations |q_j - c_j| <= h_j:
+  /// margin_i bounds how far sphere i's centre is from its place at c anywhere in the box.
+  /// Walking a sphere's chain from the leaf, with acc = sum over the joints below of R_k h_k,
+  /// joint j moves the centre at a speed of at most R_j |dq_j|, where R_j = (distance of the
+  /// centre from j's axis at c) + acc bounds its distance from the axis in the whole box (the
+  /// axis is fixed in j's link frame, in which only the joints below move the centre); a
+  /// prismatic joint moves it at |dq_j|. So margin = acc after the root, with
+  /// acc <- acc (1 + h_j) + distance_j h_j (revolute) or acc + h_j (prismatic).
+  static void sweepMargins(const M& m, SphereCollisionData& d, const Vector& h) {
+    for (int li = 0; li < m.fk_links_; ++li) linkMargins(m, d, li, h);
+  }
+  /// sweepMargins of link li's spheres (its chain placed), and their maximum in link_margin.
+  static void linkMargins(const M& m, SphereCollisionData& d, int li, const Vector& h) {
+    {
+      const M::Link& l = m.links_[li];
+      d.link_margin[li] = 0.0;
+      if (l.count == 0) return;
+      auto acc = d.sweep_margin.segment(l.begin, l.count);
+      acc.setZero();
+      const auto C = d.centers.middleRows(l.begin, l.count).array();
+      for (int k : l.chain) {
+        const M::Link& joint_link = m.links_[k];
+        const double hj = h[joint_link.joint];
+        if (hj == 0.0) continue;
+        if (joint_link.joint_type == JointType::Prismatic) {
+          acc += hj;
+          continue;
+        }
+        const Eigen::Vector3d a = d.rotations[k] * joint_link.axis;
+        const Eigen::Vector3d& o = d.translations[k];
+        const auto vx = C.col(0) - o.x(), vy = C.col(1) - o.y(), vz = C.col(2) - o.z();
+        const auto along = vx * a.x() + vy * a.y() + vz * a.z();
+        const auto dist = (vx.square() + vy.square() + vz.square() - along.square()).max(0.0).sqrt();
+        acc = acc * (1.0 + hj) + dist * hj;
+      }
+      d.link_margin[li] = acc.maxCoeff();
+    }
+  }
+
+  /// The robot at q with every sphere grown by its sweep margin for the half-widths h, link by
+  /// link (place, margins, scene, self pairs with earlier links): the first link whose grown
+  /// spheres overlap something, or -1 if the grown robot is free. `largest` is the largest
+  /// margin of the links tested. The links before the one returned are free exactly too (grown
+  /// spheres contain the exact ones), so an exact test may start there (collidesFrom).
+  static int firstGrownHit(const M& m, SphereCollisionData& d, const Eigen::Ref<const Vector>& q,
+                           const Vector& h, double& largest) {
+    largest = 0.0;
+    d.placed_links = 0;
+    for (int i = 0; i < m.fk_links_; ++i) {
+      place(m, d, i, q);
+      d.placed_links = i + 1;
+      const M::Link& l = m.links_[i];
+      if (l.count == 0) continue;
+      linkMargins(m, d, i, h);
+      d.swept_radius.segment(l.begin, l.count) = m.radius_.segment(l.begin, l.count) + d.sweep_margin.segment(l.begin, l.count);
+      d.swept_bound[i] = m.bound_radii_[i] + d.link_margin[i];
+      largest = std::max(largest, d.link_margin[i]);
+      if (linkHitsScene(m, d, i, d.swept_radius, d.swept_bound)) return i;
+      for (int p = l.pairs_begin; p < l.pairs_end; ++p)
+        if (linksOverlap(m, d, m.self_pairs_[p].first, i, d.swept_radius, d.swept_bound)) return i;
+    }
+    return -1;
+  }
+  /// Exact test of the links from `from` on, the earlier ones known free; continues the
+  /// placement of firstGrownHit at the same q.
+  static bool collidesFrom(const M& m, SphereCollisionData& d, const Eigen::Ref<const Vector>& q, int from) {
+    for (int i = from; i < m.fk_links_; ++i) {
+      if (i >= d.placed_links) {
+        place(m, d, i, q);
+        d.placed_links = i + 1;
+      }
+      const M::Link& l = m.links_[i];
+      if (l.count == 0) continue;
+      if (linkHitsScene(m, d, i, m.radius_, m.bound_radii_)) return true;
+      for (int p = l.pairs_begin; p < l.pairs_end; ++p)
+        if (linksOverlap(m, d, m.self_pairs_[p].first, i, m.radius_, m.bound_radii_)) return true;
+    }
+    return false;
+  }
+
+  static double motion(const M& m, SphereCollisionData& d, const Eigen::Ref<const Vector>& q0,
+                       const Eigen::Ref<const Vector>& q1, double step, double tolerance, bool in_order,
+                       std::int64_t& checks);
 
   /// Signed distance of sphere i (placed) to primitive `object` of a kind; n is the direction
   /// from the primitive to the sphere at the closest points.
@@ -587,6 +696,93 @@ DistanceReport sphereDistance(const SphereCollisionModel& model, SphereCollision
   return SphereKernels::distance(model, data, q);
 }
 
+double SphereKernels::motion(const M& m, SphereCollisionData& d, const Eigen::Ref<const Vector>& q0,
+                             const Eigen::Ref<const Vector>& q1, double step, double tolerance,
+                             bool in_order, std::int64_t& checks) {
+  const Vector delta = q1 - q0;
+  const double span = delta.lpNorm<Eigen::Infinity>();
+  const double pieces = std::max(1.0, std::ceil(span / step - 1e-12));
+  if (!(pieces <= static_cast<double>(CollisionChecker::kMaxPathChecks))) return 0.0;
+  const int n = static_cast<int>(pieces);
+  const Vector half = delta.cwiseAbs() * (0.5 / n);  // half-widths of a whole piece
+  // Piece k of n proven free? Depth first over its halves: (middle fraction, scale of the
+  // half-widths); a half of a piece has half its width.
+  struct Part {
+    double middle, scale;
+  };
+  Part stack[64];
+  auto pieceFree = [&](int k) {
+    int size = 0;
+    stack[size++] = {(k + 0.5) / n, 1.0};
+    while (size > 0) {
+      const Part p = stack[--size];
+      d.sweep_q = q0 + p.middle * delta;
+      d.sweep_h = p.scale * half;
+      double largest = 0.0;
+      ++checks;
+      const int hit = firstGrownHit(m, d, d.sweep_q, d.sweep_h, largest);
+      if (hit < 0) continue;
+      ++checks;
+      if (collidesFrom(m, d, d.sweep_q, hit)) return false;
+      if (largest < tolerance || size + 2 > 64) return false;  // not provable: colliding
+      const double quarter = 0.25 * p.scale / n;
+      stack[size++] = {p.middle + quarter, 0.5 * p.scale};
+      stack[size++] = {p.middle - quarter, 0.5 * p.scale};
+    }
+    return true;
+  };
+  if (in_order) {
+    for (int k = 0; k < n; ++k)
+      if (!pieceFree(k)) return static_cast<double>(k) / n;
+    return 1.0;
+  }
+  // Breadth first over all parts, the pieces in bisection order (a FIFO of index ranges)
+  // ahead of their halves, so that coarse checks all along the motion come before fine ones
+  // and a collision anywhere is met early.
+  std::vector<std::pair<double, double>>& queue = d.sweep_queue;  // (middle fraction, scale)
+  queue.clear();
+  queue.emplace_back(0.0, static_cast<double>(n - 1));  // index ranges first, as doubles
+  for (std::size_t head = 0; head < queue.size(); ++head) {
+    const int lo = static_cast<int>(queue[head].first), hi = static_cast<int>(queue[head].second);
+    const int mid = (lo + hi) / 2;
+    queue[head] = {(mid + 0.5) / n, 1.0};
+    if (lo < mid) queue.emplace_back(lo, mid - 1);
+    if (mid < hi) queue.emplace_back(mid + 1, hi);
+  }
+  for (std::size_t head = 0; head < queue.size(); ++head) {
+    const auto [middle, scale] = queue[head];
+    d.sweep_q = q0 + middle * delta;
+    d.sweep_h = scale * half;
+    double largest = 0.0;
+    ++checks;
+    const int hit = firstGrownHit(m, d, d.sweep_q, d.sweep_h, largest);
+    if (hit < 0) continue;
+    ++checks;
+    if (collidesFrom(m, d, d.sweep_q, hit)) return 0.0;
+    // Not provable within the tolerance or the check budget: colliding.
+    if (largest < tolerance || queue.size() + 2 > static_cast<std::size_t>(CollisionChecker::kMaxPathChecks))
+      return 0.0;
+    const double quarter = 0.25 * scale / n;
+    queue.emplace_back(middle - quarter, 0.5 * scale);
+    queue.emplace_back(middle + quarter, 0.5 * scale);
+  }
+  return 1.0;
+}
+
+const Eigen::ArrayXd& sphereSweepMargins(const SphereCollisionModel& model, SphereCollisionData& data,
+                                         const Eigen::Ref<const Vector>& q, const Eigen::Ref<const Vector>& h) {
+  SphereKernels::placeAll(model, data, q);
+  data.sweep_h = h;
+  SphereKernels::sweepMargins(model, data, data.sweep_h);
+  return data.sweep_margin;
+}
+
+double sphereMotionCheck(const SphereCollisionModel& model, SphereCollisionData& data,
+                         const Eigen::Ref<const Vector>& q0, const Eigen::Ref<const Vector>& q1,
+                         double step, double tolerance, bool in_order, std::int64_t& checks) {
+  return SphereKernels::motion(model, data, q0, q1, step, tolerance, in_order, checks);
+}
+
 // ------------------------------------------------------------------ SphereCollisionChecker
 
 SphereCollisionChecker::SphereCollisionChecker(RobotModelPtr robot, ScenePtr scene,
@@ -677,6 +873,63 @@ PathCheckReport SphereCollisionChecker::checkPath(const Eigen::Ref<const RowMatr
   world::checkTrajectory(trajectory, robot_->dof());
   refresh();
   return world::samplePath(trajectory, resolution, scratch_, [this](const Vector& q) { return collides(q); });
+}
+
+namespace {
+void checkSweep(double step, double tolerance) {
+  if (!(step > 0.0 && std::isfinite(step)))
+    throw InvalidArgument("step must be positive and finite (radians), got " + std::to_string(step));
+  if (!(tolerance > 0.0 && std::isfinite(tolerance)))
+    throw InvalidArgument("tolerance must be positive and finite (metres), got " + std::to_string(tolerance));
+}
+}  // namespace
+
+PathCheckReport SphereCollisionChecker::checkMotion(const Eigen::Ref<const Vector>& q0,
+                                                    const Eigen::Ref<const Vector>& q1, double step,
+                                                    double tolerance) {
+  checkSize(q0, robot_->dof(), "q0");
+  checkSize(q1, robot_->dof(), "q1");
+  checkSweep(step, tolerance);
+  refresh();
+  PathCheckReport report;
+  const double f = sphereMotionCheck(*model_, *data_, q0, q1, step, tolerance, true, report.checks);
+  checks_ += report.checks;
+  if (f < 1.0) {
+    report.collision_free = false;
+    report.first_colliding_segment = 0;
+    report.first_colliding_fraction = f;
+  }
+  return report;
+}
+
+PathCheckReport SphereCollisionChecker::checkPathSwept(const Eigen::Ref<const RowMatrix>& trajectory,
+                                                       double step, double tolerance) {
+  world::checkTrajectory(trajectory, robot_->dof());
+  checkSweep(step, tolerance);
+  refresh();
+  PathCheckReport report;
+  const Eigen::Index n = trajectory.rows();
+  if (n == 1) {
+    ++report.checks;
+    scratch_ = trajectory.row(0).transpose();
+    if (sphereInCollision(*model_, *data_, scratch_)) {
+      report.collision_free = false;
+      report.first_colliding_segment = 0;
+      report.first_colliding_fraction = 0.0;
+    }
+  }
+  for (Eigen::Index i = 0; i + 1 < n && report.collision_free; ++i) {
+    const double f = sphereMotionCheck(*model_, *data_, trajectory.row(i).transpose(),
+                                       trajectory.row(i + 1).transpose(), step, tolerance, true,
+                                       report.checks);
+    if (f < 1.0) {
+      report.collision_free = false;
+      report.first_colliding_segment = static_cast<int>(i);
+      report.first_colliding_fraction = f;
+    }
+  }
+  checks_ += report.checks;
+  return report;
 }
 
 // ------------------------------------------------------------------ checker choice

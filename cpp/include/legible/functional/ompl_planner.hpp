@@ -39,7 +39,8 @@ struct FunctionalOptions {
   /// Resolution (rad, max-norm) of path simplification and of the final re-verification with
   /// CollisionChecker::checkPath; 0: half the motion-validation step. Edges of the raw
   /// planner path were validated at the coarser step only: if one of them fails this check
-  /// the Result says Solved but not collision_free (and not success).
+  /// the Result says Solved but not collision_free (and not success). Used with
+  /// motion_check "sampled" only (swept checks leave no gap to re-check).
   double verify_resolution = 0.0;
   /// Planner step size (rad, OMPL's "range": the longest tree extension). 0 derives it from the
   /// state space's maximum extent E (for joints that all have limits, the diagonal of the
@@ -61,7 +62,21 @@ struct FunctionalOptions {
   /// "fcl", or "spheres" (covering spheres for robots of other shapes: conservative). See
   /// sphere_collision.hpp and the final verification in OmplPlanner's docs.
   std::string collision_checker = "auto";
+  /// How motions (edges, shortcuts, the final verification) are checked: "swept" proves every
+  /// configuration of a motion free with the sphere checker's continuous test
+  /// (sphereMotionCheck: spheres grown by a bound on their travel over pieces of sweep_step
+  /// rad, halved near obstacles), so the returned path is free between samples too; "sampled"
+  /// checks states at `resolution` and verifies at verify_resolution; "auto" is "swept"
+  /// whenever the planner checks with spheres (collision_checker) and "sampled" otherwise.
+  /// "swept" with FCL checking is an InvalidArgument.
+  std::string motion_check = "auto";
+  /// Piece length (rad, max-norm) of the swept test; 0: kDefaultSweepStep. Longer pieces mean
+  /// fewer checks in free space and more halving near obstacles; every length is sound.
+  double sweep_step = 0.0;
 };
+
+/// Default FunctionalOptions::sweep_step (rad).
+constexpr double kDefaultSweepStep = 1.0 / 64.0;
 
 /// Plans collision-free joint-space paths with OMPL for one robot in one scene.
 ///
@@ -75,9 +90,12 @@ struct FunctionalOptions {
 /// line per other joint), in joint order. Returned trajectories unwrap continuous joints so that
 /// consecutive waypoints differ by less than pi.
 ///
-/// Motion validation: a segment is valid if every state on it at a max-norm joint step of
-/// `resolution` is collision-free (states checked in bisection order, as OMPL's
-/// DiscreteMotionValidator, so that collisions are found early).
+/// Motion validation (FunctionalOptions::motion_check): with the sphere checker, "swept" by
+/// default: every configuration of a motion is proven free (sphereMotionCheck), so edges,
+/// shortcuts and the final verification leave no gap between samples. Otherwise ("sampled") a
+/// segment is valid if every state on it at a max-norm joint step of `resolution` is
+/// collision-free (states checked in bisection order, as OMPL's DiscreteMotionValidator, so
+/// that collisions are found early); shortcuts and the final check use verify_resolution.
 ///
 /// Determinism: ompl::RNG::setSeed(seed + 1) runs, under a process-wide lock, before the OMPL
 /// objects are created; state samplers created later get local seeds derived from `seed`.
@@ -85,7 +103,7 @@ struct FunctionalOptions {
 /// (RRT-Connect, RRT) as long as simplification converges within the budget; planners cut by
 /// the clock (RRT*, PRM*) or multi-threaded ones (PRM) depend on timing.
 ///
-/// Final verification, once, at verify_resolution: with the sphere checker when the robot's
+/// Final verification, once, continuous (swept) or at verify_resolution: with the sphere checker when the robot's
 /// collision model is spheres (then it is the exact model), otherwise with FCL's checkPath
 /// after a covering-sphere pre-pass (a path free under covering spheres is free under the
 /// exact shapes, so FCL runs only when the pre-pass finds a contact; scenes with meshes go

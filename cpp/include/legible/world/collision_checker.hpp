@@ -50,6 +50,12 @@ enum class Broadphase {
 struct CollisionCheckerOptions {
   Broadphase broadphase = Broadphase::Manager;
   bool self_collision = true;  ///< also check the enabled robot-robot pairs
+  /// Covering spheres as a pre-pass of checkSegment and checkPath, for robots whose collision
+  /// shapes are not all spheres (meshes, boxes, cylinders) in scenes without meshes: the
+  /// robot's shapes lie inside the spheres (SphereModelKind::Covering), so a configuration the
+  /// spheres find free is free; FCL decides every other one, so reports equal FCL's alone.
+  /// (Robots of spheres keep FCL alone: it stays the independent reference of the sphere checker.)
+  bool sphere_prepass = true;
 };
 
 class CollisionChecker {
@@ -100,6 +106,10 @@ class CollisionChecker {
   struct Impl;
   void checkQ(const Eigen::Ref<const Vector>& q, const char* arg) const;
   bool collides(const Eigen::Ref<const Vector>& q);
+  /// collides(q) after the covering-sphere pre-pass (when enabled and applicable).
+  bool collidesWithPrepass(const Eigen::Ref<const Vector>& q);
+  /// Builds the pre-pass model for the current scene on first use; false if not applicable.
+  bool prepass();
   RobotModelPtr robot_;
   ScenePtr scene_;
   CollisionCheckerOptions options_;

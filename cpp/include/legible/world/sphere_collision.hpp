@@ -111,6 +111,7 @@ class SphereCollisionModel {
     Eigen::Vector3d bound_center = Eigen::Vector3d::Zero();  ///< link frame
     double bound_radius = 0.0;                 ///< contains all of its spheres
     int pairs_begin = 0, pairs_end = 0;        ///< self pairs whose later link is this one
+    std::vector<int> chain;                    ///< links with a joint from this one to the root, leaf first
   };
   /// Primitives of one type as columns; row k is one object.
   struct Boxes {
@@ -136,6 +137,7 @@ class SphereCollisionModel {
   Eigen::Matrix<double, Eigen::Dynamic, 3> local_;  ///< sphere centres in their link frames (SoA)
   Eigen::ArrayXd radius_;
   std::vector<int> sphere_link_;
+  std::vector<double> bound_radii_;  ///< links_[i].bound_radius, as one array for the kernels
   std::vector<std::pair<int, int>> self_pairs_;  ///< (earlier link, later link), by later link
   int fk_links_ = 0;  ///< links FK has to visit (up to the last one carrying spheres)
   Boxes boxes_;
@@ -165,6 +167,12 @@ struct SphereCollisionData {
   Eigen::ArrayXd scratch;                            ///< narrow-phase measures, one per sphere
   std::vector<Eigen::Vector3d> bound_centers;        ///< world centres of the links' bounding spheres
   Eigen::ArrayXd broad;                              ///< broadphase measures, one per primitive
+  Eigen::ArrayXd sweep_margin;   ///< sphereMotionCheck: per-sphere travel bound of the piece
+  Eigen::ArrayXd swept_radius;   ///< radius + margin of the piece being checked
+  std::vector<double> link_margin, swept_bound;  ///< per link: largest margin, bound + margin
+  Vector sweep_q;                ///< the middle of the piece being checked
+  Vector sweep_h;                ///< its half-widths (per joint)
+  std::vector<std::pair<double, double>> sweep_queue;  ///< parts still to check (middle, scale)
   int placed_links = 0;  ///< links whose pose and spheres the last call computed
 };
 
@@ -173,6 +181,31 @@ struct SphereCollisionData {
 /// dof entries (not checked here; SphereCollisionChecker checks).
 bool sphereInCollision(const SphereCollisionModel& model, SphereCollisionData& data,
                        const Eigen::Ref<const Vector>& q);
+
+/// Sweep margins for the box of configurations around q with half-widths h (|q'_j - q_j| <= h_j):
+/// entry i bounds the distance of sphere i's centre at any q' in the box from its centre at q.
+/// Derived from the lever arms at q (each centre's distance from each joint axis) and a bound
+/// on how much they grow in the box (see the kernel's docs); prismatic joints add their travel.
+/// Places the robot at q (data). Sizes are not checked here.
+const Eigen::ArrayXd& sphereSweepMargins(const SphereCollisionModel& model, SphereCollisionData& data,
+                                         const Eigen::Ref<const Vector>& q, const Eigen::Ref<const Vector>& h);
+
+/// Continuous check of the straight joint-space motion q0 -> q1 (every configuration on it,
+/// not samples), sound for the sphere model: the motion is cut into n = ceil(|q1 - q0|_inf /
+/// step) pieces; a piece with middle c and half-widths h is free if the robot at c with every
+/// sphere grown by its sweep margin (sphereSweepMargins(c, h)) is free, because no centre
+/// leaves its grown sphere while q stays in the piece, and disjoint grown spheres contain
+/// disjoint swept volumes (robot-scene and robot-robot alike). A piece whose grown check
+/// fails has its middle checked exactly (a collision ends the check, sharing that FK) and is
+/// halved, down to pieces whose largest margin is below `tolerance` (m): a motion that cannot
+/// be proven free then counts as colliding (conservative, never a silent pass).
+/// `in_order` false: pieces in bisection order (collisions early), returns 1 if free, 0
+/// otherwise. `in_order` true: pieces from q0 on, returns the fraction f of the motion proven
+/// free ([0, f] is free; 1: all of it). `checks` is increased by the configurations checked
+/// (grown and exact). Sizes are not checked here; step and tolerance must be positive.
+double sphereMotionCheck(const SphereCollisionModel& model, SphereCollisionData& data,
+                         const Eigen::Ref<const Vector>& q0, const Eigen::Ref<const Vector>& q1,
+                         double step, double tolerance, bool in_order, std::int64_t& checks);
 
 /// Smallest signed distance (m) between a robot sphere and a primitive or another sphere of an
 /// enabled self pair, with the pair's names; exact for spheres against primitives (negative:
@@ -202,11 +235,23 @@ class SphereCollisionChecker {
                                const Eigen::Ref<const Vector>& q1, double resolution);
   /// As CollisionChecker::checkPath: every waypoint and every segment at `resolution`.
   PathCheckReport checkPath(const Eigen::Ref<const RowMatrix>& trajectory, double resolution);
+  /// Continuous check of the motion q0 -> q1 (sphereMotionCheck, pieces from q0 on): the
+  /// report's first_colliding_fraction is the end of the part proven free. Throws
+  /// InvalidArgument for wrong sizes, non-finite entries, a non-positive step or tolerance.
+  PathCheckReport checkMotion(const Eigen::Ref<const Vector>& q0, const Eigen::Ref<const Vector>& q1,
+                              double step, double tolerance = kSweepTolerance);
+  /// Continuous check of every segment of a trajectory (checkMotion, segment by segment).
+  PathCheckReport checkPathSwept(const Eigen::Ref<const RowMatrix>& trajectory, double step,
+                                 double tolerance = kSweepTolerance);
+  /// Default margin (m) below which sphereMotionCheck stops halving a piece.
+  static constexpr double kSweepTolerance = 1e-4;
 
   std::int64_t numChecks() const { return checks_; }
   void resetCounters() { checks_ = 0; }
   SphereModelKind kind() const { return model_->kind(); }
   const SphereCollisionModel& model() const;
+  /// The checker's scratch, for the model-level functions (sphereMotionCheck) on its model.
+  SphereCollisionData& data() { return *data_; }
   const RobotModel& robot() const { return *robot_; }
   const Scene& scene() const { return *scene_; }
 
