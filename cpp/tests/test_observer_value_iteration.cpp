@@ -57,53 +57,45 @@ TEST(SoftValueIteration, PotentialChangesTheInference) {
 }
 
 #include "legible/observer/laplace_inference.hpp"
+#include "legible/observer/obstacle_potential.hpp"
+#include "legible/observer/soft_value_iteration_inference.hpp"
 
-// Eq. 3.17 against the exact Eq. 3.13: a general C' = C + U with a smooth bump potential.
+// Eq. 3.17 against the exact Eq. 3.13, both through the Observer: a general C' = C + U with a
+// smooth bump potential.
 TEST(LaplaceInference, AgreesWithValueIterationForASmoothPotential) {
   RowMatrix goals(2, 2);
   goals << 0.4, 1.0, -0.4, 1.0;
-  const Eigen::Vector2d centre(0.25, 0.5);
   // Laplace's method needs u to vary slowly over the spread of the paths (a Brownian bridge of
   // std up to 0.5 here) and every suffix Hessian to stay positive definite (the bump's negative
   // curvature height / width^2 below the path prior's smallest stiffness, about pi^2). A broad
   // bump meets both; with a narrow one (width 0.3, height 0.5) Laplace erred by 0.11 while the
   // potential itself moved P by only 0.007.
-  const double height = 3.0, width = 1.0;
-  Potential bump = [&](const Vector& y, Vector* g, Eigen::MatrixXd* h) {
-    const Vector r = y - centre;
-    const double v = height * std::exp(-r.squaredNorm() / (2 * width * width));
-    if (g) *g = -v * r / (width * width);
-    if (h) *h = v * (r * r.transpose() / std::pow(width, 4) - Eigen::MatrixXd::Identity(2, 2) / (width * width));
-    return v;
-  };
+  RowMatrix centre(1, 2);
+  centre << 0.25, 0.5;
+  auto bump = std::make_shared<ObstaclePotential>(centre, Vector::Constant(1, 1.0), 3.0);
   Grid2D grid;
   grid.lower << -2.0, -1.6;
   grid.upper << 2.0, 2.6;
   grid.resolution = 0.02;
   const int n = 30;
-  SoftValueIteration probe(goals, grid, n);
-  RowMatrix u(probe.nx(), probe.ny());
-  for (int a = 0; a < probe.nx(); ++a)
-    for (int b = 0; b < probe.ny(); ++b) {
-      Vector y(2);
-      y << grid.lower.x() + a * grid.resolution, grid.lower.y() + b * grid.resolution;
-      u(a, b) = bump(y, nullptr, nullptr);
-    }
-  SoftValueIteration exact(goals, grid, n, Vector(), u);
-  LaplaceInference laplace(goals, bump);
-  LaplaceInference quadratic(goals, [](const Vector&, Vector* g, Eigen::MatrixXd* h) {
-    if (g) g->setZero(2);
-    if (h) h->setZero(2, 2);
-    return 0.0;
-  });
+  auto space = std::make_shared<ConfigurationObservation>(2);
+  ObserverOptions with_u;
+  with_u.potential = bump;
+  with_u.inference = std::make_shared<SoftValueIterationInference>(grid);
+  Observer exact(goals, space, with_u);
+  with_u.inference = std::make_shared<LaplaceInference>();
+  Observer laplace(goals, space, with_u);
+  ObserverOptions plain;
+  plain.inference = std::make_shared<LaplaceInference>();
+  Observer quadratic(goals, space, plain);
+  Observer analytic(goals, space);
   const Trajectory xi = legible::testing::bumpyLine(Vector::Zero(2), goals.row(0).transpose(), n, 0.15, 3);
   const RowMatrix pe = exact.goalProbabilities(xi), pl = laplace.goalProbabilities(xi);
   const RowMatrix pq = quadratic.goalProbabilities(xi);
-  Observer analytic(goals, std::make_shared<ConfigurationObservation>(2));
   const RowMatrix pa = analytic.goalProbabilities(xi);
   double err_laplace = 0.0, err_quadratic = 0.0;
-  for (int i = 0; i < n - 1; ++i) {
-    EXPECT_NEAR(pq(i, 0), pa(i, 0), 1e-9);  // u = 0: Laplace is Eq. 3.18 exactly
+  for (int i = 0; i < n; ++i) {
+    EXPECT_NEAR(pq(i, 0), pa(i, 0), 1e-12);  // u = 0: Laplace is Eq. 3.18 exactly
     err_laplace = std::max(err_laplace, std::abs(pl(i, 0) - pe(i, 0)));
     err_quadratic = std::max(err_quadratic, std::abs(pa(i, 0) - pe(i, 0)));
   }

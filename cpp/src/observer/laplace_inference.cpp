@@ -2,103 +2,241 @@
 
 #include <Eigen/Cholesky>
 #include <cmath>
-#include <limits>
+#include <vector>
+
+#include "legible/observer/observer.hpp"
 
 namespace legible {
+namespace {
 
-LaplaceInference::LaplaceInference(const RowMatrix& goals, Potential potential, const Vector& weights,
-                                   const Vector& prior)
-    : goals_(goals), u_(std::move(potential)) {
-  if (goals.rows() == 0) throw InvalidArgument("goals must contain at least one goal, got none");
-  requireFinite(goals, "goals");
-  if (!u_) throw InvalidArgument("potential must be callable");
-  const int d = static_cast<int>(goals.cols()), k = static_cast<int>(goals.rows());
-  w_ = weights.size() == 0 ? Vector::Ones(d) : weights;
-  requireVector(w_, d, "weights");
-  if ((w_.array() <= 0).any()) throw InvalidArgument("weights entries must be > 0");
-  const Vector p = prior.size() == 0 ? Vector::Ones(k) : prior;
-  requireVector(p, k, "prior");
-  if ((p.array() <= 0).any()) throw InvalidArgument("prior entries must be > 0");
-  log_prior_ = (p / p.sum()).array().log();
-}
+using Block = Eigen::MatrixXd;
 
-std::pair<double, double> LaplaceInference::value(const Vector& y, int goal, int i, int n) const {
-  const int d = static_cast<int>(goals_.cols());
-  const int m = n - 1 - i;  // remaining steps; free points z_1 .. z_{m-1}
-  const double dt = 1.0 / (n - 1);
-  const Vector g = goals_.row(goal).transpose();
-  const int nf = (m - 1) * d;
-  if (m <= 1) return {0.5 * ((g - y).array().square() * w_.array()).sum() / (m * dt), 0.0};
-  Vector z(nf);  // straight line start
-  for (int j = 1; j < m; ++j) z.segment(d * (j - 1), d) = y + (g - y) * (double(j) / m);
-  auto point = [&](const Vector& x, int j) -> Vector {
+// The completion's cost C' over the free points z_1 .. z_{m-1} (z_0 = y, z_m = G).
+struct Completion {
+  const Vector& y;
+  const Vector& g;
+  const Vector& w;
+  const ObserverPotential* u;
+  int m, d;
+  double dt;
+
+  Vector point(const Vector& z, int j) const {
     if (j == 0) return y;
     if (j == m) return g;
-    return x.segment(d * (j - 1), d);
-  };
-  auto cost = [&](const Vector& x) {
-    double c = 0.0;
-    for (int j = 0; j < m; ++j) c += 0.5 * ((point(x, j + 1) - point(x, j)).array().square() * w_.array()).sum() / dt;
-    for (int j = 1; j < m; ++j) c += u_(point(x, j), nullptr, nullptr) * dt;
-    return c;
-  };
-  Eigen::MatrixXd h(nf, nf);
-  Vector grad(nf), gu(d);
-  Eigen::MatrixXd hu(d, d);
-  Eigen::LLT<Eigen::MatrixXd> llt;
-  double c = cost(z);
-  for (int it = 0; it < 50; ++it) {
-    h.setZero();
-    grad.setZero();
-    for (int j = 1; j < m; ++j) {
-      const int r = d * (j - 1);
-      grad.segment(r, d) += (w_.array() * (2 * point(z, j) - point(z, j - 1) - point(z, j + 1)).array()).matrix() / dt;
-      u_(point(z, j), &gu, &hu);
-      grad.segment(r, d) += gu * dt;
-      h.block(r, r, d, d) += Eigen::MatrixXd(w_.asDiagonal()) * (2.0 / dt) + hu * dt;
-      if (j + 1 < m) {
-        h.block(r, r + d, d, d) -= Eigen::MatrixXd(w_.asDiagonal()) / dt;
-        h.block(r + d, r, d, d) -= Eigen::MatrixXd(w_.asDiagonal()) / dt;
-      }
-    }
-    llt.compute(h);
-    if (llt.info() != Eigen::Success)
-      throw PlanningError("Laplace approximation: the suffix Hessian is not positive definite (the potential "
-                          "is too sharp for the approximation of Eq. 3.16)");
-    if (grad.norm() < 1e-10 * std::max(1.0, z.norm())) break;
-    const Vector step = llt.solve(grad);
-    double s = 1.0, cn = cost(z - step);
-    while (cn > c && s > 1e-8) { s *= 0.5; cn = cost(z - s * step); }
-    z -= s * step;
-    if (std::abs(c - cn) <= 1e-14 * std::max(1.0, std::abs(c))) { c = cn; break; }
-    c = cn;
+    return z.segment(d * (j - 1), d);
   }
-  const Eigen::MatrixXd l = llt.matrixL();
-  return {c, l.diagonal().array().log().sum()};  // 1/2 log|H| = sum log diag(L)
+  double cost(const Vector& z) const {
+    double c = 0.0;
+    for (int j = 0; j < m; ++j) c += 0.5 * ((point(z, j + 1) - point(z, j)).array().square() * w.array()).sum() / dt;
+    if (u)
+      for (int j = 1; j < m; ++j) c += u->value(point(z, j), nullptr, nullptr) * dt;
+    return c;
+  }
+};
+
+// Block-tridiagonal SPD matrix with diagonal blocks D_j and off-diagonal blocks -B (B = W/dt,
+// the same everywhere). Forward Schur complements S_j = D_j - B S_{j-1}^-1 B factor it.
+struct BlockTridiagonal {
+  std::vector<Block> diag;
+  Eigen::VectorXd b;  // the diagonal of B
+  std::vector<Eigen::LLT<Block>> s;
+
+  bool factor() {
+    const std::size_t k = diag.size();
+    s.resize(k);
+    Block prev_inv;
+    for (std::size_t j = 0; j < k; ++j) {
+      Block sj = diag[j];
+      if (j > 0) sj -= b.asDiagonal() * prev_inv * b.asDiagonal();
+      s[j].compute(sj);
+      if (s[j].info() != Eigen::Success) return false;
+      const Block l = s[j].matrixL();
+      if ((l.diagonal().array() <= 0.0).any()) return false;
+      prev_inv = s[j].solve(Block::Identity(sj.rows(), sj.cols()));
+    }
+    return true;
+  }
+  double halfLogDet() const {
+    double h = 0.0;
+    for (const auto& f : s) {
+      const Block l = f.matrixL();
+      h += l.diagonal().array().log().sum();
+    }
+    return h;
+  }
+  // Solves H x = r (r: k blocks of d rows, any number of columns).
+  Block solve(const Block& r) const {
+    const int k = static_cast<int>(diag.size()), d = static_cast<int>(b.size());
+    Block x = r;
+    for (int j = 1; j < k; ++j)
+      x.middleRows(d * j, d) += b.asDiagonal() * s[j - 1].solve(x.middleRows(d * (j - 1), d));
+    x.middleRows(d * (k - 1), d) = s[k - 1].solve(x.middleRows(d * (k - 1), d));
+    for (int j = k - 2; j >= 0; --j)
+      x.middleRows(d * j, d) = s[j].solve(x.middleRows(d * j, d) + b.asDiagonal() * x.middleRows(d * (j + 1), d));
+    return x;
+  }
+  // Diagonal blocks of H^-1: (S_j + R_j - D_j)^-1 with R_j the backward Schur complements.
+  std::vector<Block> inverseDiagonal() const {
+    const int k = static_cast<int>(diag.size());
+    std::vector<Block> r(k), out(k);
+    r[k - 1] = diag[k - 1];
+    for (int j = k - 2; j >= 0; --j)
+      r[j] = diag[j] - b.asDiagonal() * r[j + 1].llt().solve(Block(b.asDiagonal())) ;
+    for (int j = 0; j < k; ++j) {
+      const Block sj = s[j].reconstructedMatrix();
+      const Block mj = sj + r[j] - diag[j];
+      out[j] = mj.llt().solve(Block::Identity(mj.rows(), mj.cols()));
+    }
+    return out;
+  }
+};
+
+}  // namespace
+
+LaplaceInference::LaplaceInference(LaplaceOptions options) : options_(options) {
+  if (options_.max_iterations < 1)
+    throw InvalidArgument("inference_options max_iterations must be >= 1, got " +
+                          std::to_string(options_.max_iterations));
+  if (!(options_.tolerance > 0.0) || !std::isfinite(options_.tolerance))
+    throw InvalidArgument("inference_options tolerance must be a finite number > 0");
 }
 
-RowMatrix LaplaceInference::goalProbabilities(const Trajectory& xi) const {
-  if (xi.rows() < 3 || xi.cols() != goals_.cols())
-    throw InvalidArgument("trajectory must have shape (N >= 3, " + std::to_string(goals_.cols()) + ")");
-  requireFinite(xi, "trajectory");
-  const int n = static_cast<int>(xi.rows()), k = static_cast<int>(goals_.rows());
-  Vector a(k);
-  for (int g = 0; g < k; ++g) {
-    const auto [v, ld] = value(xi.row(0).transpose(), g, 0, n);
-    a(g) = log_prior_(g) + v + ld;
+std::shared_ptr<const GoalInference> LaplaceInference::clone() const {
+  return std::make_shared<LaplaceInference>(options_);
+}
+
+std::pair<double, double> LaplaceInference::completion(const Observer& obs, const Vector& y, int goal, int i,
+                                                       int n, Vector* gradient) const {
+  const int d = obs.observedDim();
+  const int m = n - 1 - i;
+  const double dt = 1.0 / (n - 1);
+  const Vector g = obs.goals().row(goal).transpose();
+  const Vector& w = obs.weights();
+  const ObserverPotential* u = obs.potential().get();
+  if (m <= 1) {
+    if (gradient) *gradient = (w.array() * (y - g).array()).matrix() / (m * dt);
+    return {0.5 * ((g - y).array().square() * w.array()).sum() / (m * dt), 0.0};
   }
-  RowMatrix p(n, k);
-  Vector s(k);
-  for (int i = 0; i < n - 1; ++i) {
-    for (int g = 0; g < k; ++g) {
-      const auto [v, ld] = value(xi.row(i).transpose(), g, i, n);
-      s(g) = a(g) - v - ld;
+  const Completion c{y, g, w, u, m, d, dt};
+  const int nf = (m - 1) * d;
+  Vector z(nf);
+  for (int j = 1; j < m; ++j) z.segment(d * (j - 1), d) = y + (g - y) * (double(j) / m);
+  BlockTridiagonal h;
+  h.b = w / dt;
+  h.diag.assign(m - 1, Block());
+  Vector grad(nf), gu(d);
+  Block hu(d, d);
+  double f = c.cost(z);
+  bool converged = false;
+  for (int it = 0; it < options_.max_iterations; ++it) {
+    for (int j = 1; j < m; ++j) {
+      const int r = d * (j - 1);
+      grad.segment(r, d) = (w.array() * (2 * c.point(z, j) - c.point(z, j - 1) - c.point(z, j + 1)).array()).matrix() / dt;
+      Block dj = Block((2.0 * w / dt).asDiagonal());
+      if (u) {
+        u->value(c.point(z, j), &gu, &hu);
+        grad.segment(r, d) += gu * dt;
+        dj += hu * dt;
+      }
+      h.diag[j - 1] = dj;
     }
-    const Vector e = (s.array() - s.maxCoeff()).exp();
-    p.row(i) = (e / e.sum()).transpose();
+    if (!h.factor()) {
+      // Away from the optimum the Hessian may be indefinite (on a bump's crest): take a damped
+      // step there (Levenberg), but the Laplace approximation needs H > 0 at the optimum.
+      double lambda = 2.0 * w.maxCoeff() / dt;
+      BlockTridiagonal damped = h;
+      bool ok = false;
+      for (int k = 0; k < 60 && !ok; ++k, lambda *= 2.0) {
+        damped = h;
+        for (Block& b : damped.diag) b.diagonal().array() += lambda;
+        ok = damped.factor();
+      }
+      if (!ok) break;
+      const Vector step = damped.solve(grad);
+      double s = 1.0, fn = c.cost(z - step);
+      while (!(fn < f) && s > 1e-10) { s *= 0.5; fn = c.cost(z - s * step); }
+      if (!(fn < f)) break;
+      z -= s * step;
+      f = fn;
+      continue;
+    }
+    const Vector step = h.solve(grad);
+    const double decrement = 0.5 * grad.dot(step);
+    if (decrement <= options_.tolerance * (1.0 + std::abs(f))) { converged = true; break; }
+    double s = 1.0, fn = c.cost(z - step);
+    while (fn > f && s > 1e-10) { s *= 0.5; fn = c.cost(z - s * step); }
+    z -= s * step;
+    f = fn;
   }
-  p.row(n - 1) = p.row(n - 2);
-  return p;
+  if (!converged) {
+    if (!h.factor())
+      throw PlanningError("laplace inference: the completion's Hessian is not positive definite at its optimum "
+                          "(the observer's potential is too sharp for the Laplace approximation, Eq. 3.16; "
+                          "lower obstacle_weight or widen the obstacles)");
+    throw PlanningError("laplace inference: the optimal completion did not converge in " +
+                        std::to_string(options_.max_iterations) + " Newton iterations (raise inference_options "
+                        "max_iterations)");
+  }
+  const double half_logdet = h.halfLogDet();
+  if (gradient) {
+    // Envelope theorem on V', implicit differentiation for 1/2 log|H| (see the header).
+    *gradient = (w.array() * (y - c.point(z, 1)).array()).matrix() / dt;
+    if (u) {
+      Block rhs = Block::Zero(nf, d);
+      rhs.topRows(d) = Block(h.b.asDiagonal());
+      const Block dz = h.solve(rhs);
+      const std::vector<Block> hinv = h.inverseDiagonal();
+      for (int col = 0; col < d; ++col) {
+        double acc = 0.0;
+        for (int j = 1; j < m; ++j) {
+          const Vector v = dz.block(d * (j - 1), col, d, 1);
+          acc += (hinv[j - 1].cwiseProduct(u->hessianDerivative(c.point(z, j), v))).sum();
+        }
+        (*gradient)(col) += 0.5 * dt * acc;
+      }
+    }
+  }
+  return {f, half_logdet};
+}
+
+void LaplaceInference::infer(const Observer& obs, ObserverWorkspace& ws, bool with_gradient) const {
+  const int n = static_cast<int>(ws.y.rows());
+  const int k = obs.numGoals();
+  const int d = obs.observedDim();
+  if (with_gradient) {
+    ws.score_gradient.setZero(n, k * d);
+    ws.start_gradient.setZero(k, d);
+  }
+  Vector a(k), grad(d);
+  for (int g = 0; g < k; ++g) {
+    const auto [v, ld] = completion(obs, ws.y.row(0).transpose(), g, 0, n, with_gradient ? &grad : nullptr);
+    a(g) = obs.logPrior()(g) + v + ld;
+    if (with_gradient) ws.start_gradient.row(g) = grad.transpose();
+  }
+  for (int i = 1; i < n - 1; ++i) {
+    if (ws.source[i] != i) { ws.log_p.row(i).setZero(); continue; }
+    for (int g = 0; g < k; ++g) {
+      const auto [v, ld] = completion(obs, ws.y.row(i).transpose(), g, i, n, with_gradient ? &grad : nullptr);
+      ws.log_p(i, g) = a(g) - v - ld;
+      if (with_gradient) ws.score_gradient.block(i, g * d, 1, d) = -grad.transpose();
+    }
+  }
+  normalizeBelief(obs, a, ws);
+}
+
+void LaplaceInference::backpropagate(const Observer& obs, ObserverWorkspace& ws) const {
+  const int n = static_cast<int>(ws.y.rows());
+  const int k = obs.numGoals();
+  const int d = obs.observedDim();
+  for (int i = 1; i < n - 1; ++i) {
+    if (ws.source[i] != i) continue;
+    for (int g = 0; g < k; ++g) {
+      const double c = ws.ds(i, g);
+      if (c == 0.0) continue;
+      ws.dy.row(i) += c * ws.score_gradient.block(i, g * d, 1, d);
+      ws.dy.row(0) += c * ws.start_gradient.row(g);
+    }
+  }
 }
 
 }  // namespace legible

@@ -1,5 +1,7 @@
 #include "legible/observer/observer.hpp"
 
+#include "legible/observer/closed_form_inference.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -62,7 +64,7 @@ bool Occluder::contains(const Eigen::Ref<const Vector>& p) const {
 
 Observer::Observer(const RowMatrix& goals, ObservationModelPtr model, ObserverOptions options)
     : user_goals_(goals), model_(std::move(model)), occluders_(std::move(options.occluders)),
-      weighting_(std::move(options.weighting)) {
+      weighting_(std::move(options.weighting)), potential_(std::move(options.potential)) {
   if (!model_) throw InvalidArgument("observer needs an observation model (space)");
   const int gd = model_->goalDim();
   const int m = model_->observedDim();
@@ -111,6 +113,11 @@ Observer::Observer(const RowMatrix& goals, ObservationModelPtr model, ObserverOp
     if ((box.lower.array() > box.upper.array()).any())
       throw InvalidArgument(arg + " must have lower <= upper in every dimension");
   }
+  if (potential_ && potential_->dim() != m)
+    throw InvalidArgument("obstacles must live in the observed space of " + std::to_string(m) +
+                          " dimensions, got " + std::to_string(potential_->dim()));
+  inference_ = options.inference ? options.inference->clone() : std::make_shared<ClosedFormInference>();
+  inference_->check(*this);
 }
 
 void Observer::checkTrajectory(const Trajectory& trajectory, const std::string& arg) const {
@@ -129,87 +136,21 @@ void Observer::checkGoalIndex(int index, const std::string& arg) const {
 void Observer::infer(const Trajectory& traj, ObserverWorkspace& ws, bool with_jacobians) const {
   checkTrajectory(traj);
   observeAll(*this, occluders_, traj, ws, with_jacobians);
-  const int n = static_cast<int>(traj.rows());
-  const int k = numGoals();
-  const double inf = std::numeric_limits<double>::infinity();
-  // a_G = log P(G) + V_G(S, 0): the goal-dependent part that does not move with the waypoint.
-  Vector a(k);
-  for (int g = 0; g < k; ++g)
-    a(g) = log_prior_(g) + 0.5 * ((goals_.row(g) - ws.y.row(0)).array().square() * weights_.transpose().array()).sum();
-  // All waypoints at once (column-wise, vectorised): d2(i, g) = ||G - y_i||_W^2 and the
-  // unnormalised log-scores s(i, g) = a_G - d2(i, g) / (2 (1 - t_i)) of Eq. 3.18.
-  for (int g = 0; g < k; ++g)
+  // d2(i, g) = ||G - y_i||_W^2 for all waypoints at once (column-wise, vectorised): the closed
+  // form's value function and every inference's t = 1 limit.
+  for (int g = 0; g < numGoals(); ++g)
     ws.d2.col(g) = ((ws.y.rowwise() - goals_.row(g)).array().square().rowwise() * weights_.transpose().array())
                        .rowwise().sum().matrix();
-  // Finite inputs can still overflow ||G - y||_W^2 (coordinates near 1e154, huge weights);
-  // inf - inf would then give NaN probabilities.
-  if (!a.allFinite() || !ws.d2.allFinite())
-    throw InvalidArgument("the observer's value function overflows: ||G - y||_W^2 is not finite for these "
-                          "goals, weights and trajectory (rescale them)");
-  for (int i = 1; i < n - 1; ++i) {
-    const double half_inv_remaining = 0.5 * (n - 1) / static_cast<double>(n - 1 - i);
-    ws.log_p.row(i) = a.transpose() - half_inv_remaining * ws.d2.row(i);
-  }
-  // Row-wise logsumexp: after subtracting the row maximum the exponents are <= 0 and finite,
-  // so the vectorised exp is safe; the rows with -inf entries (t = 1) are set below.
-  if (n > 2) {
-    auto s = ws.log_p.middleRows(1, n - 2);
-    const Vector smax = s.rowwise().maxCoeff();
-    s.colwise() -= smax;
-    ws.p.middleRows(1, n - 2) = s.array().exp().matrix();
-    const Vector sum = ws.p.middleRows(1, n - 2).rowwise().sum();
-    ws.p.middleRows(1, n - 2).array().colwise() /= sum.array();
-    s.colwise() -= sum.array().log().matrix();
-  }
-  ws.log_p.row(0) = log_prior_.transpose();
-  ws.p.row(0) = prior_.transpose();
-  {
-    // Limit t -> 1: only the nearest goals keep mass, shared by their a_G.
-    const Vector d2 = ws.d2.row(n - 1).transpose();
-    const double dmin = d2.minCoeff();
-    double amax = -inf;
-    for (int g = 0; g < k; ++g)
-      if (d2(g) - dmin <= 1e-12 * (1.0 + dmin)) amax = std::max(amax, a(g));
-    double sum = 0.0;
-    for (int g = 0; g < k; ++g)
-      if (d2(g) - dmin <= 1e-12 * (1.0 + dmin)) sum += std::exp(a(g) - amax);
-    for (int g = 0; g < k; ++g) {
-      const bool kept = d2(g) - dmin <= 1e-12 * (1.0 + dmin);
-      ws.log_p(n - 1, g) = kept ? a(g) - amax - std::log(sum) : -inf;
-      ws.p(n - 1, g) = kept ? std::exp(ws.log_p(n - 1, g)) : 0.0;
-    }
-  }
-  // Occluded waypoints keep the belief of the last visible one (sources precede them).
-  for (int i = 1; i < n; ++i)
-    if (ws.source[i] != i) {
-      ws.log_p.row(i) = ws.log_p.row(ws.source[i]);
-      ws.p.row(i) = ws.p.row(ws.source[i]);
-    }
+  inference_->infer(*this, ws, with_jacobians);
 }
 
 void Observer::backpropagate(const Trajectory& traj, ObserverWorkspace& ws, const RowMatrix& dlogp,
                              Trajectory& gradient) const {
+  if (!inference_->hasGradient()) inference_->backpropagate(*this, ws);  // throws, naming the inference
   const int n = static_cast<int>(traj.rows());
-  const int k = numGoals();
-  ws.ds.setZero();
-  for (int i = 0; i < n; ++i) {
-    const int src = ws.source[i];
-    if (src == 0 || src == n - 1) continue;  // prior and the t = 1 limit do not move locally
-    const double total = dlogp.row(i).sum();
-    ws.ds.row(src) += dlogp.row(i) - total * ws.p.row(src);
-  }
+  scoreAdjoint(dlogp, ws);
   ws.dy.setZero();
-  for (int i = 1; i < n - 1; ++i) {
-    if (ws.source[i] != i) continue;
-    const double remaining = 1.0 - static_cast<double>(i) / (n - 1);
-    for (int g = 0; g < k; ++g) {
-      const double c = ws.ds(i, g);
-      if (c == 0.0) continue;
-      // s_G = a_G(S) - ||G - y||^2_W / (2 (1 - t)): ds/dy = W (G - y) / (1 - t), da/dS = -W (G - S).
-      ws.dy.row(i) += (c / remaining) * ((goals_.row(g) - ws.y.row(i)).array() * weights_.transpose().array()).matrix();
-      ws.dy.row(0) -= c * ((goals_.row(g) - ws.y.row(0)).array() * weights_.transpose().array()).matrix();
-    }
-  }
+  inference_->backpropagate(*this, ws);
   gradient.resize(n, configurationDim());
   if (model_->isIdentity()) {
     gradient = ws.dy;
@@ -239,6 +180,9 @@ double Observer::cost(const Trajectory& trajectory) const {
   for (Eigen::Index i = 0; i + 1 < trajectory.rows(); ++i)
     c += ((ws.y.row(i + 1) - ws.y.row(i)).array().square() * weights_.transpose().array()).sum();
   c *= 0.5 * inv_dt;
+  if (potential_)
+    for (Eigen::Index i = 1; i + 1 < trajectory.rows(); ++i)
+      c += potential_->value(ws.y.row(i).transpose(), nullptr, nullptr) / inv_dt;
   if (!std::isfinite(c))
     throw InvalidArgument("the observer's cost C overflows for this trajectory and these weights (rescale them)");
   return c;
@@ -258,13 +202,21 @@ double Observer::costAndGradient(const Trajectory& trajectory, ObserverWorkspace
     ws.dy.row(i + 1) += inv_dt * d;
     ws.dy.row(i) -= inv_dt * d;
   }
+  c = 0.5 * c * inv_dt;
+  if (potential_) {
+    Vector gu;
+    for (int i = 1; i + 1 < n; ++i) {
+      c += potential_->value(ws.y.row(i).transpose(), &gu, nullptr) / inv_dt;
+      ws.dy.row(i) += gu.transpose() / inv_dt;
+    }
+  }
   gradient.resize(n, configurationDim());
   if (model_->isIdentity()) {
     gradient = ws.dy;
   } else {
     for (int i = 0; i < n; ++i) gradient.row(i) = ws.dy.row(i) * ws.jacobian[i];
   }
-  return 0.5 * c * inv_dt;
+  return c;
 }
 
 double Observer::valueFunction(const Vector& y, int goal, double t) const {

@@ -24,16 +24,22 @@
 // visible waypoint put it: P at an occluded waypoint equals P at the last visible one (the
 // start is always visible). The visibility mask is held fixed when differentiating.
 //
-// The Observer implements the quadratic C (its Laplace approximation is exact). For a general
-// C' = C + U in a 2-D observed space see laplace_inference.hpp (Eq. 3.17) and
-// soft_value_iteration.hpp (the exact Eq. 3.13), which are tested against each other; they
-// give probabilities only (no gradients) and are not yet wired into the planners.
+// Inference and cost. How log P is computed is a GoalInference (goal_inference.hpp): the closed
+// form above (the default, Eq. 3.18), Laplace (Eq. 3.17) or soft value iteration (Eq. 3.13,
+// 2-D, no gradient); infer() and backpropagate() dispatch to it, so every cost and planner
+// built on the Observer uses the selected one. With a potential u (ObserverPotential, e.g.
+// obstacles: the observer of Fig. 6.8 who expects the robot to keep clear of them) the
+// observer's cost is C' = C + sum_{i=1}^{N-2} u(y_i) dt; cost() returns C', so the predictable
+// trajectory argmin C' (Eq. 3.10) bends around the obstacles, and the inference must be one
+// that accounts for u (laplace, soft_value_iteration).
 #pragma once
 
 #include <memory>
 #include <vector>
 
+#include "legible/observer/goal_inference.hpp"
 #include "legible/observer/observation_model.hpp"
+#include "legible/observer/observer_potential.hpp"
 #include "legible/observer/time_weighting.hpp"
 #include "legible/core/types.hpp"
 
@@ -51,6 +57,8 @@ struct ObserverOptions {
   Vector weights;                  ///< C_W, one positive entry per observed dimension; empty = 1
   std::vector<Occluder> occluders;  ///< regions the observer cannot see
   TimeWeighting weighting;         ///< default f(t) for the legibility score
+  GoalInferencePtr inference;      ///< how P(G | snippet) is computed; null = closed form
+  ObserverPotentialPtr potential;  ///< U of C' = C + U in the observed space; null = none
 };
 
 /// Per-solve buffers of the inference (allocated on first use, reused while N stays the same).
@@ -65,6 +73,8 @@ struct ObserverWorkspace {
   RowMatrix ds;                     ///< (N, n_goals) adjoint of the unnormalised log-scores
   RowMatrix dy;                     ///< (N, observedDim) adjoint of the observed points
   Vector scores;                    ///< (n_goals) scratch
+  RowMatrix score_gradient;         ///< (N, n_goals * observedDim) ds_G(i)/dy_i (laplace)
+  RowMatrix start_gradient;         ///< (n_goals, observedDim) da_G/dS (laplace)
   std::unique_ptr<ObservationScratch> scratch;
   int rows = -1;
 };
@@ -74,7 +84,8 @@ class Observer {
   /// `goals`: one goal per row, of model->goalDim() entries. Throws InvalidArgument naming
   /// the argument for: no goals, wrong dimension, NaN/inf, duplicate goals (identical up to
   /// 1e-12 of their scale), a prior or weights of the wrong length or not positive, occluders
-  /// of the wrong dimension or with lower > upper.
+  /// of the wrong dimension or with lower > upper, a potential of another dimension than the
+  /// observed space, an inference that cannot serve this observer (GoalInference::check).
   Observer(const RowMatrix& goals, ObservationModelPtr model, ObserverOptions options = {});
 
   int numGoals() const { return static_cast<int>(goals_.rows()); }
@@ -85,6 +96,9 @@ class Observer {
   /// Goals as given by the user.
   const RowMatrix& userGoals() const { return user_goals_; }
   const Vector& prior() const { return prior_; }
+  const Vector& logPrior() const { return log_prior_; }
+  const GoalInference& inference() const { return *inference_; }
+  const ObserverPotentialPtr& potential() const { return potential_; }
   const Vector& weights() const { return weights_; }
   const std::vector<Occluder>& occluders() const { return occluders_; }
   const TimeWeighting& weighting() const { return weighting_; }
@@ -97,10 +111,12 @@ class Observer {
   /// Throws InvalidArgument naming `arg` unless 0 <= index < numGoals().
   void checkGoalIndex(int index, const std::string& arg = "goal_index") const;
 
-  /// Observes every waypoint (with Jacobians when asked) and fills ws.log_p, ws.p, ws.source.
+  /// Observes every waypoint (with Jacobians when asked) and fills ws.log_p, ws.p, ws.source
+  /// with the selected inference.
   void infer(const Trajectory& trajectory, ObserverWorkspace& ws, bool with_jacobians) const;
   /// Back-propagates dF/dlog P (N, n_goals; ws as left by infer(..., true)) into dF/dxi.
-  /// Uses that log P(G | xi_{0..i}) depends only on the start and waypoint source[i].
+  /// Uses that log P(G | xi_{0..i}) depends only on the start and waypoint source[i]. Throws
+  /// InvalidArgument naming the inference when it has no gradient (soft_value_iteration).
   void backpropagate(const Trajectory& trajectory, ObserverWorkspace& ws, const RowMatrix& dlogp,
                      Trajectory& gradient) const;
 
@@ -108,9 +124,9 @@ class Observer {
   RowMatrix goalProbabilities(const Trajectory& trajectory) const;
   /// log P(G | xi_{S->xi(t_i)}), (N, n_goals).
   RowMatrix logGoalProbabilities(const Trajectory& trajectory) const;
-  /// The observer's cost C[xi] in its observed space (see the discretisation above).
+  /// The observer's cost C[xi] (C'[xi] with a potential) in its observed space.
   double cost(const Trajectory& trajectory) const;
-  /// C[xi] and dC/dxi.
+  /// C[xi] (C') and its gradient.
   double costAndGradient(const Trajectory& trajectory, ObserverWorkspace& ws, Trajectory& gradient) const;
   /// V_G(y, t) = ||G - y||_W^2 / (2 (1 - t)) for t in [0, 1) (observed-space y).
   double valueFunction(const Vector& y, int goal, double t) const;
@@ -126,6 +142,8 @@ class Observer {
   Vector weights_;
   std::vector<Occluder> occluders_;
   TimeWeighting weighting_;
+  GoalInferencePtr inference_;
+  ObserverPotentialPtr potential_;
 };
 
 using ObserverPtr = std::shared_ptr<const Observer>;

@@ -9,6 +9,8 @@
 // bilinearly in log space. Then, as the snippet cost is the same for every goal,
 //   P(G | xi_{0..i}) ∝ P(G) Z_G(y_i, t_i) / Z_G(S, 0).
 // For u = 0 this reproduces the analytic (Laplace-exact) Eq. 3.18 up to grid error: the test.
+// These are the tables; SoftValueIterationInference (soft_value_iteration_inference.hpp) serves
+// them to an Observer.
 #pragma once
 
 #include <vector>

@@ -1,0 +1,55 @@
+#include "legible/observer/obstacle_potential.hpp"
+
+#include <cmath>
+
+namespace legible {
+
+ObstaclePotential::ObstaclePotential(const RowMatrix& centres, const Vector& radii, double weight)
+    : centres_(centres), radii_(radii), weight_(weight) {
+  if (centres.rows() == 0 || centres.cols() == 0)
+    throw InvalidArgument("obstacles must contain at least one (centre, radius), got none");
+  requireFinite(centres, "obstacle centres");
+  requireVector(radii, static_cast<int>(centres.rows()), "obstacle radii");
+  if ((radii.array() <= 0.0).any()) throw InvalidArgument("obstacle radii must be > 0");
+  if (!(weight >= 0.0) || !std::isfinite(weight))
+    throw InvalidArgument("obstacle_weight must be a finite number >= 0, got " + std::to_string(weight));
+}
+
+// Per bump b = weight exp(-|r|^2 / (2 s^2)), r = y - c:
+//   grad = -b r / s^2,  hess = b (r r^T / s^4 - I / s^2),
+//   d hess [v] = (grad . v) (r r^T / s^4 - I / s^2) + b (v r^T + r v^T) / s^4.
+double ObstaclePotential::value(const Vector& y, Vector* gradient, Eigen::MatrixXd* hessian) const {
+  const int d = dim();
+  if (gradient) gradient->setZero(d);
+  if (hessian) hessian->setZero(d, d);
+  double u = 0.0;
+  for (Eigen::Index k = 0; k < centres_.rows(); ++k) {
+    const Vector r = y - centres_.row(k).transpose();
+    const double s2 = radii_(k) * radii_(k);
+    const double b = weight_ * std::exp(-0.5 * r.squaredNorm() / s2);
+    u += b;
+    if (gradient) *gradient -= (b / s2) * r;
+    if (hessian) {
+      *hessian += (b / (s2 * s2)) * (r * r.transpose());
+      hessian->diagonal().array() -= b / s2;
+    }
+  }
+  return u;
+}
+
+Eigen::MatrixXd ObstaclePotential::hessianDerivative(const Vector& y, const Vector& v) const {
+  const int d = dim();
+  Eigen::MatrixXd out = Eigen::MatrixXd::Zero(d, d);
+  for (Eigen::Index k = 0; k < centres_.rows(); ++k) {
+    const Vector r = y - centres_.row(k).transpose();
+    const double s2 = radii_(k) * radii_(k);
+    const double b = weight_ * std::exp(-0.5 * r.squaredNorm() / s2);
+    const double gv = -(b / s2) * r.dot(v);
+    Eigen::MatrixXd m = (r * r.transpose()) / (s2 * s2);
+    m.diagonal().array() -= 1.0 / s2;
+    out += gv * m + (b / (s2 * s2)) * (v * r.transpose() + r * v.transpose());
+  }
+  return out;
+}
+
+}  // namespace legible
