@@ -12,6 +12,7 @@
 #include "legible/observer/legibility_cost.hpp"
 #include "legible/observer/observer.hpp"
 #include "legible/observer/observer_planning.hpp"
+#include "legible/observer/obstacle_potential.hpp"
 #include "legible/observer/predictability.hpp"
 
 namespace py = pybind11;
@@ -41,12 +42,63 @@ PinholeCamera cameraArg(const py::object& obj) {
   throw InvalidArgument("camera must be a legible.Camera (e.g. legible.Camera.look_at(eye, target))");
 }
 
+// inference_options: a dict of GoalInferenceOptions fields (unknown keys rejected here, the
+// values checked by makeGoalInference).
+GoalInferenceOptions inferenceOptionsArg(const py::object& obj) {
+  GoalInferenceOptions o;
+  if (obj.is_none()) return o;
+  if (!py::isinstance<py::dict>(obj)) throw InvalidArgument("inference_options must be a dict or None");
+  for (const auto& item : obj.cast<py::dict>()) {
+    const std::string key = py::str(item.first);
+    const py::handle v = item.second;
+    if (key == "max_iterations") o.max_iterations = v.cast<int>();
+    else if (key == "tolerance") o.tolerance = v.cast<double>();
+    else if (key == "lower") o.lower = toVector(py::reinterpret_borrow<py::object>(v), "inference_options lower");
+    else if (key == "upper") o.upper = toVector(py::reinterpret_borrow<py::object>(v), "inference_options upper");
+    else if (key == "resolution") o.resolution = v.cast<double>();
+    else
+      throw InvalidArgument("inference_options has an unknown key '" + key +
+                            "' (known: max_iterations, tolerance, lower, upper, resolution)");
+  }
+  return o;
+}
+
+// obstacles: a list of (centre, radius) pairs in the observed space.
+ObserverPotentialPtr obstaclesArg(const py::object& obj, double weight) {
+  if (obj.is_none()) return nullptr;
+  std::vector<Vector> centres;
+  std::vector<double> radii;
+  for (const py::handle& item : obj) {
+    const auto pair = py::reinterpret_borrow<py::sequence>(item);
+    if (py::len(pair) != 2) throw InvalidArgument("obstacles must be a list of (centre, radius) pairs");
+    centres.push_back(toVector(pair[0], "obstacle centre"));
+    radii.push_back(pair[1].cast<double>());
+  }
+  if (centres.empty()) throw InvalidArgument("obstacles must contain at least one (centre, radius), got none");
+  RowMatrix c(static_cast<Eigen::Index>(centres.size()), centres[0].size());
+  for (std::size_t k = 0; k < centres.size(); ++k) {
+    requireVector(centres[k], c.cols(), "obstacle centre " + std::to_string(k));
+    c.row(static_cast<Eigen::Index>(k)) = centres[k].transpose();
+  }
+  return std::make_shared<ObstaclePotential>(c, Eigen::Map<const Vector>(radii.data(), radii.size()), weight);
+}
+
 ObserverHolder makeObserver(const py::object& goals, const py::object& prior, const std::string& space,
                             const py::object& robot_obj, const py::object& weighting,
                             const py::object& weights, const py::object& camera,
                             const py::object& occluders, const py::object& link,
-                            const py::object& extra_joints, double discount) {
+                            const py::object& extra_joints, double discount, const py::object& inference,
+                            const py::object& inference_options, const py::object& obstacles,
+                            double obstacle_weight) {
   ObserverOptions o;
+  o.potential = obstaclesArg(obstacles, obstacle_weight);
+  if (!inference.is_none()) {
+    if (!py::isinstance<py::str>(inference))
+      throw InvalidArgument("inference must be 'closed_form', 'laplace' or 'soft_value_iteration'");
+    o.inference = makeGoalInference(inference.cast<std::string>(), inferenceOptionsArg(inference_options));
+  } else if (!inference_options.is_none()) {
+    o.inference = makeGoalInference(o.potential ? "laplace" : "closed_form", inferenceOptionsArg(inference_options));
+  }
   if (!prior.is_none()) o.prior = toVector(prior, "prior");
   if (!weights.is_none()) o.weights = toVector(weights, "weights");
   o.weighting = weightingArg(weighting, discount);
@@ -92,7 +144,7 @@ std::string observerRepr(const Observer& o) {
   std::ostringstream os;
   os << "Observer(n_goals=" << o.numGoals() << ", space='" << o.model().space()
      << "', observed_dim=" << o.observedDim() << ", weighting='" << o.weighting().name()
-     << "', occluders=" << o.occluders().size() << ")";
+     << "', occluders=" << o.occluders().size() << ", inference='" << o.inference().name() << "')";
   return os.str();
 }
 
@@ -169,7 +221,14 @@ void bindObserver(py::module_& m) {
       .def(py::init(&makeObserver), py::arg("goals"), py::arg("prior") = py::none(),
            py::arg("space") = "configuration", py::arg("robot") = py::none(), py::arg("weighting") = "linear",
            py::arg("weights") = py::none(), py::arg("camera") = py::none(), py::arg("occluders") = py::none(),
-           py::arg("link") = py::none(), py::arg("extra_joints") = py::none(), py::arg("discount") = 3.0)
+           py::arg("link") = py::none(), py::arg("extra_joints") = py::none(), py::arg("discount") = 3.0,
+           py::arg("inference") = py::none(), py::arg("inference_options") = py::none(),
+           py::arg("obstacles") = py::none(), py::arg("obstacle_weight") = 1.0)
+      .def_property_readonly("inference", [](const Observer& o) { return o.inference().name(); },
+                             "How P(G | snippet) is computed: 'closed_form' (Eq. 3.18), 'laplace' (Eq. 3.17) "
+                             "or 'soft_value_iteration' (Eq. 3.13).")
+      .def_property_readonly("has_gradient", [](const Observer& o) { return o.inference().hasGradient(); },
+                             "False for an inference without a gradient (the planners refuse it).")
       .def_property_readonly("n_goals", &Observer::numGoals)
       .def_property_readonly("dof", &Observer::configurationDim, "Configuration size of the watched robot.")
       .def_property_readonly("observed_dim", &Observer::observedDim)

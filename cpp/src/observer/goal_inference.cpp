@@ -6,6 +6,7 @@
 #include "legible/observer/closed_form_inference.hpp"
 #include "legible/observer/laplace_inference.hpp"
 #include "legible/observer/observer.hpp"
+#include "legible/observer/soft_value_iteration_inference.hpp"
 
 namespace legible {
 
@@ -16,11 +17,37 @@ void GoalInference::backpropagate(const Observer&, ObserverWorkspace&) const {
                         "' has no gradient; gradient-based planners need inference='closed_form' or 'laplace'");
 }
 
-GoalInferencePtr makeGoalInference(const std::string& name) {
-  if (name == "closed_form") return std::make_shared<ClosedFormInference>();
-  if (name == "laplace") return std::make_shared<LaplaceInference>();
-  if (name == "soft_value_iteration")
-    throw InvalidArgument("inference 'soft_value_iteration' needs a grid (inference_options lower, upper)");
+GoalInferencePtr makeGoalInference(const std::string& name, const GoalInferenceOptions& o) {
+  const bool laplace_opts = o.max_iterations || o.tolerance;
+  const bool grid_opts = o.lower || o.upper || o.resolution;
+  auto refuse = [&](const std::string& keys) {
+    throw InvalidArgument("inference_options " + keys + " do not apply to inference '" + name + "'");
+  };
+  if (name == "closed_form") {
+    if (laplace_opts) refuse("max_iterations/tolerance");
+    if (grid_opts) refuse("lower/upper/resolution");
+    return std::make_shared<ClosedFormInference>();
+  }
+  if (name == "laplace") {
+    if (grid_opts) refuse("lower/upper/resolution");
+    LaplaceOptions l;
+    if (o.max_iterations) l.max_iterations = *o.max_iterations;
+    if (o.tolerance) l.tolerance = *o.tolerance;
+    return std::make_shared<LaplaceInference>(l);
+  }
+  if (name == "soft_value_iteration") {
+    if (laplace_opts) refuse("max_iterations/tolerance");
+    if (!o.lower || !o.upper)
+      throw InvalidArgument("inference 'soft_value_iteration' needs inference_options lower and upper (the grid's "
+                            "corners in the observed space)");
+    requireVector(*o.lower, 2, "inference_options lower");
+    requireVector(*o.upper, 2, "inference_options upper");
+    Grid2D grid;
+    grid.lower = *o.lower;
+    grid.upper = *o.upper;
+    if (o.resolution) grid.resolution = *o.resolution;
+    return std::make_shared<SoftValueIterationInference>(grid);
+  }
   throw InvalidArgument("inference must be 'closed_form', 'laplace' or 'soft_value_iteration', got '" + name + "'");
 }
 

@@ -127,7 +127,8 @@ std::pair<double, double> LaplaceInference::completion(const Observer& obs, cons
   Vector grad(nf), gu(d);
   Block hu(d, d);
   double f = c.cost(z);
-  bool converged = false;
+  bool converged = false, polished = false;
+  double lambda = 0.0;
   for (int it = 0; it < options_.max_iterations; ++it) {
     for (int j = 1; j < m; ++j) {
       const int r = d * (j - 1);
@@ -143,10 +144,13 @@ std::pair<double, double> LaplaceInference::completion(const Observer& obs, cons
     if (!h.factor()) {
       // Away from the optimum the Hessian may be indefinite (on a bump's crest): take a damped
       // step there (Levenberg), but the Laplace approximation needs H > 0 at the optimum.
-      double lambda = 2.0 * w.maxCoeff() / dt;
+      // The smallest shift that makes H positive definite, to a factor 2, starting from a
+      // quarter of the last one (Levenberg-Marquardt).
+      lambda = std::max(0.25 * lambda, 1e-8 * w.maxCoeff() / dt);
       BlockTridiagonal damped = h;
       bool ok = false;
-      for (int k = 0; k < 60 && !ok; ++k, lambda *= 2.0) {
+      for (int k = 0; k < 80 && !ok; ++k) {
+        if (k > 0) lambda *= 2.0;
         damped = h;
         for (Block& b : damped.diag) b.diagonal().array() += lambda;
         ok = damped.factor();
@@ -162,7 +166,15 @@ std::pair<double, double> LaplaceInference::completion(const Observer& obs, cons
     }
     const Vector step = h.solve(grad);
     const double decrement = 0.5 * grad.dot(step);
-    if (decrement <= options_.tolerance * (1.0 + std::abs(f))) { converged = true; break; }
+    if (polished) { converged = true; break; }
+    if (decrement <= options_.tolerance * (1.0 + std::abs(f))) {
+      // Converged: one more full Newton step (quadratic convergence takes the residual to
+      // rounding) so that the envelope theorem holds to rounding, then H at that point.
+      z -= step;
+      f = c.cost(z);
+      polished = true;
+      continue;
+    }
     double s = 1.0, fn = c.cost(z - step);
     while (fn > f && s > 1e-10) { s *= 0.5; fn = c.cost(z - s * step); }
     z -= s * step;
@@ -170,8 +182,8 @@ std::pair<double, double> LaplaceInference::completion(const Observer& obs, cons
   }
   if (!converged) {
     if (!h.factor())
-      throw PlanningError("laplace inference: the completion's Hessian is not positive definite at its optimum "
-                          "(the observer's potential is too sharp for the Laplace approximation, Eq. 3.16; "
+      throw PlanningError("laplace inference: the completion's Hessian is not positive definite where Newton's "
+                          "method stopped (the observer's potential is too sharp for the Laplace approximation, Eq. 3.16; "
                           "lower obstacle_weight or widen the obstacles)");
     throw PlanningError("laplace inference: the optimal completion did not converge in " +
                         std::to_string(options_.max_iterations) + " Newton iterations (raise inference_options "

@@ -1,6 +1,7 @@
 #include "legible/observer/observer.hpp"
 
 #include "legible/observer/closed_form_inference.hpp"
+#include "legible/observer/laplace_inference.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -116,7 +117,12 @@ Observer::Observer(const RowMatrix& goals, ObservationModelPtr model, ObserverOp
   if (potential_ && potential_->dim() != m)
     throw InvalidArgument("obstacles must live in the observed space of " + std::to_string(m) +
                           " dimensions, got " + std::to_string(potential_->dim()));
-  inference_ = options.inference ? options.inference->clone() : std::make_shared<ClosedFormInference>();
+  if (options.inference)
+    inference_ = options.inference->clone();
+  else if (potential_)
+    inference_ = std::make_shared<LaplaceInference>();
+  else
+    inference_ = std::make_shared<ClosedFormInference>();
   inference_->check(*this);
 }
 

@@ -20,6 +20,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "legible/core/types.hpp"
@@ -52,10 +53,20 @@ class GoalInference {
 
 using GoalInferencePtr = std::shared_ptr<const GoalInference>;
 
-/// The inference named `name` with its default options ("closed_form", "laplace"); throws
-/// InvalidArgument naming `inference` for other names ("soft_value_iteration" needs a grid:
-/// build SoftValueIterationInference directly).
-GoalInferencePtr makeGoalInference(const std::string& name);
+/// Options of makeGoalInference; each applies to one inference (unset = its default).
+struct GoalInferenceOptions {
+  std::optional<int> max_iterations;  ///< laplace: Newton iterations per completion
+  std::optional<double> tolerance;    ///< laplace: Newton decrement tolerance
+  std::optional<Vector> lower;        ///< soft_value_iteration: grid corner (required)
+  std::optional<Vector> upper;        ///< soft_value_iteration: grid corner (required)
+  std::optional<double> resolution;   ///< soft_value_iteration: node spacing (default 0.02)
+};
+
+/// The inference named `name` ("closed_form", "laplace", "soft_value_iteration") with
+/// `options`. Throws InvalidArgument naming `inference` for other names and naming
+/// `inference_options` for an option the inference does not take, a missing grid corner, or a
+/// value its constructor rejects.
+GoalInferencePtr makeGoalInference(const std::string& name, const GoalInferenceOptions& options = {});
 
 /// The shared normalisation. On entry ws.log_p rows 1 .. N-2 hold the scores s_G(i) of the
 /// visible waypoints (rows of occluded ones are ignored); `a` holds a_G. Sets row 0 to the

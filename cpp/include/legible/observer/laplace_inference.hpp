@@ -30,7 +30,7 @@
 namespace legible {
 
 struct LaplaceOptions {
-  int max_iterations = 50;   ///< Newton iterations per completion (>= 1)
+  int max_iterations = 100;  ///< Newton iterations per completion (>= 1)
   double tolerance = 1e-12;  ///< stop when the Newton decrement^2 / 2 <= tolerance (1 + |C'|)
 };
 

@@ -57,7 +57,7 @@ struct ObserverOptions {
   Vector weights;                  ///< C_W, one positive entry per observed dimension; empty = 1
   std::vector<Occluder> occluders;  ///< regions the observer cannot see
   TimeWeighting weighting;         ///< default f(t) for the legibility score
-  GoalInferencePtr inference;      ///< how P(G | snippet) is computed; null = closed form
+  GoalInferencePtr inference;      ///< how P(G | snippet) is computed; null = closed form (laplace with a potential)
   ObserverPotentialPtr potential;  ///< U of C' = C + U in the observed space; null = none
 };
 
