@@ -2,6 +2,8 @@
 
 #include "legible/observer/observer.hpp"
 
+#include <cmath>
+
 namespace legible {
 
 std::shared_ptr<const GoalInference> ClosedFormInference::clone() const {
@@ -27,6 +29,14 @@ void ClosedFormInference::infer(const Observer& obs, ObserverWorkspace& ws, bool
   for (int i = 1; i < n - 1; ++i) {
     const double half_inv_remaining = 0.5 * (n - 1) / static_cast<double>(n - 1 - i);
     ws.log_p.row(i) = a.transpose() - half_inv_remaining * ws.d2.row(i);
+    // Finite d2 near 1e308 divided by the remaining time overflows to -inf for every goal
+    // (then inf - inf = NaN). Rescaled, s = h (a / h - d2) with h = 1 / (2 (1 - t)): shift
+    // a / h - d2 by its maximum before multiplying, so the best goal scores 0 and the others
+    // h times a non-positive finite number (-inf at worst: P = 0, the correct limit).
+    if (!std::isfinite(ws.log_p.row(i).maxCoeff()) || ws.log_p.row(i).hasNaN()) {
+      const Eigen::RowVectorXd r = a.transpose() / half_inv_remaining - ws.d2.row(i);
+      ws.log_p.row(i) = half_inv_remaining * (r.array() - r.maxCoeff()).matrix();
+    }
   }
   normalizeBelief(obs, a, ws);
 }

@@ -60,6 +60,16 @@ void normalizeBelief(const Observer& obs, const Vector& a, ObserverWorkspace& ws
   if (!a.allFinite() || !ws.d2.allFinite())
     throw InvalidArgument("the observer's value function overflows: ||G - y||_W^2 is not finite for these "
                           "goals, weights and trajectory (rescale them)");
+  // A score can still overflow where ||G - y||_W^2 is finite but near 1e308 and is divided by
+  // the remaining time, or a completion's cost overflows: a visible row whose maximum is not
+  // finite would give NaN below, so refuse it (single -inf entries are fine: P = 0 there).
+  for (int i = 1; i + 1 < n; ++i) {
+    if (ws.source[i] != i) continue;
+    const double smax = ws.log_p.row(i).maxCoeff();
+    if (!std::isfinite(smax) || ws.log_p.row(i).hasNaN())
+      throw InvalidArgument("the observer's value function overflows at waypoint " + std::to_string(i) +
+                            " for these goals, weights and trajectory (rescale goals and trajectory)");
+  }
   // Row-wise logsumexp: after subtracting the row maximum the exponents are <= 0 and finite,
   // so the vectorised exp is safe; the rows with -inf entries (t = 1) are set below.
   if (n > 2) {

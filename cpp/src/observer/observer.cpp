@@ -163,6 +163,8 @@ void Observer::backpropagate(const Trajectory& traj, ObserverWorkspace& ws, cons
   } else {
     for (int i = 0; i < n; ++i) gradient.row(i) = ws.dy.row(i) * ws.jacobian[i];
   }
+  if (!gradient.allFinite())
+    throw InvalidArgument("the observer's gradient overflows for these goals, weights and trajectory (rescale them)");
 }
 
 RowMatrix Observer::logGoalProbabilities(const Trajectory& trajectory) const {
