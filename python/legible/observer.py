@@ -1,7 +1,8 @@
 """The observer's model (thesis §3.2-3.3, §8.1): goal inference, predictability, legibility.
 
 ``Observer(goals, prior=None, space="configuration", robot=None, weighting="linear",
-weights=None, camera=None, occluders=None, link=None, extra_joints=None, discount=3.0)``
+weights=None, camera=None, occluders=None, link=None, extra_joints=None, discount=3.0,
+inference=None, inference_options=None, obstacles=None, obstacle_weight=1.0)``
 
 - ``goals``: (n_goals, dim) candidate goals. Configurations for ``space="configuration"``;
   3-D tip positions (plus the values of ``extra_joints``, e.g. a hand aperture, Figs. 8.3-8.4)
@@ -16,6 +17,15 @@ weights=None, camera=None, occluders=None, link=None, extra_joints=None, discoun
   configuration for a configuration observer, the tip's world position otherwise). Hidden
   waypoints are not observed; for the quadratic C the belief stays where the last visible
   waypoint put it (§8.1).
+
+- ``inference``: how P(G | snippet) is computed: ``"closed_form"`` (Eq. 3.18, the default),
+  ``"laplace"`` (Eq. 3.17 for C' = C + U, the default with ``obstacles``; options
+  ``max_iterations``, ``tolerance``) or ``"soft_value_iteration"`` (the exact Eq. 3.13 on a grid,
+  2-D observed spaces; options ``lower``, ``upper`` required, ``resolution``; no gradient, so the
+  planners refuse it). ``inference_options`` is a dict of those options.
+- ``obstacles``: ``[(centre, radius), ...]`` in the observed space: the observer expects the robot
+  to avoid them (Fig. 6.8), C' = C + U_obs with a Gaussian bump of height ``obstacle_weight``
+  per obstacle. ``cost`` is then C', so ``plan_predictable(observer=...)`` bends around them.
 
 Discretisation: t_i = i/(N-1), C[xi] = 1/2 sum ||y_{i+1} - y_i||_W^2 (N-1), and the value
 function V_G(y, t) = ||G - y||_W^2 / (2 (1 - t)) is the cost of the optimal discrete path to
