@@ -9,6 +9,7 @@
 #include "bindings.hpp"
 #include "conversions.hpp"
 #include "legible/observer/deception_cost.hpp"
+#include "legible/observer/goal_configuration.hpp"
 #include "legible/observer/legibility_cost.hpp"
 #include "legible/observer/observer.hpp"
 #include "legible/observer/observer_planning.hpp"
@@ -309,6 +310,16 @@ void bindObserver(py::module_& m) {
              return ws.y;
            },
            py::arg("trajectory"), "The observed points y_i = T(xi_i), (N, observed_dim).")
+      .def("goal_configuration",
+           [](const Observer& o, int g, const py::object& start, std::uint64_t seed) {
+             const Vector s = start.is_none() ? Vector() : toVector(start, "start");
+             py::gil_scoped_release release;
+             return goalConfiguration(o, g, s, seed);
+           },
+           py::arg("goal_index"), py::arg("start") = py::none(), py::arg("seed") = 0,
+           "The configuration a planner ends at for goal `goal_index`: the goal itself for a configuration "
+           "observer, else position-only IK of the observed link from `start` (with the goal's extra-joint "
+           "values). Raises PlanningError if IK fails.")
       .def("__repr__", &observerRepr);
 
   m.def("_default_observer_optimizer", &ObserverPlanOptions::defaultObserverOptimizer,

@@ -49,7 +49,8 @@ def goal_configuration(robot, goal, space="configuration", start=None, seed=0, s
     space; for a tip position (end-effector or camera observer) a position-only IK solution
     seeded at ``start`` (``Robot.ik``); for a tip pose (4, 4) or GoalRegion, in any space, 6-D
     IK into it, collision-free in ``scene`` (``legible.goals.region_configuration``). Raises
-    PlanningError if IK fails."""
+    PlanningError if IK fails. The planners take the configuration of a non-region goal from
+    ``Observer.goal_configuration(goal_index, start, seed)`` (C++, the one owner), which this uses too."""
     if as_goal_region(goal) is not None:
         return region_configuration(robot, goal, start, scene, seed)
     goal = np.asarray(goal, dtype=float)
@@ -57,12 +58,7 @@ def goal_configuration(robot, goal, space="configuration", start=None, seed=0, s
         return goal
     if space not in _SPACES:
         raise _core.InvalidArgumentError(f"space must be one of {_SPACES}, got {space!r}")
-    ik = robot.ik(goal[:3], position_only=True, seed=seed, q0=start)
-    if not ik.success:
-        raise _core.PlanningError(
-            f"no IK solution reaches goal position {goal[:3].tolist()} (error {ik.position_error:.3g} m)")
-    q = np.array(ik.q, dtype=float)
-    return q
+    return Observer(goal[None, :3], space="end_effector", robot=robot).goal_configuration(0, start, seed)
 
 
 def _options(options):
@@ -113,8 +109,8 @@ def _plan_predictable(robot, start, goals, goal_index, scene, n_waypoints, space
     goal_index = _check_index(goal_index, goals.shape[0])
     if observer is None:
         observer = Observer(goals, space=space, robot=None if space == "configuration" else robot)
-    q_goal = goal_configuration(robot, goals[goal_index] if targets is None else targets[goal_index],
-                                observer.space, start, scene=scene)
+    q_goal = (observer.goal_configuration(goal_index, start) if targets is None
+              else goal_configuration(robot, targets[goal_index], observer.space, start, scene=scene))
     options = _observed_options(options, _core._default_predictable_options, callback, "plan_predictable")
     res = _core._plan_predictable(robot, scene, start, q_goal, int(n_waypoints), options, observer)
     _score(res, observer, goal_index)
@@ -164,8 +160,8 @@ def _plan_observer(strategy, robot, start, goals, goal_index, scene, trust_regio
         if not np.isfinite(trust_region) or trust_region < 0:
             raise _core.InvalidArgumentError(f"trust_region (beta) must be a finite number >= 0, got {trust_region}")
     start = np.asarray(start, dtype=float)
-    q_goal = goal_configuration(robot, goals[goal_index] if targets is None else targets[goal_index],
-                                observer.space, start, seed, scene)
+    q_goal = (observer.goal_configuration(goal_index, start, seed) if targets is None
+              else goal_configuration(robot, targets[goal_index], observer.space, start, seed, scene))
     if initial is not None:
         initial = np.asarray(initial, dtype=float)
     constraints = list(constraints or [])

@@ -113,6 +113,7 @@ class WorkspaceObservation : public ObservationModel {
   Eigen::Vector2d project(const Eigen::Vector3d& p, Eigen::Matrix<double, 2, 3>* jacobian) const;
   const RobotModel& robot() const { return *robot_; }
   int link() const { return link_; }
+  const Eigen::Vector3d& point() const { return point_; }
   const std::vector<int>& extraJoints() const { return extra_joints_; }
   bool hasCamera() const { return has_camera_; }
   const PinholeCamera& camera() const { return camera_; }
