@@ -64,9 +64,10 @@ GoalInferenceOptions inferenceOptionsArg(const py::object& obj) {
   return o;
 }
 
-// obstacles: a list of (centre, radius) pairs in the observed space.
-ObserverPotentialPtr obstaclesArg(const py::object& obj, double weight) {
+// obstacles: a list of (centre, radius) pairs in the observed space, or a Scene.
+ObserverPotentialPtr obstaclesArg(const py::object& obj, double weight, const ObservationModel& space) {
   if (obj.is_none()) return nullptr;
+  if (py::isinstance<Scene>(obj)) return ObstaclePotential::fromScene(*obj.cast<SceneHolder>(), weight, space);
   std::vector<Vector> centres;
   std::vector<double> radii;
   for (const py::handle& item : obj) {
@@ -92,13 +93,12 @@ ObserverHolder makeObserver(const py::object& goals, const py::object& prior, co
                             const py::object& inference_options, const py::object& obstacles,
                             double obstacle_weight) {
   ObserverOptions o;
-  o.potential = obstaclesArg(obstacles, obstacle_weight);
   if (!inference.is_none()) {
     if (!py::isinstance<py::str>(inference))
       throw InvalidArgument("inference must be 'closed_form', 'laplace' or 'soft_value_iteration'");
     o.inference = makeGoalInference(inference.cast<std::string>(), inferenceOptionsArg(inference_options));
   } else if (!inference_options.is_none()) {
-    o.inference = makeGoalInference(o.potential ? "laplace" : "closed_form", inferenceOptionsArg(inference_options));
+    o.inference = makeGoalInference(obstacles.is_none() ? "closed_form" : "laplace", inferenceOptionsArg(inference_options));
   }
   if (!prior.is_none()) o.prior = toVector(prior, "prior");
   if (!weights.is_none()) o.weights = toVector(weights, "weights");
@@ -138,6 +138,7 @@ ObserverHolder makeObserver(const py::object& goals, const py::object& prior, co
   } else {
     throw InvalidArgument("space must be 'configuration', 'end_effector' or 'camera', got '" + space + "'");
   }
+  o.potential = obstaclesArg(obstacles, obstacle_weight, *model);
   return std::make_shared<Observer>(g, model, o);
 }
 

@@ -23,9 +23,10 @@ inference=None, inference_options=None, obstacles=None, obstacle_weight=1.0)``
   ``max_iterations``, ``tolerance``) or ``"soft_value_iteration"`` (the exact Eq. 3.13 on a grid,
   2-D observed spaces; options ``lower``, ``upper`` required, ``resolution``; no gradient, so the
   planners refuse it). ``inference_options`` is a dict of those options.
-- ``obstacles``: ``[(centre, radius), ...]`` in the observed space: the observer expects the robot
-  to avoid them (Fig. 6.8), C' = C + U_obs with a Gaussian bump of height ``obstacle_weight``
-  per obstacle. ``cost`` is then C', so ``plan_predictable(observer=...)`` bends around them.
+- ``obstacles``: ``[(centre, radius), ...]`` in the observed space, or a :class:`Scene` (each
+  object a bump on its bounding box; for observed spaces of world positions: end effector, a
+  point robot's configuration): the observer expects the robot to avoid them (Fig. 6.8),
+  C' = C + U_obs with a Gaussian bump of height ``obstacle_weight`` per obstacle. ``cost`` is then C', so ``plan_predictable(observer=...)`` bends around them.
 
 Discretisation: t_i = i/(N-1), C[xi] = 1/2 sum ||y_{i+1} - y_i||_W^2 (N-1), and the value
 function V_G(y, t) = ||G - y||_W^2 / (2 (1 - t)) is the cost of the optimal discrete path to

@@ -129,3 +129,31 @@ def test_legible_motion_for_the_obstacle_aware_observer():
                           options=dict(max_iterations=60))
     assert res.scores["legibility"] > aware.legibility(pred.trajectory, 0) + 0.02
     assert np.all(np.isfinite(res.trajectory))
+
+
+def test_obstacles_from_a_scene():
+    # Each scene object becomes a bump on its bounding box (centre, bounding-sphere radius) in
+    # the observed space: the x-y plane of a planar point robot, world positions for the hand.
+    scene = lg.Scene()
+    scene.add_sphere(0.1, [0.3, 0.5, 0.0])
+    robot = lg.robots.PointRobot(2)
+    from_scene = lg.Observer(GOALS, obstacles=scene, obstacle_weight=6.0)
+    by_hand = lg.Observer(GOALS, obstacles=[([0.3, 0.5], 0.1 * np.sqrt(2.0))], obstacle_weight=6.0)
+    xi = bumpy(GOALS[0], 20)
+    np.testing.assert_allclose(from_scene.goal_probabilities(xi), by_hand.goal_probabilities(xi), atol=1e-12)
+    assert from_scene.cost(xi) == pytest.approx(by_hand.cost(xi), rel=1e-12)
+    bent = lg.plan_predictable(robot, [0.0, 0.0], GOALS, 0, observer=from_scene, n_waypoints=30)
+    assert np.linalg.norm(bent.trajectory - [0.3, 0.5], axis=1).min() > 0.2
+    wam = lg.robots.wam7()
+    goals3 = [[0.5, 0.3, 0.6], [0.5, -0.3, 0.6]]
+    box = lg.Scene()
+    box.add_box([0.2, 0.2, 0.2], [0.5, 0.0, 0.6])
+    hand = lg.Observer(goals3, space="end_effector", robot=wam, obstacles=box)
+    assert hand.inference == "laplace"
+    cam = lg.Camera.look_at([2.0, 0.0, 1.0], [0.5, 0.0, 0.6])
+    with pytest.raises(lg.InvalidArgumentError, match="world positions"):
+        lg.Observer(goals3, space="camera", robot=wam, camera=cam, obstacles=box)
+    with pytest.raises(lg.InvalidArgumentError, match="world positions"):
+        lg.Observer(np.zeros((2, 7)) + np.arange(2)[:, None], obstacles=box)
+    with pytest.raises(lg.InvalidArgumentError, match="no objects"):
+        lg.Observer(GOALS, obstacles=lg.Scene())

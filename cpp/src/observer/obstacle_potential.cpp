@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include <fcl/narrowphase/collision_object.h>
+
 namespace legible {
 
 ObstaclePotential::ObstaclePotential(const RowMatrix& centres, const Vector& radii, double weight)
@@ -13,6 +15,30 @@ ObstaclePotential::ObstaclePotential(const RowMatrix& centres, const Vector& rad
   if ((radii.array() <= 0.0).any()) throw InvalidArgument("obstacle radii must be > 0");
   if (!(weight >= 0.0) || !std::isfinite(weight))
     throw InvalidArgument("obstacle_weight must be a finite number >= 0, got " + std::to_string(weight));
+}
+
+std::shared_ptr<ObstaclePotential> ObstaclePotential::fromScene(const Scene& scene, double weight,
+                                                                const ObservationModel& space) {
+  if (scene.empty()) throw InvalidArgument("obstacles scene has no objects");
+  const int dim = space.observedDim();
+  const bool world = space.space() == "end_effector" ? dim == 3
+                                                     : space.space() == "configuration" && (dim == 2 || dim == 3);
+  if (!world)
+    throw InvalidArgument("obstacles from a scene need an observed space of world positions (an end-effector "
+                          "observer without extra joints, a point robot's configuration); this '" + space.space() +
+                          "' observer's is not: give (centre, radius) pairs in its observed space instead");
+  const auto& objects = scene.objects();
+  RowMatrix centres(static_cast<Eigen::Index>(objects.size()), dim);
+  Vector radii(static_cast<Eigen::Index>(objects.size()));
+  for (std::size_t k = 0; k < objects.size(); ++k) {
+    const auto& aabb = objects[k].fcl_object->getAABB();
+    const Eigen::Vector3d lo = aabb.min_, hi = aabb.max_;
+    const Eigen::Vector3d c = 0.5 * (lo + hi);
+    const Eigen::Index r = static_cast<Eigen::Index>(k);
+    centres.row(r) = c.head(dim).transpose();
+    radii(r) = 0.5 * (hi - lo).head(dim).norm();
+  }
+  return std::make_shared<ObstaclePotential>(centres, radii, weight);
 }
 
 // Per bump b = weight exp(-|r|^2 / (2 s^2)), r = y - c:

@@ -12,7 +12,9 @@
 
 #include <vector>
 
+#include "legible/observer/observation_model.hpp"
 #include "legible/observer/observer_potential.hpp"
+#include "legible/world/scene.hpp"
 
 namespace legible {
 
@@ -24,6 +26,14 @@ class ObstaclePotential : public ObserverPotential {
   int dim() const override { return static_cast<int>(centres_.cols()); }
   double value(const Vector& y, Vector* gradient, Eigen::MatrixXd* hessian) const override;
   Eigen::MatrixXd hessianDerivative(const Vector& y, const Vector& v) const override;
+  /// The obstacles of a scene as the observer sees them: one bump per object, centred on its
+  /// axis-aligned bounding box with the box's bounding-sphere radius, in the observed space of
+  /// `space` when that holds world positions: an end-effector observer without extra joints,
+  /// a 3-D point robot's configuration, or the x-y plane of a planar point robot's
+  /// configuration. Throws InvalidArgument for an empty scene or another space (a camera's
+  /// image plane, extra joints, an arm's joint space: give (centre, radius) pairs there).
+  static std::shared_ptr<ObstaclePotential> fromScene(const Scene& scene, double weight,
+                                                      const ObservationModel& space);
   const RowMatrix& centres() const { return centres_; }
   const Vector& radii() const { return radii_; }
   double weight() const { return weight_; }
