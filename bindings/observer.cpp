@@ -303,13 +303,7 @@ void bindObserver(py::module_& m) {
            py::arg("trajectory"), py::arg("goal_index"), py::arg("threshold") = 0.8,
            "First t at which P(goal) exceeds `threshold`, -1 if never.")
       .def("observe",
-           [](const Observer& o, const py::object& t) {
-             const Trajectory xi = toMatrix(t, "trajectory");
-             o.checkTrajectory(xi);
-             ObserverWorkspace ws;
-             o.infer(xi, ws, false);
-             return ws.y;
-           },
+           [](const Observer& o, const py::object& t) { return o.observedPoints(toMatrix(t, "trajectory")); },
            py::arg("trajectory"), "The observed points y_i = T(xi_i), (N, observed_dim).")
       .def("goal_configuration",
            [](const Observer& o, int g, const py::object& start, std::uint64_t seed) {

@@ -234,6 +234,13 @@ double Observer::valueFunction(const Vector& y, int goal, double t) const {
   return 0.5 * ((goals_.row(goal).transpose() - y).array().square() * weights_.array()).sum() / (1.0 - t);
 }
 
+RowMatrix Observer::observedPoints(const Trajectory& trajectory) const {
+  checkTrajectory(trajectory);
+  ObserverWorkspace ws;
+  observeAll(*this, {}, trajectory, ws, false);
+  return ws.y;
+}
+
 std::vector<bool> Observer::visibility(const Trajectory& trajectory) const {
   checkTrajectory(trajectory);
   ObserverWorkspace ws;

@@ -130,6 +130,8 @@ class Observer {
   double costAndGradient(const Trajectory& trajectory, ObserverWorkspace& ws, Trajectory& gradient) const;
   /// V_G(y, t) = ||G - y||_W^2 / (2 (1 - t)) for t in [0, 1) (observed-space y).
   double valueFunction(const Vector& y, int goal, double t) const;
+  /// The observed points y_i = T(xi_i), (N, observedDim) (no inference).
+  RowMatrix observedPoints(const Trajectory& trajectory) const;
   /// True for waypoints the observer sees (N entries).
   std::vector<bool> visibility(const Trajectory& trajectory) const;
 
