@@ -1,17 +1,21 @@
 // CHOMP and the shared result types: legible.PlanStatus, legible.Result, legible.Metric,
-// legible.ChompOptions (base of the Python class) and _chomp_solve (wrapped by
-// python/legible/optimization.py as legible.chomp).
+// legible.ChompOptions (base of the Python class), legible.Cost (subclassable from Python),
+// TrajectoryProblem (base of the Python class) and _plan (wrapped by
+// python/legible/optimization.py as legible.plan and legible.chomp).
 #include <pybind11/eigen.h>
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
+#include <cmath>
 #include <sstream>
 
 #include "bindings.hpp"
 #include "conversions.hpp"
 #include "iteration_callback.hpp"
 #include "legible/chomp/chomp_solver.hpp"
-#include "legible/chomp/distance_field_cache.hpp"
+#include "legible/chomp/plan.hpp"
+#include "legible/chomp/trajectory_problem.hpp"
+#include "legible/constraints/constraint.hpp"
 #include "legible/norms/metric.hpp"
 #include "legible/core/result.hpp"
 
@@ -20,9 +24,51 @@ namespace py = pybind11;
 namespace legible::python {
 namespace {
 
-DistanceFieldCache& fieldCache() {
-  static DistanceFieldCache cache(16);
-  return cache;
+/// A Cost written in Python (class MyCost(legible.Cost)). Every call takes the GIL, so such a
+/// term is slower than a C++ one and serialises concurrent solves while it runs.
+class PyCost : public Cost {
+ public:
+  std::string name() const override {
+    py::gil_scoped_acquire gil;
+    const py::object attr = self().attr("name");
+    return py::str(PyCallable_Check(attr.ptr()) ? attr() : attr);
+  }
+  double value(const Trajectory& trajectory) override {
+    py::gil_scoped_acquire gil;
+    const py::object v = self().attr("value")(trajectory);
+    return checkedValue(v, "value");
+  }
+  double valueAndGradient(const Trajectory& trajectory, Trajectory& gradient) override {
+    py::gil_scoped_acquire gil;
+    const py::object out = self().attr("value_and_gradient")(trajectory);
+    if (!py::isinstance<py::tuple>(out) || py::len(out) != 2)
+      throw InvalidArgument(name() + ".value_and_gradient must return (value, gradient)");
+    const py::tuple t = out.cast<py::tuple>();
+    gradient = toMatrix(t[1], name() + " gradient");
+    if (gradient.rows() != trajectory.rows() || gradient.cols() != trajectory.cols())
+      throw InvalidArgument(name() + " gradient must have the trajectory's shape (" +
+                            std::to_string(trajectory.rows()) + ", " + std::to_string(trajectory.cols()) + ")");
+    requireFinite(gradient, name() + " gradient");
+    return checkedValue(t[0], "value_and_gradient");
+  }
+
+ private:
+  py::object self() const {
+    const py::handle h = py::detail::get_object_handle(this, py::detail::get_type_info(typeid(Cost)));
+    if (!h) throw InvalidArgument("a Python Cost outlived its Python object");
+    return py::reinterpret_borrow<py::object>(h);
+  }
+  double checkedValue(const py::handle& v, const char* method) const {
+    const double x = v.cast<double>();
+    if (!std::isfinite(x)) throw InvalidArgument(name() + "." + method + " returned a non-finite value");
+    return x;
+  }
+};
+
+Result planSolve(const TrajectoryProblem& problem, const ChompOptions& options) {
+  const TrajectoryProblem copy = problem;  // Python may edit the problem while the GIL is released
+  py::gil_scoped_release release;
+  return plan(copy, options);
 }
 
 std::string resultRepr(const Result& r) {
@@ -58,28 +104,6 @@ std::string optionsRepr(const ChompOptions& o) {
      << ", absolute_tolerance=" << o.absolute_tolerance << ", step_control='" << toString(o.step_control)
      << "', max_backtracks=" << o.max_backtracks << ")";
   return os.str();
-}
-
-Result chompSolve(const RobotHolder& robot, const py::object& scene_obj, const py::object& initial,
-                  const ChompOptions& options, bool free_goal, const py::object& metric_obj) {
-  if (!robot) throw InvalidArgument("robot must be a legible.Robot");
-  ChompProblem problem;
-  problem.start_time = std::chrono::steady_clock::now();  // the SDF below is built inside the budget
-  validate(options);
-  problem.robot = robot;
-  problem.initial = toMatrix(initial, "initial");
-  problem.free_goal = free_goal;
-  if (!metric_obj.is_none()) problem.metric = metric_obj.cast<Metric>();
-  if (!scene_obj.is_none()) {
-    const SceneHolder scene = scene_obj.cast<SceneHolder>();
-    if (!scene) throw InvalidArgument("scene must be a legible.Scene or None");
-    // The solve runs without the GIL, so it works on a copy the caller cannot edit meanwhile.
-    problem.scene = std::make_shared<const Scene>(*scene);
-    if (!scene->empty() && options.obstacle_weight > 0.0)
-      problem.sdf = fieldCache().get(scene, fieldPadding(options), options.sdf_resolution);
-  }
-  py::gil_scoped_release release;
-  return solveChomp(problem, options);
 }
 
 }  // namespace
@@ -246,9 +270,76 @@ void bindChomp(py::module_& m) {
            "Raises InvalidArgumentError naming the first invalid option.")
       .def("__repr__", &optionsRepr);
 
-  m.def("_chomp_solve", &chompSolve, py::arg("robot"), py::arg("scene"), py::arg("initial"),
-        py::arg("options"), py::arg("free_goal") = false, py::arg("metric") = py::none(),
-        "Runs CHOMP from an (N, dof) initial trajectory (use legible.chomp).");
+  py::class_<Cost, PyCost, CostPtr>(
+      m, "Cost",
+      "One term of a trajectory objective. Subclass it in Python to prototype a term: define\n"
+      "name (a str, or a method returning one), value(trajectory) -> float and\n"
+      "value_and_gradient(trajectory) -> (float, (N, dof) gradient). A Python term is called\n"
+      "with the GIL once per evaluation, so it is much slower than a C++ term.")
+      .def(py::init<>())
+      .def_property_readonly("name", [](const Cost& c) { return c.name(); })
+      .def("value", [](Cost& c, const py::object& t) { return c.value(toMatrix(t, "trajectory")); },
+           py::arg("trajectory"))
+      .def("value_and_gradient", [](Cost& c, const py::object& t) {
+             const RowMatrix xi = toMatrix(t, "trajectory");
+             RowMatrix g = RowMatrix::Zero(xi.rows(), xi.cols());
+             const double v = c.valueAndGradient(xi, g);
+             return py::make_tuple(v, g);
+           }, py::arg("trajectory"));
+
+  py::enum_<Projection>(m, "Projection", "How goal sets and constraints are projected.")
+      .value("KKT", Projection::Kkt)
+      .value("GOAL_SET", Projection::GoalSet)
+      .def("__str__", [](Projection p) { return toString(p); });
+
+  py::class_<TrajectoryProblem>(m, "TrajectoryProblem", "One trajectory-optimisation problem (legible.TrajectoryProblem).")
+      .def(py::init<>())
+      .def_property(
+          "robot", [](const TrajectoryProblem& p) { return std::const_pointer_cast<RobotModel>(p.robot); },
+          [](TrajectoryProblem& p, const RobotHolder& robot) {
+            if (!robot) throw InvalidArgument("robot must be a legible.Robot");
+            p.robot = robot;
+          })
+      .def_property(
+          "scene",
+          [](const TrajectoryProblem& p) { return p.scene ? std::make_shared<Scene>(*p.scene) : SceneHolder(); },
+          [](TrajectoryProblem& p, const py::object& scene) {
+            if (scene.is_none()) { p.scene = nullptr; return; }
+            const SceneHolder s = scene.cast<SceneHolder>();
+            if (!s) throw InvalidArgument("scene must be a legible.Scene or None");
+            p.scene = std::make_shared<const Scene>(*s);  // a snapshot: solves run without the GIL
+          },
+          "A snapshot of the scene taken when set (None: no obstacles).")
+      .def_property(
+          "start", [](const TrajectoryProblem& p) { return p.start; },
+          [](TrajectoryProblem& p, const py::object& v) { p.start = v.is_none() ? Vector() : toVector(v, "start"); })
+      .def_property(
+          "goal", [](const TrajectoryProblem& p) { return p.goal; },
+          [](TrajectoryProblem& p, const py::object& v) {
+            if (v.is_none()) p.goal.reset();
+            else p.goal = toVector(v, "goal");
+          })
+      .def_readwrite("goal_set", &TrajectoryProblem::goal_set)
+      .def_readwrite("n_waypoints", &TrajectoryProblem::n_waypoints)
+      .def_property(
+          "initial", [](const TrajectoryProblem& p) { return p.initial; },
+          [](TrajectoryProblem& p, const py::object& v) { p.initial = v.is_none() ? Trajectory() : toMatrix(v, "initial"); })
+      .def_readwrite("metric", &TrajectoryProblem::metric)
+      .def_property(
+          "joint_weights", [](const TrajectoryProblem& p) { return p.joint_weights; },
+          [](TrajectoryProblem& p, const py::object& v) {
+            p.joint_weights = v.is_none() ? Vector() : toVector(v, "joint_weights");
+          })
+      .def_readwrite("prior", &TrajectoryProblem::prior)
+      .def_readwrite("costs", &TrajectoryProblem::costs)
+      .def_readwrite("constraints", &TrajectoryProblem::constraints)
+      .def_property(
+          "projection", [](const TrajectoryProblem& p) { return toString(p.projection); },
+          [](TrajectoryProblem& p, const std::string& name) { p.projection = projectionFromString(name); })
+      .def_readwrite("joint_limits", &TrajectoryProblem::joint_limits);
+
+  m.def("_plan", &planSolve, py::arg("problem"), py::arg("options"),
+        "Solves a TrajectoryProblem with CHOMP (use legible.plan or legible.chomp).");
 }
 
 }  // namespace legible::python

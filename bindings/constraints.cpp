@@ -1,5 +1,5 @@
-// Trajectory-wide constraints, goal regions and the projection step rules (thesis §4.2), and
-// the constrained CHOMP entry point used by legible.chomp(goal_set=, constraints=).
+// Trajectory-wide constraints, goal regions and the projection step rules (thesis §4.2); they
+// are solved by legible.plan / legible.chomp (bindings/chomp.cpp).
 #include <pybind11/eigen.h>
 #include <pybind11/functional.h>
 #include <pybind11/numpy.h>
@@ -10,9 +10,7 @@
 #include "bindings.hpp"
 #include "conversions.hpp"
 #include "legible/chomp/chomp_solver.hpp"
-#include "legible/constraints/constrained_chomp.hpp"
 #include "legible/constraints/discrete_goal_set.hpp"
-#include "legible/chomp/distance_field_cache.hpp"
 #include "legible/constraints/goal_region.hpp"
 #include "legible/constraints/goal_set.hpp"
 #include "legible/constraints/joint_limit_constraint.hpp"
@@ -65,58 +63,6 @@ std::string robotName(const Constraint& c) {
 FreeRows layout(const RowMatrix& t, bool free_goal) {
   if (t.rows() < 3) throw InvalidArgument("trajectory must have at least 3 waypoints");
   return FreeRows::of(t, free_goal);
-}
-
-DistanceFieldCache& fieldCache() {
-  static DistanceFieldCache cache(8);
-  return cache;
-}
-
-Result chompConstrained(const RobotHolder& robot, const py::object& scene_obj,
-                        const py::object& initial, const ChompOptions& options,
-                        const std::vector<ConstraintPtr>& constraints, bool free_goal,
-                        bool joint_limits, const std::string& projection) {
-  if (!robot) throw InvalidArgument("robot must be a legible.Robot");
-  ChompProblem problem;
-  problem.start_time = std::chrono::steady_clock::now();  // the SDF below is built inside the budget
-  validate(options);
-  problem.robot = robot;
-  problem.initial = toMatrix(initial, "initial");
-  problem.free_goal = free_goal;
-  if (!scene_obj.is_none()) {
-    const SceneHolder scene = scene_obj.cast<SceneHolder>();
-    if (!scene) throw InvalidArgument("scene must be a legible.Scene or None");
-    problem.scene = std::make_shared<const Scene>(*scene);  // the solve runs without the GIL
-    if (!scene->empty() && options.obstacle_weight > 0.0)
-      problem.sdf = fieldCache().get(scene, fieldPadding(options), options.sdf_resolution);
-  }
-  const Projection rule = projectionFromString(projection);
-  py::gil_scoped_release release;
-  return solveConstrainedChomp(std::move(problem), constraints, joint_limits, rule, options);
-}
-
-Result chompGoalSet(const RobotHolder& robot, const py::object& scene_obj, const py::object& start,
-                    const py::object& goal, int n_waypoints, const ChompOptions& options,
-                    const std::vector<ConstraintPtr>& constraints, bool joint_limits,
-                    const std::string& projection) {
-  if (!robot) throw InvalidArgument("robot must be a legible.Robot");
-  ChompProblem problem;
-  problem.start_time = std::chrono::steady_clock::now();  // the SDF below is built inside the budget
-  validate(options);
-  problem.robot = robot;
-  if (!scene_obj.is_none()) {
-    const SceneHolder scene = scene_obj.cast<SceneHolder>();
-    if (!scene) throw InvalidArgument("scene must be a legible.Scene or None");
-    problem.scene = std::make_shared<const Scene>(*scene);  // the solve runs without the GIL
-    if (!scene->empty() && options.obstacle_weight > 0.0)
-      problem.sdf = fieldCache().get(scene, fieldPadding(options), options.sdf_resolution);
-  }
-  const Vector a = toVector(start, "start");
-  std::optional<Vector> b;
-  if (!goal.is_none()) b = toVector(goal, "goal");
-  const Projection rule = projectionFromString(projection);
-  py::gil_scoped_release release;
-  return solveGoalSetChomp(std::move(problem), a, b, n_waypoints, constraints, joint_limits, rule, options);
 }
 
 py::dict reportDict(const ProjectionReport& r) {
@@ -372,14 +318,6 @@ void bindConstraints(py::module_& m) {
       .def("violation", [](const GoalSetStep& r, const py::object& t) { return r.violation(toMatrix(t, "trajectory")); })
       .def("__repr__", [](const GoalSetStep&) { return std::string("GoalSetStep()"); });
 
-  m.def("_chomp_goal_set", &chompGoalSet, py::arg("robot"), py::arg("scene"), py::arg("start"),
-        py::arg("goal"), py::arg("n_waypoints"), py::arg("options"), py::arg("constraints"),
-        py::arg("joint_limits") = true, py::arg("projection") = "kkt",
-        "CHOMP to a goal set from a start (initial goal chosen in C++; use legible.chomp).");
-  m.def("_chomp_constrained", &chompConstrained, py::arg("robot"), py::arg("scene"), py::arg("initial"),
-        py::arg("options"), py::arg("constraints"), py::arg("free_goal"), py::arg("joint_limits") = true,
-        py::arg("projection") = "kkt",
-        "CHOMP with trajectory-wide constraints and goal sets (use legible.chomp).");
 }
 
 }  // namespace legible::python

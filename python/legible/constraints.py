@@ -165,46 +165,11 @@ def goal_configurations(robot, region, seeds, link="", tolerance=1e-8):
 
 
 def chomp_with_constraints(robot, scene, start, goal, n_waypoints, init, options, goal_set,
-                           constraints, projection, straight_line):
-    """The goal-set / constrained branch of ``legible.chomp`` (see its docstring).
-
-    With a ``goal_set`` the last waypoint is free (Metric with free end, §4.2.3); if ``goal`` is
-    None the initial goal is the member of a DiscreteGoalSet nearest ``start``, else found by IK
-    into the first GoalRegion from ``start``. An empty or
-    unreachable region returns a Result with status ``goal_unreachable``. Joint limits are
-    projected together with the other constraints (§4.2.4). Constraints built for another
-    robot, or more equality rows than free variables, raise InvalidArgumentError.
-    """
-    dof = robot.dof
-    start = np.asarray(start, dtype=float)
-    if start.shape != (dof,) or not np.all(np.isfinite(start)):
-        raise _core.InvalidArgumentError(f"start must be a finite 1-D array of {dof} joint values")
-    path = list(constraints or [])
-    for i, c in enumerate(path):
-        if not isinstance(c, Constraint):
-            raise _core.InvalidArgumentError(
-                f"constraints[{i}] must be a legible Constraint, got {type(c).__name__}")
-    free_goal = goal_set is not None
-    goals = goal_constraints(robot, goal_set) if free_goal else []
-    if free_goal and init is None:
-        # The initial goal (given, nearest member, or IK into the region) and the
-        # goal-unreachable status are decided in C++ (solveGoalSetChomp).
-        if int(n_waypoints) != n_waypoints or n_waypoints < 3:
-            raise _core.InvalidArgumentError(f"n_waypoints must be an integer >= 3, got {n_waypoints}")
-        return _core._chomp_goal_set(robot, scene, start, goal, int(n_waypoints), options, goals + path,
-                                     True, projection)
-    if init is None:
-        if goal is None:
-            raise _core.InvalidArgumentError("goal (or init) is required without a goal_set")
-        if int(n_waypoints) != n_waypoints or n_waypoints < 3:
-            raise _core.InvalidArgumentError(f"n_waypoints must be an integer >= 3, got {n_waypoints}")
-        initial = straight_line(start, goal, int(n_waypoints))
-    else:
-        initial = np.array(init, dtype=float, copy=True)
-        if initial.ndim != 2 or initial.shape[1] != dof or initial.shape[0] < 3:
-            raise _core.InvalidArgumentError(f"init must have shape (N >= 3, {dof}), got {initial.shape}")
-        if not np.allclose(initial[0], start):
-            raise _core.InvalidArgumentError("init must start at start")
-    return _core._chomp_constrained(robot, scene, initial, options, goals + path, free_goal,
-                                    True, projection)
-
+                           constraints, projection, straight_line=None):
+    """The goal-set / constrained call of ``legible.chomp`` (see its docstring); kept for callers
+    of this name. ``straight_line`` is unused (the initial trajectory is built in C++)."""
+    from .optimization import TrajectoryProblem
+    problem = TrajectoryProblem(robot, scene, start=start, goal=goal, goal_set=goal_set,
+                                n_waypoints=100 if init is not None else n_waypoints, initial=init,
+                                constraints=constraints, projection=projection)
+    return _core._plan(problem, options)

@@ -1,10 +1,15 @@
-"""CHOMP trajectory optimisation (thesis §4.1) and the shared result types.
+"""CHOMP trajectory optimisation (thesis §4.1), the problem/pipeline pair ``TrajectoryProblem``
+and ``plan`` every CHOMP-based planner runs, and the shared result types.
 
 ``chomp`` runs natural-gradient descent (Eq. 4.12) on ``U = U_prior + alpha * U_obs`` where the
 prior is the smoothness cost ``C = 1/2 * integral |xi'|^2 dt`` discretised with the finite
 differencing matrix of Eq. 4.7 (``dt = 1/(N-1)``, so ``Metric.velocity`` is that cost's Hessian)
 and ``U_obs`` the arc-length weighted obstacle functional of Eqs. 4.1-4.2 over the robot's body
 spheres. Feasibility is decided by FCL over the whole path; the best feasible iterate is kept.
+
+A problem is data (:class:`TrajectoryProblem`); :func:`plan` solves it, and every decision
+(validation, the initial goal of a goal set, the step rule, the status) is made once in C++
+(``legible/chomp/plan.hpp``). :func:`chomp` builds such a problem from its arguments.
 """
 
 from __future__ import annotations
@@ -12,10 +17,11 @@ from __future__ import annotations
 import numpy as np
 
 from . import _core
-from ._core import IterationInfo, Metric, PlanStatus, Result, path_length
+from ._core import Cost, IterationInfo, Metric, PlanStatus, Result, path_length
 from .goals import as_goal_region, initial_goal
 
-__all__ = ["chomp", "ChompOptions", "Result", "Metric", "PlanStatus", "IterationInfo", "path_length", "straight_line"]
+__all__ = ["chomp", "plan", "TrajectoryProblem", "Cost", "ChompOptions", "Result", "Metric", "PlanStatus",
+           "IterationInfo", "path_length", "straight_line"]
 
 
 class ChompOptions(_core.ChompOptions):
@@ -114,8 +120,82 @@ def _resolve_options(options, overrides):
     return opts
 
 
+def _waypoints(n_waypoints):
+    if isinstance(n_waypoints, bool) or int(n_waypoints) != n_waypoints or n_waypoints < 3:
+        raise _core.InvalidArgumentError(f"n_waypoints must be an integer >= 3, got {n_waypoints}")
+    return int(n_waypoints)
+
+
+class TrajectoryProblem(_core.TrajectoryProblem):
+    """One trajectory-optimisation problem, solved by :func:`plan`.
+
+    - ``robot`` (legible.Robot), ``scene`` (legible.Scene or None; a snapshot is taken now);
+    - ``start`` (dof,); the goal is one of: ``goal`` (dof,), a configuration; or ``goal_set``
+      (a GoalRegion, a goal Constraint, a list of them, or a (k, dof) array of goal
+      configurations): the last waypoint is free and ends in the set, with ``goal`` (if given)
+      as the initial goal, else the member nearest ``start`` or an IK solution into the region;
+    - ``n_waypoints`` (N >= 3) of the straight-line initial trajectory, or ``initial`` (N, dof);
+    - ``metric``: a :class:`legible.Metric` over the free waypoints, or ``dof`` positive joint
+      weights C_W (Eq. 5.20) on the velocity metric; works with goal sets and constraints;
+    - ``costs``: ``[(cost, weight), ...]`` added to U, e.g. Python :class:`legible.Cost` terms;
+    - ``constraints``: path constraints on every free waypoint and cost bounds
+      (``CostBoundConstraint``: a trust region C <= beta);
+    - ``projection``: 'kkt' (Eq. 4.16, default) or 'goal_set' (Eq. 4.19) for goal sets;
+      ``joint_limits``: project the joint limits with the other constraints (KKT).
+    """
+
+    def __init__(self, robot, scene=None, start=None, goal=None, goal_set=None, n_waypoints=100, initial=None,
+                 metric=None, costs=None, constraints=None, projection="kkt", joint_limits=True):
+        super().__init__()
+        if not isinstance(robot, _core.Robot):
+            raise TypeError(f"robot must be a legible.Robot, got {type(robot).__name__}")
+        self.robot = robot
+        self.scene = scene
+        self.start = start
+        self.goal = goal
+        if goal_set is not None:
+            from .constraints import goal_constraints
+            self.goal_set = goal_constraints(robot, goal_set)
+        self.n_waypoints = _waypoints(n_waypoints)
+        self.initial = initial
+        if isinstance(metric, Metric):
+            self.metric = metric
+        elif metric is not None:
+            self.joint_weights = np.atleast_1d(np.asarray(metric, dtype=float))
+        terms = []
+        for i, item in enumerate(costs or []):
+            if not (isinstance(item, (tuple, list)) and len(item) == 2 and isinstance(item[0], Cost)):
+                raise _core.InvalidArgumentError(f"costs[{i}] must be a (legible.Cost, weight) pair")
+            terms.append((item[0], float(item[1])))
+        self.costs = terms
+        self._python_terms = [c for c, _ in terms]  # a Python Cost lives as long as the problem
+        path = list(constraints or [])
+        for i, c in enumerate(path):
+            if not isinstance(c, _core.Constraint):
+                raise _core.InvalidArgumentError(
+                    f"constraints[{i}] must be a legible Constraint, got {type(c).__name__}")
+        self.constraints = path
+        self.projection = projection
+        self.joint_limits = bool(joint_limits)
+
+
+def plan(problem, options=None, callback=None, verbose=False, **option_overrides):
+    """Solves a :class:`TrajectoryProblem` with CHOMP (the pipeline of ``legible/chomp/plan.hpp``):
+    the step rule follows from the problem (natural gradient; the trust-region step for a lone
+    cost bound; the goal-set step of Eq. 4.19; else one KKT projection of every constraint and
+    the joint limits, Eq. 4.16). ``options``, ``callback``, ``verbose`` and the option overrides
+    as in :func:`chomp`. Returns a ``Result``; the GIL is released during the solve."""
+    if not isinstance(problem, _core.TrajectoryProblem):
+        raise TypeError(f"problem must be a legible.TrajectoryProblem, got {type(problem).__name__}")
+    opts = _resolve_options(options, option_overrides)
+    from .log import attach_callback, verbose_scope
+    with verbose_scope(verbose):
+        attach_callback(opts, callback, "plan")
+        return _core._plan(problem, opts)
+
+
 def chomp(robot, scene, start, goal=None, n_waypoints=100, init=None, options=None, goal_set=None,
-          constraints=None, projection="kkt", metric=None, callback=None, verbose=False,
+          constraints=None, projection="kkt", metric=None, callback=None, verbose=False, costs=None,
           **option_overrides):
     """Plans a smooth collision-free trajectory from ``start`` to ``goal`` with CHOMP.
 
@@ -143,9 +223,9 @@ def chomp(robot, scene, start, goal=None, n_waypoints=100, init=None, options=No
     projection : 'kkt' (default, general) or 'goal_set' (Eq. 4.19, goal constraints only)
     metric : optional step metric and smoothness prior: a :class:`legible.Metric` over the N - 2
         interior waypoints, or a 1-D array of ``dof`` positive joint weights C_W (Eq. 5.20), which
-        gives ``Metric.velocity(N - 2).with_joint_weights(w)``: the prior becomes
-        ``1/2 integral |xi'|_W^2 dt`` and the step ``-(1/eta) (A W)^-1 grad U``. Not combined with
-        ``goal_set``/``constraints`` (InvalidArgumentError).
+        gives ``Metric.velocity(n_free).with_joint_weights(w)``: the prior becomes
+        ``1/2 integral |xi'|_W^2 dt`` and the step ``-(1/eta) (A W)^-1 grad U``, with every step
+        rule (goal sets and constraints too; a Metric for a goal set is over the N - 1 free rows).
     callback : optional callable ``callback(info)`` called after each accepted iteration with a
         :class:`legible.IterationInfo` (``iteration``, ``cost`` = U, ``terms``, ``stationarity``,
         ``eta``, ``rejected_trials``); returning a falsy value other than None stops the solve
@@ -154,6 +234,8 @@ def chomp(robot, scene, start, goal=None, n_waypoints=100, init=None, options=No
         It runs with the GIL, so it costs the solve a Python call per iteration.
     verbose : True logs every iteration at DEBUG on the ``legible`` logger and shows the records
         on stderr for this call (:func:`legible.log.verbose_scope`).
+    costs : optional list of ``(legible.Cost, weight)`` terms added to U (e.g. a Python subclass
+        of :class:`legible.Cost`; such a term takes the GIL at every evaluation, so it is slow).
 
     Returns
     -------
@@ -170,43 +252,17 @@ def chomp(robot, scene, start, goal=None, n_waypoints=100, init=None, options=No
     with verbose_scope(verbose):
         attach_callback(opts, callback, "chomp")
         return _chomp(robot, scene, start, goal, n_waypoints, init, opts, goal_set, constraints, projection,
-                      metric)
+                      metric, costs)
 
 
-def _chomp(robot, scene, start, goal, n_waypoints, init, opts, goal_set, constraints, projection, metric):
+def _chomp(robot, scene, start, goal, n_waypoints, init, opts, goal_set, constraints, projection, metric, costs):
     region = as_goal_region(goal)
     if region is not None:  # a tip pose or GoalRegion as the goal is a goal set (legible.goals)
         if goal_set is not None:
             raise _core.InvalidArgumentError("goal is a pose or GoalRegion: give it as goal or as goal_set, not both")
         start = _vector(start, "start", robot.dof)
         goal, goal_set = initial_goal(robot, region, start, scene), region
-    if metric is not None and (goal_set is not None or constraints):
-        raise _core.InvalidArgumentError("metric= cannot be combined with goal_set or constraints")
-    if goal_set is not None or constraints:
-        # Goal sets and trajectory-wide constraints (thesis §4.2): see legible.constraints.
-        from .constraints import chomp_with_constraints
-        return chomp_with_constraints(robot, scene, start, goal, n_waypoints, init, opts, goal_set,
-                                      constraints, projection, straight_line)
-    dof = robot.dof
-    start = _vector(start, "start", dof)
-    goal = _vector(goal, "goal", dof)
-    if init is None:
-        if int(n_waypoints) != n_waypoints or n_waypoints < 3:
-            raise _core.InvalidArgumentError(f"n_waypoints must be an integer >= 3, got {n_waypoints}")
-        initial = straight_line(start, goal, int(n_waypoints))
-    else:
-        initial = np.array(init, dtype=float, copy=True)
-        if initial.ndim != 2 or initial.shape[1] != dof or initial.shape[0] < 3:
-            raise _core.InvalidArgumentError(
-                f"init must have shape (N >= 3, {dof}), got {initial.shape}")
-        if not (np.allclose(initial[0], start) and np.allclose(initial[-1], goal)):
-            raise _core.InvalidArgumentError("init must start at start and end at goal")
-        initial[0], initial[-1] = start, goal
-    if metric is not None and not isinstance(metric, Metric):
-        w = np.asarray(metric, dtype=float)
-        if w.ndim != 1 or w.shape[0] != dof:
-            raise _core.InvalidArgumentError(
-                f"metric must be a legible.Metric or {dof} joint weights (Eq. 5.20), got shape {w.shape}")
-        metric = Metric.velocity(initial.shape[0] - 2).with_joint_weights(w)
-    return _core._chomp_solve(robot, scene, initial, opts, metric=metric)
-
+    problem = TrajectoryProblem(robot, scene, start=start, goal=goal, goal_set=goal_set,
+                                n_waypoints=100 if init is not None else n_waypoints, initial=init, metric=metric,
+                                costs=costs, constraints=constraints, projection=projection)
+    return _core._plan(problem, opts)

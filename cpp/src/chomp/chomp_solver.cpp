@@ -4,12 +4,16 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <optional>
 #include <random>
+#include <sstream>
 #include <string>
 
 #include <Eigen/Cholesky>
 
 #include "legible/world/collision_checker.hpp"
+#include "legible/chomp/distance_field_cache.hpp"
 #include "legible/chomp/natural_gradient_step.hpp"
 #include "legible/chomp/obstacle_cost.hpp"
 #include "legible/chomp/smoothness_cost.hpp"
@@ -27,47 +31,13 @@ void require(bool ok, const std::string& message) {
   if (!ok) throw InvalidArgument(message);
 }
 
-/// One weighted objective term and its history.
-struct Term {
-  CostPtr cost;
-  double weight;
-  std::vector<double>* history;
-  double trial_value = 0.0;  ///< value at the last evaluated trajectory
-};
-
-/// Everything mutable during a solve, allocated once.
-struct Workspace {
-  Trajectory xi, gradient, trial, trial_gradient, term_gradient, delta, violation, best, a_delta;
-  std::vector<Term> terms;
-  std::vector<double>* total_history = nullptr;
-};
-
-/// U at `xi` and dU/dxi into `gradient`; each term's value is kept in Term::trial_value.
-double evaluate(Workspace& ws, const Trajectory& xi, Trajectory& gradient) {
-  gradient.setZero();
-  double total = 0.0;
-  for (Term& t : ws.terms) {
-    const double v = t.cost->valueAndGradient(xi, ws.term_gradient);
-    gradient += t.weight * ws.term_gradient;
-    total += t.weight * v;
-    t.trial_value = v;
-  }
-  return total;
-}
-
-/// Appends the values of the last evaluation to the histories.
-void record(Workspace& ws, double total) {
-  for (Term& t : ws.terms) t.history->push_back(t.trial_value);
-  ws.total_history->push_back(total);
-}
-
 /// Moves the free rows back inside the joint limits. Each round smooths the violation through
 /// A^-1 and scales it so that the worst violated entry lands on its limit (as in CHOMP); the
 /// last round clamps whatever small violation remains.
-void enforceJointLimits(Trajectory& xi, Workspace& ws, const Metric& metric, const Vector& lower,
+void enforceJointLimits(Trajectory& xi, Trajectory& violation, const Metric& metric, const Vector& lower,
                         const Vector& upper, int first, int n, int rounds) {
   auto free = xi.middleRows(first, n);
-  auto v = ws.violation.middleRows(first, n);
+  auto v = violation.middleRows(first, n);
   for (int round = 0; round < rounds; ++round) {
     bool any = false;
     for (int i = 0; i < n; ++i)
@@ -137,375 +107,497 @@ std::shared_ptr<const DistanceField> makeSceneDistanceField(const Scene& scene, 
       scene, Eigen::AlignedBox3d(box.min() - pad, box.max() + pad), resolution);
 }
 
-Result solveChomp(const ChompProblem& problem, const ChompOptions& options) {
-  const Clock::time_point t0 = problem.start_time.value_or(Clock::now());
-  validate(options);
-  require(problem.robot != nullptr, "robot must not be null");
-  const RobotModel& robot = *problem.robot;
-  const int dof = robot.dof();
-  const Trajectory& init = problem.initial;
-  const int n_points = static_cast<int>(init.rows());
-  require(n_points >= 3, "initial trajectory must have at least 3 rows (waypoints), got " +
-                             std::to_string(n_points));
-  require(init.cols() == dof, "initial trajectory must have " + std::to_string(dof) +
-                                  " columns (robot dof), got " + std::to_string(init.cols()));
+namespace {
+
+/// One solve, in the three stages of the file comment of chomp_solver.hpp: prepare (checks,
+/// collision checker, SDF, terms, buffers), iterate (restart attempts of safeguarded or fixed
+/// natural-gradient steps), finalise (the status decision and the reported diagnostics).
+class ChompRun {
+ public:
+  ChompRun(const ChompProblem& problem, const ChompOptions& options)
+      : problem_(problem), options_(options), t0_(problem.start_time.value_or(Clock::now())) {}
+
+  /// Validates and sets up; returns a result when there is nothing to iterate (start or goal
+  /// in collision, no time left after building the SDF).
+  std::optional<Result> prepare();
+  void iterate();
+  Result finalise();
+
+ private:
+  struct Term {
+    CostPtr cost;
+    double weight;
+    std::vector<double>* history;
+    double trial_value = 0.0;  ///< value at the last evaluated trajectory
+  };
+
+  double evaluate(const Trajectory& xi, Trajectory& gradient);
+  void record(double total);
+  bool outOfTime() const { return since(t0_) >= options_.time_limit_s; }
+  bool sdfClear() const;
+  bool feasible();
+  double residualOf(double eta_k);
+  double propose(double eta_k, double& slope, bool with_residual);
+  void correct(double eta_k, double& slope);
+  bool notify(int attempt, double u, double r, double eta_used, int trials);
+  void perturb();
+  void keepIfFeasible(double u);
+  void runAttempt(int attempt);
+  Result early(PlanStatus status, const std::string& message);
+
+  const ChompProblem& problem_;
+  const ChompOptions& options_;
+  const Clock::time_point t0_;
+  Result result_;
+  // Problem layout (prepare).
+  int dof_ = 0, n_points_ = 0, first_ = 1, last_ = 0, n_free_ = 0;
+  Vector lower_, upper_;
+  std::optional<Metric> metric_;
+  std::unique_ptr<CollisionChecker> checker_;
+  std::shared_ptr<ObstacleCost> obstacle_;
+  std::vector<Term> terms_;
+  std::vector<double>* total_history_ = nullptr;
+  NaturalGradientStep default_rule_;
+  StepRule* rule_ = nullptr;
+  bool safeguarded_ = true;
+  // Buffers, allocated once.
+  Trajectory xi_, gradient_, trial_, trial_gradient_, term_gradient_, delta_, violation_, best_, a_delta_;
+  Trajectory zero_gradient_, correction_, candidate_;
+  RowMatrix dense_a_;  // A, formed once and only if some joint limit ever holds
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> normal_;
+  // Iteration state (iterate), read by finalise.
+  bool have_feasible_ = false, converged_ = false, out_of_time_ = false, stalled_ = false, stopped_ = false;
+  bool best_is_current_ = false;  // best_ is the current iterate xi_
+  bool checked_ = false;          // whether the current iterate went through feasible()
+  double best_cost_ = std::numeric_limits<double>::infinity();
+  double residual_ = -1.0, tolerance_ = -1.0, check_seconds_ = 0.0;
+
+  static constexpr double kViolationTolerance = 1e-6;  // the feasibility threshold of feasible()
+  static constexpr double kArmijo = 1e-4;
+  static constexpr int kCorrections = 3;
+};
+
+Result ChompRun::early(PlanStatus status, const std::string& message) {
+  Result r;
+  r.trajectory = problem_.initial;
+  r.status = status;
+  r.message = message;
+  r.time_s = since(t0_);
+  return r;
+}
+
+std::optional<Result> ChompRun::prepare() {
+  validate(options_);
+  require(problem_.robot != nullptr, "robot must not be null");
+  const RobotModel& robot = *problem_.robot;
+  dof_ = robot.dof();
+  const Trajectory& init = problem_.initial;
+  n_points_ = static_cast<int>(init.rows());
+  require(n_points_ >= 3, "initial trajectory must have at least 3 rows (waypoints), got " +
+                              std::to_string(n_points_));
+  require(init.cols() == dof_, "initial trajectory must have " + std::to_string(dof_) +
+                                   " columns (robot dof), got " + std::to_string(init.cols()));
   requireFinite(init, "initial trajectory");
   robot.checkConfiguration(init.row(0).transpose(), "start", true);
-  if (!problem.free_goal) robot.checkConfiguration(init.row(n_points - 1).transpose(), "goal", true);
-  const Vector lower = robot.lowerLimits(), upper = robot.upperLimits();
-  for (int i = 0; i < n_points; ++i)
-    for (int j = 0; j < dof; ++j)
-      require(init(i, j) >= lower[j] - 1e-9 && init(i, j) <= upper[j] + 1e-9,
+  if (!problem_.free_goal) robot.checkConfiguration(init.row(n_points_ - 1).transpose(), "goal", true);
+  lower_ = robot.lowerLimits();
+  upper_ = robot.upperLimits();
+  for (int i = 0; i < n_points_; ++i)
+    for (int j = 0; j < dof_; ++j)
+      require(init(i, j) >= lower_[j] - 1e-9 && init(i, j) <= upper_[j] + 1e-9,
               "initial trajectory row " + std::to_string(i) + " joint " + std::to_string(j) +
                   " lies outside the joint limits");
-  const int first = 1;
-  const int last = problem.free_goal ? n_points - 1 : n_points - 2;
-  const int n_free = last - first + 1;
-  const Metric metric = problem.metric ? *problem.metric : Metric::velocity(n_free, problem.free_goal);
-  require(metric.size() == n_free, "metric must be " + std::to_string(n_free) + " x " +
-                                       std::to_string(n_free) + " (free waypoints), got size " +
-                                       std::to_string(metric.size()));
-  for (const auto& [cost, weight] : problem.extra_costs)
+  first_ = 1;
+  last_ = problem_.free_goal ? n_points_ - 1 : n_points_ - 2;
+  n_free_ = last_ - first_ + 1;
+  metric_ = problem_.metric ? *problem_.metric : Metric::velocity(n_free_, problem_.free_goal);
+  const Metric& metric = *metric_;
+  require(metric.size() == n_free_, "metric must be " + std::to_string(n_free_) + " x " +
+                                        std::to_string(n_free_) + " (free waypoints), got size " +
+                                        std::to_string(metric.size()));
+  if (metric.jointWeights().size() > 0)
+    require(metric.jointWeights().size() == dof_, "metric joint weights must have " + std::to_string(dof_) +
+                                                      " entries (robot dof), got " +
+                                                      std::to_string(metric.jointWeights().size()));
+  for (const auto& [cost, weight] : problem_.extra_costs)
     require(cost != nullptr && std::isfinite(weight), "extra_costs must hold non-null costs with finite weights");
 
-  Result result;
   // Feasibility is judged by FCL on the scene (an empty one when none is given: self-collision).
-  const ScenePtr scene = problem.scene ? problem.scene : std::make_shared<const Scene>();
-  CollisionChecker checker(problem.robot, scene);
-  if (options.verify_with_fcl) {
-    if (checker.inCollision(init.row(0).transpose())) {
-      result.trajectory = init;
-      result.status = PlanStatus::StartInCollision;
-      result.message = "the start configuration is in collision";
-      result.time_s = since(t0);
-      return result;
-    }
-    if (!problem.free_goal && checker.inCollision(init.row(n_points - 1).transpose())) {
-      result.trajectory = init;
-      result.status = PlanStatus::GoalInCollision;
-      result.message = "the goal configuration is in collision";
-      result.time_s = since(t0);
-      return result;
-    }
+  const ScenePtr scene = problem_.scene ? problem_.scene : std::make_shared<const Scene>();
+  checker_ = std::make_unique<CollisionChecker>(problem_.robot, scene);
+  if (options_.verify_with_fcl) {
+    if (checker_->inCollision(init.row(0).transpose()))
+      return early(PlanStatus::StartInCollision, "the start configuration is in collision");
+    if (!problem_.free_goal && checker_->inCollision(init.row(n_points_ - 1).transpose()))
+      return early(PlanStatus::GoalInCollision, "the goal configuration is in collision");
   }
 
-  // Objective terms.
-  Workspace ws;
-  CostPtr prior = problem.prior;
+  // Objective terms. The SDF comes from the shared cache within the time budget.
+  CostPtr prior = problem_.prior;
   if (!prior) {
-    prior = metric.hasDifferencing() && metric.trajectoryLength() == n_points
+    prior = metric.hasDifferencing() && metric.trajectoryLength() == n_points_
                 ? std::make_shared<SmoothnessCost>(metric)
-                : std::make_shared<SmoothnessCost>(Metric::velocity(n_free, problem.free_goal));
+                : std::make_shared<SmoothnessCost>(Metric::velocity(n_free_, problem_.free_goal));
   }
-  std::shared_ptr<ObstacleCost> obstacle;
-  if (!scene->empty() && options.obstacle_weight > 0.0) {
-    auto sdf = problem.sdf ? problem.sdf
-                           : makeSceneDistanceField(*scene, fieldPadding(options), options.sdf_resolution);
-    obstacle = std::make_shared<ObstacleCost>(problem.robot, sdf, options.epsilon);
+  if (!scene->empty() && options_.obstacle_weight > 0.0) {
+    std::shared_ptr<const DistanceField> sdf = problem_.sdf;
+    if (!sdf) {
+      const auto deadline = t0_ + std::chrono::duration_cast<Clock::duration>(
+                                      std::chrono::duration<double>(std::min(options_.time_limit_s, 1e9)));
+      sdf = sharedDistanceFieldCache().get(*scene, fieldPadding(options_), options_.sdf_resolution, deadline);
+      if (!sdf)
+        return early(PlanStatus::TimeLimit,
+                     "time limit reached while building the scene's signed distance field (resolution " +
+                         std::to_string(options_.sdf_resolution) +
+                         " m); the field is still built and cached for the next call");
+    }
+    obstacle_ = std::make_shared<ObstacleCost>(problem_.robot, sdf, options_.epsilon);
   }
   // 64-bit, and capped: max_iterations may be 2^31 - 1.
   const std::size_t reserve = static_cast<std::size_t>(std::min<std::int64_t>(
-      4096, (static_cast<std::int64_t>(options.max_iterations) + 1) * (options.restarts + 1) + 1));
+      4096, (static_cast<std::int64_t>(options_.max_iterations) + 1) * (options_.restarts + 1) + 1));
   auto add_term = [&](CostPtr cost, double weight) {
-    auto& h = result.cost_history[cost->name()];
+    auto& h = result_.cost_history[cost->name()];
     h.reserve(reserve);
-    ws.terms.push_back({cost, weight, &h});
+    terms_.push_back({cost, weight, &h});
   };
   add_term(prior, 1.0);
-  if (obstacle) add_term(obstacle, options.obstacle_weight);
-  for (const auto& [cost, weight] : problem.extra_costs) add_term(cost, weight);
-  ws.total_history = &result.cost_history["total"];
-  ws.total_history->reserve(reserve);
+  if (obstacle_) add_term(obstacle_, options_.obstacle_weight);
+  for (const auto& [cost, weight] : problem_.extra_costs) add_term(cost, weight);
+  total_history_ = &result_.cost_history["total"];
+  total_history_->reserve(reserve);
 
-  ws.gradient.setZero(n_points, dof);
-  ws.trial_gradient.setZero(n_points, dof);
-  ws.term_gradient.setZero(n_points, dof);
-  ws.delta.setZero(n_points, dof);
-  ws.violation.setZero(n_points, dof);
-  ws.a_delta.setZero(n_free, dof);
-  ws.best = init;
-  NaturalGradientStep default_rule;
-  StepRule& rule = problem.step_rule ? *problem.step_rule : default_rule;
-  const bool safeguarded = options.step_control == StepControl::Safeguarded;
-  constexpr double kViolationTolerance = 1e-6;  // the feasibility threshold of feasible()
-  constexpr double kArmijo = 1e-4;
+  gradient_.setZero(n_points_, dof_);
+  trial_gradient_.setZero(n_points_, dof_);
+  term_gradient_.setZero(n_points_, dof_);
+  delta_.setZero(n_points_, dof_);
+  violation_.setZero(n_points_, dof_);
+  a_delta_.setZero(n_free_, dof_);
+  best_ = init;
+  rule_ = problem_.step_rule ? problem_.step_rule.get() : &default_rule_;
+  safeguarded_ = options_.step_control == StepControl::Safeguarded;
+  rng_.seed(options_.seed);
+  return std::nullopt;
+}
 
-  bool have_feasible = false;
-  double best_cost = std::numeric_limits<double>::infinity();
+/// U at `xi` and dU/dxi into `gradient`; each term's value is kept in Term::trial_value.
+double ChompRun::evaluate(const Trajectory& xi, Trajectory& gradient) {
+  gradient.setZero();
+  double total = 0.0;
+  for (Term& t : terms_) {
+    const double v = t.cost->valueAndGradient(xi, term_gradient_);
+    gradient += t.weight * term_gradient_;
+    total += t.weight * v;
+    t.trial_value = v;
+  }
+  return total;
+}
+
+/// Appends the values of the last evaluation to the histories.
+void ChompRun::record(double total) {
+  for (Term& t : terms_) t.history->push_back(t.trial_value);
+  total_history_->push_back(total);
+}
+
+// Whether the body spheres of the free rows clear the SDF, allowing the penetration the fixed
+// rows already have (as of the last evaluation, which is always that of xi_ here).
+bool ChompRun::sdfClear() const {
+  if (!obstacle_) return true;
+  const std::vector<double>& d = obstacle_->lastWaypointClearance();
+  double fixed = 0.0, free_rows = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < n_points_; ++i) {
+    if (i >= first_ && i <= last_) free_rows = std::min(free_rows, d[i]);
+    else fixed = std::min(fixed, d[i]);
+  }
+  return free_rows >= fixed - 1e-9;
+}
+
+// Feasibility of xi_: FCL over the whole path, unless disabled (SDF spheres then decide).
+bool ChompRun::feasible() {
+  if (rule_->violation(xi_) > kViolationTolerance) return false;
+  if (!options_.verify_with_fcl) return !obstacle_ || obstacle_->lastMinClearance() >= 0.0;
+  const Clock::time_point c0 = Clock::now();
+  const PathCheckReport report = checker_->checkPath(xi_, options_.collision_check_resolution);
+  check_seconds_ += since(c0);
+  result_.collision_checks += report.checks;
+  return report.collision_free;
+}
+
+// Stationarity residual of the rule's raw step d at eta_k (delta_): with the effective gradient
+// g_e = -eta_k A d (g itself for the plain step; g + multiplier terms for projecting rules),
+// r^2 = sum_j g_ej,F^T (w_j A_FF)^-1 g_ej,F over the waypoints F of joint j that are not held at
+// a joint limit by g_e (at the lower limit with g_e > 0, or the upper with g_e < 0). Without held
+// entries this is eta_k ||d||_A.
+double ChompRun::residualOf(double eta_k) {
+  const Metric& metric = *metric_;
+  const auto d = delta_.middleRows(first_, n_free_);
+  metric.multiply(d, a_delta_);
+  const auto x = xi_.middleRows(first_, n_free_);
+  double r2 = 0.0;
+  std::vector<int> keep;
+  for (int j = 0; j < dof_; ++j) {
+    keep.clear();
+    bool held = false;
+    for (int i = 0; i < n_free_; ++i) {
+      const double ge = -eta_k * a_delta_(i, j);
+      const bool h = (x(i, j) <= lower_[j] && ge > 0.0) || (x(i, j) >= upper_[j] && ge < 0.0);
+      held = held || h;
+      if (!h) keep.push_back(i);
+    }
+    if (!held) {
+      r2 += eta_k * eta_k * d.col(j).dot(a_delta_.col(j));
+      continue;
+    }
+    if (keep.empty()) continue;
+    if (dense_a_.size() == 0) dense_a_ = metric.dense();
+    const double w = metric.jointWeights().size() > 0 ? metric.jointWeights()[j] : 1.0;
+    const int m = static_cast<int>(keep.size());
+    Eigen::MatrixXd aff(m, m);
+    Eigen::VectorXd ge(m);
+    for (int a = 0; a < m; ++a) {
+      ge[a] = -eta_k * a_delta_(keep[a], j);
+      for (int b = 0; b < m; ++b) aff(a, b) = w * dense_a_(keep[a], keep[b]);
+    }
+    r2 += ge.dot(aff.llt().solve(ge));
+  }
+  return std::sqrt(std::max(r2, 0.0));
+}
+
+// The trial xi + delta(eta_k) with the joint limits enforced, in trial_ (and the step taken in
+// delta_); returns the stationarity residual and the slope g . (trial - xi).
+double ChompRun::propose(double eta_k, double& slope, bool with_residual) {
+  StepContext context{xi_, gradient_, *metric_, eta_k, first_, last_};
+  const double r_rule = with_residual ? rule_->stationarity(context) : -1.0;
+  rule_->step(context, delta_);
+  const double r = !with_residual ? -1.0 : (r_rule >= 0.0 ? r_rule : residualOf(eta_k));
+  trial_ = xi_ + delta_;
+  enforceJointLimits(trial_, violation_, *metric_, lower_, upper_, first_, n_free_, options_.joint_limit_iterations);
+  delta_.middleRows(first_, n_free_) = trial_.middleRows(first_, n_free_) - xi_.middleRows(first_, n_free_);
+  slope = delta_.middleRows(first_, n_free_).cwiseProduct(gradient_.middleRows(first_, n_free_)).sum();
+  return r;
+}
+
+// Second-order correction (safeguarded step only): a trial that leaves the constraint manifold
+// by more than the feasibility threshold (the linearisation error of Eq. 4.16 grows with the
+// square of the step) is moved back by the rule's step with a zero gradient, i.e. the minimum-
+// A-norm move onto the constraints linearised at the trial, at most kCorrections times while the
+// violation keeps falling. The filter then judges the corrected trial, so a full step is not
+// rejected only because of curvature (the Maratos effect). Updates trial_, delta_ and the slope;
+// unconstrained rules (violation 0) never get here.
+void ChompRun::correct(double eta_k, double& slope) {
+  double v_trial = rule_->violation(trial_);
+  if (!safeguarded_ || !(v_trial > kViolationTolerance)) return;
+  if (zero_gradient_.rows() != n_points_) {
+    zero_gradient_.setZero(n_points_, dof_);
+    correction_.setZero(n_points_, dof_);
+  }
+  bool moved = false;
+  for (int pass = 0; pass < kCorrections && v_trial > kViolationTolerance; ++pass) {
+    StepContext context{trial_, zero_gradient_, *metric_, eta_k, first_, last_};
+    rule_->step(context, correction_);
+    candidate_ = trial_ + correction_;
+    enforceJointLimits(candidate_, violation_, *metric_, lower_, upper_, first_, n_free_,
+                       options_.joint_limit_iterations);
+    const double v_corrected = rule_->violation(candidate_);
+    if (!(v_corrected < v_trial)) break;
+    trial_.swap(candidate_);
+    v_trial = v_corrected;
+    moved = true;
+  }
+  if (!moved) return;
+  delta_.middleRows(first_, n_free_) = trial_.middleRows(first_, n_free_) - xi_.middleRows(first_, n_free_);
+  slope = delta_.middleRows(first_, n_free_).cwiseProduct(gradient_.middleRows(first_, n_free_)).sum();
+}
+
+// The per-iteration observer: the values of the last evaluation are those of xi_ here.
+bool ChompRun::notify(int attempt, double u, double r, double eta_used, int trials) {
+  IterationInfo info;
+  info.iteration = result_.iterations;
+  info.attempt = attempt;
+  info.cost = u;
+  for (const Term& t : terms_) info.terms[t.cost->name()] = t.trial_value;
+  info.stationarity = r;
+  info.eta = eta_used;
+  info.rejected_trials = trials;
+  return options_.on_iteration(info);
+}
+
+// A restart's start: the initial trajectory plus Gaussian noise shaped by A^-1, scaled to
+// `perturbation` rad at its peak.
+void ChompRun::perturb() {
+  auto v = violation_.middleRows(first_, n_free_);
+  for (int i = 0; i < n_free_; ++i)
+    for (int j = 0; j < dof_; ++j) v(i, j) = normal_(rng_);
+  metric_->solveInPlace(v);
+  const double peak = v.cwiseAbs().maxCoeff();
+  if (peak > 0.0) xi_.middleRows(first_, n_free_) += (options_.perturbation / peak) * v;
+  enforceJointLimits(xi_, violation_, *metric_, lower_, upper_, first_, n_free_, 0);
+}
+
+// Keeps xi_ (objective u) as the best iterate if it beats the best so far and is feasible.
+void ChompRun::keepIfFeasible(double u) {
+  checked_ = true;
+  if (!(u < best_cost_) || !feasible()) return;
+  if (!have_feasible_) result_.time_to_first_feasible_s = since(t0_);
+  have_feasible_ = true;
+  best_cost_ = u;
+  best_ = xi_;
+  best_is_current_ = true;
+}
+
+void ChompRun::runAttempt(int attempt) {
+  xi_ = problem_.initial;
+  if (attempt > 0 && options_.perturbation > 0.0) perturb();
+  double u = evaluate(xi_, gradient_);
+  record(u);
+  double v_now = rule_->violation(xi_);
+  double eta_k = options_.eta;
+  double initial_residual = -1.0;
+  converged_ = stalled_ = false;
+  checked_ = false;
   int last_check = 0;
-  bool converged = false, out_of_time = false, stalled = false, stopped = false;
-  bool best_is_current = false;  // ws.best is the current iterate ws.xi
-  double residual = -1.0, tolerance = -1.0;
-  std::mt19937_64 rng(options.seed);
-  std::normal_distribution<double> normal;
-
-  double check_seconds = 0.0;
-  // Whether the body spheres of the free rows clear the SDF, allowing the penetration the
-  // fixed rows already have (as of the last evaluation, which is always that of ws.xi here).
-  auto sdfClear = [&]() {
-    if (!obstacle) return true;
-    const std::vector<double>& d = obstacle->lastWaypointClearance();
-    double fixed = 0.0, free_rows = std::numeric_limits<double>::infinity();
-    for (int i = 0; i < n_points; ++i) {
-      if (i >= first && i <= last) free_rows = std::min(free_rows, d[i]);
-      else fixed = std::min(fixed, d[i]);
+  for (int it = 0;; ++it) {
+    // Check the current iterate with FCL: before the first feasible one whenever the free rows'
+    // spheres clear the SDF (as far as the fixed endpoints allow: a pre-grasp goal may touch its
+    // target) and at least every check_interval iterations; afterwards every check_interval
+    // iterations.
+    const bool due = it - last_check >= options_.check_interval || (!have_feasible_ && sdfClear());
+    if (due && u < best_cost_) {
+      last_check = it;
+      keepIfFeasible(u);
+      if (have_feasible_ && best_is_current_ && options_.stop_when_feasible) break;
     }
-    return free_rows >= fixed - 1e-9;
-  };
-  // Feasibility of ws.xi: FCL over the whole path, unless disabled (SDF spheres then decide).
-  auto feasible = [&]() {
-    if (rule.violation(ws.xi) > kViolationTolerance) return false;
-    if (!options.verify_with_fcl) return !obstacle || obstacle->lastMinClearance() >= 0.0;
-    const Clock::time_point c0 = Clock::now();
-    const PathCheckReport report = checker.checkPath(ws.xi, options.collision_check_resolution);
-    check_seconds += since(c0);
-    result.collision_checks += report.checks;
-    return report.collision_free;
-  };
-  // Stationarity residual of the rule's raw step d at eta_k (ws.delta): with the effective
-  // gradient g_e = -eta_k A d (g itself for the plain step; g + multiplier terms for projecting
-  // rules), r^2 = sum_j g_ej,F^T (w_j A_FF)^-1 g_ej,F over the waypoints F of joint j that are not
-  // held at a joint limit by g_e (at the lower limit with g_e > 0, or the upper with g_e < 0).
-  // Without held entries this is eta_k ||d||_A.
-  RowMatrix dense_a;  // A, formed once and only if some joint limit ever holds
-  auto residualOf = [&](double eta_k) {
-    const auto d = ws.delta.middleRows(first, n_free);
-    metric.multiply(d, ws.a_delta);
-    const auto x = ws.xi.middleRows(first, n_free);
-    double r2 = 0.0;
-    for (int j = 0; j < dof; ++j) {
-      std::vector<int> keep;
-      bool held = false;
-      for (int i = 0; i < n_free; ++i) {
-        const double ge = -eta_k * ws.a_delta(i, j);
-        const bool h = (x(i, j) <= lower[j] && ge > 0.0) || (x(i, j) >= upper[j] && ge < 0.0);
-        held = held || h;
-        if (!h) keep.push_back(i);
-      }
-      if (!held) {
-        r2 += eta_k * eta_k * d.col(j).dot(ws.a_delta.col(j));
-        continue;
-      }
-      if (keep.empty()) continue;
-      if (dense_a.size() == 0) dense_a = metric.dense();
-      const double w = metric.jointWeights().size() > 0 ? metric.jointWeights()[j] : 1.0;
-      const int m = static_cast<int>(keep.size());
-      Eigen::MatrixXd aff(m, m);
-      Eigen::VectorXd ge(m);
-      for (int a = 0; a < m; ++a) {
-        ge[a] = -eta_k * ws.a_delta(keep[a], j);
-        for (int b = 0; b < m; ++b) aff(a, b) = w * dense_a(keep[a], keep[b]);
-      }
-      r2 += ge.dot(aff.llt().solve(ge));
+    double slope = 0.0;
+    residual_ = propose(eta_k, slope, true);
+    if (initial_residual < 0.0) initial_residual = residual_;
+    tolerance_ = std::max(options_.absolute_tolerance, options_.relative_tolerance * initial_residual);
+    converged_ = residual_ <= tolerance_ && v_now <= kViolationTolerance;
+    if (converged_ || it >= options_.max_iterations) break;
+    if (outOfTime()) {
+      out_of_time_ = true;
+      break;
     }
-    return std::sqrt(std::max(r2, 0.0));
-  };
-  // The trial xi + delta(eta_k) with the joint limits enforced, in ws.trial (and the step
-  // taken in ws.delta); returns the stationarity residual and the slope g . (trial - xi).
-  auto propose = [&](double eta_k, double& slope, bool with_residual) {
-    StepContext context{ws.xi, ws.gradient, metric, eta_k, first, last};
-    const double r_rule = with_residual ? rule.stationarity(context) : -1.0;
-    rule.step(context, ws.delta);
-    const double r = !with_residual ? -1.0 : (r_rule >= 0.0 ? r_rule : residualOf(eta_k));
-    ws.trial = ws.xi + ws.delta;
-    enforceJointLimits(ws.trial, ws, metric, lower, upper, first, n_free, options.joint_limit_iterations);
-    ws.delta.middleRows(first, n_free) = ws.trial.middleRows(first, n_free) - ws.xi.middleRows(first, n_free);
-    slope = ws.delta.middleRows(first, n_free).cwiseProduct(ws.gradient.middleRows(first, n_free)).sum();
-    return r;
-  };
-  // Second-order correction (safeguarded step only): a trial that leaves the constraint
-  // manifold by more than the feasibility threshold (the linearisation error of Eq. 4.16 grows
-  // with the square of the step) is moved back by the rule's step with a zero gradient, i.e.
-  // the minimum-A-norm move onto the constraints linearised at the trial, at most kCorrections
-  // times while the violation keeps falling. The filter then judges the corrected trial, so a
-  // full step is not rejected only because of curvature (the Maratos effect). Updates ws.trial,
-  // ws.delta and the slope; unconstrained rules (violation 0) never get here.
-  constexpr int kCorrections = 3;
-  Trajectory zero_gradient, correction, candidate;  // sized on first use
-  auto correct = [&](double eta_k, double& slope) {
-    double v_trial = rule.violation(ws.trial);
-    if (!safeguarded || !(v_trial > kViolationTolerance)) return;
-    if (zero_gradient.rows() != n_points) {
-      zero_gradient.setZero(n_points, dof);
-      correction.setZero(n_points, dof);
-    }
-    bool moved = false;
-    for (int pass = 0; pass < kCorrections && v_trial > kViolationTolerance; ++pass) {
-      StepContext context{ws.trial, zero_gradient, metric, eta_k, first, last};
-      rule.step(context, correction);
-      candidate = ws.trial + correction;
-      enforceJointLimits(candidate, ws, metric, lower, upper, first, n_free, options.joint_limit_iterations);
-      const double v_corrected = rule.violation(candidate);
-      if (!(v_corrected < v_trial)) break;
-      ws.trial.swap(candidate);
-      v_trial = v_corrected;
-      moved = true;
-    }
-    if (!moved) return;
-    ws.delta.middleRows(first, n_free) = ws.trial.middleRows(first, n_free) - ws.xi.middleRows(first, n_free);
-    slope = ws.delta.middleRows(first, n_free).cwiseProduct(ws.gradient.middleRows(first, n_free)).sum();
-  };
-
-  // The per-iteration observer: the values of the last evaluation are those of ws.xi here.
-  auto notify = [&](int attempt, double u, double r, double eta_used, int trials) {
-    IterationInfo info;
-    info.iteration = result.iterations;
-    info.attempt = attempt;
-    info.cost = u;
-    for (const Term& t : ws.terms) info.terms[t.cost->name()] = t.trial_value;
-    info.stationarity = r;
-    info.eta = eta_used;
-    info.rejected_trials = trials;
-    return options.on_iteration(info);
-  };
-
-  for (int attempt = 0; attempt <= options.restarts && !have_feasible && !out_of_time && !stopped; ++attempt) {
-    ws.xi = init;
-    if (attempt > 0 && options.perturbation > 0.0) {
-      // Smooth random offset: Gaussian noise shaped by A^-1, scaled to `perturbation` rad.
-      auto v = ws.violation.middleRows(first, n_free);
-      for (int i = 0; i < n_free; ++i)
-        for (int j = 0; j < dof; ++j) v(i, j) = normal(rng);
-      metric.solveInPlace(v);
-      const double peak = v.cwiseAbs().maxCoeff();
-      if (peak > 0.0) ws.xi.middleRows(first, n_free) += (options.perturbation / peak) * v;
-      enforceJointLimits(ws.xi, ws, metric, lower, upper, first, n_free, 0);
-    }
-    double u = evaluate(ws, ws.xi, ws.gradient);
-    record(ws, u);
-    double v_now = rule.violation(ws.xi);
-    double eta_k = options.eta;
-    double initial_residual = -1.0;
-    converged = stalled = false;
-    bool checked = false;  // whether the current iterate went through feasible()
-    last_check = 0;
-    for (int it = 0;; ++it) {
-      // Check the current iterate with FCL: before the first feasible one whenever the free
-      // rows' spheres clear the SDF (as far as the fixed endpoints allow: a pre-grasp goal may
-      // touch its target) and at least every check_interval iterations; afterwards every
-      // check_interval iterations.
-      const bool due = it - last_check >= options.check_interval || (!have_feasible && sdfClear());
-      if (due && u < best_cost) {
-        last_check = it;
-        checked = true;
-        if (feasible()) {
-          if (!have_feasible) result.time_to_first_feasible_s = since(t0);
-          have_feasible = true;
-          best_cost = u;
-          ws.best = ws.xi;
-          best_is_current = true;
-          if (options.stop_when_feasible) break;
-        }
-      }
-      double slope = 0.0;
-      residual = propose(eta_k, slope, true);
-      if (initial_residual < 0.0) initial_residual = residual;
-      tolerance = std::max(options.absolute_tolerance, options.relative_tolerance * initial_residual);
-      converged = residual <= tolerance && v_now <= kViolationTolerance;
-      if (converged || it >= options.max_iterations) break;
-      if (since(t0) >= options.time_limit_s) {
-        out_of_time = true;
+    // Trials at eta_k, 2 eta_k, 4 eta_k, ... until one passes the filter (file comment of
+    // chomp_solver.hpp); the fixed step takes the first.
+    double u_trial = 0.0;
+    bool accepted = false;
+    int trials = 0;
+    for (int trial = 0;; ++trial, ++trials) {
+      if (trial > 0) propose(eta_k, slope, false);
+      correct(eta_k, slope);
+      u_trial = evaluate(trial_, trial_gradient_);
+      if (!safeguarded_) {
+        accepted = true;
         break;
       }
-      // Trials at eta_k, 2 eta_k, 4 eta_k, ... until one passes the filter (file comment of
-      // chomp_solver.hpp); the fixed step takes the first.
-      double u_trial = 0.0;
-      bool accepted = false;
-      int trials = 0;
-      for (int trial = 0;; ++trial, ++trials) {
-        if (trial > 0) propose(eta_k, slope, false);
-        correct(eta_k, slope);
-        u_trial = evaluate(ws, ws.trial, ws.trial_gradient);
-        if (!safeguarded) { accepted = true; break; }
-        const double v_trial = rule.violation(ws.trial);
-        if (std::isfinite(u_trial)) {
-          accepted = v_trial <= kViolationTolerance
-                         ? (v_now > kViolationTolerance || u_trial <= u + kArmijo * std::min(0.0, slope))
-                         : v_trial <= (1.0 - kArmijo) * v_now;
-        }
-        if (accepted || trial + 1 >= options.max_backtracks || since(t0) >= options.time_limit_s) break;
-        ++result.rejected_steps;
-        eta_k *= 2.0;
+      const double v_trial = rule_->violation(trial_);
+      if (std::isfinite(u_trial)) {
+        accepted = v_trial <= kViolationTolerance
+                       ? (v_now > kViolationTolerance || u_trial <= u + kArmijo * std::min(0.0, slope))
+                       : v_trial <= (1.0 - kArmijo) * v_now;
       }
-      if (!accepted) {
-        ++result.rejected_steps;
-        (since(t0) >= options.time_limit_s ? out_of_time : stalled) = true;
-        evaluate(ws, ws.xi, ws.gradient);  // the obstacle term's clearances refer to ws.xi again
-        break;
-      }
-      ws.xi.swap(ws.trial);
-      ws.gradient.swap(ws.trial_gradient);
-      record(ws, u_trial);
-      ++result.iterations;
-      checked = false;
-      best_is_current = false;
-      u = u_trial;
-      v_now = rule.violation(ws.xi);
-      // Lengthen the step again only after a first-trial success (no reject/accept cycling).
-      const double eta_used = eta_k;
-      if (safeguarded && trials == 0) eta_k = std::max(options.eta, eta_k / 1.5);
-      if (options.on_iteration && !notify(attempt, u, residual, eta_used, trials)) {
-        stopped = true;
-        break;
-      }
+      if (accepted || trial + 1 >= options_.max_backtracks || outOfTime()) break;
+      ++result_.rejected_steps;
+      eta_k *= 2.0;
     }
-    // The final iterate is checked even if the schedule skipped it.
-    if (!checked && u < best_cost && feasible()) {
-      if (!have_feasible) result.time_to_first_feasible_s = since(t0);
-      have_feasible = true;
-      best_cost = u;
-      ws.best = ws.xi;
-      best_is_current = true;
+    if (!accepted) {
+      ++result_.rejected_steps;
+      (outOfTime() ? out_of_time_ : stalled_) = true;
+      evaluate(xi_, gradient_);  // the obstacle term's clearances refer to xi_ again
+      break;
+    }
+    xi_.swap(trial_);
+    gradient_.swap(trial_gradient_);
+    record(u_trial);
+    ++result_.iterations;
+    checked_ = false;
+    best_is_current_ = false;
+    u = u_trial;
+    v_now = rule_->violation(xi_);
+    // Lengthen the step again only after a first-trial success (no reject/accept cycling).
+    const double eta_used = eta_k;
+    if (safeguarded_ && trials == 0) eta_k = std::max(options_.eta, eta_k / 1.5);
+    if (options_.on_iteration && !notify(attempt, u, residual_, eta_used, trials)) {
+      stopped_ = true;
+      break;
     }
   }
+  // The final iterate is checked even if the schedule skipped it.
+  if (!checked_) keepIfFeasible(u);
+}
+
+void ChompRun::iterate() {
+  for (int attempt = 0; attempt <= options_.restarts && !have_feasible_ && !out_of_time_ && !stopped_; ++attempt)
+    runAttempt(attempt);
+}
+
+Result ChompRun::finalise() {
   // A stationary iterate that is not the one returned (it collides or violates the
   // constraints, and an earlier feasible iterate comes back) is not a converged result.
-  const bool stationary_but_infeasible = converged && have_feasible && !best_is_current;
+  const bool stationary_but_infeasible = converged_ && have_feasible_ && !best_is_current_;
   if (stationary_but_infeasible) {
-    converged = false;
-    stalled = true;
+    converged_ = false;
+    stalled_ = true;
   }
-
-  result.trajectory = have_feasible ? ws.best : ws.xi;
-  result.collision_free = have_feasible;
-  result.success = have_feasible;
-  result.status = stopped       ? PlanStatus::Stopped
-                 : out_of_time ? PlanStatus::TimeLimit
-                 : stalled    ? PlanStatus::Stalled
-                 : converged  ? PlanStatus::Converged
-                              : PlanStatus::IterationLimit;
-  result.stationarity = residual;
-  result.stationarity_tolerance = tolerance;
+  Result& result = result_;
+  result.trajectory = have_feasible_ ? best_ : xi_;
+  result.collision_free = have_feasible_;
+  result.success = have_feasible_;
+  result.status = stopped_       ? PlanStatus::Stopped
+                  : out_of_time_ ? PlanStatus::TimeLimit
+                  : stalled_     ? PlanStatus::Stalled
+                  : converged_   ? PlanStatus::Converged
+                                 : PlanStatus::IterationLimit;
+  result.stationarity = residual_;
+  result.stationarity_tolerance = tolerance_;
   result.path_length = pathLength(result.trajectory);
-  if (result.collision_checks > 0) result.us_per_check = 1e6 * check_seconds / result.collision_checks;
-  result.constraint_violation = rule.violation(result.trajectory);
-  for (Term& t : ws.terms) result.scores[t.cost->name()] = t.cost->value(result.trajectory);
+  if (result.collision_checks > 0) result.us_per_check = 1e6 * check_seconds_ / result.collision_checks;
+  result.constraint_violation = rule_->violation(result.trajectory);
+  for (Term& t : terms_) result.scores[t.cost->name()] = t.cost->value(result.trajectory);
   // Clearance: FCL signed distance at every waypoint (SDF body spheres without FCL).
-  if (options.verify_with_fcl) {
+  if (options_.verify_with_fcl) {
     double clearance = std::numeric_limits<double>::infinity();
-    for (int i = 0; i < n_points; ++i)
-      clearance = std::min(clearance, checker.distance(result.trajectory.row(i).transpose()).distance);
+    for (int i = 0; i < n_points_; ++i)
+      clearance = std::min(clearance, checker_->distance(result.trajectory.row(i).transpose()).distance);
     result.min_clearance = clearance;
   } else {
-    result.min_clearance = obstacle ? obstacle->lastMinClearance()
-                                    : std::numeric_limits<double>::infinity();
+    result.min_clearance = obstacle_ ? obstacle_->lastMinClearance() : std::numeric_limits<double>::infinity();
   }
   const std::string why =
-      stopped       ? "stopped by the iteration observer after iteration " + std::to_string(result.iterations)
-      : out_of_time ? "time limit reached"
+      stopped_       ? "stopped by the iteration observer after iteration " + std::to_string(result.iterations)
+      : out_of_time_ ? "time limit reached"
       : stationary_but_infeasible
-          ? "stalled: the stationary iterate (||A^-1 grad U||_A = " + std::to_string(residual) +
+          ? "stalled: the stationary iterate (||A^-1 grad U||_A = " + std::to_string(residual_) +
                 ") is not collision-free or violates the constraints"
-      : stalled   ? "stalled: no step of size 1/eta_k down to 2^-" + std::to_string(options.max_backtracks) +
-                      " of the last lowered the merit function"
-      : converged ? "stationary: ||A^-1 grad U||_A = " + std::to_string(residual) + " <= " +
-                      std::to_string(tolerance)
-                  : "iteration limit reached (||A^-1 grad U||_A = " + std::to_string(residual) + " > " +
-                      std::to_string(tolerance) + ")";
-  result.message = why + (have_feasible ? "; returned the best collision-free iterate"
-                                        : "; no collision-free iterate found");
-  result.time_s = since(t0);
-  return result;
+      : stalled_   ? "stalled: no step of size 1/eta_k down to 2^-" + std::to_string(options_.max_backtracks) +
+                       " of the last lowered the merit function"
+      : converged_ ? "stationary: ||A^-1 grad U||_A = " + std::to_string(residual_) + " <= " +
+                       std::to_string(tolerance_)
+                   : "iteration limit reached (||A^-1 grad U||_A = " + std::to_string(residual_) + " > " +
+                       std::to_string(tolerance_) + ")";
+  result.message = why + (have_feasible_ ? "; returned the best collision-free iterate"
+                                         : "; no collision-free iterate found");
+  // Constraints still violated at the returned trajectory: never success, whatever stopped the
+  // iteration (a start in collision has returned in prepare).
+  if (result.constraint_violation > kViolationTolerance) {
+    result.status = PlanStatus::ConstraintsInfeasible;
+    result.success = false;
+    std::ostringstream os;
+    os << "constraints not met: violation " << result.constraint_violation << " (" << result.message << ")";
+    result.message = os.str();
+  }
+  result.time_s = since(t0_);
+  return std::move(result);
+}
+
+}  // namespace
+
+Result solveChomp(const ChompProblem& problem, const ChompOptions& options) {
+  ChompRun run(problem, options);
+  if (std::optional<Result> early = run.prepare()) return std::move(*early);
+  run.iterate();
+  return run.finalise();
 }
 
 }  // namespace legible

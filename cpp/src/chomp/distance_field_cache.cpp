@@ -5,34 +5,67 @@
 #include "legible/chomp/chomp_solver.hpp"
 
 namespace legible {
+namespace {
+
+bool ready(const std::shared_future<DistanceFieldCache::FieldPtr>& f) {
+  return f.wait_for(std::chrono::seconds(0)) == std::future_status::ready;
+}
+
+}  // namespace
 
 DistanceFieldCache::DistanceFieldCache(std::size_t capacity) : capacity_(capacity) {
   if (capacity < 1) throw InvalidArgument("capacity must be >= 1");
 }
 
-std::shared_ptr<const DistanceField> DistanceFieldCache::get(const std::shared_ptr<const Scene>& scene,
-                                                             double padding, double resolution) {
-  if (!scene) throw InvalidArgument("scene must not be null");
-  std::lock_guard<std::mutex> lock(mutex_);
-  // Drop fields of scenes that no longer exist (their address may be reused).
-  entries_.erase(std::remove_if(entries_.begin(), entries_.end(),
-                                [](const Entry& e) { return e.scene.expired(); }),
-                 entries_.end());
-  for (Entry& e : entries_) {
-    if (e.address == scene.get() && e.version == scene->version() && e.padding == padding &&
-        e.resolution == resolution) {
-      e.last_use = ++clock_;
-      return e.field;
-    }
-  }
-  auto field = makeSceneDistanceField(*scene, padding, resolution);
-  if (entries_.size() >= capacity_) {
-    auto oldest = std::min_element(entries_.begin(), entries_.end(),
-                                   [](const Entry& a, const Entry& b) { return a.last_use < b.last_use; });
+DistanceFieldCache::~DistanceFieldCache() {
+  // Builds still running hold only their own scene copy; waiting for them here keeps their
+  // threads from outliving the cache.
+  for (Entry& e : entries_) e.field.wait();
+}
+
+void DistanceFieldCache::evictFinished() {
+  while (entries_.size() >= capacity_) {
+    auto oldest = entries_.end();
+    for (auto it = entries_.begin(); it != entries_.end(); ++it)
+      if (ready(it->field) && (oldest == entries_.end() || it->last_use < oldest->last_use)) oldest = it;
+    if (oldest == entries_.end()) return;  // all still building: exceed the capacity for now
     entries_.erase(oldest);
   }
-  entries_.push_back({scene, scene.get(), scene->version(), padding, resolution, field, ++clock_});
-  return field;
+}
+
+DistanceFieldCache::FieldPtr DistanceFieldCache::get(const Scene& scene, double padding, double resolution,
+                                                     std::optional<Clock::time_point> deadline) {
+  std::shared_future<FieldPtr> field;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (Entry& e : entries_) {
+      if (e.content == scene.contentId() && e.padding == padding && e.resolution == resolution) {
+        e.last_use = ++clock_;
+        field = e.field;
+        break;
+      }
+    }
+    if (!field.valid()) {
+      auto copy = std::make_shared<const Scene>(scene);
+      field = std::async(std::launch::async, [copy, padding, resolution]() {
+                return makeSceneDistanceField(*copy, padding, resolution);
+              }).share();
+      evictFinished();
+      entries_.push_back({scene.contentId(), padding, resolution, field, ++clock_});
+    }
+  }
+  if (deadline && field.wait_until(*deadline) != std::future_status::ready) return nullptr;
+  try {
+    return field.get();
+  } catch (...) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    entries_.erase(std::remove_if(entries_.begin(), entries_.end(),
+                                  [&](const Entry& e) { return e.field.valid() && ready(e.field) &&
+                                                               e.content == scene.contentId() &&
+                                                               e.padding == padding && e.resolution == resolution; }),
+                   entries_.end());
+    throw;
+  }
 }
 
 std::size_t DistanceFieldCache::size() const {
@@ -42,7 +75,13 @@ std::size_t DistanceFieldCache::size() const {
 
 void DistanceFieldCache::clear() {
   std::lock_guard<std::mutex> lock(mutex_);
-  entries_.clear();
+  entries_.erase(std::remove_if(entries_.begin(), entries_.end(), [](const Entry& e) { return ready(e.field); }),
+                 entries_.end());
+}
+
+DistanceFieldCache& sharedDistanceFieldCache() {
+  static DistanceFieldCache cache(16);
+  return cache;
 }
 
 }  // namespace legible

@@ -3,23 +3,14 @@
 #include <cmath>
 #include <random>
 
-#include "legible/constraints/constrained_chomp.hpp"
+#include "legible/chomp/plan.hpp"
 #include "legible/constraints/cost_bound_constraint.hpp"
 #include "legible/observer/legibility_cost.hpp"
 #include "legible/observer/predictability.hpp"
 #include "legible/chomp/trajectory_init.hpp"
-#include "legible/observer/trust_region_step.hpp"
 
 namespace legible {
 namespace {
-
-// One SDF for every solve of a call (predictable, legible, each restart).
-std::shared_ptr<const DistanceField> sceneField(const ScenePtr& scene, const ObserverPlanOptions& o) {
-  if (o.sdf || !scene || scene->empty()) return o.sdf;
-  const double eps = std::max(o.predictable.epsilon, o.optimizer.epsilon);
-  return makeSceneDistanceField(*scene, std::max(2.0 * eps, 0.1),
-                                std::min(o.predictable.sdf_resolution, o.optimizer.sdf_resolution));
-}
 
 void checkCommon(const RobotModelPtr& robot, const Vector& start, const Vector& goal,
                  const ObserverPlanOptions& options) {
@@ -63,7 +54,6 @@ Trajectory predictableTrajectory(const RobotModelPtr& robot, const ScenePtr& sce
 Result optimizeFromPredictable(const RobotModelPtr& robot, const ScenePtr& scene, const Vector& start,
                                const Vector& goal, const ObserverPtr& observer, int goal_index,
                                CostPtr objective, ObserverPlanOptions options) {
-  options.sdf = sceneField(scene, options);
   if (!observer) throw InvalidArgument("observer must not be null");
   if (observer->configurationDim() != robot->dof())
     throw InvalidArgument("observer watches " + std::to_string(observer->configurationDim()) +
@@ -86,22 +76,24 @@ Result optimizeFromPredictable(const RobotModelPtr& robot, const ScenePtr& scene
     return r;
   }
 
-  ChompProblem problem;
+  TrajectoryProblem problem;
   problem.robot = robot;
   problem.scene = scene;
   problem.sdf = options.sdf;
+  problem.start = start;
+  problem.goal = goal;
   problem.prior = objective;  // U_prior = the observer functional (Eq. 6.11)
-  problem.extra_costs.push_back({c_cost, 0.0});  // weight 0: records C per iteration
-  std::vector<ConstraintPtr> constraints = options.constraints;
-  if (!constraints.empty() && options.trust_region) {
-    if (*options.trust_region > 0.0)
-      constraints.push_back(std::make_shared<CostBoundConstraint>(std::make_shared<PredictabilityCost>(observer),
-                                                                  *options.trust_region, /*relative=*/true));
-    else
-      constraints.push_back(std::make_shared<CostBoundConstraint>(std::make_shared<PredictabilityCost>(observer), 0.0));
-  } else if (options.trust_region) {
-    problem.step_rule = std::make_shared<TrustRegionStep>(c_cost, *options.trust_region, init);
-  }
+  problem.costs.push_back({c_cost, 0.0});  // weight 0: records C per iteration
+  problem.constraints = options.constraints;
+  // The trust region C <= beta (Eq. 6.12) is one more constraint; alone it gets the trust-region
+  // step, with others the KKT projection (plan.hpp).
+  if (options.trust_region)
+    problem.constraints.push_back(
+        *options.trust_region > 0.0
+            ? std::make_shared<CostBoundConstraint>(std::make_shared<PredictabilityCost>(observer), *options.trust_region,
+                                                    /*relative=*/true)
+            : std::make_shared<CostBoundConstraint>(std::make_shared<PredictabilityCost>(observer), 0.0));
+  problem.trust_region_anchor = init;
 
   std::mt19937_64 rng(options.seed);
   std::normal_distribution<double> normal;
@@ -124,10 +116,7 @@ Result optimizeFromPredictable(const RobotModelPtr& robot, const ScenePtr& scene
       problem.initial = problem.initial.cwiseMax(robot->lowerLimits().transpose().replicate(n, 1))
                             .cwiseMin(robot->upperLimits().transpose().replicate(n, 1));
     }
-    Result r = constraints.empty()
-                   ? solveChomp(problem, options.optimizer)
-                   : solveConstrainedChomp(problem, constraints, /*joint_limits=*/true, Projection::Kkt,
-                                           options.optimizer);
+    Result r = plan(problem, options.optimizer);
     const double u = objective->value(r.trajectory);
     const bool ok = r.success && r.constraint_violation <= 1e-6;
     const bool stopped = r.status == PlanStatus::Stopped;  // the iteration observer said stop
@@ -164,7 +153,7 @@ ChompOptions ObserverPlanOptions::defaultPredictableOptions() {
 Result planPredictable(RobotModelPtr robot, ScenePtr scene, const Vector& start, const Vector& goal,
                        const ObserverPlanOptions& options, ObserverPtr observer) {
   checkCommon(robot, start, goal, options);
-  ChompProblem problem;
+  TrajectoryProblem problem;
   if (observer) {
     if (observer->configurationDim() != robot->dof())
       throw InvalidArgument("observer watches " + std::to_string(observer->configurationDim()) +
@@ -173,9 +162,11 @@ Result planPredictable(RobotModelPtr robot, ScenePtr scene, const Vector& start,
   }
   problem.robot = robot;
   problem.scene = scene;
-  problem.sdf = sceneField(scene, options);
-  problem.initial = straightLine(start, goal, options.n_waypoints);
-  return solveChomp(problem, options.predictable);
+  problem.sdf = options.sdf;
+  problem.start = start;
+  problem.goal = goal;
+  problem.n_waypoints = options.n_waypoints;
+  return plan(problem, options.predictable);
 }
 
 Result planLegible(RobotModelPtr robot, ScenePtr scene, const Vector& start, const Vector& goal,

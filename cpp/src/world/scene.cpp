@@ -12,12 +12,18 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <sstream>
 
 namespace legible {
 namespace {
 
 constexpr double kPoseTolerance = 1e-6;
+
+std::uint64_t nextContentId() {
+  static std::atomic<std::uint64_t> counter{0};
+  return ++counter;
+}
 
 void requirePositiveSize(double v, const std::string& what) {
   if (!(v > 0.0) || !std::isfinite(v)) {
@@ -212,6 +218,7 @@ std::string Scene::add(const Shape& shape, const Pose& pose, const std::string& 
   }
   objects_.push_back(std::move(object));
   ++version_;
+  content_id_ = nextContentId();
   return key;
 }
 
@@ -237,6 +244,7 @@ std::string Scene::addMesh(std::shared_ptr<const Mesh> mesh, const Pose& pose,
 void Scene::remove(const std::string& name) {
   objects_.erase(objects_.begin() + requireIndex(name));
   ++version_;
+  content_id_ = nextContentId();
 }
 
 void Scene::setPose(const std::string& name, const Pose& pose) {
@@ -251,6 +259,7 @@ void Scene::setPose(const std::string& name, const Pose& pose) {
       std::const_pointer_cast<fcl::CollisionGeometry<double>>(object.fcl_object->collisionGeometry()),
       pose);
   ++version_;
+  content_id_ = nextContentId();
 }
 
 const SceneObject& Scene::object(const std::string& name) const {

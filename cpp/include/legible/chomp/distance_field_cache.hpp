@@ -1,11 +1,25 @@
-// DistanceFieldCache: remembers the signed distance fields built for scenes, keyed by the scene
-// object, its version (every edit bumps it), the padding and the resolution, so repeated plans
-// in an unchanged scene skip the field construction (the thesis also excludes it, §4.1.4).
+// DistanceFieldCache: the signed distance fields built for scenes, so that repeated plans in an
+// unchanged scene skip the field construction (the thesis also excludes it, §4.1.4).
+//
+// Why one cache, owned by C++: every planner (CHOMP, constrained and goal-set CHOMP, observer
+// planning) asks sharedDistanceFieldCache() for its field inside its own time budget, so a field
+// is built once per scene content however the call arrived (Python, C++, several threads).
+//   key: Scene::contentId() (kept by copies, so the copy a binding makes to solve without the
+//        GIL finds the field built for the original), the padding and the resolution;
+//   build: on a miss the field is built on its own thread from a copy of the scene; a caller
+//        with a deadline waits at most until it and gets null when the field is not ready (the
+//        build goes on and lands in the cache, so the work is not lost); concurrent callers of
+//        one key share one build;
+//   bound: at most `capacity` fields; the least recently used finished one is dropped first.
 #pragma once
 
+#include <chrono>
 #include <cstddef>
+#include <cstdint>
+#include <future>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <vector>
 
 #include "legible/world/distance_field.hpp"
@@ -15,29 +29,39 @@ namespace legible {
 
 class DistanceFieldCache {
  public:
-  /// Keeps at most `capacity` (>= 1) fields; the least recently used is dropped first.
-  explicit DistanceFieldCache(std::size_t capacity = 8);
+  using Clock = std::chrono::steady_clock;
+  using FieldPtr = std::shared_ptr<const DistanceField>;
 
-  /// The field of `scene` over its bounds padded by `padding` at `resolution` metres, built
-  /// with makeSceneDistanceField on a miss. Thread-safe.
-  std::shared_ptr<const DistanceField> get(const std::shared_ptr<const Scene>& scene, double padding,
-                                           double resolution);
+  /// Keeps at most `capacity` (>= 1) fields.
+  explicit DistanceFieldCache(std::size_t capacity = 16);
+  ~DistanceFieldCache();
+
+  /// The field of `scene` over its bounds padded by `padding` at `resolution` metres
+  /// (makeSceneDistanceField). Null when `deadline` passes before it is ready. Rethrows the
+  /// build's InvalidArgument (e.g. too many grid nodes). Thread-safe.
+  FieldPtr get(const Scene& scene, double padding, double resolution,
+               std::optional<Clock::time_point> deadline = std::nullopt);
+  /// Fields held, finished or still being built.
   std::size_t size() const;
+  /// Drops every finished field (fields still being built stay until they finish).
   void clear();
 
  private:
   struct Entry {
-    std::weak_ptr<const Scene> scene;
-    const Scene* address = nullptr;
-    std::uint64_t version = 0;
+    std::uint64_t content = 0;
     double padding = 0.0, resolution = 0.0;
-    std::shared_ptr<const DistanceField> field;
+    std::shared_future<FieldPtr> field;
     std::uint64_t last_use = 0;
   };
+  void evictFinished();
+
   std::size_t capacity_;
   std::vector<Entry> entries_;
   std::uint64_t clock_ = 0;
   mutable std::mutex mutex_;
 };
+
+/// The one cache every planner uses (capacity 16).
+DistanceFieldCache& sharedDistanceFieldCache();
 
 }  // namespace legible

@@ -20,6 +20,8 @@ class CostBoundConstraint : public Constraint {
   void evaluate(const Trajectory& trajectory, const FreeRows& free,
                 ConstraintBlock& out) override;
   double bound() const { return bound_; }
+  bool relative() const { return relative_; }
+  const CostPtr& cost() const { return cost_; }
   void setBound(double bound);
 
  private:

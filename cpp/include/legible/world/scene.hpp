@@ -81,6 +81,9 @@ class Scene {
   std::size_t size() const { return objects_.size(); }
   /// Incremented by every edit.
   std::uint64_t version() const { return version_; }
+  /// Names the scene's contents: a value no other content state of any scene has had, kept by
+  /// copies (so caches of derived data, e.g. distance fields, can be keyed by it).
+  std::uint64_t contentId() const { return content_id_; }
   /// Axis-aligned bounds of all objects (empty box when the scene is empty).
   Eigen::AlignedBox3d bounds() const;
 
@@ -90,6 +93,7 @@ class Scene {
 
   std::vector<SceneObject> objects_;
   std::uint64_t version_ = 0;
+  std::uint64_t content_id_ = 0;
   int counter_ = 0;
 };
 
