@@ -5,6 +5,11 @@
 //
 // The update itself is a StepRule (default NaturalGradientStep); constraint projection and
 // trust regions plug in there. Extra objective terms (legibility, deception) plug in as Costs.
+// Problems with goals, goal sets and constraints reach solveChomp through plan() (plan.hpp),
+// which chooses the rule. One solve runs three stages: prepare (checks, collision checker, the
+// SDF from the shared cache within time_limit_s, terms, buffers), iterate (the restart attempts
+// below), finalise (the status decision, including ConstraintsInfeasible for a returned
+// trajectory that violates the rule's constraints by more than 1e-6).
 //
 // Step control. The thesis takes every step of size 1/eta (StepControl::Fixed). With a stiff
 // obstacle term that step overshoots and U oscillates for hundreds of iterations. The default,
@@ -120,7 +125,8 @@ struct ChompOptions {
 struct ChompProblem {
   RobotModelPtr robot;
   ScenePtr scene;  ///< may be null: no obstacles (self-collision still checked)
-  /// Optional SDF of `scene`; built from the scene (sdf_resolution) when null.
+  /// Optional SDF of `scene`; when null it comes from sharedDistanceFieldCache() (built at
+  /// sdf_resolution inside time_limit_s: a field not ready in time is PlanStatus::TimeLimit).
   std::shared_ptr<const DistanceField> sdf;
   Trajectory initial;      ///< initial trajectory (N >= 3 rows)
   bool free_goal = false;  ///< the last row is free too (goal sets; pair with a projecting rule)
