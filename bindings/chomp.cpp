@@ -33,12 +33,14 @@ class PyCost : public Cost {
     const py::object attr = self().attr("name");
     return py::str(PyCallable_Check(attr.ptr()) ? attr() : attr);
   }
-  double value(const Trajectory& trajectory) override {
+  using Cost::value;
+  using Cost::valueAndGradient;
+  double value(const Trajectory& trajectory, CostWorkspace&) const override {
     py::gil_scoped_acquire gil;
     const py::object v = self().attr("value")(trajectory);
     return checkedValue(v, "value");
   }
-  double valueAndGradient(const Trajectory& trajectory, Trajectory& gradient) override {
+  double valueAndGradient(const Trajectory& trajectory, Trajectory& gradient, CostWorkspace&) const override {
     py::gil_scoped_acquire gil;
     const py::object out = self().attr("value_and_gradient")(trajectory);
     if (!py::isinstance<py::tuple>(out) || py::len(out) != 2)

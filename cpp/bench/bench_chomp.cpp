@@ -52,24 +52,27 @@ int main(int argc, char** argv) {
   // Per-iteration pieces, interleaved.
   ObstacleCost obstacle(robot, sdf, options.epsilon);
   obstacle.setProfiling(true);
+  const auto obstacle_ws = obstacle.makeWorkspace();
+  auto& obstacle_data = static_cast<ObstacleCost::Workspace&>(*obstacle_ws);
   const Metric metric = Metric::velocity(n - 2);
   SmoothnessCost smooth(metric);
+  const auto smooth_ws = smooth.makeWorkspace();
   NaturalGradientStep rule;
   Trajectory g_obs, g_smooth, delta;
   std::vector<double> t_kin, t_sdf, t_smooth, t_solve, t_total;
   for (int r = 0; r < reps; ++r) {
-    obstacle.resetTimings();
+    obstacle_data.timings = {};
     const auto a = Clock::now();
-    obstacle.valueAndGradient(xi, g_obs);
+    obstacle.valueAndGradient(xi, g_obs, *obstacle_ws);
     const auto b = Clock::now();
-    smooth.valueAndGradient(xi, g_smooth);
+    smooth.valueAndGradient(xi, g_smooth, *smooth_ws);
     g_smooth += options.obstacle_weight * g_obs;
     const auto c = Clock::now();
     StepContext ctx{xi, g_smooth, metric, options.eta, 1, n - 2};
     rule.step(ctx, delta);
     const auto d = Clock::now();
-    t_kin.push_back(obstacle.timings().kinematics_s * 1e6);
-    t_sdf.push_back(obstacle.timings().distance_s * 1e6);
+    t_kin.push_back(obstacle_data.timings.kinematics_s * 1e6);
+    t_sdf.push_back(obstacle_data.timings.distance_s * 1e6);
     t_smooth.push_back(std::chrono::duration<double, std::micro>(c - b).count());
     t_solve.push_back(std::chrono::duration<double, std::micro>(d - c).count());
     t_total.push_back(std::chrono::duration<double, std::micro>(d - a).count());

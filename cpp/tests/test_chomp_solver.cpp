@@ -168,10 +168,12 @@ class PullCost : public Cost {
  public:
   explicit PullCost(Vector target) : target_(std::move(target)) {}
   std::string name() const override { return "pull"; }
-  double value(const Trajectory& xi) override {
+  using Cost::value;
+  using Cost::valueAndGradient;
+  double value(const Trajectory& xi, CostWorkspace&) const override {
     return 0.5 * (xi.row(xi.rows() / 2).transpose() - target_).squaredNorm();
   }
-  double valueAndGradient(const Trajectory& xi, Trajectory& g) override {
+  double valueAndGradient(const Trajectory& xi, Trajectory& g, CostWorkspace&) const override {
     g.setZero(xi.rows(), xi.cols());
     g.row(xi.rows() / 2) = xi.row(xi.rows() / 2) - target_.transpose();
     return value(xi);

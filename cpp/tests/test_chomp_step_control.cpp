@@ -25,11 +25,13 @@ class QuadraticCost : public Cost {
       : target_(std::move(target)), k_(k), flip_(flip),
         metric_(Metric::velocity(static_cast<int>(target_.rows()) - 2)) {}
   std::string name() const override { return "quadratic"; }
-  double value(const Trajectory& xi) override {
+  using Cost::value;
+  using Cost::valueAndGradient;
+  double value(const Trajectory& xi, CostWorkspace&) const override {
     Trajectory g = xi;
     return valueAndGradient(xi, g);
   }
-  double valueAndGradient(const Trajectory& xi, Trajectory& gradient) override {
+  double valueAndGradient(const Trajectory& xi, Trajectory& gradient, CostWorkspace&) const override {
     const int n = metric_.size();
     const RowMatrix e = xi.middleRows(1, n) - target_.middleRows(1, n);
     RowMatrix ae(n, xi.cols());

@@ -142,8 +142,10 @@ TEST(ConstraintJacobians, GoalRegionIkLandsInsideTheRegion) {
 class QuadraticCost : public Cost {
  public:
   std::string name() const override { return "quadratic"; }
-  double value(const Trajectory& t) override { return 0.5 * (t.array() - 0.3).square().sum(); }
-  double valueAndGradient(const Trajectory& t, Trajectory& g) override {
+  using Cost::value;
+  using Cost::valueAndGradient;
+  double value(const Trajectory& t, CostWorkspace&) const override { return 0.5 * (t.array() - 0.3).square().sum(); }
+  double valueAndGradient(const Trajectory& t, Trajectory& g, CostWorkspace&) const override {
     g = (t.array() - 0.3).matrix();
     return value(t);
   }

@@ -243,8 +243,10 @@ TEST(KktProjection, NoConstraintsIsTheNaturalGradientStep) {
 class OffsetCost : public Cost {
  public:
   std::string name() const override { return "offset"; }
-  double value(const Trajectory& t) override { return 0.5 * (t.array() - 1.0).square().sum(); }
-  double valueAndGradient(const Trajectory& t, Trajectory& g) override {
+  using Cost::value;
+  using Cost::valueAndGradient;
+  double value(const Trajectory& t, CostWorkspace&) const override { return 0.5 * (t.array() - 1.0).square().sum(); }
+  double valueAndGradient(const Trajectory& t, Trajectory& g, CostWorkspace&) const override {
     g = (t.array() - 1.0).matrix();
     return value(t);
   }

@@ -15,7 +15,11 @@
 #include "legible/constraints/discrete_goal_set.hpp"
 #include "legible/constraints/goal_set.hpp"
 #include "legible/constraints/linear_constraint.hpp"
+#include "legible/chomp/obstacle_cost.hpp"
 #include "legible/chomp/smoothness_cost.hpp"
+#include "legible/observer/legibility_cost.hpp"
+#include "legible/observer/observation_model.hpp"
+#include "legible/observer/observer.hpp"
 #include "legible/robot/builtin_robots.hpp"
 
 namespace legible {
@@ -171,6 +175,50 @@ TEST(Plan, SdfBuildCountsInsideTheTimeLimit) {
   EXPECT_FALSE(r.success);
   EXPECT_LT(wall, o.time_limit_s + 1.0);
   EXPECT_NE(r.message.find("signed distance field"), std::string::npos) << r.message;
+}
+
+// Costs are stateless (core/cost.hpp): one legibility term, one obstacle term and one
+// smoothness prior shared by four concurrent solves give the bits of four sequential solves.
+TEST(Plan, OneCostObjectServesConcurrentSolvesBitForBit) {
+  auto robot = robots::pointRobot(2);
+  RowMatrix goals(2, 2);
+  goals << 1.0, 0.3, 1.0, -0.3;
+  auto observer = std::make_shared<Observer>(goals, std::make_shared<ConfigurationObservation>(2));
+  const CostPtr legibility = std::make_shared<LegibilityCost>(observer, 0);
+  const ScenePtr scene = sphereScene(0.5, -0.05, 0.0, 0.1);
+  auto sdf = sharedDistanceFieldCache().get(*scene, 0.1, 0.02);
+  const CostPtr obstacle = std::make_shared<ObstacleCost>(robot, sdf, 0.05);
+  const CostPtr prior = std::make_shared<SmoothnessCost>(Metric::velocity(28));
+  auto solve = [&](int k) {
+    TrajectoryProblem p;
+    p.robot = robot;
+    p.start = Vector::Zero(2);
+    p.goal = goals.row(0).transpose() * (1.0 + 0.1 * k);
+    p.n_waypoints = 30;
+    p.prior = prior;
+    p.costs = {{legibility, 0.5}, {obstacle, 5.0}};
+    ChompOptions o;
+    o.eta = 1.0;
+    o.max_iterations = 80;
+    o.relative_tolerance = 1e-9;
+    return plan(p, o);
+  };
+  std::vector<Result> sequential, concurrent(4);
+  for (int k = 0; k < 4; ++k) sequential.push_back(solve(k));
+  std::vector<std::thread> threads;
+  for (int k = 0; k < 4; ++k) threads.emplace_back([&, k] { concurrent[k] = solve(k); });
+  for (auto& t : threads) t.join();
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_GE(sequential[k].iterations, 3) << sequential[k].message;
+    EXPECT_GT((sequential[k].trajectory - straightLine(Vector::Zero(2), goals.row(0).transpose() * (1.0 + 0.1 * k), 30))
+                  .cwiseAbs().maxCoeff(), 1e-2);  // legibility and the obstacle moved it
+    EXPECT_EQ(sequential[k].iterations, concurrent[k].iterations);
+    EXPECT_EQ((sequential[k].trajectory - concurrent[k].trajectory).cwiseAbs().maxCoeff(), 0.0) << k;
+    EXPECT_EQ(sequential[k].cost_history.at("legibility"), concurrent[k].cost_history.at("legibility"));
+  }
+  // And a workspace from another cost is refused, not misread.
+  auto wrong = prior->makeWorkspace();
+  EXPECT_THROW(obstacle->value(straightLine(Vector::Zero(2), Vector::Ones(2), 30), *wrong), InvalidArgument);
 }
 
 }  // namespace

@@ -128,6 +128,7 @@ class ChompRun {
     CostPtr cost;
     double weight;
     std::vector<double>* history;
+    std::unique_ptr<CostWorkspace> workspace;  ///< this solve's scratch of the cost
     double trial_value = 0.0;  ///< value at the last evaluated trajectory
   };
 
@@ -155,6 +156,7 @@ class ChompRun {
   std::optional<Metric> metric_;
   std::unique_ptr<CollisionChecker> checker_;
   std::shared_ptr<ObstacleCost> obstacle_;
+  const CostWorkspace* obstacle_workspace_ = nullptr;  // the obstacle term's, for its clearances
   std::vector<Term> terms_;
   std::vector<double>* total_history_ = nullptr;
   NaturalGradientStep default_rule_;
@@ -260,10 +262,13 @@ std::optional<Result> ChompRun::prepare() {
   auto add_term = [&](CostPtr cost, double weight) {
     auto& h = result_.cost_history[cost->name()];
     h.reserve(reserve);
-    terms_.push_back({cost, weight, &h});
+    terms_.push_back({cost, weight, &h, cost->makeWorkspace()});
   };
   add_term(prior, 1.0);
-  if (obstacle_) add_term(obstacle_, options_.obstacle_weight);
+  if (obstacle_) {
+    add_term(obstacle_, options_.obstacle_weight);
+    obstacle_workspace_ = terms_.back().workspace.get();
+  }
   for (const auto& [cost, weight] : problem_.extra_costs) add_term(cost, weight);
   total_history_ = &result_.cost_history["total"];
   total_history_->reserve(reserve);
@@ -286,7 +291,7 @@ double ChompRun::evaluate(const Trajectory& xi, Trajectory& gradient) {
   gradient.setZero();
   double total = 0.0;
   for (Term& t : terms_) {
-    const double v = t.cost->valueAndGradient(xi, term_gradient_);
+    const double v = t.cost->valueAndGradient(xi, term_gradient_, *t.workspace);
     gradient += t.weight * term_gradient_;
     total += t.weight * v;
     t.trial_value = v;
@@ -304,7 +309,7 @@ void ChompRun::record(double total) {
 // rows already have (as of the last evaluation, which is always that of xi_ here).
 bool ChompRun::sdfClear() const {
   if (!obstacle_) return true;
-  const std::vector<double>& d = obstacle_->lastWaypointClearance();
+  const std::vector<double>& d = ObstacleCost::workspace(*obstacle_workspace_).waypoint_clearance;
   double fixed = 0.0, free_rows = std::numeric_limits<double>::infinity();
   for (int i = 0; i < n_points_; ++i) {
     if (i >= first_ && i <= last_) free_rows = std::min(free_rows, d[i]);
@@ -316,7 +321,8 @@ bool ChompRun::sdfClear() const {
 // Feasibility of xi_: FCL over the whole path, unless disabled (SDF spheres then decide).
 bool ChompRun::feasible() {
   if (rule_->violation(xi_) > kViolationTolerance) return false;
-  if (!options_.verify_with_fcl) return !obstacle_ || obstacle_->lastMinClearance() >= 0.0;
+  if (!options_.verify_with_fcl)
+    return !obstacle_ || ObstacleCost::workspace(*obstacle_workspace_).last_min_clearance >= 0.0;
   const Clock::time_point c0 = Clock::now();
   const PathCheckReport report = checker_->checkPath(xi_, options_.collision_check_resolution);
   check_seconds_ += since(c0);
@@ -554,7 +560,7 @@ Result ChompRun::finalise() {
   result.path_length = pathLength(result.trajectory);
   if (result.collision_checks > 0) result.us_per_check = 1e6 * check_seconds_ / result.collision_checks;
   result.constraint_violation = rule_->violation(result.trajectory);
-  for (Term& t : terms_) result.scores[t.cost->name()] = t.cost->value(result.trajectory);
+  for (Term& t : terms_) result.scores[t.cost->name()] = t.cost->value(result.trajectory, *t.workspace);
   // Clearance: FCL signed distance at every waypoint (SDF body spheres without FCL).
   if (options_.verify_with_fcl) {
     double clearance = std::numeric_limits<double>::infinity();
@@ -562,7 +568,8 @@ Result ChompRun::finalise() {
       clearance = std::min(clearance, checker_->distance(result.trajectory.row(i).transpose()).distance);
     result.min_clearance = clearance;
   } else {
-    result.min_clearance = obstacle_ ? obstacle_->lastMinClearance() : std::numeric_limits<double>::infinity();
+    result.min_clearance = obstacle_ ? ObstacleCost::workspace(*obstacle_workspace_).last_min_clearance
+                                     : std::numeric_limits<double>::infinity();
   }
   const std::string why =
       stopped_       ? "stopped by the iteration observer after iteration " + std::to_string(result.iterations)

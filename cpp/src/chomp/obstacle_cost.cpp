@@ -34,8 +34,19 @@ ObstacleCost::ObstacleCost(RobotModelPtr robot, std::shared_ptr<const DistanceFi
   for (const BodySphere& b : spheres_)
     if (b.link < 0 || b.link >= robot_->numLinks())
       throw ModelError("robot '" + robot_->name() + "' has a body sphere on a link index out of range");
-  link_force_.assign(robot_->numLinks(), Eigen::Vector3d::Zero());
-  link_moment_.assign(robot_->numLinks(), Eigen::Vector3d::Zero());
+}
+
+std::unique_ptr<CostWorkspace> ObstacleCost::makeWorkspace() const {
+  auto w = std::make_unique<Workspace>();
+  w->link_force.assign(robot_->numLinks(), Eigen::Vector3d::Zero());
+  w->link_moment.assign(robot_->numLinks(), Eigen::Vector3d::Zero());
+  return w;
+}
+
+const ObstacleCost::Workspace& ObstacleCost::workspace(const CostWorkspace& workspace) {
+  const auto* w = dynamic_cast<const Workspace*>(&workspace);
+  if (!w) throw InvalidArgument("the workspace passed to ObstacleCost was not made by it");
+  return *w;
 }
 
 double ObstacleCost::workspaceCost(double d, double* slope) const {
@@ -51,7 +62,7 @@ double ObstacleCost::workspaceCost(double d, double* slope) const {
   return 0.0;
 }
 
-double ObstacleCost::evaluate(const Trajectory& xi, bool with_gradient) {
+double ObstacleCost::evaluate(const Trajectory& xi, bool with_gradient, Workspace& w) const {
   const int n = static_cast<int>(xi.rows());
   const int s = static_cast<int>(spheres_.size());
   if (xi.cols() != robot_->dof())
@@ -59,20 +70,20 @@ double ObstacleCost::evaluate(const Trajectory& xi, bool with_gradient) {
                           " columns (robot dof), got " + std::to_string(xi.cols()));
   if (n < 2) throw InvalidArgument("trajectory must have at least 2 rows, got " + std::to_string(n));
   requireFinite(xi, "trajectory");
-  if (static_cast<int>(kinematics_.size()) != n) kinematics_.assign(n, KinematicsData(*robot_));
+  if (static_cast<int>(w.kinematics.size()) != n) w.kinematics.assign(n, KinematicsData(*robot_));
   const std::size_t total = static_cast<std::size_t>(n) * s;
-  if (centers_.size() != total) {
-    centers_.resize(total);
-    cost_grad_.resize(total);
-    force_.resize(total);
-    cost_.resize(total);
+  if (w.centers.size() != total) {
+    w.centers.resize(total);
+    w.cost_grad.resize(total);
+    w.force.resize(total);
+    w.cost.resize(total);
   }
-  waypoint_clearance_.assign(n, std::numeric_limits<double>::infinity());
+  w.waypoint_clearance.assign(n, std::numeric_limits<double>::infinity());
   Clock::time_point t0 = profiling_ ? Clock::now() : Clock::time_point{};
   for (int i = 0; i < n; ++i) {
-    forwardKinematics(*robot_, kinematics_[i], xi.row(i).transpose());
+    forwardKinematics(*robot_, w.kinematics[i], xi.row(i).transpose());
     for (int u = 0; u < s; ++u)
-      centers_[i * s + u] = kinematics_[i].link_poses[spheres_[u].link] * spheres_[u].center;
+      w.centers[i * s + u] = w.kinematics[i].link_poses[spheres_[u].link] * spheres_[u].center;
   }
   Clock::time_point t1 = profiling_ ? Clock::now() : Clock::time_point{};
   double min_clearance = std::numeric_limits<double>::infinity();
@@ -81,48 +92,51 @@ double ObstacleCost::evaluate(const Trajectory& xi, bool with_gradient) {
     double at_waypoint = std::numeric_limits<double>::infinity();
     for (int u = 0; u < s; ++u) {
       const std::size_t k = static_cast<std::size_t>(i) * s + u;
-      const double d = sdf_->valueAndGradient(centers_[k], cost_grad_[k]) - spheres_[u].radius;
+      const double d = sdf_->valueAndGradient(w.centers[k], w.cost_grad[k]) - spheres_[u].radius;
       at_waypoint = std::min(at_waypoint, d);
       double slope = 0.0;
-      cost_[k] = workspaceCost(d, &slope);
-      cost_grad_[k] *= slope;
+      w.cost[k] = workspaceCost(d, &slope);
+      w.cost_grad[k] *= slope;
     }
-    waypoint_clearance_[i] = at_waypoint;
+    w.waypoint_clearance[i] = at_waypoint;
     min_clearance = std::min(min_clearance, at_waypoint);
   }
   Clock::time_point t2 = profiling_ ? Clock::now() : Clock::time_point{};
-  last_min_clearance_ = min_clearance;
+  w.last_min_clearance = min_clearance;
 
   double total_cost = 0.0;
   if (with_gradient)
-    for (auto& f : force_) f.setZero();
+    for (auto& f : w.force) f.setZero();
   Eigen::Vector3d unit;
   for (int i = 0; i < n; ++i) {
     const int lo = std::max(i - 1, 0), hi = std::min(i + 1, n - 1);
     for (int u = 0; u < s; ++u) {
       const std::size_t k = static_cast<std::size_t>(i) * s + u;
-      const double c = cost_[k];
-      const bool active = c > 0.0 || cost_grad_[k].squaredNorm() > 0.0;
+      const double c = w.cost[k];
+      const bool active = c > 0.0 || w.cost_grad[k].squaredNorm() > 0.0;
       if (!active) continue;
-      const double len = 0.5 * normAndDirection(centers_[hi * s + u] - centers_[lo * s + u], unit);
+      const double len = 0.5 * normAndDirection(w.centers[hi * s + u] - w.centers[lo * s + u], unit);
       total_cost += c * len;
       if (!with_gradient) continue;
-      force_[k] += len * cost_grad_[k];
-      force_[hi * s + u] += 0.5 * c * unit;
-      force_[lo * s + u] -= 0.5 * c * unit;
+      w.force[k] += len * w.cost_grad[k];
+      w.force[hi * s + u] += 0.5 * c * unit;
+      w.force[lo * s + u] -= 0.5 * c * unit;
     }
   }
   if (profiling_) {
-    timings_.kinematics_s += seconds(t0, t1);
-    timings_.distance_s += seconds(t1, t2);
+    w.timings.kinematics_s += seconds(t0, t1);
+    w.timings.distance_s += seconds(t1, t2);
   }
   return total_cost;
 }
 
-double ObstacleCost::value(const Trajectory& trajectory) { return evaluate(trajectory, false); }
+double ObstacleCost::value(const Trajectory& trajectory, CostWorkspace& workspace) const {
+  return evaluate(trajectory, false, workspaceAs<Workspace>(workspace, "ObstacleCost"));
+}
 
-double ObstacleCost::valueAndGradient(const Trajectory& xi, Trajectory& gradient) {
-  const double u_obs = evaluate(xi, true);
+double ObstacleCost::valueAndGradient(const Trajectory& xi, Trajectory& gradient, CostWorkspace& workspace) const {
+  Workspace& w = workspaceAs<Workspace>(workspace, "ObstacleCost");
+  const double u_obs = evaluate(xi, true, w);
   Clock::time_point t0 = profiling_ ? Clock::now() : Clock::time_point{};
   const int n = static_cast<int>(xi.rows());
   const int s = static_cast<int>(spheres_.size());
@@ -136,36 +150,36 @@ double ObstacleCost::valueAndGradient(const Trajectory& xi, Trajectory& gradient
     // joint with world axis w at o then gets w . (M - o x F), a prismatic one w . F.
     bool any = false;
     for (int a = 0; a < n_links; ++a) {
-      link_force_[a].setZero();
-      link_moment_[a].setZero();
+      w.link_force[a].setZero();
+      w.link_moment[a].setZero();
     }
     for (int u = 0; u < s; ++u) {
       const std::size_t k = static_cast<std::size_t>(i) * s + u;
-      const Eigen::Vector3d& f = force_[k];
+      const Eigen::Vector3d& f = w.force[k];
       if (f.squaredNorm() == 0.0) continue;
       any = true;
-      link_force_[spheres_[u].link] += f;
-      link_moment_[spheres_[u].link] += centers_[k].cross(f);
+      w.link_force[spheres_[u].link] += f;
+      w.link_moment[spheres_[u].link] += w.centers[k].cross(f);
     }
     if (!any) continue;
-    const std::vector<Pose>& poses = kinematics_[i].link_poses;
+    const std::vector<Pose>& poses = w.kinematics[i].link_poses;
     for (int a = n_links - 1; a >= 1; --a) {
       const LinkInfo& l = links[a];
       if (l.joint >= 0) {
-        const Eigen::Vector3d w = poses[a].linear() * l.axis;
+        const Eigen::Vector3d axis = poses[a].linear() * l.axis;
         gradient(i, l.joint) += l.joint_type == JointType::Prismatic
-                                    ? w.dot(link_force_[a])
-                                    : w.dot(link_moment_[a] - poses[a].translation().cross(link_force_[a]));
+                                    ? axis.dot(w.link_force[a])
+                                    : axis.dot(w.link_moment[a] - poses[a].translation().cross(w.link_force[a]));
       }
       if (l.parent >= 0) {
-        link_force_[l.parent] += link_force_[a];
-        link_moment_[l.parent] += link_moment_[a];
+        w.link_force[l.parent] += w.link_force[a];
+        w.link_moment[l.parent] += w.link_moment[a];
       }
     }
   }
   if (profiling_) {
-    timings_.kinematics_s += seconds(t0, Clock::now());
-    ++timings_.calls;
+    w.timings.kinematics_s += seconds(t0, Clock::now());
+    ++w.timings.calls;
   }
   return u_obs;
 }

@@ -3,6 +3,17 @@
 #include <utility>
 
 namespace legible {
+namespace {
+
+struct SmoothnessWorkspace : CostWorkspace {
+  RowMatrix residuals;
+};
+
+}  // namespace
+
+std::unique_ptr<CostWorkspace> SmoothnessCost::makeWorkspace() const {
+  return std::make_unique<SmoothnessWorkspace>();
+}
 
 SmoothnessCost::SmoothnessCost(Metric metric, std::string name)
     : metric_(std::move(metric)), name_(std::move(name)) {
@@ -21,7 +32,8 @@ void SmoothnessCost::check(const Trajectory& trajectory) const {
                           " columns (one per joint weight), got " + std::to_string(trajectory.cols()));
 }
 
-double SmoothnessCost::value(const Trajectory& trajectory) {
+double SmoothnessCost::value(const Trajectory& trajectory, CostWorkspace& workspace) const {
+  RowMatrix& residuals_ = workspaceAs<SmoothnessWorkspace>(workspace, "SmoothnessCost").residuals;
   check(trajectory);
   residuals_.resize(metric_.differencingRows(), trajectory.cols());
   metric_.applyDifferencing(trajectory, residuals_);
@@ -30,8 +42,10 @@ double SmoothnessCost::value(const Trajectory& trajectory) {
   return 0.5 * (residuals_.colwise().squaredNorm().transpose().array() * w.array()).sum();
 }
 
-double SmoothnessCost::valueAndGradient(const Trajectory& trajectory, Trajectory& gradient) {
-  const double c = value(trajectory);
+double SmoothnessCost::valueAndGradient(const Trajectory& trajectory, Trajectory& gradient,
+                                        CostWorkspace& workspace) const {
+  const double c = value(trajectory, workspace);
+  RowMatrix& residuals_ = static_cast<SmoothnessWorkspace&>(workspace).residuals;
   const Vector& w = metric_.jointWeights();
   if (w.size() > 0) residuals_.array().rowwise() *= w.transpose().array();
   gradient.resize(trajectory.rows(), trajectory.cols());

@@ -7,6 +7,7 @@ namespace legible {
 CostBoundConstraint::CostBoundConstraint(CostPtr cost, double bound, bool relative)
     : cost_(std::move(cost)), relative_(relative) {
   if (!cost_) throw InvalidArgument("cost must not be null");
+  workspace_ = cost_->makeWorkspace();
   setBound(bound);
 }
 
@@ -25,7 +26,7 @@ void CostBoundConstraint::evaluate(const Trajectory& trajectory, const FreeRows&
                                    ConstraintBlock& out) {
   size(free);
   gradient_.setZero(trajectory.rows(), trajectory.cols());
-  const double value = cost_->valueAndGradient(trajectory, gradient_);
+  const double value = cost_->valueAndGradient(trajectory, gradient_, *workspace_);
   out.value.resize(1);
   const double scale = relative_ ? 1.0 / bound_ : 1.0;
   out.value[0] = scale * (value - bound_);

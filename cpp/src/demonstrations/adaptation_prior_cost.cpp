@@ -3,6 +3,18 @@
 #include <utility>
 
 namespace legible {
+namespace {
+
+struct AdaptationWorkspace : CostWorkspace {
+  Trajectory gradient;
+  RowMatrix difference, product;
+};
+
+}  // namespace
+
+std::unique_ptr<CostWorkspace> AdaptationPriorCost::makeWorkspace() const {
+  return std::make_unique<AdaptationWorkspace>();
+}
 
 AdaptationPriorCost::AdaptationPriorCost(TrajectoryNorm norm, Trajectory demonstration,
                                          std::string name)
@@ -10,14 +22,15 @@ AdaptationPriorCost::AdaptationPriorCost(TrajectoryNorm norm, Trajectory demonst
   norm_.requireTrajectory(demonstration_, "demonstration");
 }
 
-double AdaptationPriorCost::value(const Trajectory& trajectory) {
-  return norm_.halfSquaredDistanceGradient(trajectory, demonstration_, gradient_scratch_,
-                                           difference_, product_);
+double AdaptationPriorCost::value(const Trajectory& trajectory, CostWorkspace& workspace) const {
+  auto& w = workspaceAs<AdaptationWorkspace>(workspace, "AdaptationPriorCost");
+  return norm_.halfSquaredDistanceGradient(trajectory, demonstration_, w.gradient, w.difference, w.product);
 }
 
-double AdaptationPriorCost::valueAndGradient(const Trajectory& trajectory, Trajectory& gradient) {
-  return norm_.halfSquaredDistanceGradient(trajectory, demonstration_, gradient, difference_,
-                                           product_);
+double AdaptationPriorCost::valueAndGradient(const Trajectory& trajectory, Trajectory& gradient,
+                                             CostWorkspace& workspace) const {
+  auto& w = workspaceAs<AdaptationWorkspace>(workspace, "AdaptationPriorCost");
+  return norm_.halfSquaredDistanceGradient(trajectory, demonstration_, gradient, w.difference, w.product);
 }
 
 Metric AdaptationPriorCost::stepMetric() const {

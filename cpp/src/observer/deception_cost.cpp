@@ -71,7 +71,21 @@ std::vector<int> DeceptionCost::schedule(int n) const {
   return sigma;
 }
 
-double DeceptionCost::evaluate(const Trajectory& trajectory, bool with_gradient) {
+namespace {
+
+struct DeceptionWorkspace : CostWorkspace {
+  ObserverWorkspace observer;
+  RowMatrix dlogp;
+};
+
+}  // namespace
+
+std::unique_ptr<CostWorkspace> DeceptionCost::makeWorkspace() const {
+  return std::make_unique<DeceptionWorkspace>();
+}
+
+double DeceptionCost::evaluate(const Trajectory& trajectory, bool with_gradient, ObserverWorkspace& ws_,
+                               RowMatrix& dlogp_) const {
   observer_->infer(trajectory, ws_, with_gradient);
   const int n = static_cast<int>(trajectory.rows());
   const double w = 1.0 / n;
@@ -112,11 +126,16 @@ double DeceptionCost::evaluate(const Trajectory& trajectory, bool with_gradient)
   return value;
 }
 
-double DeceptionCost::value(const Trajectory& trajectory) { return evaluate(trajectory, false); }
+double DeceptionCost::value(const Trajectory& trajectory, CostWorkspace& workspace) const {
+  auto& w = workspaceAs<DeceptionWorkspace>(workspace, "DeceptionCost");
+  return evaluate(trajectory, false, w.observer, w.dlogp);
+}
 
-double DeceptionCost::valueAndGradient(const Trajectory& trajectory, Trajectory& gradient) {
-  const double v = evaluate(trajectory, true);
-  observer_->backpropagate(trajectory, ws_, dlogp_, gradient);
+double DeceptionCost::valueAndGradient(const Trajectory& trajectory, Trajectory& gradient,
+                                       CostWorkspace& workspace) const {
+  auto& w = workspaceAs<DeceptionWorkspace>(workspace, "DeceptionCost");
+  const double v = evaluate(trajectory, true, w.observer, w.dlogp);
+  observer_->backpropagate(trajectory, w.observer, w.dlogp, gradient);
   return v;
 }
 

@@ -11,13 +11,31 @@ LegibilityCost::LegibilityCost(ObserverPtr observer, int goal_index, TimeWeighti
   observer_->checkGoalIndex(goal_index);
 }
 
-double LegibilityCost::value(const Trajectory& trajectory) {
+namespace {
+
+struct LegibilityWorkspace : CostWorkspace {
+  ObserverWorkspace observer;
+  RowMatrix dlogp;
+};
+
+}  // namespace
+
+std::unique_ptr<CostWorkspace> LegibilityCost::makeWorkspace() const {
+  return std::make_unique<LegibilityWorkspace>();
+}
+
+double LegibilityCost::value(const Trajectory& trajectory, CostWorkspace& workspace) const {
+  ObserverWorkspace& ws_ = workspaceAs<LegibilityWorkspace>(workspace, "LegibilityCost").observer;
   observer_->infer(trajectory, ws_, false);
   const Vector f = weighting_.normalized(static_cast<int>(trajectory.rows()));
   return -f.dot(ws_.p.col(goal_));
 }
 
-double LegibilityCost::valueAndGradient(const Trajectory& trajectory, Trajectory& gradient) {
+double LegibilityCost::valueAndGradient(const Trajectory& trajectory, Trajectory& gradient,
+                                        CostWorkspace& workspace) const {
+  auto& w = workspaceAs<LegibilityWorkspace>(workspace, "LegibilityCost");
+  ObserverWorkspace& ws_ = w.observer;
+  RowMatrix& dlogp_ = w.dlogp;
   observer_->infer(trajectory, ws_, true);
   const Vector f = weighting_.normalized(static_cast<int>(trajectory.rows()));
   // d(-sum_i f_i P_iR) / d log P_iG = -f_i P_iR [G == R]

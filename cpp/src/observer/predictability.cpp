@@ -8,10 +8,26 @@ PredictabilityCost::PredictabilityCost(ObserverPtr observer) : observer_(std::mo
   if (!observer_) throw InvalidArgument("observer must not be null");
 }
 
-double PredictabilityCost::value(const Trajectory& trajectory) { return observer_->cost(trajectory); }
+namespace {
 
-double PredictabilityCost::valueAndGradient(const Trajectory& trajectory, Trajectory& gradient) {
-  return observer_->costAndGradient(trajectory, ws_, gradient);
+struct PredictabilityWorkspace : CostWorkspace {
+  ObserverWorkspace observer;
+};
+
+}  // namespace
+
+std::unique_ptr<CostWorkspace> PredictabilityCost::makeWorkspace() const {
+  return std::make_unique<PredictabilityWorkspace>();
+}
+
+double PredictabilityCost::value(const Trajectory& trajectory, CostWorkspace&) const {
+  return observer_->cost(trajectory);
+}
+
+double PredictabilityCost::valueAndGradient(const Trajectory& trajectory, Trajectory& gradient,
+                                            CostWorkspace& workspace) const {
+  auto& w = workspaceAs<PredictabilityWorkspace>(workspace, "PredictabilityCost");
+  return observer_->costAndGradient(trajectory, w.observer, gradient);
 }
 
 double logPredictability(const Observer& observer, const Trajectory& trajectory) {

@@ -8,13 +8,14 @@ namespace legible {
 TrustRegionStep::TrustRegionStep(CostPtr cost, double beta, Trajectory anchor)
     : cost_(std::move(cost)), beta_(beta), anchor_(std::move(anchor)) {
   if (!cost_) throw InvalidArgument("trust region cost must not be null");
+  workspace_ = cost_->makeWorkspace();
   if (!(beta >= 0.0) || !std::isfinite(beta))
     throw InvalidArgument("trust_region (beta) must be a finite number >= 0, got " + std::to_string(beta));
   if (anchor_.size() != 0) requireFinite(anchor_, "trust region anchor");
 }
 
 double TrustRegionStep::violation(const Trajectory& trajectory) const {
-  const double excess = std::max(0.0, cost_->value(trajectory) - beta_);
+  const double excess = std::max(0.0, cost_->value(trajectory, *workspace_) - beta_);
   return beta_ > 0.0 ? excess / beta_ : excess;
 }
 
@@ -23,7 +24,7 @@ double TrustRegionStep::stationarity(const StepContext& c) {
   scratch_ = c.gradient.middleRows(c.first_free, n);
   c.metric.solveInPlace(scratch_);
   const double gag = std::max(0.0, (c.gradient.middleRows(c.first_free, n).array() * scratch_.array()).sum());
-  const double c_now = cost_->valueAndGradient(c.trajectory, grad_c_);
+  const double c_now = cost_->valueAndGradient(c.trajectory, grad_c_, *workspace_);
   if (c_now < beta_ * (1.0 - 1e-6)) return std::sqrt(gag);
   dir_c_ = grad_c_.middleRows(c.first_free, n);
   c.metric.solveInPlace(dir_c_);
@@ -35,7 +36,7 @@ double TrustRegionStep::stationarity(const StepContext& c) {
 
 bool TrustRegionStep::slide(const StepContext& c, int n) {
   const int first = c.first_free;
-  double phi = cost_->valueAndGradient(trial_, grad_c_);
+  double phi = cost_->valueAndGradient(trial_, grad_c_, *workspace_);
   dir_c_ = grad_c_.middleRows(first, n);
   c.metric.solveInPlace(dir_c_);
   // Newton on phi(mu) = beta - tiny from mu = 0; phi'(mu) = -grad C(trial - mu p) . p.
@@ -49,7 +50,7 @@ bool TrustRegionStep::slide(const StepContext& c, int n) {
     if (k > 0) next = std::min(next, 2.0 * mu + 1.0);
     probe_ = trial_;
     probe_.middleRows(first, n) -= next * dir_c_;
-    const double phi_next = cost_->valueAndGradient(probe_, scratch_);
+    const double phi_next = cost_->valueAndGradient(probe_, scratch_, *workspace_);
     if (!std::isfinite(phi_next)) return false;
     if (phi_next > phi) return false;  // overshot past phi's minimum along p
     mu = next;
@@ -72,7 +73,7 @@ void TrustRegionStep::projectTowardAnchor(int first, int n) {
     const double mid = 0.5 * (lo + hi);
     probe_ = anchor_;
     probe_.middleRows(first, n) += mid * (trial_.middleRows(first, n) - anchor_.middleRows(first, n));
-    (cost_->value(probe_) <= beta_ ? lo : hi) = mid;
+    (cost_->value(probe_, *workspace_) <= beta_ ? lo : hi) = mid;
   }
   probe_ = anchor_;
   probe_.middleRows(first, n) += lo * (trial_.middleRows(first, n) - anchor_.middleRows(first, n));
@@ -87,7 +88,7 @@ void TrustRegionStep::step(const StepContext& c, Trajectory& delta) {
   const int n = c.last_free - c.first_free + 1;
   last_lambda_ = 0.0;
   trial_ = c.trajectory + delta;
-  if (cost_->value(trial_) <= beta_) return;  // Eq. 6.18: the constraint is inactive
+  if (cost_->value(trial_, *workspace_) <= beta_) return;  // Eq. 6.18: the constraint is inactive
   ++active_steps_;
   if (!slide(c, n)) {
     trial_ = c.trajectory + delta;

@@ -35,39 +35,47 @@ class ObstacleCost : public Cost {
   /// `epsilon` (m, > 0) is the clearance band of Eq. 4.1. `sdf` must not be null.
   ObstacleCost(RobotModelPtr robot, std::shared_ptr<const DistanceField> sdf, double epsilon);
 
-  std::string name() const override { return "obstacle"; }
-  double value(const Trajectory& trajectory) override;
-  double valueAndGradient(const Trajectory& trajectory, Trajectory& gradient) override;
+  /// What one evaluation writes: kinematics, per (waypoint, sphere) centre, cost, cost
+  /// gradient and force, per link the force and moment about the world origin accumulated
+  /// over its subtree, and the clearances and timings the solver and benchmarks read.
+  struct Workspace : CostWorkspace {
+    std::vector<KinematicsData> kinematics;
+    std::vector<Eigen::Vector3d> centers, cost_grad, force;
+    std::vector<double> cost;
+    std::vector<Eigen::Vector3d> link_force, link_moment;
+    /// Smallest sphere clearance d = D(x) - r per waypoint of the last evaluation (m).
+    std::vector<double> waypoint_clearance;
+    /// Smallest sphere clearance over the trajectory of the last evaluation (m).
+    double last_min_clearance = 0.0;
+    ObstacleCostTimings timings;  ///< filled only when the cost is profiling
+  };
 
-  /// Smallest sphere clearance d = D(x) - r over the trajectory of the last evaluation (m).
-  double lastMinClearance() const { return last_min_clearance_; }
-  /// Smallest sphere clearance per waypoint of the last evaluation (m).
-  const std::vector<double>& lastWaypointClearance() const { return waypoint_clearance_; }
+  std::string name() const override { return "obstacle"; }
+  using Cost::value;
+  using Cost::valueAndGradient;
+  std::unique_ptr<CostWorkspace> makeWorkspace() const override;
+  double value(const Trajectory& trajectory, CostWorkspace& workspace) const override;
+  double valueAndGradient(const Trajectory& trajectory, Trajectory& gradient,
+                          CostWorkspace& workspace) const override;
+  /// `workspace` (made by makeWorkspace) as this cost's Workspace, to read its clearances.
+  static const Workspace& workspace(const CostWorkspace& workspace);
+
   double epsilon() const { return epsilon_; }
   const RobotModel& robot() const { return *robot_; }
 
+  /// Record timings in the workspace (set before solves start).
   void setProfiling(bool on) { profiling_ = on; }
-  const ObstacleCostTimings& timings() const { return timings_; }
-  void resetTimings() { timings_ = {}; }
 
  private:
   /// Evaluates positions, costs and SDF gradients at every waypoint; returns U_obs.
-  double evaluate(const Trajectory& trajectory, bool with_gradient);
+  double evaluate(const Trajectory& trajectory, bool with_gradient, Workspace& w) const;
   double workspaceCost(double clearance, double* slope) const;
 
   RobotModelPtr robot_;
   std::shared_ptr<const DistanceField> sdf_;
   double epsilon_;
   std::vector<BodySphere> spheres_;
-  double last_min_clearance_ = 0.0;
   bool profiling_ = false;
-  ObstacleCostTimings timings_;
-  // Scratch, sized on first use: per (waypoint, sphere) centre, cost, cost gradient, force.
-  std::vector<KinematicsData> kinematics_;
-  std::vector<Eigen::Vector3d> centers_, cost_grad_, force_;
-  std::vector<double> cost_, waypoint_clearance_;
-  // Per link: force and moment about the world origin, accumulated over its subtree.
-  std::vector<Eigen::Vector3d> link_force_, link_moment_;
 };
 
 }  // namespace legible

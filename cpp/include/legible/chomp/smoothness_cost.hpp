@@ -18,11 +18,15 @@ class SmoothnessCost : public Cost {
   explicit SmoothnessCost(Metric metric, std::string name = "smoothness");
 
   std::string name() const override { return name_; }
-  double value(const Trajectory& trajectory) override;
+  using Cost::value;
+  using Cost::valueAndGradient;
+  std::unique_ptr<CostWorkspace> makeWorkspace() const override;
+  double value(const Trajectory& trajectory, CostWorkspace& workspace) const override;
   /// Gradient K^T W K xi. For the velocity metric its interior rows are -dt * xi'' with
   /// xi'' the central second difference / dt^2: the discrete form of the functional
   /// gradient -xi'' of §5.1 (the Euclidean gradient of a sum over waypoints carries dt).
-  double valueAndGradient(const Trajectory& trajectory, Trajectory& gradient) override;
+  double valueAndGradient(const Trajectory& trajectory, Trajectory& gradient,
+                          CostWorkspace& workspace) const override;
 
   const Metric& metric() const { return metric_; }
 
@@ -30,7 +34,6 @@ class SmoothnessCost : public Cost {
   void check(const Trajectory& trajectory) const;
   Metric metric_;
   std::string name_;
-  RowMatrix residuals_;
 };
 
 }  // namespace legible

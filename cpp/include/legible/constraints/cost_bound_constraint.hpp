@@ -29,6 +29,7 @@ class CostBoundConstraint : public Constraint {
   double bound_;
   bool relative_;
   Trajectory gradient_;
+  std::unique_ptr<CostWorkspace> workspace_;  ///< the cost's scratch
 };
 
 }  // namespace legible

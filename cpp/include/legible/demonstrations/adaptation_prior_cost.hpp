@@ -19,10 +19,14 @@ class AdaptationPriorCost : public Cost {
                       std::string name = "adaptation_prior");
 
   std::string name() const override { return name_; }
-  double value(const Trajectory& trajectory) override;
+  using Cost::value;
+  using Cost::valueAndGradient;
+  std::unique_ptr<CostWorkspace> makeWorkspace() const override;
+  double value(const Trajectory& trajectory, CostWorkspace& workspace) const override;
   /// Gradient M (xi - xi_D) (with free translations, rows 1.. of M~ sigma(xi - xi_D) and the
   /// start row their negative sum).
-  double valueAndGradient(const Trajectory& trajectory, Trajectory& gradient) override;
+  double valueAndGradient(const Trajectory& trajectory, Trajectory& gradient,
+                          CostWorkspace& workspace) const override;
 
   /// The CHOMP step metric matching this prior: the free block M_ff of a time-only norm
   /// (then eta = 1 is a Newton step on the prior); the velocity metric for general norms,
@@ -36,8 +40,6 @@ class AdaptationPriorCost : public Cost {
   TrajectoryNorm norm_;
   Trajectory demonstration_;
   std::string name_;
-  Trajectory gradient_scratch_;
-  RowMatrix difference_, product_;
 };
 
 }  // namespace legible

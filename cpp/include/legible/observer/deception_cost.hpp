@@ -34,8 +34,12 @@ class DeceptionCost : public Cost {
   DeceptionCost(ObserverPtr observer, DeceptionStrategy strategy, int actual, int other = -1,
                 std::vector<int> schedule = {});
   std::string name() const override { return "deception"; }
-  double value(const Trajectory& trajectory) override;
-  double valueAndGradient(const Trajectory& trajectory, Trajectory& gradient) override;
+  using Cost::value;
+  using Cost::valueAndGradient;
+  std::unique_ptr<CostWorkspace> makeWorkspace() const override;
+  double value(const Trajectory& trajectory, CostWorkspace& workspace) const override;
+  double valueAndGradient(const Trajectory& trajectory, Trajectory& gradient,
+                          CostWorkspace& workspace) const override;
   DeceptionStrategy strategy() const { return strategy_; }
   int actual() const { return actual_; }
   int other() const { return other_; }
@@ -43,14 +47,12 @@ class DeceptionCost : public Cost {
   std::vector<int> schedule(int n_waypoints) const;
 
  private:
-  double evaluate(const Trajectory& trajectory, bool with_gradient);
+  double evaluate(const Trajectory& trajectory, bool with_gradient, ObserverWorkspace& ws_, RowMatrix& dlogp_) const;
   ObserverPtr observer_;
   DeceptionStrategy strategy_;
   int actual_;
   int other_;
   std::vector<int> schedule_;
-  ObserverWorkspace ws_;
-  RowMatrix dlogp_;
 };
 
 }  // namespace legible

@@ -18,8 +18,12 @@ class LegibilityCost : public Cost {
   LegibilityCost(ObserverPtr observer, int goal_index);
   LegibilityCost(ObserverPtr observer, int goal_index, TimeWeighting weighting);
   std::string name() const override { return "legibility"; }
-  double value(const Trajectory& trajectory) override;
-  double valueAndGradient(const Trajectory& trajectory, Trajectory& gradient) override;
+  using Cost::value;
+  using Cost::valueAndGradient;
+  std::unique_ptr<CostWorkspace> makeWorkspace() const override;
+  double value(const Trajectory& trajectory, CostWorkspace& workspace) const override;
+  double valueAndGradient(const Trajectory& trajectory, Trajectory& gradient,
+                          CostWorkspace& workspace) const override;
   int goalIndex() const { return goal_; }
   const Observer& observer() const { return *observer_; }
 
@@ -27,8 +31,6 @@ class LegibilityCost : public Cost {
   ObserverPtr observer_;
   int goal_;
   TimeWeighting weighting_;
-  ObserverWorkspace ws_;
-  RowMatrix dlogp_;
 };
 
 }  // namespace legible

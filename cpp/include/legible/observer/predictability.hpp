@@ -16,13 +16,16 @@ class PredictabilityCost : public Cost {
   /// Throws InvalidArgument for a null observer.
   explicit PredictabilityCost(ObserverPtr observer);
   std::string name() const override { return "predictability_cost"; }
-  double value(const Trajectory& trajectory) override;
-  double valueAndGradient(const Trajectory& trajectory, Trajectory& gradient) override;
+  using Cost::value;
+  using Cost::valueAndGradient;
+  std::unique_ptr<CostWorkspace> makeWorkspace() const override;
+  double value(const Trajectory& trajectory, CostWorkspace& workspace) const override;
+  double valueAndGradient(const Trajectory& trajectory, Trajectory& gradient,
+                          CostWorkspace& workspace) const override;
   const Observer& observer() const { return *observer_; }
 
  private:
   ObserverPtr observer_;
-  ObserverWorkspace ws_;
 };
 
 /// log PREDICTABILITY[xi] = -C[xi] (Eq. 3.9 in log space: exp(-C) underflows for large C).

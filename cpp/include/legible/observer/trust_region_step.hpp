@@ -59,6 +59,7 @@ class TrustRegionStep : public StepRule {
 
   NaturalGradientStep unconstrained_;  ///< Eq. 4.12's step, taken first
   CostPtr cost_;
+  std::unique_ptr<CostWorkspace> workspace_;  ///< the cost's scratch (one rule serves one solve)
   double beta_;
   Trajectory anchor_;
   int active_steps_ = 0;
