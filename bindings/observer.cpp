@@ -277,7 +277,6 @@ void bindObserver(py::module_& m) {
            const py::object& initial, const py::object& predictable_options, const py::object& options,
            const std::vector<ConstraintPtr>& constraints) {
           if (!observer) throw InvalidArgument("observer must be a legible.Observer");
-          if (multi_start < 0) throw InvalidArgument("multi_start must be >= 0");
           ObserverPlanOptions o = planOptions(n, trust_region, multi_start, seed, perturbation, initial,
                                               predictable_options, options);
           o.constraints = constraints;

@@ -160,9 +160,7 @@ def _plan_observer(strategy, robot, start, goals, goal_index, scene, trust_regio
     elif not isinstance(observer, _core.Observer):
         raise TypeError("observer must be a legible.Observer or None")
     if trust_region is not None:
-        trust_region = float(trust_region)
-        if not np.isfinite(trust_region) or trust_region < 0:
-            raise _core.InvalidArgumentError(f"trust_region (beta) must be a finite number >= 0, got {trust_region}")
+        trust_region = float(trust_region)  # checked in C++ (observer_planning.cpp)
     start = np.asarray(start, dtype=float)
     q_goal = goal_configuration(robot, goals[goal_index] if targets is None else targets[goal_index],
                                 observer.space, start, seed, scene)
