@@ -147,18 +147,39 @@ TEST(DistanceFieldCache, KeyedByContentSharedByCopiesAndThreads) {
   EXPECT_LE(cache.size(), 4u);
 }
 
-// The field is built inside the time budget: a scene whose field takes far longer to build
-// than the budget returns TimeLimit at about the budget (the build goes on and is cached).
-TEST(Plan, SdfBuildCountsInsideTheTimeLimit) {
-  auto robot = robots::pointRobot(3);
+ScenePtr manySpheres(unsigned seed) {
   auto scene = std::make_shared<Scene>();
-  std::mt19937 rng(0);
+  std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int i = 0; i < 1500; ++i) {
     Pose pose = Pose::Identity();
     pose.translation() << 1.2 * u(rng), 1.2 * u(rng), 2.0 + 0.3 * u(rng);
     scene->addSphere(0.03, pose);
   }
+  return scene;
+}
+
+TEST(DistanceFieldCache, AbandonedBuildsAreCancelledAndBuiltAgainOnDemand) {
+  std::atomic<bool> stop{true};
+  EXPECT_THROW(makeSceneDistanceField(*manySpheres(1), 0.1, 0.02, &stop), PlanningError);
+  DistanceFieldCache cache(4);
+  std::vector<ScenePtr> scenes = {manySpheres(1), manySpheres(2), manySpheres(3)};
+  for (const ScenePtr& s : scenes)  // nobody waits: abandoned at once
+    EXPECT_EQ(cache.get(*s, 0.1, 0.01, std::chrono::steady_clock::now()), nullptr);
+  // The first two were cancelled when later builds started; asking again builds the field.
+  const auto field = cache.get(*scenes[0], 0.1, 0.01);
+  ASSERT_NE(field, nullptr);
+  const auto direct = makeSceneDistanceField(*scenes[0], 0.1, 0.01);
+  const Eigen::Vector3d p(0.1, -0.2, 2.05);
+  EXPECT_EQ(field->value(p), direct->value(p));
+  EXPECT_LE(cache.size(), 3u);
+}
+
+// The field is built inside the time budget: a scene whose field takes far longer to build
+// than the budget returns TimeLimit at about the budget (the build goes on and is cached).
+TEST(Plan, SdfBuildCountsInsideTheTimeLimit) {
+  auto robot = robots::pointRobot(3);
+  const ScenePtr scene = manySpheres(0);
   TrajectoryProblem p;
   p.robot = robot;
   p.scene = scene;

@@ -98,13 +98,13 @@ void validate(const ChompOptions& o) {
 double fieldPadding(const ChompOptions& options) { return std::max(2.0 * options.epsilon, 0.1); }
 
 std::shared_ptr<const DistanceField> makeSceneDistanceField(const Scene& scene, double padding,
-                                                            double resolution) {
+                                                            double resolution, const std::atomic<bool>* cancel) {
   require(padding >= 0.0 && std::isfinite(padding), "padding must be >= 0 (metres)");
   Eigen::AlignedBox3d box = scene.bounds();
   if (box.isEmpty()) box = Eigen::AlignedBox3d(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
   const Eigen::Vector3d pad = Eigen::Vector3d::Constant(padding + 2.0 * resolution);
   return std::make_shared<const DistanceField>(
-      scene, Eigen::AlignedBox3d(box.min() - pad, box.max() + pad), resolution);
+      scene, Eigen::AlignedBox3d(box.min() - pad, box.max() + pad), resolution, cancel);
 }
 
 namespace {

@@ -1,6 +1,7 @@
 #include "legible/chomp/distance_field_cache.hpp"
 
 #include <algorithm>
+#include <thread>
 
 #include "legible/chomp/chomp_solver.hpp"
 
@@ -18,9 +19,17 @@ DistanceFieldCache::DistanceFieldCache(std::size_t capacity) : capacity_(capacit
 }
 
 DistanceFieldCache::~DistanceFieldCache() {
-  // Builds still running hold only their own scene copy; waiting for them here keeps their
-  // threads from outliving the cache.
-  for (Entry& e : entries_) e.field.wait();
+  // Builds run on detached threads; stop them and wait until each has handed over its result
+  // (it drops its scene copy before that), so none outlives the cache.
+  std::vector<std::shared_future<FieldPtr>> pending;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (Entry& e : entries_) {
+      e.build->cancel = true;
+      pending.push_back(e.field);
+    }
+  }
+  for (auto& f : pending) f.wait();
 }
 
 void DistanceFieldCache::evictFinished() {
@@ -33,39 +42,74 @@ void DistanceFieldCache::evictFinished() {
   }
 }
 
+void DistanceFieldCache::cancelAbandoned() {
+  Entry* newest = nullptr;
+  for (Entry& e : entries_) {
+    if (ready(e.field) || e.build->waiters > 0 || e.build->cancel) continue;
+    if (!newest || e.last_use > newest->last_use) {
+      if (newest) newest->build->cancel = true;
+      newest = &e;
+    } else {
+      e.build->cancel = true;
+    }
+  }
+}
+
 DistanceFieldCache::FieldPtr DistanceFieldCache::get(const Scene& scene, double padding, double resolution,
                                                      std::optional<Clock::time_point> deadline) {
   std::shared_future<FieldPtr> field;
+  std::shared_ptr<Build> build;
   {
     std::lock_guard<std::mutex> lock(mutex_);
+    // Cancelled builds and failed ones are dropped (dropping a future never blocks here).
+    entries_.erase(std::remove_if(entries_.begin(), entries_.end(),
+                                  [](const Entry& e) {
+                                    if (e.build->cancel) return true;
+                                    if (!ready(e.field)) return false;
+                                    try {
+                                      e.field.get();
+                                      return false;
+                                    } catch (...) {
+                                      return true;
+                                    }
+                                  }),
+                   entries_.end());
     for (Entry& e : entries_) {
       if (e.content == scene.contentId() && e.padding == padding && e.resolution == resolution) {
         e.last_use = ++clock_;
         field = e.field;
+        build = e.build;
         break;
       }
     }
     if (!field.valid()) {
+      build = std::make_shared<Build>();
+      std::promise<FieldPtr> promise;
+      field = promise.get_future().share();
       auto copy = std::make_shared<const Scene>(scene);
-      field = std::async(std::launch::async, [copy, padding, resolution]() {
-                return makeSceneDistanceField(*copy, padding, resolution);
-              }).share();
+      std::thread([promise = std::move(promise), copy, build, padding, resolution]() mutable {
+        try {
+          FieldPtr built = makeSceneDistanceField(*copy, padding, resolution, &build->cancel);
+          copy.reset();
+          promise.set_value(std::move(built));
+        } catch (...) {
+          copy.reset();
+          promise.set_exception(std::current_exception());
+        }
+      }).detach();
+      cancelAbandoned();
       evictFinished();
-      entries_.push_back({scene.contentId(), padding, resolution, field, ++clock_});
+      entries_.push_back({scene.contentId(), padding, resolution, field, build, ++clock_});
     }
+    ++build->waiters;
   }
-  if (deadline && field.wait_until(*deadline) != std::future_status::ready) return nullptr;
-  try {
-    return field.get();
-  } catch (...) {
+  const bool in_time = !deadline || field.wait_until(*deadline) == std::future_status::ready;
+  {
     std::lock_guard<std::mutex> lock(mutex_);
-    entries_.erase(std::remove_if(entries_.begin(), entries_.end(),
-                                  [&](const Entry& e) { return e.field.valid() && ready(e.field) &&
-                                                               e.content == scene.contentId() &&
-                                                               e.padding == padding && e.resolution == resolution; }),
-                   entries_.end());
-    throw;
+    --build->waiters;
   }
+  if (!in_time) return nullptr;
+  return field.get();  // rethrows the build's error (the entry is dropped on the next call)
 }
 
 std::size_t DistanceFieldCache::size() const {

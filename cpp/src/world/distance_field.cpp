@@ -55,7 +55,7 @@ double primitiveSignedDistance(const Shape& shape, const Eigen::Vector3d& p) {
 }
 
 DistanceField::DistanceField(const Scene& scene, const Eigen::AlignedBox3d& bounds,
-                             double resolution) {
+                             double resolution, const std::atomic<bool>* cancel) {
   const auto start = std::chrono::steady_clock::now();
   if (!(resolution > 0.0) || !std::isfinite(resolution)) {
     std::ostringstream os;
@@ -90,12 +90,16 @@ DistanceField::DistanceField(const Scene& scene, const Eigen::AlignedBox3d& boun
   std::vector<const SceneObject*> primitives, meshes;
   for (const auto& object : scene.objects())
     (object.shape.type == ShapeType::Mesh ? meshes : primitives).push_back(&object);
-  if (!primitives.empty()) addPrimitives(primitives);
-  if (!meshes.empty()) addMeshes(meshes);
+  if (!primitives.empty()) addPrimitives(primitives, cancel);
+  if (!meshes.empty()) addMeshes(meshes, cancel);
   build_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 namespace {
+
+void stopIfCancelled(const std::atomic<bool>* cancel) {
+  if (cancel && cancel->load(std::memory_order_relaxed)) throw PlanningError("distance field build cancelled");
+}
 
 /// Min-combines the signed distance of one primitive into the nodes [i0, i1) x [j0, j1) x
 /// [k0, k1), stepping the local point along z instead of transforming every node.
@@ -151,7 +155,8 @@ struct Primitive {
 
 }  // namespace
 
-void DistanceField::addPrimitives(const std::vector<const SceneObject*>& objects) {
+void DistanceField::addPrimitives(const std::vector<const SceneObject*>& objects,
+                                  const std::atomic<bool>* cancel) {
   std::vector<Primitive> primitives;
   for (const SceneObject* o : objects)
     primitives.push_back({o->shape.type, o->pose.inverse(), o->shape.radius, 0.5 * o->shape.length,
@@ -163,7 +168,8 @@ void DistanceField::addPrimitives(const std::vector<const SceneObject*>& objects
   const Eigen::Vector3d lo = bounds_.min();
   std::vector<double> centre_distance(primitives.size());
   for (int bi = 0; bi < size_[0]; bi += kBlock)
-    for (int bj = 0; bj < size_[1]; bj += kBlock)
+    for (int bj = 0; bj < size_[1]; bj += kBlock) {
+      stopIfCancelled(cancel);
       for (int bk = 0; bk < size_[2]; bk += kBlock) {
         const int first[3] = {bi, bj, bk};
         const int last[3] = {std::min(bi + kBlock, size_[0]), std::min(bj + kBlock, size_[1]),
@@ -181,9 +187,10 @@ void DistanceField::addPrimitives(const std::vector<const SceneObject*>& objects
         for (std::size_t o = 0; o < primitives.size(); ++o)
           if (centre_distance[o] <= cutoff) primitives[o].fill(first, last, lo, resolution_, size_, values_.data());
       }
+    }
 }
 
-void DistanceField::addMeshes(const std::vector<const SceneObject*>& meshes) {
+void DistanceField::addMeshes(const std::vector<const SceneObject*>& meshes, const std::atomic<bool>* cancel) {
   const int nx = size_[0], ny = size_[1], nz = size_[2];
   const Eigen::Vector3d lo = bounds_.min();
   const double h = resolution_;
@@ -192,6 +199,7 @@ void DistanceField::addMeshes(const std::vector<const SceneObject*>& meshes) {
   const double ox = 1.234567e-7 * h, oy = 2.718281e-7 * h;
   std::vector<std::pair<int, double>> crossings;  // (column, z)
   for (const SceneObject* object : meshes) {
+    stopIfCancelled(cancel);
     const Mesh& mesh = *object->shape.mesh;
     std::vector<Eigen::Vector3d> w(mesh.vertices.size());
     for (std::size_t v = 0; v < w.size(); ++v) w[v] = object->pose * mesh.vertices[v];

@@ -151,9 +151,10 @@ Result solveChomp(const ChompProblem& problem, const ChompOptions& options = {})
 
 /// The SDF solveChomp builds when none is given: `scene` over its bounds padded by
 /// `padding` metres (>= epsilon, so that beyond the grid, where the field extrapolates, the
-/// obstacle cost is zero as it should be), at `resolution` metres.
+/// obstacle cost is zero as it should be), at `resolution` metres; `cancel` as in DistanceField.
 std::shared_ptr<const DistanceField> makeSceneDistanceField(const Scene& scene, double padding,
-                                                            double resolution);
+                                                            double resolution,
+                                                            const std::atomic<bool>* cancel = nullptr);
 
 /// Padding of the SDF solveChomp builds: max(2 epsilon, 0.1) metres.
 double fieldPadding(const ChompOptions& options);

@@ -8,14 +8,18 @@
 //        GIL finds the field built for the original), the padding and the resolution;
 //   build: on a miss the field is built on its own thread from a copy of the scene; a caller
 //        with a deadline waits at most until it and gets null when the field is not ready (the
-//        build goes on and lands in the cache, so the work is not lost); concurrent callers of
-//        one key share one build;
-//   bound: at most `capacity` fields; the least recently used finished one is dropped first.
+//        build goes on and lands in the cache, so a retry finds it); concurrent callers of one
+//        key share one build;
+//   bound: at most `capacity` fields (the least recently used finished one is dropped first),
+//        and at most one abandoned build (nobody waiting) in flight: starting a build cancels
+//        the older abandoned ones, so callers with ever new scenes and short budgets do not pile
+//        up builds that compete for the CPU and memory.
 #pragma once
 
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
+#include <atomic>
 #include <future>
 #include <memory>
 #include <mutex>
@@ -47,13 +51,19 @@ class DistanceFieldCache {
   void clear();
 
  private:
+  struct Build {
+    std::atomic<bool> cancel{false};
+    int waiters = 0;  ///< callers waiting for it (guarded by the cache's mutex)
+  };
   struct Entry {
     std::uint64_t content = 0;
     double padding = 0.0, resolution = 0.0;
     std::shared_future<FieldPtr> field;
+    std::shared_ptr<Build> build;
     std::uint64_t last_use = 0;
   };
   void evictFinished();
+  void cancelAbandoned();
 
   std::size_t capacity_;
   std::vector<Entry> entries_;

@@ -23,6 +23,7 @@
 // allocate. The obstacle cost of CHOMP (Eq. 4.1) reads D(x) and its gradient from here.
 #pragma once
 
+#include <atomic>
 #include <vector>
 
 #include "legible/world/scene.hpp"
@@ -44,8 +45,11 @@ class DistanceField {
 
   /// Samples the signed distance of `scene` over `bounds` at `resolution` metres.
   /// Throws InvalidArgument for a non-positive resolution, an empty/invalid/non-finite box
-  /// (every side must be positive) or a grid of more than kMaxNodes nodes.
-  DistanceField(const Scene& scene, const Eigen::AlignedBox3d& bounds, double resolution);
+  /// (every side must be positive) or a grid of more than kMaxNodes nodes. When `cancel` is
+  /// given and becomes true the build stops early with PlanningError (checked once per block
+  /// of nodes and per mesh).
+  DistanceField(const Scene& scene, const Eigen::AlignedBox3d& bounds, double resolution,
+                const std::atomic<bool>* cancel = nullptr);
 
   /// Signed distance (metres, negative inside obstacles) at p; throws InvalidArgument for a
   /// non-finite p.
@@ -68,8 +72,8 @@ class DistanceField {
   std::uint64_t sceneVersion() const { return scene_version_; }
 
  private:
-  void addPrimitives(const std::vector<const SceneObject*>& objects);
-  void addMeshes(const std::vector<const SceneObject*>& meshes);
+  void addPrimitives(const std::vector<const SceneObject*>& objects, const std::atomic<bool>* cancel);
+  void addMeshes(const std::vector<const SceneObject*>& meshes, const std::atomic<bool>* cancel);
   double interpolate(const Eigen::Vector3d& p, Eigen::Vector3d* gradient) const;
 
   Eigen::AlignedBox3d bounds_;
