@@ -20,6 +20,8 @@ class CostBoundConstraint : public Constraint {
   void evaluate(const Trajectory& trajectory, const FreeRows& free,
                 ConstraintBlock& out) override;
   double bound() const { return bound_; }
+  bool relative() const { return relative_; }
+  const CostPtr& cost() const { return cost_; }
   void setBound(double bound);
 
  private:
@@ -27,6 +29,7 @@ class CostBoundConstraint : public Constraint {
   double bound_;
   bool relative_;
   Trajectory gradient_;
+  std::unique_ptr<CostWorkspace> workspace_;  ///< the cost's scratch
 };
 
 }  // namespace legible
