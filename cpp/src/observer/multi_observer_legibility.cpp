@@ -48,7 +48,24 @@ MultiObserverLegibilityCost::MultiObserverLegibilityCost(std::vector<ObserverPtr
     throw InvalidArgument("temperature must be a finite number > 0, got " + std::to_string(temperature));
 }
 
-Vector MultiObserverLegibilityCost::legibilities(const Trajectory& trajectory) {
+namespace {
+
+/// One workspace and one gradient per observer's legibility term.
+struct MultiObserverWorkspace : CostWorkspace {
+  std::vector<std::unique_ptr<CostWorkspace>> terms;
+  std::vector<Trajectory> gradients;
+};
+
+}  // namespace
+
+std::unique_ptr<CostWorkspace> MultiObserverLegibilityCost::makeWorkspace() const {
+  auto ws = std::make_unique<MultiObserverWorkspace>();
+  for (const auto& term : terms_) ws->terms.push_back(term->makeWorkspace());
+  ws->gradients.resize(terms_.size());
+  return ws;
+}
+
+Vector MultiObserverLegibilityCost::legibilities(const Trajectory& trajectory) const {
   Vector l(numObservers());
   for (int o = 0; o < numObservers(); ++o) l(o) = -terms_[o]->value(trajectory);
   return l;
@@ -77,15 +94,20 @@ double MultiObserverLegibilityCost::combine(const Vector& l, Vector* derivative)
   return lmin - temperature_ * std::log(sum);
 }
 
-double MultiObserverLegibilityCost::value(const Trajectory& trajectory) {
-  return -combine(legibilities(trajectory), nullptr);
+double MultiObserverLegibilityCost::value(const Trajectory& trajectory, CostWorkspace& workspace) const {
+  auto& w = workspaceAs<MultiObserverWorkspace>(workspace, "MultiObserverLegibilityCost");
+  Vector l(numObservers());
+  for (int o = 0; o < numObservers(); ++o) l(o) = -terms_[o]->value(trajectory, *w.terms[o]);
+  return -combine(l, nullptr);
 }
 
-double MultiObserverLegibilityCost::valueAndGradient(const Trajectory& trajectory, Trajectory& gradient) {
+double MultiObserverLegibilityCost::valueAndGradient(const Trajectory& trajectory, Trajectory& gradient,
+                                                     CostWorkspace& workspace) const {
+  auto& w = workspaceAs<MultiObserverWorkspace>(workspace, "MultiObserverLegibilityCost");
   const int k = numObservers();
   Vector l(k);
-  std::vector<Trajectory> grads(k);
-  for (int o = 0; o < k; ++o) l(o) = -terms_[o]->valueAndGradient(trajectory, grads[o]);
+  std::vector<Trajectory>& grads = w.gradients;
+  for (int o = 0; o < k; ++o) l(o) = -terms_[o]->valueAndGradient(trajectory, grads[o], *w.terms[o]);
   Vector dl;
   const double v = combine(l, &dl);
   gradient.setZero(trajectory.rows(), trajectory.cols());

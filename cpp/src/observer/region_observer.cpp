@@ -148,18 +148,34 @@ RegionLegibilityCost::RegionLegibilityCost(RegionObserverPtr observer, int regio
   observer_->checkRegionIndex(region_index);
 }
 
-double RegionLegibilityCost::value(const Trajectory& trajectory) {
-  observer_->infer(trajectory, ws_, false);
-  return -weighting_.normalized(static_cast<int>(trajectory.rows())).dot(ws_.p.col(region_));
+namespace {
+
+struct RegionLegibilityWorkspace : CostWorkspace {
+  RegionWorkspace observer;
+  RowMatrix dlogp;
+};
+
+}  // namespace
+
+std::unique_ptr<CostWorkspace> RegionLegibilityCost::makeWorkspace() const {
+  return std::make_unique<RegionLegibilityWorkspace>();
 }
 
-double RegionLegibilityCost::valueAndGradient(const Trajectory& trajectory, Trajectory& gradient) {
-  observer_->infer(trajectory, ws_, true);
+double RegionLegibilityCost::value(const Trajectory& trajectory, CostWorkspace& workspace) const {
+  RegionWorkspace& ws = workspaceAs<RegionLegibilityWorkspace>(workspace, "RegionLegibilityCost").observer;
+  observer_->infer(trajectory, ws, false);
+  return -weighting_.normalized(static_cast<int>(trajectory.rows())).dot(ws.p.col(region_));
+}
+
+double RegionLegibilityCost::valueAndGradient(const Trajectory& trajectory, Trajectory& gradient,
+                                              CostWorkspace& workspace) const {
+  auto& w = workspaceAs<RegionLegibilityWorkspace>(workspace, "RegionLegibilityCost");
+  observer_->infer(trajectory, w.observer, true);
   const Vector f = weighting_.normalized(static_cast<int>(trajectory.rows()));
-  dlogp_.setZero(trajectory.rows(), observer_->numRegions());
-  dlogp_.col(region_) = -(f.array() * ws_.p.col(region_).array()).matrix();
-  observer_->backpropagate(trajectory, ws_, dlogp_, gradient);
-  return -f.dot(ws_.p.col(region_));
+  w.dlogp.setZero(trajectory.rows(), observer_->numRegions());
+  w.dlogp.col(region_) = -(f.array() * w.observer.p.col(region_).array()).matrix();
+  observer_->backpropagate(trajectory, w.observer, w.dlogp, gradient);
+  return -f.dot(w.observer.p.col(region_));
 }
 
 }  // namespace legible

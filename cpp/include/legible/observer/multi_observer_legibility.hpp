@@ -33,10 +33,14 @@ class MultiObserverLegibilityCost : public Cost {
   MultiObserverLegibilityCost(std::vector<ObserverPtr> observers, std::vector<int> goal_indices,
                               MultiObserverMode mode, Vector weights = {}, double temperature = 0.02);
   std::string name() const override { return "multi_observer_legibility"; }
-  double value(const Trajectory& trajectory) override;
-  double valueAndGradient(const Trajectory& trajectory, Trajectory& gradient) override;
+  using Cost::value;
+  using Cost::valueAndGradient;
+  std::unique_ptr<CostWorkspace> makeWorkspace() const override;
+  double value(const Trajectory& trajectory, CostWorkspace& workspace) const override;
+  double valueAndGradient(const Trajectory& trajectory, Trajectory& gradient,
+                          CostWorkspace& workspace) const override;
   /// L_k of every observer at `trajectory`.
-  Vector legibilities(const Trajectory& trajectory);
+  Vector legibilities(const Trajectory& trajectory) const;
   /// The combination of `legibilities` (file comment), and its derivative in each L_k.
   double combine(const Vector& legibilities, Vector* derivative) const;
   int numObservers() const { return static_cast<int>(terms_.size()); }

@@ -75,15 +75,17 @@ class RegionLegibilityCost : public Cost {
   RegionLegibilityCost(RegionObserverPtr observer, int region_index);
   RegionLegibilityCost(RegionObserverPtr observer, int region_index, TimeWeighting weighting);
   std::string name() const override { return "region_legibility"; }
-  double value(const Trajectory& trajectory) override;
-  double valueAndGradient(const Trajectory& trajectory, Trajectory& gradient) override;
+  using Cost::value;
+  using Cost::valueAndGradient;
+  std::unique_ptr<CostWorkspace> makeWorkspace() const override;
+  double value(const Trajectory& trajectory, CostWorkspace& workspace) const override;
+  double valueAndGradient(const Trajectory& trajectory, Trajectory& gradient,
+                          CostWorkspace& workspace) const override;
 
  private:
   RegionObserverPtr observer_;
   int region_;
   TimeWeighting weighting_;
-  RegionWorkspace ws_;
-  RowMatrix dlogp_;
 };
 
 }  // namespace legible
