@@ -161,3 +161,17 @@ def test_infeasible_result_reports_no_first_feasible_time():
     assert not res.success and res.time_to_first_feasible is None
     assert res.time_to_first_feasible_s == -1
     assert res.min_clearance < 0
+
+
+def test_stationary_colliding_iterate_is_stalled_not_converged():
+    # With a tiny obstacle weight the straight line through the sphere's centre is (nearly) a
+    # stationary point of U that collides and no collision-free iterate is ever found: the
+    # stationarity test passes, but that is a stuck solve, not a converged one.
+    robot = _core.point_robot(2, 0.05, 10.0)
+    scene = lg.Scene()
+    scene.add_sphere(radius=0.3, position=(0.0, 0.0, 0.0))
+    res = lg.chomp(robot, scene, [-1.0, 0.0], [1.0, 0.0], n_waypoints=30, obstacle_weight=1e-3)
+    assert res.stationarity <= res.stationarity_tolerance
+    assert not res.success and not res.collision_free
+    assert res.status == "stalled", res.message
+    assert "no collision-free iterate" in res.message and "0.000000" not in res.message

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iomanip>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -57,6 +58,14 @@ void enforceJointLimits(Trajectory& xi, Trajectory& violation, const Metric& met
   }
   for (int j = 0; j < free.cols(); ++j)
     free.col(j) = free.col(j).cwiseMax(lower[j]).cwiseMin(upper[j]);
+}
+
+/// A number in a status message, with 3 significant digits at any scale (std::to_string's
+/// fixed 6 decimals print small residuals as 0.000000).
+std::string shortNumber(double x) {
+  std::ostringstream os;
+  os << std::setprecision(3) << x;
+  return os.str();
 }
 
 }  // namespace
@@ -539,9 +548,10 @@ void ChompRun::iterate() {
 }
 
 Result ChompRun::finalise() {
-  // A stationary iterate that is not the one returned (it collides or violates the
-  // constraints, and an earlier feasible iterate comes back) is not a converged result.
-  const bool stationary_but_infeasible = converged_ && have_feasible_ && !best_is_current_;
+  // A stationary iterate that collides or violates the constraints is not a converged result,
+  // whether an earlier feasible iterate comes back or none was ever found: CHOMP is stuck at
+  // an infeasible local minimum of U.
+  const bool stationary_but_infeasible = converged_ && !(have_feasible_ && best_is_current_);
   if (stationary_but_infeasible) {
     converged_ = false;
     stalled_ = true;
@@ -575,14 +585,14 @@ Result ChompRun::finalise() {
       stopped_       ? "stopped by the iteration observer after iteration " + std::to_string(result.iterations)
       : out_of_time_ ? "time limit reached"
       : stationary_but_infeasible
-          ? "stalled: the stationary iterate (||A^-1 grad U||_A = " + std::to_string(residual_) +
+          ? "stalled: the stationary iterate (||A^-1 grad U||_A = " + shortNumber(residual_) +
                 ") is not collision-free or violates the constraints"
       : stalled_   ? "stalled: no step of size 1/eta_k down to 2^-" + std::to_string(options_.max_backtracks) +
                        " of the last lowered the merit function"
-      : converged_ ? "stationary: ||A^-1 grad U||_A = " + std::to_string(residual_) + " <= " +
-                       std::to_string(tolerance_)
-                   : "iteration limit reached (||A^-1 grad U||_A = " + std::to_string(residual_) + " > " +
-                       std::to_string(tolerance_) + ")";
+      : converged_ ? "stationary: ||A^-1 grad U||_A = " + shortNumber(residual_) + " <= " +
+                       shortNumber(tolerance_)
+                   : "iteration limit reached (||A^-1 grad U||_A = " + shortNumber(residual_) + " > " +
+                       shortNumber(tolerance_) + ")";
   result.message = why + (have_feasible_ ? "; returned the best collision-free iterate"
                                          : "; no collision-free iterate found");
   // Constraints still violated at the returned trajectory: never success, whatever stopped the

@@ -41,8 +41,9 @@
 // "Converged" means
 //   r <= max(absolute_tolerance, relative_tolerance * r_0),
 // r_0 the residual at the initial trajectory; the result reports r in `stationarity`. The
-// status is Converged only when the stationary iterate is the one returned: a stationary
-// iterate that collides (an earlier collision-free one comes back) is Stalled.
+// status is Converged only when the stationary iterate is the one returned and is feasible: a
+// stationary iterate that collides is Stalled (with an earlier collision-free iterate if one
+// was found, else with success false).
 #pragma once
 
 #include <chrono>
