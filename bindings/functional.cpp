@@ -61,6 +61,8 @@ void bindFunctional(py::module_& m) {
                      "'auto', 'swept' (continuous sphere test of every motion) or 'sampled' (states at resolution)")
       .def_readwrite("sweep_step", &FunctionalOptions::sweep_step,
                      "piece length (rad) of the swept motion test; 0: the default (1/64 rad)")
+      .def_readwrite("direct_first", &FunctionalOptions::direct_first,
+                     "check the straight motion to each goal before growing a tree; return the first free one")
       .def_readwrite("collision_checker", &FunctionalOptions::collision_checker,
                      "validity checker: 'auto' (spheres for sphere robots in mesh-free scenes), 'fcl', 'spheres'")
       .def("__repr__", [](const FunctionalOptions& o) {

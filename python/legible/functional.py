@@ -49,7 +49,7 @@ def plan_functional(robot, scene, start, goal, planner="rrt_connect", time_limit
                     workspace_resolution=0.02, verify_resolution=None, range=None,
                     goal_bias=0.05, goal_tolerance=1e-6, goal_samples=8,
                     select_least_legible=None, observer=None, goal_index=None,
-                    collision_checker="auto", motion_check="auto", sweep_step=None):
+                    collision_checker="auto", motion_check="auto", sweep_step=None, direct_first=True):
     """Plans functional (merely collision-free) motion with OMPL; returns a ``Result``.
 
     Parameters
@@ -90,6 +90,10 @@ def plan_functional(robot, scene, start, goal, planner="rrt_connect", time_limit
         check at ``verify_resolution``).
     sweep_step : piece length (rad) of the swept test; ``None``: 1/64 rad (fewest checks per
         plan on MotionBenchMaker Panda among 1/128 .. 1/2, ``benchmarks/bench_mbm_rrt.py``).
+    direct_first : check the straight joint motion to each goal (nearest first) before growing
+        a tree and return the first free one, as MoveIt's and VAMP's RRT-Connect do
+        (``scores["direct_motion"]`` says which happened). ``select_least_legible`` turns it off:
+        its k paths are meant to differ.
     select_least_legible : k >= 1 plans k paths (seeds ``seed .. seed+k-1``) and keeps the
         successful one with the smallest legibility for ``observer`` and ``goal_index`` (the
         §7.3.3 selection rule, which emphasises functional paths that mislead an observer).
@@ -119,6 +123,7 @@ def plan_functional(robot, scene, start, goal, planner="rrt_connect", time_limit
     options.collision_checker = str(collision_checker)
     options.motion_check = str(motion_check)
     options.sweep_step = 0.0 if sweep_step is None else float(sweep_step)
+    options.direct_first = bool(direct_first) and select_least_legible is None
     start = np.ascontiguousarray(_real(start, "start"))
     if start.ndim != 1:
         raise _core.InvalidArgumentError(f"start must have shape ({robot.dof},), got {start.shape}")

@@ -239,6 +239,36 @@ Vector computeLeverArms(const RobotModel& robot) {
   return arms;
 }
 
+/// FunctionalOptions::direct_first: the straight motion from `start` to the nearest goal (in
+/// the state space's distance) whose motion the validator accepts becomes the problem's
+/// solution. False when every straight motion is blocked.
+bool addDirectMotion(const ob::SpaceInformationPtr& si_ptr, const JointSpace& space,
+                     ob::ProblemDefinition& pdef, const Vector& start, const std::vector<Vector>& goals) {
+  const ob::SpaceInformation& si = *si_ptr;
+  auto path = std::make_shared<og::PathGeometric>(si_ptr);
+  ob::State* from = si.allocState();
+  space.toState(start, from);
+  std::vector<std::pair<double, ob::State*>> ordered;
+  for (const Vector& g : goals) {
+    ob::State* to = si.allocState();
+    space.toState(g, to);
+    ordered.emplace_back(si.distance(from, to), to);
+  }
+  std::stable_sort(ordered.begin(), ordered.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  bool found = false;
+  for (const auto& [distance, to] : ordered) {
+    if (found || !si.checkMotion(from, to)) continue;
+    path->append(from);
+    path->append(to);
+    found = true;
+  }
+  for (auto& entry : ordered) si.freeState(entry.second);
+  si.freeState(from);
+  if (found) pdef.addSolutionPath(path, false, 0.0, "direct motion");
+  return found;
+}
+
 }  // namespace
 
 OmplPlanner::OmplPlanner(RobotModelPtr robot, ScenePtr scene)
@@ -471,12 +501,15 @@ Result OmplPlanner::planToAny(const Vector& start, const RowMatrix& goals,
   const bool anytime = options.planner != "rrt_connect" && options.planner != "rrt" &&
                        options.planner != "kpiece" && options.planner != "bkpiece";
   const double planning_budget = options.simplify && anytime ? kAnytimePlanningShare * budget : budget;
-  ob::PlannerStatus status;
-  try {
-    status = planner->solve(
-        ob::timedPlannerTerminationCondition(std::max(0.0, planning_budget - secondsSince(t0))));
-  } catch (const ompl::Exception& e) {
-    throw PlanningError("OMPL planner '" + options.planner + "' failed: " + e.what());
+  const bool direct = options.direct_first && addDirectMotion(si, space, *pdef, start, free_goals);
+  ob::PlannerStatus status(ob::PlannerStatus::EXACT_SOLUTION);
+  if (!direct) {
+    try {
+      status = planner->solve(
+          ob::timedPlannerTerminationCondition(std::max(0.0, planning_budget - secondsSince(t0))));
+    } catch (const ompl::Exception& e) {
+      throw PlanningError("OMPL planner '" + options.planner + "' failed: " + e.what());
+    }
   }
   const bool solved = status == ob::PlannerStatus::EXACT_SOLUTION && pdef->hasExactSolution();
   if (!solved) {
@@ -547,6 +580,7 @@ Result OmplPlanner::planToAny(const Vector& start, const RowMatrix& goals,
   }
   result.scores["sphere_checker"] = plan_with_spheres ? 1.0 : 0.0;
   result.scores["swept_motion_check"] = swept ? 1.0 : 0.0;
+  result.scores["direct_motion"] = direct ? 1.0 : 0.0;
   result.success = report.collision_free;
   result.time_to_first_feasible_s = first_solution_s;
   result.path_length = pathLength(result.trajectory);

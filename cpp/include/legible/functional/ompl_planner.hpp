@@ -73,6 +73,11 @@ struct FunctionalOptions {
   /// Piece length (rad, max-norm) of the swept test; 0: kDefaultSweepStep. Longer pieces mean
   /// fewer checks in free space and more halving near obstacles; every length is sound.
   double sweep_step = 0.0;
+  /// Check the straight joint-space motion from the start to each goal (nearest first) with
+  /// the planner's motion validator before growing any tree, and return the first free one
+  /// (what MoveIt's and VAMP's RRT-Connect do first). Off for a planner meant to sample a
+  /// distribution of paths (e.g. plan_functional(select_least_legible=)).
+  bool direct_first = true;
 };
 
 /// Default FunctionalOptions::sweep_step (rad).
