@@ -549,7 +549,7 @@ def main(argv=None):
     except CliError as err:
         print(f"legible {args.command}: error: {err}", file=sys.stderr)
         return err.code
-    except (lg.FileError, lg.ModelError) as err:
+    except (OSError, lg.ModelError) as err:  # lg.FileError is an OSError; so is an unwritable --out
         print(f"legible {args.command}: error: {err}", file=sys.stderr)
         return EXIT_FILE
     except lg.PlanningError as err:

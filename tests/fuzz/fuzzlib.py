@@ -272,7 +272,8 @@ def _call(entry, args):
         c = lg.OrientationConstraint(_robot(spec), tip_axis, world_axis)
         _finite_arrays(c.value(traj), "constraint value", out)
     else:
-        raise KeyError(entry)
+        import fuzz_files
+        return fuzz_files.call(entry, args)
     return out
 
 
@@ -488,6 +489,11 @@ ENTRY_POINTS = {
     "distance_field": distance_field_args(),
     "orientation_constraint": constraint_args(),
 }
+
+# The file loaders and the CLI (tests/fuzz/fuzz_files.py).
+import fuzz_files  # noqa: E402
+
+ENTRY_POINTS.update(fuzz_files.ENTRY_POINTS)
 
 # Entry points whose code belongs to the planning-core rooms (chomp, observer): their findings
 # are reported, not fixed here.

@@ -22,6 +22,7 @@ import fuzzlib  # noqa: E402
 # Calls per entry point at --scale 1 (planners are slower per call).
 CALLS = {name: 900 for name in fuzzlib.ENTRY_POINTS}
 CALLS.update({"plan_functional": 400, "chomp": 400, "robot.ik": 400})
+CALLS.update({"cli": 400})
 
 
 def run_entry(worker, entry, n, seed, stats, findings):

@@ -16,6 +16,8 @@ SHORT = {name: 100 for name in fuzzlib.ENTRY_POINTS if name not in fuzzlib.CORE_
 SHORT["plan_functional"] = 40
 SHORT["robot.from_urdf"] = 200
 SHORT["scene.add"] = 150
+SHORT.update({"cli": 20, "io.load_moveit_scene": 30, "io.load_request": 30, "trajectory_io.load": 30,
+              "robot.from_urdf_meshes": 30})
 
 
 @pytest.fixture(scope="module")
