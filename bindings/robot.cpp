@@ -222,6 +222,7 @@ void bindRobot(py::module_& m) {
       .def_readonly("orientation_error", &IkResult::orientation_error)
       .def_readonly("iterations", &IkResult::iterations)
       .def_readonly("attempts", &IkResult::attempts)
+      .def_readonly("time_limit_reached", &IkResult::time_limit_reached)
       .def("__iter__", [](const IkResult& r) { return py::iter(py::make_tuple(r.q, r.success)); })
       .def("__bool__", [](const IkResult& r) { return r.success; })
       .def("__repr__", [](const IkResult& r) {
@@ -339,7 +340,7 @@ void bindRobot(py::module_& m) {
          "Raises InvalidArgumentError unless q has dof finite entries within the limits.")
       .def("ik", [](const RobotModel& r, const py::object& pose, bool position_only, std::uint64_t seed,
                     int restarts, const py::object& q0, int tip, double position_tolerance,
-                    double orientation_tolerance, int max_iterations) {
+                    double orientation_tolerance, int max_iterations, double time_limit) {
         IkOptions opt;
         Pose target = Pose::Identity();
         const auto arr = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(pose);
@@ -357,16 +358,18 @@ void bindRobot(py::module_& m) {
         opt.position_tolerance = position_tolerance;
         opt.orientation_tolerance = orientation_tolerance;
         opt.max_iterations = max_iterations;
+        opt.time_limit = time_limit;
         if (!q0.is_none()) opt.initial_guess = toConfiguration(r, q0, "q0");
         py::gil_scoped_release release;
         return solveIk(r, target, opt);
       }, py::arg("pose"), py::arg("position_only") = false, py::arg("seed") = 0, py::arg("restarts") = 20,
          py::arg("q0") = py::none(), py::arg("tip") = 0, py::arg("position_tolerance") = 1e-5,
-         py::arg("orientation_tolerance") = 1e-4, py::arg("max_iterations") = 150,
+         py::arg("orientation_tolerance") = 1e-4, py::arg("max_iterations") = 150, py::arg("time_limit") = 0.0,
          "Inverse kinematics of tip `tip` for a (4, 4) pose (or a (3,) position, which implies\n"
          "position_only): damped least squares within the joint limits, started at q0 (or the\n"
          "middle of the limits) and then at `restarts` random configurations drawn from a\n"
-         "generator seeded with `seed`. Returns an IkResult (unpacks as q, success).")
+         "generator seeded with `seed`, within `time_limit` seconds of wall time (0: no limit; the best\n"
+         "configuration so far comes back, time_limit_reached set). Returns an IkResult (unpacks as q, success).")
       .def("__repr__", &robotRepr);
 
   m.def("point_robot", [](int dim, double radius, double bound) { return hold(robots::pointRobot(dim, radius, bound)); },

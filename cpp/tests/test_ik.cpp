@@ -3,6 +3,9 @@
 // the result is a deterministic function of the seed.
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <cmath>
+#include <limits>
 #include <random>
 
 #include "legible/robot/builtin_robots.hpp"
@@ -88,6 +91,30 @@ TEST(InverseKinematics, UnreachableIsAResultNotAnException) {
   EXPECT_NO_THROW(wam->checkConfiguration(r.q, "q", true));
 }
 
+TEST(InverseKinematics, TimeLimitStopsTheRestartsWithTheBestSoFar) {
+  const auto wam = robots::wam7();
+  Pose far = Pose::Identity();
+  far.translation() = Eigen::Vector3d(2.0, 0.0, 0.5);
+  IkOptions opt;
+  opt.max_restarts = IkOptions::kMaxRestarts;
+  opt.time_limit = 0.02;
+  const auto t0 = std::chrono::steady_clock::now();
+  const IkResult r = solveIk(*wam, far, opt);
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_TRUE(r.time_limit_reached);
+  EXPECT_FALSE(r.success);
+  EXPECT_LT(r.attempts, IkOptions::kMaxRestarts + 1);
+  EXPECT_GT(r.position_error, 0.8);
+  EXPECT_NO_THROW(wam->checkConfiguration(r.q, "q", true));
+  EXPECT_LT(elapsed, 2.0);  // a hang guard only: bench_time_limits.py measures the overshoot
+  // A reachable pose within a budget is solved, and the flag stays down.
+  opt.time_limit = 5.0;
+  std::mt19937_64 rng(4);
+  const IkResult ok = solveIk(*wam, tipPose(*wam, randomConfiguration(*wam, rng)), opt);
+  EXPECT_TRUE(ok.success);
+  EXPECT_FALSE(ok.time_limit_reached);
+}
+
 TEST(InverseKinematics, PlanarArmAndSecondTip) {
   const auto arm = robots::planarArm({1.0, 0.8, 0.5});
   Pose target = Pose::Identity();
@@ -110,6 +137,11 @@ TEST(InverseKinematics, BadOptions) {
   IkOptions bad_restarts;
   bad_restarts.max_restarts = -1;
   EXPECT_THROW(solveIk(*wam, Pose::Identity(), bad_restarts), InvalidArgument);
+  for (double t : {-1.0, std::nan(""), std::numeric_limits<double>::infinity()}) {
+    IkOptions bad_time;
+    bad_time.time_limit = t;
+    EXPECT_THROW(solveIk(*wam, Pose::Identity(), bad_time), InvalidArgument) << t;
+  }
   Pose nan = Pose::Identity();
   nan.translation().x() = std::nan("");
   EXPECT_THROW(solveIk(*wam, nan, IkOptions{}), InvalidArgument);

@@ -1,5 +1,6 @@
 #include "legible/functional/goal_sampler.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <random>
 #include <string>
@@ -36,10 +37,8 @@ RowMatrix sampleGoalConfigurations(CollisionChecker& checker, const GoalRegion& 
   KinematicsData data(robot);
   const int tip_link = robot.tips()[options.tip];
   const auto t0 = std::chrono::steady_clock::now();
-  auto out_of_time = [&] {
-    return options.time_limit > 0.0 &&
-           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() >= options.time_limit;
-  };
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  auto out_of_time = [&] { return options.time_limit > 0.0 && elapsed() >= options.time_limit; };
   for (int attempt = 0; attempt < options.attempts && static_cast<int>(found.size()) < options.samples &&
                         !out_of_time();
        ++attempt) {
@@ -49,6 +48,7 @@ RowMatrix sampleGoalConfigurations(CollisionChecker& checker, const GoalRegion& 
     ik.tip = options.tip;
     ik.seed = rng();
     ik.initial_guess = near;
+    if (options.time_limit > 0.0) ik.time_limit = std::max(1e-9, options.time_limit - elapsed());  // IK restarts too
     const IkResult solution = solveIk(robot, region.sample(u), ik);
     if (!solution.success) continue;
     forwardKinematics(robot, data, solution.q);

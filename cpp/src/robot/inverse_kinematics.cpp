@@ -1,6 +1,7 @@
 #include "legible/robot/inverse_kinematics.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -68,7 +69,14 @@ IkResult solveIk(const RobotModel& model, const Pose& target, const IkOptions& o
   if (options.max_restarts < 0 || options.max_restarts > IkOptions::kMaxRestarts)
     throw InvalidArgument("max_restarts must lie in [0, " + std::to_string(IkOptions::kMaxRestarts) +
                           "], got " + std::to_string(options.max_restarts));
+  if (!(options.time_limit >= 0.0) || !std::isfinite(options.time_limit))
+    throw InvalidArgument("time_limit must be finite and >= 0 (0: none), got " + std::to_string(options.time_limit));
   if (options.initial_guess) requireVector(*options.initial_guess, model.dof(), "initial_guess");
+  const auto t0 = std::chrono::steady_clock::now();
+  auto out_of_time = [&] {
+    return options.time_limit > 0.0 &&
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() >= options.time_limit;
+  };
 
   const int link = model.tips()[options.tip];
   const int rows = options.position_only ? 3 : 6;
@@ -81,7 +89,7 @@ IkResult solveIk(const RobotModel& model, const Pose& target, const IkOptions& o
   best.q = Vector::Zero(dof);
   double best_norm = std::numeric_limits<double>::infinity();
   Vector q(dof);
-  for (int attempt = 0; attempt <= options.max_restarts; ++attempt) {
+  for (int attempt = 0; attempt <= options.max_restarts && !best.time_limit_reached; ++attempt) {
     for (int i = 0; i < dof; ++i) {
       const double lo = std::isfinite(model.joints()[i].lower) ? model.joints()[i].lower : -M_PI;
       const double hi = std::isfinite(model.joints()[i].upper) ? model.joints()[i].upper : M_PI;
@@ -102,6 +110,10 @@ IkResult solveIk(const RobotModel& model, const Pose& target, const IkOptions& o
       if (it > 0 && it % kStallWindow == 0) {
         if (r.norm > 0.5 * checkpoint) break;
         checkpoint = r.norm;
+      }
+      if (out_of_time()) {
+        best.time_limit_reached = true;
+        break;
       }
       ++best.iterations;
       frameJacobian(model, ws.data, link, ws.jacobian);
@@ -133,7 +145,10 @@ IkResult solveIk(const RobotModel& model, const Pose& target, const IkOptions& o
       best.orientation_error = r.orientation;
       best.success = ok;
     }
-    if (ok) break;
+    if (ok) {
+      best.time_limit_reached = false;
+      break;
+    }
   }
   return best;
 }

@@ -23,6 +23,9 @@ struct IkOptions {
   double position_tolerance = 1e-5;   ///< metres
   double orientation_tolerance = 1e-4;  ///< radians (angle of the residual rotation)
   int max_iterations = 150;           ///< per attempt
+  /// Wall-time budget (s) of the whole call, checked at every iteration; 0: none (the restart
+  /// and iteration caps bound it). The best configuration so far comes back when it runs out.
+  double time_limit = 0.0;
   /// First attempt starts here (clamped to the limits); otherwise at the middle of the limits.
   std::optional<Vector> initial_guess;
 };
@@ -36,12 +39,13 @@ struct IkResult {
   double orientation_error = 0.0;  ///< angle of R_target R(q)^T in radians (0 if position_only)
   int iterations = 0;
   int attempts = 0;
+  bool time_limit_reached = false;  ///< stopped by IkOptions::time_limit before success
 };
 
 /// Solves for a configuration within the joint limits whose tip pose matches `target` (world
 /// frame, i.e. the model's base frame). Deterministic for a given seed. Throws InvalidArgument
 /// for a non-finite target, a tip index out of range, non-positive tolerances or iterations, a
-/// negative restart count or an initial guess of the wrong length. Failure to reach the
+/// negative restart count or time limit, or an initial guess of the wrong length. Failure to reach the
 /// tolerances is reported by success = false, not by an exception.
 IkResult solveIk(const RobotModel& model, const Pose& target, const IkOptions& options = {});
 
