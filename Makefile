@@ -17,7 +17,7 @@ export MPLBACKEND ?= Agg
 CCACHE := $(shell command -v ccache 2>/dev/null)
 export CCACHE_BASEDIR := $(CURDIR)
 
-.PHONY: all deps build test test-cpp test-python demo bench install clean bench-data deps-viz stubs docs fuzz test-asan
+.PHONY: all deps build test test-cpp test-python demo bench install clean bench-data deps-viz stubs docs fuzz test-asan test-tsan
 
 all: build
 
@@ -107,6 +107,23 @@ test-asan: deps
 	  LD_PRELOAD=$$($(CXX) -print-file-name=libasan.so):$$($(CXX) -print-file-name=libubsan.so) \
 	  PYTHONPATH=$(CURDIR)/python:$(CURDIR)/$(ASAN_BUILD_DIR)/python \
 	  $$($(PYTHON) -c 'import sys; print(sys.executable)') -m pytest -q -p no:cacheprovider $(ASAN_PYTEST)
+
+# ThreadSanitizer build in build-tsan/ of the core and the gtests that solve from several
+# threads (TSAN_GTESTS, the tests matching TSAN_FILTER: time-limited single-thread tests would
+# only see TSan's ~10x slowdown); halts at the first data race. OMPL, FCL and KDL are not
+# instrumented, so races inside them are not seen; our code and the calls into them are.
+TSAN_BUILD_DIR ?= build-tsan
+TSAN_GTESTS ?= test_concurrent_solvers test_path_constraint_threads test_sphere_collision
+TSAN_FILTER ?= *Thread*
+TSAN_ENV := TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1:history_size=4
+test-tsan: deps
+	@if [ ! -f $(TSAN_BUILD_DIR)/build.ninja ]; then \
+	  cmake -S . -B $(TSAN_BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLEGIBLE_SANITIZE_THREAD=ON \
+	    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DLEGIBLE_BUILD_BENCHMARKS=OFF -DLEGIBLE_BUILD_PYTHON=OFF \
+	    $(if $(CCACHE),-DCMAKE_CXX_COMPILER_LAUNCHER=$(CCACHE)); \
+	fi
+	cmake --build $(TSAN_BUILD_DIR) -j $(JOBS) --target $(TSAN_GTESTS)
+	for t in $(TSAN_GTESTS); do $(TSAN_ENV) $(TSAN_BUILD_DIR)/$$t --gtest_filter='$(TSAN_FILTER)' || exit 1; done
 
 demo: build
 	$(PYTHON) -m legible.cli demo --out out
