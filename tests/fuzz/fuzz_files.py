@@ -189,7 +189,8 @@ def trajectory_file_args(draw):
         rows = [[t] + row + (row if len(header) > len(names) + 1 else []) for t, row in zip(times, q)]
         doc = draw(mutated_tree({"header": header, "rows": rows}))
         out = io.StringIO()
-        for row in [doc.get("header", [])] + list(doc.get("rows", []) or []):
+        rows = doc.get("rows", [])
+        for row in [doc.get("header", [])] + (rows if isinstance(rows, list) else [rows]):
             out.write(",".join(str(x) for x in (row if isinstance(row, list) else [row])) + "\n")
         text = out.getvalue()
     else:
