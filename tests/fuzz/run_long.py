@@ -55,6 +55,7 @@ def main():
     args = ap.parse_args()
     stats = collections.defaultdict(collections.Counter)
     findings = {}
+    fuzzlib.STRICT_TIME = True  # overruns of 1.1 x limit + 10 ms are findings here
     worker = fuzzlib.Worker(timeout=args.timeout)
     t0 = time.monotonic()
     try:
