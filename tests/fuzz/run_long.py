@@ -75,7 +75,7 @@ def main():
              f"shared, loaded 2-core machine ({platform.python_version()}). 'rejected' = a typed error "
              "(the project's errors, ValueError, TypeError); every other column but 'ok' is a finding. "
              "Entry points marked * belong to the planning-core rooms (CHOMP, observer): their findings "
-             "are listed for that room, not fixed here. For `cli` (python -m legible.cli in the worker), 'ok' = "
+             "are listed for that room, not fixed here. For `cli` (legible.cli.main(argv) called in the worker process), 'ok' = "
              "one of the documented exit codes 0-4 with no exception out of main and no traceback on stderr; the "
              "other file entry points load mutated files written by the worker (tests/fuzz/fuzz_files.py).", "",
              "| entry point | calls | " + " | ".join(kinds) + " | seconds |",
