@@ -28,7 +28,7 @@ FAILURES = ("untyped", "broken", "crash", "hang")
 
 STATUSES = {"converged", "iteration_limit", "time_limit", "solved", "no_solution",
             "start_in_collision", "goal_in_collision", "goal_unreachable",
-            "constraints_infeasible", "trust_region_infeasible"}
+            "constraints_infeasible", "trust_region_infeasible", "stalled", "stopped"}
 
 # ------------------------------------------------------------------ strategies (parent side)
 
