@@ -19,7 +19,7 @@ export MPLBACKEND ?= Agg
 CCACHE := $(shell command -v ccache 2>/dev/null)
 export CCACHE_BASEDIR := $(CURDIR)
 
-.PHONY: all deps build test test-cpp test-python demo bench install clean bench-data deps-viz stubs docs fuzz test-asan
+.PHONY: all deps build test test-cpp test-python demo bench install clean bench-data deps-viz stubs docs fuzz test-asan test-tsan
 
 all: build
 
@@ -86,9 +86,15 @@ fuzz: build
 
 # ASan + UBSan build of the core, the module and the gtests in build-asan/; ctest (with leak
 # checks), then pytest with libasan preloaded into the real interpreter (not a shell shim).
-# ASAN_PYTEST selects the tests.
+# ASAN_PYTEST selects the tests. CI (.ci/run) runs ASAN_PYTEST_CI: the whole suite (12.4 min
+# under ASan on the loaded 2-core machine, against 9.4 min without) except the viewer's browser
+# tests (chromium inherits the preloaded libasan and does not start) and the OMPL planners test
+# whose 1.5 s budget ASan's slowdown overruns (test_reliability.py::test_planners_brought_back...).
 ASAN_BUILD_DIR ?= build-asan
 ASAN_PYTEST ?= tests/python tests/fuzz
+ASAN_PYTEST_CI := tests/python tests/fuzz --deselect tests/python/test_viz.py::test_robot_is_drawn_and_the_slider_moves_it \
+	--deselect tests/python/test_viz.py::test_export_html_is_a_page_that_draws_without_a_server \
+	--deselect tests/python/test_reliability.py::test_planners_brought_back_solve_the_wam_around_a_wall
 ASAN_ENV := ASAN_OPTIONS=detect_leaks=1:fast_unwind_on_malloc=0:abort_on_error=1:strict_init_order=1 \
 	LSAN_OPTIONS=suppressions=$(CURDIR)/tests/asan/lsan.supp:print_suppressions=0 \
 	UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
@@ -106,6 +112,23 @@ test-asan: deps
 	  LD_PRELOAD=$$($(CXX) -print-file-name=libasan.so):$$($(CXX) -print-file-name=libubsan.so) \
 	  PYTHONPATH=$(CURDIR)/python:$(CURDIR)/$(ASAN_BUILD_DIR)/python \
 	  $$($(PYTHON) -c 'import sys; print(sys.executable)') -m pytest -q -p no:cacheprovider $(ASAN_PYTEST)
+
+# ThreadSanitizer build in build-tsan/ of the core and the gtests that solve from several
+# threads (TSAN_GTESTS, the tests matching TSAN_FILTER: time-limited single-thread tests would
+# only see TSan's ~10x slowdown); halts at the first data race. OMPL, FCL and KDL are not
+# instrumented, so races inside them are not seen; our code and the calls into them are.
+TSAN_BUILD_DIR ?= build-tsan
+TSAN_GTESTS ?= test_concurrent_solvers test_path_constraint_threads test_sphere_collision
+TSAN_FILTER ?= *Thread*
+TSAN_ENV := TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1:history_size=4
+test-tsan: deps
+	@if [ ! -f $(TSAN_BUILD_DIR)/build.ninja ]; then \
+	  cmake -S . -B $(TSAN_BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLEGIBLE_SANITIZE_THREAD=ON \
+	    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DLEGIBLE_BUILD_BENCHMARKS=OFF -DLEGIBLE_BUILD_PYTHON=OFF \
+	    $(if $(CCACHE),-DCMAKE_CXX_COMPILER_LAUNCHER=$(CCACHE)); \
+	fi
+	cmake --build $(TSAN_BUILD_DIR) -j $(JOBS) --target $(TSAN_GTESTS)
+	for t in $(TSAN_GTESTS); do $(TSAN_ENV) $(TSAN_BUILD_DIR)/$$t --gtest_filter='$(TSAN_FILTER)' || exit 1; done
 
 demo: build
 	$(PYTHON) -m legible.cli demo --out out

@@ -28,7 +28,7 @@ FAILURES = ("untyped", "broken", "crash", "hang")
 
 STATUSES = {"converged", "iteration_limit", "time_limit", "solved", "no_solution",
             "start_in_collision", "goal_in_collision", "goal_unreachable",
-            "constraints_infeasible", "trust_region_infeasible"}
+            "constraints_infeasible", "trust_region_infeasible", "stalled", "stopped"}
 
 # ------------------------------------------------------------------ strategies (parent side)
 
@@ -167,6 +167,16 @@ def _finite_arrays(obj, where, out):
             _finite_arrays(v, f"{where}[{i}]", out)
 
 
+# The issue's target, 1.1 x limit + 10 ms, is a measurement: the long profile (run_long.py,
+# which sets STRICT_TIME before its worker forks) records overruns of it as findings. The short
+# profile in `make test` runs on loaded machines, so there a time limit is only a hang guard.
+STRICT_TIME = False
+
+
+def allowed_time(time_limit):
+    return 1.1 * time_limit + 0.010 if STRICT_TIME else time_limit + 2.0
+
+
 def _check_result(res, robot, start, goal, time_limit, out, check_limits=True):
     """Invariants every planner's Result must keep."""
     if res.status not in STATUSES:
@@ -177,7 +187,7 @@ def _check_result(res, robot, start, goal, time_limit, out, check_limits=True):
         v = getattr(res, name)
         if np.isnan(v):
             out.append(f"NaN in result.{name}")
-    if time_limit is not None and res.time_s > 1.1 * time_limit + 0.010:
+    if time_limit is not None and res.time_s > allowed_time(time_limit):
         out.append(f"time limit {time_limit} s overrun: {res.time_s:.3f} s")
     if res.success:
         if traj.ndim != 2 or traj.shape[0] < 2 or not np.isfinite(traj).all():
@@ -272,7 +282,8 @@ def _call(entry, args):
         c = lg.OrientationConstraint(_robot(spec), tip_axis, world_axis)
         _finite_arrays(c.value(traj), "constraint value", out)
     else:
-        raise KeyError(entry)
+        import fuzz_files
+        return fuzz_files.call(entry, args)
     return out
 
 
@@ -488,6 +499,11 @@ ENTRY_POINTS = {
     "distance_field": distance_field_args(),
     "orientation_constraint": constraint_args(),
 }
+
+# The file loaders and the CLI (tests/fuzz/fuzz_files.py).
+import fuzz_files  # noqa: E402
+
+ENTRY_POINTS.update(fuzz_files.ENTRY_POINTS)
 
 # Entry points whose code belongs to the planning-core rooms (chomp, observer): their findings
 # are reported, not fixed here.

@@ -23,6 +23,7 @@ from legible.log import progress  # noqa: E402
 # Calls per entry point at --scale 1 (planners are slower per call).
 CALLS = {name: 900 for name in fuzzlib.ENTRY_POINTS}
 CALLS.update({"plan_functional": 400, "chomp": 400, "robot.ik": 400})
+CALLS.update({"cli": 400})
 
 
 def run_entry(worker, entry, n, seed, stats, findings):
@@ -55,6 +56,7 @@ def main():
     args = ap.parse_args()
     stats = collections.defaultdict(collections.Counter)
     findings = {}
+    fuzzlib.STRICT_TIME = True  # overruns of 1.1 x limit + 10 ms are findings here
     worker = fuzzlib.Worker(timeout=args.timeout)
     t0 = time.monotonic()
     try:
@@ -74,7 +76,9 @@ def main():
              f"shared, loaded 2-core machine ({platform.python_version()}). 'rejected' = a typed error "
              "(the project's errors, ValueError, TypeError); every other column but 'ok' is a finding. "
              "Entry points marked * belong to the planning-core rooms (CHOMP, observer): their findings "
-             "are listed for that room, not fixed here.", "",
+             "are listed for that room, not fixed here. For `cli` (legible.cli.main(argv) called in the worker process), 'ok' = "
+             "one of the documented exit codes 0-4 with no exception out of main and no traceback on stderr; the "
+             "other file entry points load mutated files written by the worker (tests/fuzz/fuzz_files.py).", "",
              "| entry point | calls | " + " | ".join(kinds) + " | seconds |",
              "|---|---:|" + "---:|" * len(kinds) + "---:|"]
     total_calls = 0
