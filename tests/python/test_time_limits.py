@@ -35,17 +35,19 @@ def test_chomp_stops_at_its_limit_on_a_fine_field(clutter):
     assert elapsed < LIMIT + GUARD
 
 
-def test_legible_multi_start_stops(clutter):
+def test_legible_multi_start_shares_one_budget(clutter):
     goals = np.array([[0.55, 0.25, 0.3], [0.55, -0.25, 0.3]])
     obs = lg.Observer(goals, space="end_effector", robot=clutter.robot, weights=[3.0] * 3)
     res, elapsed = timed(lambda: lg.plan_legible(
         clutter.robot, np.array([0.0, 0.6, 0.0, 1.6, 0.0, 0.4, 0.0]), goals, 0, scene=clutter.scene, observer=obs,
-        n_waypoints=100, multi_start=3, trust_region=1e3, options=dict(NEVER_CONVERGE, time_limit_s=LIMIT),
-        predictable_options=dict(time_limit_s=LIMIT)))
+        n_waypoints=100, multi_start=20, trust_region=1e3, options=dict(NEVER_CONVERGE, time_limit_s=LIMIT)))
     assert res.status in ("time_limit", "trust_region_infeasible")
-    # Each of the 1 + 3 starts and the predictable solve has its own budget (see
-    # docs/limits_and_errors.md), so the guard covers all five.
-    assert elapsed < 5 * LIMIT + GUARD
+    # The predictable solve and all 21 starts share options["time_limit_s"] (docs/limits_and_errors.md):
+    # the starts the budget had no time for are not run, and the message says so.
+    assert elapsed < LIMIT + GUARD
+    if res.status == "time_limit":
+        assert "starts unrun" in res.message
+        assert res.time_s < LIMIT + GUARD
 
 
 def test_rrt_to_an_enclosed_goal_stops_with_no_solution():

@@ -123,7 +123,7 @@ StepRulePtr chooseStepRule(const TrajectoryProblem& p, const Trajectory& initial
 }
 
 Result plan(const TrajectoryProblem& p, const ChompOptions& options) {
-  const Clock::time_point t0 = Clock::now();
+  const Clock::time_point t0 = p.start_time.value_or(Clock::now());
   // prepare: validation.
   if (!p.robot) throw InvalidArgument("robot must not be null");
   validate(options);

@@ -33,23 +33,23 @@ void SmoothnessCost::check(const Trajectory& trajectory) const {
 }
 
 double SmoothnessCost::value(const Trajectory& trajectory, CostWorkspace& workspace) const {
-  RowMatrix& residuals_ = workspaceAs<SmoothnessWorkspace>(workspace, "SmoothnessCost").residuals;
+  RowMatrix& residuals = workspaceAs<SmoothnessWorkspace>(workspace, "SmoothnessCost").residuals;
   check(trajectory);
-  residuals_.resize(metric_.differencingRows(), trajectory.cols());
-  metric_.applyDifferencing(trajectory, residuals_);
+  residuals.resize(metric_.differencingRows(), trajectory.cols());
+  metric_.applyDifferencing(trajectory, residuals);
   const Vector& w = metric_.jointWeights();
-  if (w.size() == 0) return 0.5 * residuals_.squaredNorm();
-  return 0.5 * (residuals_.colwise().squaredNorm().transpose().array() * w.array()).sum();
+  if (w.size() == 0) return 0.5 * residuals.squaredNorm();
+  return 0.5 * (residuals.colwise().squaredNorm().transpose().array() * w.array()).sum();
 }
 
 double SmoothnessCost::valueAndGradient(const Trajectory& trajectory, Trajectory& gradient,
                                         CostWorkspace& workspace) const {
   const double c = value(trajectory, workspace);
-  RowMatrix& residuals_ = static_cast<SmoothnessWorkspace&>(workspace).residuals;
+  RowMatrix& residuals = static_cast<SmoothnessWorkspace&>(workspace).residuals;
   const Vector& w = metric_.jointWeights();
-  if (w.size() > 0) residuals_.array().rowwise() *= w.transpose().array();
+  if (w.size() > 0) residuals.array().rowwise() *= w.transpose().array();
   gradient.resize(trajectory.rows(), trajectory.cols());
-  metric_.applyDifferencingTranspose(residuals_, gradient);
+  metric_.applyDifferencingTranspose(residuals, gradient);
   return c;
 }
 

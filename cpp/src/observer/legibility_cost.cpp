@@ -25,24 +25,24 @@ std::unique_ptr<CostWorkspace> LegibilityCost::makeWorkspace() const {
 }
 
 double LegibilityCost::value(const Trajectory& trajectory, CostWorkspace& workspace) const {
-  ObserverWorkspace& ws_ = workspaceAs<LegibilityWorkspace>(workspace, "LegibilityCost").observer;
-  observer_->infer(trajectory, ws_, false);
+  ObserverWorkspace& ws = workspaceAs<LegibilityWorkspace>(workspace, "LegibilityCost").observer;
+  observer_->infer(trajectory, ws, false);
   const Vector f = weighting_.normalized(static_cast<int>(trajectory.rows()));
-  return -f.dot(ws_.p.col(goal_));
+  return -f.dot(ws.p.col(goal_));
 }
 
 double LegibilityCost::valueAndGradient(const Trajectory& trajectory, Trajectory& gradient,
                                         CostWorkspace& workspace) const {
   auto& w = workspaceAs<LegibilityWorkspace>(workspace, "LegibilityCost");
-  ObserverWorkspace& ws_ = w.observer;
-  RowMatrix& dlogp_ = w.dlogp;
-  observer_->infer(trajectory, ws_, true);
+  ObserverWorkspace& ws = w.observer;
+  RowMatrix& dlogp = w.dlogp;
+  observer_->infer(trajectory, ws, true);
   const Vector f = weighting_.normalized(static_cast<int>(trajectory.rows()));
   // d(-sum_i f_i P_iR) / d log P_iG = -f_i P_iR [G == R]
-  dlogp_.setZero(trajectory.rows(), observer_->numGoals());
-  dlogp_.col(goal_) = -(f.array() * ws_.p.col(goal_).array()).matrix();
-  observer_->backpropagate(trajectory, ws_, dlogp_, gradient);
-  return -f.dot(ws_.p.col(goal_));
+  dlogp.setZero(trajectory.rows(), observer_->numGoals());
+  dlogp.col(goal_) = -(f.array() * ws.p.col(goal_).array()).matrix();
+  observer_->backpropagate(trajectory, ws, dlogp, gradient);
+  return -f.dot(ws.p.col(goal_));
 }
 
 }  // namespace legible

@@ -1,5 +1,7 @@
 #include "legible/observer/observer_planning.hpp"
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <random>
 
@@ -11,6 +13,8 @@
 
 namespace legible {
 namespace {
+
+using Clock = std::chrono::steady_clock;
 
 void checkCommon(const RobotModelPtr& robot, const Vector& start, const Vector& goal,
                  const ObserverPlanOptions& options) {
@@ -31,9 +35,31 @@ void checkCommon(const RobotModelPtr& robot, const Vector& start, const Vector& 
     throw InvalidArgument("initial must have shape (N >= 3, " + std::to_string(robot->dof()) + ")");
 }
 
+Result solvePredictable(const RobotModelPtr& robot, const ScenePtr& scene, const Vector& start,
+                        const Vector& goal, const ChompOptions& settings, const ObserverPlanOptions& options,
+                        const ObserverPtr& observer, std::optional<Clock::time_point> start_time) {
+  TrajectoryProblem problem;
+  if (observer) {
+    if (observer->configurationDim() != robot->dof())
+      throw InvalidArgument("observer watches " + std::to_string(observer->configurationDim()) +
+                            "-dimensional configurations but the robot has dof " + std::to_string(robot->dof()));
+    problem.prior = std::make_shared<PredictabilityCost>(observer);  // Eq. 3.10: argmin C
+  }
+  problem.robot = robot;
+  problem.scene = scene;
+  problem.sdf = options.sdf;
+  problem.start = start;
+  problem.goal = goal;
+  problem.n_waypoints = options.n_waypoints;
+  problem.start_time = start_time;
+  return plan(problem, settings);
+}
+
+// The predictable trajectory inside the whole call's budget (the optimizer's time_limit_s,
+// counted from t0), or the caller's `initial`.
 Trajectory predictableTrajectory(const RobotModelPtr& robot, const ScenePtr& scene, const Vector& start,
                                  const Vector& goal, const ObserverPlanOptions& options,
-                                 const ObserverPtr& observer, Result* out) {
+                                 const ObserverPtr& observer, Clock::time_point t0, Result* out) {
   if (options.initial.size() != 0) {
     requireFinite(options.initial, "initial");
     const Eigen::Index n = options.initial.rows();
@@ -44,7 +70,9 @@ Trajectory predictableTrajectory(const RobotModelPtr& robot, const ScenePtr& sce
       throw InvalidArgument("initial must end at the goal configuration (its last row differs)");
     return options.initial;
   }
-  Result r = planPredictable(robot, scene, start, goal, options, observer);
+  ChompOptions settings = options.predictable;
+  settings.time_limit_s = std::min(settings.time_limit_s, options.optimizer.time_limit_s);
+  Result r = solvePredictable(robot, scene, start, goal, settings, options, observer, t0);
   if (out) *out = r;
   return r.trajectory;
 }
@@ -59,8 +87,11 @@ Result optimizeFromPredictable(const RobotModelPtr& robot, const ScenePtr& scene
     throw InvalidArgument("observer watches " + std::to_string(observer->configurationDim()) +
                           "-dimensional configurations but the robot has dof " + std::to_string(robot->dof()));
   observer->checkGoalIndex(goal_index);
+  // One budget for the whole call: the predictable solve and every start count against the
+  // optimizer's time_limit_s from here.
+  const Clock::time_point t0 = Clock::now();
   Result predictable;
-  const Trajectory init = predictableTrajectory(robot, scene, start, goal, options, observer, &predictable);
+  const Trajectory init = predictableTrajectory(robot, scene, start, goal, options, observer, t0, &predictable);
   auto c_cost = std::make_shared<PredictabilityCost>(observer);
   const double c_pred = c_cost->value(init);
 
@@ -94,6 +125,7 @@ Result optimizeFromPredictable(const RobotModelPtr& robot, const ScenePtr& scene
                                                     /*relative=*/true)
             : std::make_shared<CostBoundConstraint>(std::make_shared<PredictabilityCost>(observer), 0.0));
   problem.trust_region_anchor = init;
+  problem.start_time = t0;
 
   std::mt19937_64 rng(options.seed);
   std::normal_distribution<double> normal;
@@ -102,7 +134,11 @@ Result optimizeFromPredictable(const RobotModelPtr& robot, const ScenePtr& scene
   Result best;
   bool have = false;
   double best_u = std::numeric_limits<double>::infinity();
+  int starts = 0;
   for (int attempt = 0; attempt <= options.multi_start; ++attempt) {
+    const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
+    if (attempt > 0 && elapsed >= options.optimizer.time_limit_s) break;
+    ++starts;
     problem.initial = init;
     if (attempt > 0 && scale > 0.0) {
       // Smooth offset: a random combination of the first sine modes, zero at both ends.
@@ -127,7 +163,10 @@ Result optimizeFromPredictable(const RobotModelPtr& robot, const ScenePtr& scene
     }
     if (stopped) break;
   }
-  best.time_s += predictable.time_s;
+  best.time_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  if (starts < options.multi_start + 1)
+    best.message += "; the time limit left " + std::to_string(options.multi_start + 1 - starts) + " of " +
+                    std::to_string(options.multi_start + 1) + " starts unrun";
   best.cost_history["predictable_iterations"] = {static_cast<double>(predictable.iterations)};
   scoreTrajectory(*observer, goal_index, options.confidence, best);
   best.scores["predictable_cost"] = c_pred;
@@ -153,20 +192,7 @@ ChompOptions ObserverPlanOptions::defaultPredictableOptions() {
 Result planPredictable(RobotModelPtr robot, ScenePtr scene, const Vector& start, const Vector& goal,
                        const ObserverPlanOptions& options, ObserverPtr observer) {
   checkCommon(robot, start, goal, options);
-  TrajectoryProblem problem;
-  if (observer) {
-    if (observer->configurationDim() != robot->dof())
-      throw InvalidArgument("observer watches " + std::to_string(observer->configurationDim()) +
-                            "-dimensional configurations but the robot has dof " + std::to_string(robot->dof()));
-    problem.prior = std::make_shared<PredictabilityCost>(observer);  // Eq. 3.10: argmin C
-  }
-  problem.robot = robot;
-  problem.scene = scene;
-  problem.sdf = options.sdf;
-  problem.start = start;
-  problem.goal = goal;
-  problem.n_waypoints = options.n_waypoints;
-  return plan(problem, options.predictable);
+  return solvePredictable(robot, scene, start, goal, options.predictable, options, observer, std::nullopt);
 }
 
 Result planLegible(RobotModelPtr robot, ScenePtr scene, const Vector& start, const Vector& goal,

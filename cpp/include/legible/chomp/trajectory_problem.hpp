@@ -8,6 +8,7 @@
 // which a trust region C <= beta is one more CostBoundConstraint (Eq. 6.12).
 #pragma once
 
+#include <chrono>
 #include <memory>
 #include <optional>
 #include <string>
@@ -60,6 +61,10 @@ struct TrajectoryProblem {
   Trajectory trust_region_anchor;
   Projection projection = Projection::Kkt;  ///< projection of goal sets without path constraints
   bool joint_limits = true;  ///< KKT projection: the joint limits as one more inequality constraint
+  /// When the caller's budget began, if before plan() (several solves sharing one budget, e.g.
+  /// the predictable solve and the multi-start of legible planning): ChompOptions::time_limit_s
+  /// and Result::time_s count from here. Empty = from the call to plan().
+  std::optional<std::chrono::steady_clock::time_point> start_time;
 };
 
 }  // namespace legible

@@ -26,7 +26,11 @@ struct ObserverPlanOptions {
   /// Settings of the predictable solve (eta 1: a Newton step on a unit-weight C; the
   /// safeguarded step shortens it where C's Hessian is larger).
   ChompOptions predictable = defaultPredictableOptions();
-  ChompOptions optimizer = defaultObserverOptimizer();  ///< settings of the observer-aware solve
+  /// Settings of the observer-aware solve. Its time_limit_s bounds the whole call of
+  /// planLegible / planDeceptive: the predictable solve (which also keeps its own, smaller-or-
+  /// equal limit) and every start share it; starts the budget leaves no time for are not run
+  /// (the message says how many).
+  ChompOptions optimizer = defaultObserverOptimizer();
   std::optional<double> trust_region;  ///< beta: C[xi] <= beta (>= 0); none = unconstrained
   /// Trajectory-wide constraints (upright, plane, ...; thesis §4.2). When non-empty the step is
   /// the KKT projection (Eq. 4.16) of these, the joint limits and, with a trust region, the
