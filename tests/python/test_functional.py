@@ -210,3 +210,23 @@ def test_motion_check_errors(point):
         lg.plan_functional(wam, lg.Scene(), q, q + 0.1, motion_check="swept")
     res = lg.plan_functional(wam, lg.Scene(), q, q + 0.1, motion_check="swept", collision_checker="spheres")
     assert res.success and res.scores["swept_motion_check"] == 1.0
+
+
+def test_direct_motion_first(point):
+    # A free straight motion is returned without growing a tree; a blocked one is planned around;
+    # the nearest free goal of a goal set wins; direct_first=False always grows a tree.
+    empty = lg.Scene()
+    direct = lg.plan_functional(point, empty, START, GOAL, n_waypoints=20)
+    assert direct.success and direct.scores["direct_motion"] == 1.0
+    np.testing.assert_allclose(direct.trajectory, lg.straight_line(START, GOAL, 20), atol=1e-12)
+    tree = lg.plan_functional(point, empty, START, GOAL, n_waypoints=20, direct_first=False, simplify=False)
+    assert tree.success and tree.scores["direct_motion"] == 0.0
+    blocked = lg.plan_functional(point, maze(), START, GOAL, n_waypoints=20)
+    assert blocked.success and blocked.scores["direct_motion"] == 0.0
+    goals = np.array([[0.8, 0.8], [-0.6, -0.8]])
+    nearest = lg.plan_functional(point, empty, START, goals, n_waypoints=20)
+    assert nearest.scores["direct_motion"] == 1.0
+    np.testing.assert_allclose(nearest.trajectory[-1], goals[1], atol=1e-12)
+    # Early returns report which checkers ran, too.
+    colliding = lg.plan_functional(point, maze(), START, np.array([0.33, 0.2]))
+    assert colliding.status == "goal_in_collision" and "sphere_checker" in colliding.scores

@@ -373,6 +373,10 @@ Result OmplPlanner::planToAny(const Vector& start, const RowMatrix& goals,
   auto inCollision = [&](const Eigen::Ref<const Vector>& q) {
     return plan_with_spheres ? spheres->inCollision(q) : checker.inCollision(q);
   };
+  // Which checkers ran is known before planning: every result reports it, early returns too.
+  result.scores["sphere_checker"] = plan_with_spheres ? 1.0 : 0.0;
+  result.scores["swept_motion_check"] = swept ? 1.0 : 0.0;
+  result.scores["direct_motion"] = 0.0;
   auto finish = [&](PlanStatus status, const std::string& message) {
     result.status = status;
     result.message = message;
@@ -578,8 +582,6 @@ Result OmplPlanner::planToAny(const Vector& start, const RowMatrix& goals,
     result.min_clearance = std::min(
         result.min_clearance, exact_spheres ? spheres->distance(q).distance : checker.distance(q).distance);
   }
-  result.scores["sphere_checker"] = plan_with_spheres ? 1.0 : 0.0;
-  result.scores["swept_motion_check"] = swept ? 1.0 : 0.0;
   result.scores["direct_motion"] = direct ? 1.0 : 0.0;
   result.success = report.collision_free;
   result.time_to_first_feasible_s = first_solution_s;
