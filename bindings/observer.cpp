@@ -91,7 +91,7 @@ ObserverHolder makeObserver(const py::object& goals, const py::object& prior, co
                             const py::object& occluders, const py::object& link,
                             const py::object& extra_joints, double discount, const py::object& inference,
                             const py::object& inference_options, const py::object& obstacles,
-                            double obstacle_weight) {
+                            double obstacle_weight, double orientation_scale, const py::object& orientation_axis) {
   ObserverOptions o;
   if (!inference.is_none()) {
     if (!py::isinstance<py::str>(inference))
@@ -120,6 +120,7 @@ ObserverHolder makeObserver(const py::object& goals, const py::object& prior, co
       dof = robot->dof();
     }
     if (!camera.is_none()) throw InvalidArgument("camera needs space='camera'");
+    if (orientation_scale != 0.0) throw InvalidArgument("orientation_scale needs space='end_effector'");
     model = std::make_shared<ConfigurationObservation>(dof);
   } else if (space == "end_effector" || space == "camera") {
     if (robot_obj.is_none()) throw InvalidArgument("space='" + space + "' needs robot=");
@@ -129,11 +130,14 @@ ObserverHolder makeObserver(const py::object& goals, const py::object& prior, co
     if (!link.is_none()) li = py::isinstance<py::str>(link) ? robot->linkIndex(link.cast<std::string>()) : link.cast<int>();
     std::vector<int> extra;
     if (!extra_joints.is_none()) extra = extra_joints.cast<std::vector<int>>();
+    const Eigen::Vector3d axis =
+        orientation_axis.is_none() ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d(toVector(orientation_axis, "orientation_axis", 3));
     if (space == "camera") {
       if (camera.is_none()) throw InvalidArgument("space='camera' needs camera=legible.Camera(...)");
+      if (orientation_scale != 0.0) throw InvalidArgument("orientation_scale needs space='end_effector'");
       model = std::make_shared<WorkspaceObservation>(robot, cameraArg(camera), li, Eigen::Vector3d::Zero(), extra);
     } else {
-      model = std::make_shared<WorkspaceObservation>(robot, li, Eigen::Vector3d::Zero(), extra);
+      model = std::make_shared<WorkspaceObservation>(robot, li, Eigen::Vector3d::Zero(), extra, orientation_scale, axis);
     }
   } else {
     throw InvalidArgument("space must be 'configuration', 'end_effector' or 'camera', got '" + space + "'");
@@ -225,7 +229,8 @@ void bindObserver(py::module_& m) {
            py::arg("weights") = py::none(), py::arg("camera") = py::none(), py::arg("occluders") = py::none(),
            py::arg("link") = py::none(), py::arg("extra_joints") = py::none(), py::arg("discount") = 3.0,
            py::arg("inference") = py::none(), py::arg("inference_options") = py::none(),
-           py::arg("obstacles") = py::none(), py::arg("obstacle_weight") = 1.0)
+           py::arg("obstacles") = py::none(), py::arg("obstacle_weight") = 1.0,
+           py::arg("orientation_scale") = 0.0, py::arg("orientation_axis") = py::none())
       .def_property_readonly("inference", [](const Observer& o) { return o.inference().name(); },
                              "How P(G | snippet) is computed: 'closed_form' (Eq. 3.18), 'laplace' (Eq. 3.17) "
                              "or 'soft_value_iteration' (Eq. 3.13).")

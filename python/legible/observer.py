@@ -2,11 +2,19 @@
 
 ``Observer(goals, prior=None, space="configuration", robot=None, weighting="linear",
 weights=None, camera=None, occluders=None, link=None, extra_joints=None, discount=3.0,
-inference=None, inference_options=None, obstacles=None, obstacle_weight=1.0)``
+inference=None, inference_options=None, obstacles=None, obstacle_weight=1.0,
+orientation_scale=0.0, orientation_axis=None)``
 
 - ``goals``: (n_goals, dim) candidate goals. Configurations for ``space="configuration"``;
   3-D tip positions (plus the values of ``extra_joints``, e.g. a hand aperture, Figs. 8.3-8.4)
   for ``space="end_effector"`` and ``space="camera"`` (the camera projects them itself).
+- ``orientation_scale`` s > 0 (``space="end_effector"``): the observer also sees where the hand
+  points: y = (tip position, s R a, extra joints) with R the tip's rotation and a the unit
+  ``orientation_axis`` in the tip frame (default z, the approach axis). Goals are then
+  ``(x, y, z, ax, ay, az)`` (+ extra joints): a position and the direction the axis should point
+  (normalised). s is metres per unit of direction: with s = 0.1 a 90 degree turn of the hand
+  weighs like 14 cm of travel. Roll about the axis is not observed; the goal configuration is
+  found by full-pose IK over 8 rolls about the goal's axis.
 - ``prior``: P(G), uniform by default. ``weights``: C_W, one positive weight per observed
   dimension (Eq. 5.20).
 - ``weighting``: the f(t) of Eq. 3.19: ``"linear"`` (1 - t), ``"exponential"``

@@ -6,9 +6,11 @@ namespace legible {
 namespace {
 
 struct WorkspaceScratch : ObservationScratch {
-  explicit WorkspaceScratch(const RobotModel& robot) : kinematics(robot), jacobian(3, robot.dof()) {}
+  explicit WorkspaceScratch(const RobotModel& robot)
+      : kinematics(robot), jacobian(3, robot.dof()), axis_jacobian(3, robot.dof()) {}
   KinematicsData kinematics;
   Eigen::Matrix<double, 3, Eigen::Dynamic> jacobian;
+  Eigen::Matrix<double, 3, Eigen::Dynamic> axis_jacobian;  ///< of the point p(point + axis)
 };
 
 }  // namespace
@@ -38,8 +40,18 @@ PinholeCamera lookAtCamera(const Eigen::Vector3d& eye, const Eigen::Vector3d& ta
 }
 
 WorkspaceObservation::WorkspaceObservation(RobotModelPtr robot, int link, const Eigen::Vector3d& point,
-                                           std::vector<int> extra_joints)
+                                           std::vector<int> extra_joints, double orientation_scale,
+                                           const Eigen::Vector3d& axis)
     : robot_(std::move(robot)), point_(point), extra_joints_(std::move(extra_joints)) {
+  if (!(orientation_scale >= 0.0) || !std::isfinite(orientation_scale))
+    throw InvalidArgument("orientation_scale must be a finite number >= 0 (metres per unit of direction), got " +
+                          std::to_string(orientation_scale));
+  requireFinite(axis, "orientation_axis");
+  if (orientation_scale > 0.0) {
+    if (!(axis.norm() > 1e-12)) throw InvalidArgument("orientation_axis must be a non-zero vector");
+    orientation_scale_ = orientation_scale;
+    axis_ = axis.normalized();
+  }
   if (!robot_) throw InvalidArgument("robot must not be null for an end-effector or camera observer");
   if (robot_->tips().empty() && link < 0) throw InvalidArgument("robot has no tip link");
   link_ = link < 0 ? robot_->tips().front() : link;
@@ -64,13 +76,21 @@ WorkspaceObservation::WorkspaceObservation(RobotModelPtr robot, const PinholeCam
 
 int WorkspaceObservation::configurationDim() const { return robot_->dof(); }
 
-int WorkspaceObservation::observedDim() const {
-  return (has_camera_ ? 2 : 3) + static_cast<int>(extra_joints_.size());
+int WorkspaceObservation::observedDim() const { return positionDim() + static_cast<int>(extra_joints_.size()); }
+
+int WorkspaceObservation::goalDim() const {
+  return 3 + (observesOrientation() ? 3 : 0) + static_cast<int>(extra_joints_.size());
 }
 
-int WorkspaceObservation::goalDim() const { return 3 + static_cast<int>(extra_joints_.size()); }
-
 Vector WorkspaceObservation::goalToObserved(const Vector& goal) const {
+  if (observesOrientation()) {
+    Vector y = goal;
+    const Eigen::Vector3d a = goal.segment<3>(3);
+    if (!(a.norm() > 1e-12))
+      throw InvalidArgument("goals: the axis direction of a goal (entries 3-5) must be non-zero");
+    y.segment<3>(3) = orientation_scale_ * a.normalized();
+    return y;
+  }
   if (!has_camera_) return goal;
   Vector y(observedDim());
   y.head<2>() = project(goal.head<3>(), nullptr);
@@ -106,7 +126,7 @@ void WorkspaceObservation::observe(const Eigen::Ref<const Vector>& q, Observatio
   const Eigen::Vector3d p = s.kinematics.link_poses[link_] * point_;
   world = p;
   const int k = static_cast<int>(extra_joints_.size());
-  const int head = has_camera_ ? 2 : 3;
+  const int head = positionDim();
   if (jacobian) {
     pointJacobian(*robot_, s.kinematics, link_, p, s.jacobian);
     jacobian->setZero(observedDim(), robot_->dof());
@@ -118,6 +138,14 @@ void WorkspaceObservation::observe(const Eigen::Ref<const Vector>& q, Observatio
   } else {
     y.head<3>() = p;
     if (jacobian) jacobian->topRows(3) = s.jacobian;
+  }
+  if (observesOrientation()) {
+    const Eigen::Vector3d tip_of_axis = s.kinematics.link_poses[link_] * (point_ + axis_);
+    y.segment<3>(3) = orientation_scale_ * (tip_of_axis - p);
+    if (jacobian) {
+      pointJacobian(*robot_, s.kinematics, link_, tip_of_axis, s.axis_jacobian);
+      jacobian->middleRows(3, 3) = orientation_scale_ * (s.axis_jacobian - s.jacobian);
+    }
   }
   for (int e = 0; e < k; ++e) {
     y(head + e) = q(extra_joints_[e]);

@@ -86,13 +86,26 @@ PinholeCamera lookAtCamera(const Eigen::Vector3d& eye, const Eigen::Vector3d& ta
 /// Workspace observations of a robot: the world position of a point fixed to `link` (default
 /// the first tip, at its origin), optionally projected through a camera, followed by the
 /// values of `extra_joints` (indices into the configuration).
+///
+/// Orientation (end-effector observers only). People also see where the hand points. With
+/// orientation_scale s > 0 the observation after the position is s R a, with R the link's
+/// rotation and a a unit `axis` in the link frame (default z, the approach axis of most
+/// grippers): y = (p, s R a, extra joints). R a is the difference of two points fixed to the
+/// link, p(point + a) - p(point), so its Jacobian is the difference of their point Jacobians
+/// (exact, no angular Jacobian needed). s converts a unit of direction into metres: two poses
+/// whose axes differ by an angle theta are s * 2 sin(theta / 2) apart, so s = 0.1 makes a 90
+/// degree turn of the hand weigh like 14 cm of travel. The roll about `axis` is not observed.
+/// Goals then have 3 + 3 (+ extra) entries: a position and an axis direction (any non-zero
+/// length; normalised).
 class WorkspaceObservation : public ObservationModel {
  public:
   /// Throws InvalidArgument for a null robot, an unknown link index, extra joint indices
-  /// outside [0, dof), or a non-positive focal length.
+  /// outside [0, dof), a non-positive focal length, a negative or non-finite
+  /// orientation_scale or a zero axis.
   WorkspaceObservation(RobotModelPtr robot, int link = -1,
                        const Eigen::Vector3d& point = Eigen::Vector3d::Zero(),
-                       std::vector<int> extra_joints = {});
+                       std::vector<int> extra_joints = {}, double orientation_scale = 0.0,
+                       const Eigen::Vector3d& axis = Eigen::Vector3d::UnitZ());
   WorkspaceObservation(RobotModelPtr robot, const PinholeCamera& camera, int link = -1,
                        const Eigen::Vector3d& point = Eigen::Vector3d::Zero(),
                        std::vector<int> extra_joints = {});
@@ -117,11 +130,20 @@ class WorkspaceObservation : public ObservationModel {
   const std::vector<int>& extraJoints() const { return extra_joints_; }
   bool hasCamera() const { return has_camera_; }
   const PinholeCamera& camera() const { return camera_; }
+  /// True when the observation includes the scaled link axis s R a (orientation_scale > 0).
+  bool observesOrientation() const { return orientation_scale_ > 0.0; }
+  double orientationScale() const { return orientation_scale_; }
+  /// The unit link-frame axis a whose world direction is observed.
+  const Eigen::Vector3d& axis() const { return axis_; }
 
  private:
+  int positionDim() const { return (has_camera_ ? 2 : 3) + (observesOrientation() ? 3 : 0); }
+
   RobotModelPtr robot_;
   int link_ = -1;
   Eigen::Vector3d point_ = Eigen::Vector3d::Zero();
+  double orientation_scale_ = 0.0;
+  Eigen::Vector3d axis_ = Eigen::Vector3d::UnitZ();
   std::vector<int> extra_joints_;
   bool has_camera_ = false;
   PinholeCamera camera_;
