@@ -87,6 +87,9 @@ Result optimizeFromPredictable(const RobotModelPtr& robot, const ScenePtr& scene
     throw InvalidArgument("observer watches " + std::to_string(observer->configurationDim()) +
                           "-dimensional configurations but the robot has dof " + std::to_string(robot->dof()));
   observer->checkGoalIndex(goal_index);
+  if (!observer->inference().hasGradient())  // refuse before the predictable solve, not after it
+    throw InvalidArgument("the observer's inference '" + observer->inference().name() +
+                          "' has no gradient; legible and deceptive planning need inference='closed_form' or 'laplace'");
   // One budget for the whole call: the predictable solve and every start count against the
   // optimizer's time_limit_s from here.
   const Clock::time_point t0 = Clock::now();
