@@ -98,7 +98,11 @@ if(LEGIBLE_BUILD_PYTHON)
   execute_process(COMMAND ${Python_EXECUTABLE} -c "import pybind11_stubgen, numpy, scipy.sparse"
                   RESULT_VARIABLE LEGIBLE_STUBGEN_MISSING OUTPUT_QUIET ERROR_QUIET)
   install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/python/legible/py.typed DESTINATION legible)
-  if(LEGIBLE_STUBGEN_MISSING EQUAL 0)
+  if(LEGIBLE_SANITIZE OR LEGIBLE_SANITIZE_THREAD)
+    # A sanitizer build's module loads only with its runtime preloaded into the interpreter
+    # (make test-asan does that for pytest); the stubs come from the ordinary build.
+    message(STATUS "sanitizer build: no type stubs for legible._core")
+  elseif(LEGIBLE_STUBGEN_MISSING EQUAL 0)
     set(LEGIBLE_STUB ${CMAKE_CURRENT_BINARY_DIR}/stubs/legible/_core.pyi)
     add_custom_command(OUTPUT ${LEGIBLE_STUB}
       COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/generate_stubs.py
