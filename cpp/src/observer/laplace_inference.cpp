@@ -41,6 +41,15 @@ struct BlockTridiagonal {
   Eigen::VectorXd b;  // the diagonal of B
   std::vector<Eigen::LLT<Block>> s;
 
+  /// The same matrix without its factors: copying a factor that compute() never reached copies
+  /// Eigen's uninitialised status field (undefined behaviour that UBSan reports).
+  BlockTridiagonal unfactored() const {
+    BlockTridiagonal copy;
+    copy.diag = diag;
+    copy.b = b;
+    return copy;
+  }
+
   bool factor() {
     const std::size_t k = diag.size();
     s.resize(k);
@@ -147,11 +156,11 @@ std::pair<double, double> LaplaceInference::completion(const Observer& obs, cons
       // The smallest shift that makes H positive definite, to a factor 2, starting from a
       // quarter of the last one (Levenberg-Marquardt).
       lambda = std::max(0.25 * lambda, 1e-8 * w.maxCoeff() / dt);
-      BlockTridiagonal damped = h;
+      BlockTridiagonal damped = h.unfactored();
       bool ok = false;
       for (int k = 0; k < 80 && !ok; ++k) {
         if (k > 0) lambda *= 2.0;
-        damped = h;
+        damped.diag = h.diag;
         for (Block& b : damped.diag) b.diagonal().array() += lambda;
         ok = damped.factor();
       }
