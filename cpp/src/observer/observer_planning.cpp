@@ -138,9 +138,11 @@ Result optimizeFromPredictable(const RobotModelPtr& robot, const ScenePtr& scene
   bool have = false;
   double best_u = std::numeric_limits<double>::infinity();
   int starts = 0;
+  bool out_of_time = false;
   for (int attempt = 0; attempt <= options.multi_start; ++attempt) {
     const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
-    if (attempt > 0 && elapsed >= options.optimizer.time_limit_s) break;
+    out_of_time = attempt > 0 && elapsed >= options.optimizer.time_limit_s;
+    if (out_of_time) break;
     ++starts;
     problem.initial = init;
     if (attempt > 0 && scale > 0.0) {
@@ -167,7 +169,7 @@ Result optimizeFromPredictable(const RobotModelPtr& robot, const ScenePtr& scene
     if (stopped) break;
   }
   best.time_s = std::chrono::duration<double>(Clock::now() - t0).count();
-  if (starts < options.multi_start + 1)
+  if (out_of_time)
     best.message += "; the time limit left " + std::to_string(options.multi_start + 1 - starts) + " of " +
                     std::to_string(options.multi_start + 1) + " starts unrun";
   best.cost_history["predictable_iterations"] = {static_cast<double>(predictable.iterations)};
