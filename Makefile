@@ -90,13 +90,15 @@ fuzz: build
 # under ASan on the loaded 2-core machine, against 9.4 min without) except the browser tests of
 # the viewer and of the docs' MathJax (chromium inherits the preloaded libasan and does not start),
 # the Ray test (Ray's raylet and workers inherit it too, and the test hung there) and the OMPL planners test
-# whose 1.5 s budget ASan's slowdown overruns (test_reliability.py::test_planners_brought_back...).
+# whose 1.5 s budget ASan's slowdown overruns (test_reliability.py::test_planners_brought_back...),
+# and for the same reason the MBM pipelines' solved count at a 1 s budget (test_pipelines.py).
 ASAN_BUILD_DIR ?= build-asan
 ASAN_PYTEST ?= tests/python tests/fuzz
 ASAN_PYTEST_CI := tests/python tests/fuzz --deselect tests/python/test_viz.py::test_robot_is_drawn_and_the_slider_moves_it \
 	--deselect tests/python/test_viz.py::test_export_html_is_a_page_that_draws_without_a_server \
 	--deselect tests/python/test_docs_site.py::test_headless_chromium_typesets_a_page_from_disk \
 	--deselect tests/python/test_learning_dataset.py::test_ray_local_gives_the_same_rows_as_the_process_pool \
+	--deselect tests/python/test_pipelines.py::test_mbm_success_is_verified_and_budgets_hold \
 	--deselect tests/python/test_reliability.py::test_planners_brought_back_solve_the_wam_around_a_wall
 ASAN_ENV := ASAN_OPTIONS=detect_leaks=1:fast_unwind_on_malloc=0:abort_on_error=1:strict_init_order=1 \
 	LSAN_OPTIONS=suppressions=$(CURDIR)/tests/asan/lsan.supp:print_suppressions=0 \
