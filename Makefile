@@ -121,11 +121,12 @@ test-asan: deps
 # ThreadSanitizer build in build-tsan/ of the core and the gtests that solve from several
 # threads (TSAN_GTESTS, the tests matching TSAN_FILTER: time-limited single-thread tests would
 # only see TSan's ~10x slowdown); halts at the first data race. OMPL, FCL and KDL are not
-# instrumented, so races inside them are not seen; our code and the calls into them are.
+# instrumented, so races inside them are not seen; our code and the calls into them are
+# (tests/tsan/tsan.supp: the one report whose other side runs inside OMPL, and why).
 TSAN_BUILD_DIR ?= build-tsan
 TSAN_GTESTS ?= test_concurrent_solvers test_path_constraint_threads test_sphere_collision
 TSAN_FILTER ?= *Thread*
-TSAN_ENV := TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1:history_size=4
+TSAN_ENV := TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1:history_size=4:suppressions=$(CURDIR)/tests/tsan/tsan.supp
 test-tsan: deps
 	@if [ ! -f $(TSAN_BUILD_DIR)/build.ninja ]; then \
 	  cmake -S . -B $(TSAN_BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLEGIBLE_SANITIZE_THREAD=ON \
