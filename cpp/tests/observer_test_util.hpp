@@ -2,6 +2,7 @@
 #pragma once
 
 #include <functional>
+#include <initializer_list>
 #include <random>
 
 #include "legible/core/cost.hpp"
@@ -55,6 +56,14 @@ inline double costGradientError(Cost& cost, const Trajectory& x, double h = 1e-6
   const Trajectory fd = centralDifference([&](const Trajectory& y) { return cost.value(y); }, x, 0,
                                           static_cast<int>(x.rows()) - 1, h);
   return relativeError(g, fd, 0, static_cast<int>(x.rows()) - 1);
+}
+
+/// A vector from a braced list, for short literal goals and points in tests.
+inline Vector vec(std::initializer_list<double> v) {
+  Vector x(static_cast<Eigen::Index>(v.size()));
+  Eigen::Index i = 0;
+  for (double a : v) x(i++) = a;
+  return x;
 }
 
 }  // namespace legible::testing

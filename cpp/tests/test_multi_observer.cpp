@@ -12,15 +12,9 @@
 using namespace legible;
 using legible::testing::bumpyLine;
 using legible::testing::costGradientError;
+using legible::testing::vec;
 
 namespace {
-
-Vector vec(std::initializer_list<double> v) {
-  Vector x(static_cast<Eigen::Index>(v.size()));
-  Eigen::Index i = 0;
-  for (double a : v) x(i++) = a;
-  return x;
-}
 
 ObserverPtr observer2d(std::initializer_list<std::initializer_list<double>> goals, std::vector<Occluder> occ = {}) {
   RowMatrix g(static_cast<Eigen::Index>(goals.size()), 2);

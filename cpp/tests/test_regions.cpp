@@ -13,15 +13,9 @@
 using namespace legible;
 using legible::testing::bumpyLine;
 using legible::testing::costGradientError;
+using legible::testing::vec;
 
 namespace {
-
-Vector vec(std::initializer_list<double> v) {
-  Vector x(static_cast<Eigen::Index>(v.size()));
-  Eigen::Index i = 0;
-  for (double a : v) x(i++) = a;
-  return x;
-}
 
 // Composite Simpson of exp(beta s - kappa s^2 / 2) / (hi - lo) on [lo, hi], relative to its peak.
 double simpsonLog(double lo, double hi, double beta, double kappa) {
