@@ -54,11 +54,9 @@ void bindOpenProblems(py::module_& m) {
            py::arg("y"), py::arg("weights"), "The point of the region nearest y in ||.||_W.")
       .def("log_marginal",
            [](const ObserverRegion& r, const py::object& y, const py::object& s, double tau, const py::object& w) {
-             if (!(tau > 0.0 && tau < 1.0)) throw InvalidArgument("tau must be in (0, 1)");
-             const Vector wv = toVector(w, "weights", r.dim());
-             r.check(wv, "region");
              Vector mean;
-             const double v = r.logMarginal(toVector(y, "y", r.dim()), toVector(s, "start", r.dim()), tau, wv, &mean);
+             const double v = r.checkedLogMarginal(toVector(y, "y", r.dim()), toVector(s, "start", r.dim()), tau,
+                                                   toVector(w, "weights", r.dim()), &mean);
              return py::make_tuple(v, mean);
            },
            py::arg("y"), py::arg("start"), py::arg("tau"), py::arg("weights"),

@@ -95,6 +95,32 @@ TEST(RegionGoal, ClosedFormBoxAgreesWithGaussLegendreQuadrature) {
   EXPECT_NEAR(seg->logMarginal(y2, s2, 0.5, w2, nullptr), sampled.logMarginal(y2, s2, 0.5, w2, nullptr), 1e-11);
 }
 
+TEST(RegionGoal, CheckedLogMarginalValidatesEveryArgumentAndMatchesTheFastPath) {
+  const auto box = BoxRegion::box(vec({0.2, -0.3}), vec({0.9, 0.4}));
+  const Vector w = vec({1.0, 2.5}), s = vec({0, 0}), y = vec({0.3, 0.2});
+  Vector m1, m2;
+  EXPECT_EQ(box->checkedLogMarginal(y, s, 0.6, w, &m1), box->logMarginal(y, s, 0.6, w, &m2));
+  EXPECT_EQ(m1, m2);
+  auto message = [&](const Vector& yy, const Vector& ss, double tau, const Vector& ww) -> std::string {
+    try {
+      box->checkedLogMarginal(yy, ss, tau, ww, nullptr);
+    } catch (const InvalidArgument& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_NE(message(vec({0.3}), s, 0.6, w).find("y must have 2 entries"), std::string::npos);
+  EXPECT_NE(message(y, vec({0, NAN}), 0.6, w).find("start contains NaN"), std::string::npos);
+  EXPECT_NE(message(y, s, 0.6, vec({1, 2, 3})).find("weights must have 2 entries"), std::string::npos);
+  for (double tau : {0.0, 1.0, -0.5, double(NAN)})
+    EXPECT_NE(message(y, s, tau, w).find("tau must be in (0, 1)"), std::string::npos) << tau;
+  // Directions that are not W-orthogonal: the closed form refuses them.
+  RowMatrix d(2, 2);
+  d << 1.0, 1.0, 0.0, 1.0;
+  const BoxRegion skew(vec({0, 0}), d, vec({0, 0}), vec({1, 1}));
+  EXPECT_THROW(skew.checkedLogMarginal(y, s, 0.5, w, nullptr), InvalidArgument);
+}
+
 TEST(RegionGoal, CircleTrapezoidalRuleConvergesGeometrically) {
   const Vector c = vec({1.0, 0.5}), u = vec({1, 0}), v = vec({0, 1});
   CircleRegion fine(c, u, v, 0.3, 512);

@@ -134,6 +134,17 @@ void BoxRegion::check(const Vector& weights, const std::string& arg) const {
     }
 }
 
+double ObserverRegion::checkedLogMarginal(const Vector& y, const Vector& start, double tau, const Vector& weights,
+                                          Vector* mean) const {
+  requireVector(y, dim(), "y");
+  requireVector(start, dim(), "start");
+  requireVector(weights, dim(), "weights");
+  if (!(tau > 0.0 && tau < 1.0))
+    throw InvalidArgument("tau must be in (0, 1) (tau = 1 - t of the observed time), got " + std::to_string(tau));
+  check(weights, "weights");
+  return logMarginal(y, start, tau, weights, mean);
+}
+
 double BoxRegion::logMarginal(const Vector& y, const Vector& start, double tau, const Vector& w, Vector* mean) const {
   const Vector to_start = origin_ - start, to_y = y - origin_;
   double value = 0.5 * weightedNorm2(to_start, w) - 0.5 * weightedNorm2(to_y, w) / tau;

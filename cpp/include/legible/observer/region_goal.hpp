@@ -54,9 +54,14 @@ class ObserverRegion {
   /// (wrong dimension; a BoxRegion whose directions are not W-orthogonal).
   virtual void check(const Vector& weights, const std::string& arg) const;
   /// log M_R(y, S, tau) of the file comment for 0 < tau < 1; the tilted mean into `mean`
-  /// (dim entries) when not null.
+  /// (dim entries) when not null. Unchecked (the region observer validates once at
+  /// construction); checkedLogMarginal is the entry point for arbitrary input.
   virtual double logMarginal(const Vector& y, const Vector& start, double tau, const Vector& weights,
                              Vector* mean) const = 0;
+  /// logMarginal after checking every argument: y, start and weights have dim() finite entries,
+  /// 0 < tau < 1, and check(weights, "weights"). Throws InvalidArgument naming the argument.
+  double checkedLogMarginal(const Vector& y, const Vector& start, double tau, const Vector& weights,
+                            Vector* mean) const;
   /// The point of the region nearest y in ||.||_W.
   virtual Vector closestPoint(const Vector& y, const Vector& weights) const = 0;
   /// A representative point (centre of a box or circle, mean of a sample set).
