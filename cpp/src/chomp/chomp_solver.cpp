@@ -28,6 +28,26 @@ double since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
+/// Adds the wall time of its scope to one field of ChompTimings, and counts the scope in
+/// another; does nothing without timings.
+class ScopeTimer {
+ public:
+  ScopeTimer(ChompTimings* timings, double ChompTimings::*seconds, int ChompTimings::*count = nullptr)
+      : timings_(timings), seconds_(seconds), start_(timings ? Clock::now() : Clock::time_point{}) {
+    if (timings_ && count) ++(timings_->*count);
+  }
+  ~ScopeTimer() {
+    if (timings_) timings_->*seconds_ += since(start_);
+  }
+  ScopeTimer(const ScopeTimer&) = delete;
+  ScopeTimer& operator=(const ScopeTimer&) = delete;
+
+ private:
+  ChompTimings* timings_;
+  double ChompTimings::*seconds_;
+  Clock::time_point start_;
+};
+
 void require(bool ok, const std::string& message) {
   if (!ok) throw InvalidArgument(message);
 }
@@ -297,6 +317,7 @@ std::optional<Result> ChompRun::prepare() {
 
 /// U at `xi` and dU/dxi into `gradient`; each term's value is kept in Term::trial_value.
 double ChompRun::evaluate(const Trajectory& xi, Trajectory& gradient) {
+  ScopeTimer timer(options_.timings, &ChompTimings::gradient_evaluations_s, &ChompTimings::gradient_evaluations);
   gradient.setZero();
   double total = 0.0;
   for (Term& t : terms_) {
@@ -332,6 +353,7 @@ bool ChompRun::feasible() {
   if (rule_->violation(xi_) > kViolationTolerance) return false;
   if (!options_.verify_with_fcl)
     return !obstacle_ || ObstacleCost::workspace(*obstacle_workspace_).last_min_clearance >= 0.0;
+  ScopeTimer timer(options_.timings, &ChompTimings::checks_s, &ChompTimings::path_checks);
   const Clock::time_point c0 = Clock::now();
   const PathCheckReport report = checker_->checkPath(xi_, options_.collision_check_resolution);
   check_seconds_ += since(c0);
@@ -382,6 +404,7 @@ double ChompRun::residualOf(double eta_k) {
 // The trial xi + delta(eta_k) with the joint limits enforced, in trial_ (and the step taken in
 // delta_); returns the stationarity residual and the slope g . (trial - xi).
 double ChompRun::propose(double eta_k, double& slope, bool with_residual) {
+  ScopeTimer timer(options_.timings, &ChompTimings::steps_s, &ChompTimings::steps);
   StepContext context{xi_, gradient_, *metric_, eta_k, first_, last_};
   const double r_rule = with_residual ? rule_->stationarity(context) : -1.0;
   rule_->step(context, delta_);
@@ -401,6 +424,7 @@ double ChompRun::propose(double eta_k, double& slope, bool with_residual) {
 // rejected only because of curvature (the Maratos effect). Updates trial_, delta_ and the slope;
 // unconstrained rules (violation 0) never get here.
 void ChompRun::correct(double eta_k, double& slope) {
+  ScopeTimer timer(options_.timings, &ChompTimings::steps_s);
   double v_trial = rule_->violation(trial_);
   if (!safeguarded_ || !(v_trial > kViolationTolerance)) return;
   if (zero_gradient_.rows() != n_points_) {
@@ -612,8 +636,12 @@ Result ChompRun::finalise() {
 
 Result solveChomp(const ChompProblem& problem, const ChompOptions& options) {
   ChompRun run(problem, options);
-  if (std::optional<Result> early = run.prepare()) return std::move(*early);
+  {
+    ScopeTimer timer(options.timings, &ChompTimings::prepare_s);
+    if (std::optional<Result> early = run.prepare()) return std::move(*early);
+  }
   run.iterate();
+  ScopeTimer timer(options.timings, &ChompTimings::finalise_s);
   return run.finalise();
 }
 

@@ -93,6 +93,18 @@ struct IterationInfo {
 /// PlanStatus::Stopped (the best feasible iterate so far, or the current one, comes back).
 using IterationObserver = std::function<bool(const IterationInfo&)>;
 
+/// Where one solve's wall time went, for benchmarks (ChompOptions::timings). The stages add up
+/// to Result::time_s except for the SDF lookup and the gaps between the timers.
+struct ChompTimings {
+  double prepare_s = 0.0;   ///< checks, collision checker, SDF from the cache, terms, buffers
+  double finalise_s = 0.0;  ///< status, scores, clearance
+  double gradient_evaluations_s = 0.0;  ///< U with dU/dxi (iterates and accepted trials)
+  double value_evaluations_s = 0.0;     ///< U alone (backtracking trials)
+  double steps_s = 0.0;   ///< step rule (A^-1 solves), stationarity residual, joint limits
+  double checks_s = 0.0;  ///< FCL path checks of iterates
+  int gradient_evaluations = 0, value_evaluations = 0, steps = 0, path_checks = 0;
+};
+
 /// Solver settings. Units: radians, metres, seconds. With the discretisation of metric.hpp the
 /// prior's Hessian is A itself, so eta = 1 is a full Newton step on the smoothness prior.
 struct ChompOptions {
@@ -119,6 +131,8 @@ struct ChompOptions {
   double sdf_resolution = 0.02;      ///< voxel size of the SDF built when none is given (m)
   int joint_limit_iterations = 10;   ///< smoothed joint-limit corrections per step (>= 0)
   IterationObserver on_iteration;    ///< optional per-iteration observer (empty: none)
+  /// When set, the solve adds its stage timings here (not thread-safe: one per solve).
+  ChompTimings* timings = nullptr;
 };
 
 /// One planning problem. Trajectories follow DESIGN.md: (N, dof), row 0 the start, row N-1
