@@ -165,13 +165,15 @@ class ChompRun {
   void record(double total);
   bool outOfTime() const { return since(t0_) >= options_.time_limit_s; }
   bool sdfClear() const;
-  bool feasible();
+  bool feasible(const Trajectory& xi);
   double residualOf(double eta_k);
   double propose(double eta_k, double& slope, bool with_residual);
   void correct(double eta_k, double& slope);
   bool notify(int attempt, double u, double r, double eta_used, int trials);
   void perturb();
   void keepIfFeasible(double u);
+  void defer(double u);
+  void flushDeferred();
   void runAttempt(int attempt);
   Result early(PlanStatus status, const std::string& message);
 
@@ -185,7 +187,7 @@ class ChompRun {
   std::optional<Metric> metric_;
   std::unique_ptr<CollisionChecker> checker_;
   std::shared_ptr<ObstacleCost> obstacle_;
-  const CostWorkspace* obstacle_workspace_ = nullptr;  // the obstacle term's, for its clearances
+  CostWorkspace* obstacle_workspace_ = nullptr;  // the obstacle term's, for its clearances
   std::vector<Term> terms_;
   std::vector<double>* total_history_ = nullptr;
   NaturalGradientStep default_rule_;
@@ -200,13 +202,19 @@ class ChompRun {
   // Iteration state (iterate), read by finalise.
   bool have_feasible_ = false, converged_ = false, out_of_time_ = false, stalled_ = false, stopped_ = false;
   bool best_is_current_ = false;  // best_ is the current iterate xi_
-  bool checked_ = false;          // whether the current iterate went through feasible()
+  bool checked_ = false;          // whether the current iterate went through feasible() (or waits in deferred_)
+  // Deferred checks (ChompOptions::defer_checks): iterates the schedule chose after the first
+  // feasible one, oldest first, with their U; deferred_current_ says the newest is xi_.
+  std::vector<Trajectory> deferred_;
+  std::vector<double> deferred_cost_;
+  bool deferred_current_ = false;
   double best_cost_ = std::numeric_limits<double>::infinity();
   double residual_ = -1.0, tolerance_ = -1.0, check_seconds_ = 0.0;
 
   static constexpr double kViolationTolerance = 1e-6;  // the feasibility threshold of feasible()
   static constexpr double kArmijo = 1e-4;
   static constexpr int kCorrections = 3;
+  static constexpr std::size_t kMaxDeferred = 16;  // deferred iterates held before a flush
 };
 
 Result ChompRun::early(PlanStatus status, const std::string& message) {
@@ -348,14 +356,15 @@ bool ChompRun::sdfClear() const {
   return free_rows >= fixed - 1e-9;
 }
 
-// Feasibility of xi_: FCL over the whole path, unless disabled (SDF spheres then decide).
-bool ChompRun::feasible() {
-  if (rule_->violation(xi_) > kViolationTolerance) return false;
+// Feasibility of xi (xi_ when FCL is off): FCL over the whole path, unless disabled (the SDF
+// spheres of the last evaluation then decide).
+bool ChompRun::feasible(const Trajectory& xi) {
+  if (rule_->violation(xi) > kViolationTolerance) return false;
   if (!options_.verify_with_fcl)
     return !obstacle_ || ObstacleCost::workspace(*obstacle_workspace_).last_min_clearance >= 0.0;
   ScopeTimer timer(options_.timings, &ChompTimings::checks_s, &ChompTimings::path_checks);
   const Clock::time_point c0 = Clock::now();
-  const PathCheckReport report = checker_->checkPath(xi_, options_.collision_check_resolution);
+  const PathCheckReport report = checker_->checkPath(xi, options_.collision_check_resolution);
   check_seconds_ += since(c0);
   result_.collision_checks += report.checks;
   return report.collision_free;
@@ -477,12 +486,40 @@ void ChompRun::perturb() {
 // Keeps xi_ (objective u) as the best iterate if it beats the best so far and is feasible.
 void ChompRun::keepIfFeasible(double u) {
   checked_ = true;
-  if (!(u < best_cost_) || !feasible()) return;
+  if (!(u < best_cost_) || !feasible(xi_)) return;
   if (!have_feasible_) result_.time_to_first_feasible_s = since(t0_);
   have_feasible_ = true;
   best_cost_ = u;
   best_ = xi_;
   best_is_current_ = true;
+}
+
+// Deferred checking. While U strictly decreases, the check schedule does not depend on the
+// checks' outcomes (every due iterate has u < best_cost_), and the best feasible iterate is the
+// newest feasible one checked. So the due iterates can wait and be checked newest first at the
+// end (or when kMaxDeferred wait): the first feasible one is what checking at once would have
+// kept, and when the final iterate is feasible (the usual case) it is the only check. defer()
+// queues xi_; flushDeferred() checks the queue and empties it.
+void ChompRun::defer(double u) {
+  checked_ = true;
+  if (!(u < best_cost_)) return;
+  deferred_.push_back(xi_);
+  deferred_cost_.push_back(u);
+  deferred_current_ = true;
+  if (deferred_.size() >= kMaxDeferred) flushDeferred();
+}
+
+void ChompRun::flushDeferred() {
+  for (std::size_t k = deferred_.size(); k-- > 0;) {
+    if (!feasible(deferred_[k])) continue;
+    best_cost_ = deferred_cost_[k];
+    best_.swap(deferred_[k]);
+    best_is_current_ = deferred_current_ && k + 1 == deferred_.size();
+    break;
+  }
+  deferred_.clear();
+  deferred_cost_.clear();
+  deferred_current_ = false;
 }
 
 void ChompRun::runAttempt(int attempt) {
@@ -496,6 +533,11 @@ void ChompRun::runAttempt(int attempt) {
   converged_ = stalled_ = false;
   checked_ = false;
   int last_check = 0;
+  // Deferral needs U to fall strictly between iterates: the safeguarded plain step (no
+  // constraints, so the filter is Armijo on U), with FCL as the verdict, and nobody waiting
+  // for the first feasible iterate. The first step that does not lower U ends it.
+  bool deferring = options_.defer_checks && safeguarded_ && rule_ == &default_rule_ &&
+                   options_.verify_with_fcl && !options_.stop_when_feasible;
   for (int it = 0;; ++it) {
     // Check the current iterate with FCL: before the first feasible one whenever the free rows'
     // spheres clear the SDF (as far as the fixed endpoints allow: a pre-grasp goal may touch its
@@ -504,7 +546,8 @@ void ChompRun::runAttempt(int attempt) {
     const bool due = it - last_check >= options_.check_interval || (!have_feasible_ && sdfClear());
     if (due && u < best_cost_) {
       last_check = it;
-      keepIfFeasible(u);
+      if (deferring && have_feasible_) defer(u);
+      else keepIfFeasible(u);
       if (have_feasible_ && best_is_current_ && options_.stop_when_feasible) break;
     }
     double slope = 0.0;
@@ -552,6 +595,11 @@ void ChompRun::runAttempt(int attempt) {
     ++result_.iterations;
     checked_ = false;
     best_is_current_ = false;
+    deferred_current_ = false;
+    if (deferring && !(u_trial < u)) {
+      flushDeferred();
+      deferring = false;
+    }
     u = u_trial;
     v_now = rule_->violation(xi_);
     // Lengthen the step again only after a first-trial success (no reject/accept cycling).
@@ -563,7 +611,11 @@ void ChompRun::runAttempt(int attempt) {
     }
   }
   // The final iterate is checked even if the schedule skipped it.
-  if (!checked_) keepIfFeasible(u);
+  if (!checked_) {
+    if (deferring && have_feasible_) defer(u);
+    else keepIfFeasible(u);
+  }
+  flushDeferred();
 }
 
 void ChompRun::iterate() {
@@ -594,6 +646,9 @@ Result ChompRun::finalise() {
   result.path_length = pathLength(result.trajectory);
   if (result.collision_checks > 0) result.us_per_check = 1e6 * check_seconds_ / result.collision_checks;
   result.constraint_violation = rule_->violation(result.trajectory);
+  // Without FCL the SDF clearance below is reported: evaluate it exactly at any distance.
+  if (obstacle_ && !options_.verify_with_fcl)
+    workspaceAs<ObstacleCost::Workspace>(*obstacle_workspace_, "ObstacleCost").exact_clearance = true;
   for (Term& t : terms_) result.scores[t.cost->name()] = t.cost->value(result.trajectory, *t.workspace);
   // Clearance: FCL signed distance at every waypoint (SDF body spheres without FCL).
   if (options_.verify_with_fcl) {

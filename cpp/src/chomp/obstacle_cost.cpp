@@ -9,6 +9,10 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+/// How far (m) a sphere's SDF lower bound must clear the band before its exact query is
+/// skipped: far above the rounding of the trilinear interpolation (~1e-16 m).
+constexpr double kBoundMargin = 1e-9;
+
 double seconds(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
 }
@@ -92,6 +96,15 @@ double ObstacleCost::evaluate(const Trajectory& xi, bool with_gradient, Workspac
     double at_waypoint = std::numeric_limits<double>::infinity();
     for (int u = 0; u < s; ++u) {
       const std::size_t k = static_cast<std::size_t>(i) * s + u;
+      // A sphere whose lower bound already clears the band has cost and slope exactly 0: its
+      // exact query is skipped, and the bound stands in for its clearance (header).
+      const double bound = sdf_->lowerBound(w.centers[k]) - spheres_[u].radius;
+      if (!w.exact_clearance && bound > epsilon_ + kBoundMargin) {
+        at_waypoint = std::min(at_waypoint, bound);
+        w.cost[k] = 0.0;
+        w.cost_grad[k].setZero();
+        continue;
+      }
       const double d = sdf_->valueAndGradient(w.centers[k], w.cost_grad[k]) - spheres_[u].radius;
       at_waypoint = std::min(at_waypoint, d);
       double slope = 0.0;

@@ -92,6 +92,7 @@ DistanceField::DistanceField(const Scene& scene, const Eigen::AlignedBox3d& boun
     (object.shape.type == ShapeType::Mesh ? meshes : primitives).push_back(&object);
   if (!primitives.empty()) addPrimitives(primitives, cancel);
   if (!meshes.empty()) addMeshes(meshes, cancel);
+  buildBlockMinima();
   build_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
@@ -255,6 +256,39 @@ void DistanceField::addMeshes(const std::vector<const SceneObject*>& meshes, con
                                         : -(std::sqrt(inside[idx]) - 0.5) * h;
     if (d < values_[idx]) values_[idx] = static_cast<float>(d);
   }
+}
+
+void DistanceField::buildBlockMinima() {
+  // Block b along an axis covers cells [b B, (b + 1) B), i.e. nodes [b B, min(b B + B, n - 1)];
+  // the minima are taken axis by axis (z, then y, then x).
+  constexpr int B = kBoundBlock;
+  const int nx = size_[0], ny = size_[1], nz = size_[2];
+  for (int a = 0; a < 3; ++a) bound_size_[a] = (size_[a] - 2) / B + 1;
+  const int bx = bound_size_[0], by = bound_size_[1], bz = bound_size_[2];
+  const float inf = std::numeric_limits<float>::infinity();
+  std::vector<float> along_z(static_cast<std::size_t>(nx) * ny * bz, inf);
+  for (int i = 0; i < nx; ++i)
+    for (int j = 0; j < ny; ++j) {
+      const float* row = values_.data() + (static_cast<std::size_t>(i) * ny + j) * nz;
+      float* out = along_z.data() + (static_cast<std::size_t>(i) * ny + j) * bz;
+      for (int b = 0; b < bz; ++b)
+        for (int k = b * B; k <= std::min(b * B + B, nz - 1); ++k) out[b] = std::min(out[b], row[k]);
+    }
+  std::vector<float> along_y(static_cast<std::size_t>(nx) * by * bz, inf);
+  for (int i = 0; i < nx; ++i)
+    for (int b = 0; b < by; ++b)
+      for (int j = b * B; j <= std::min(b * B + B, ny - 1); ++j)
+        for (int k = 0; k < bz; ++k) {
+          float& m = along_y[(static_cast<std::size_t>(i) * by + b) * bz + k];
+          m = std::min(m, along_z[(static_cast<std::size_t>(i) * ny + j) * bz + k]);
+        }
+  block_min_.assign(static_cast<std::size_t>(bx) * by * bz, inf);
+  for (int b = 0; b < bx; ++b)
+    for (int i = b * B; i <= std::min(b * B + B, nx - 1); ++i)
+      for (std::size_t jk = 0; jk < static_cast<std::size_t>(by) * bz; ++jk) {
+        float& m = block_min_[static_cast<std::size_t>(b) * by * bz + jk];
+        m = std::min(m, along_y[static_cast<std::size_t>(i) * by * bz + jk]);
+      }
 }
 
 double DistanceField::interpolate(const Eigen::Vector3d& p, Eigen::Vector3d* gradient) const {

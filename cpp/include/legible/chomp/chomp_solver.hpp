@@ -123,6 +123,12 @@ struct ChompOptions {
   /// After the first feasible iterate, FCL-check only every this many iterations (>= 1);
   /// before it, every iterate whose body spheres clear the SDF is checked.
   int check_interval = 5;
+  /// Safeguarded step without constraints: after the first feasible iterate, the scheduled
+  /// FCL checks wait and run newest first at the end, so a feasible final iterate is the only
+  /// one checked. The trajectory, status and scores equal those of checking at once (see
+  /// chomp_solver.cpp; the first step that does not lower U returns to checking at once); only
+  /// Result::collision_checks and the time differ. false: check at once.
+  bool defer_checks = true;
   bool stop_when_feasible = false;   ///< return the first FCL-feasible iterate at once
   int restarts = 0;                  ///< randomized restarts after an infeasible run (>= 0)
   std::uint64_t seed = 0;            ///< seed of the restart perturbations

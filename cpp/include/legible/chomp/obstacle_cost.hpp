@@ -43,10 +43,16 @@ class ObstacleCost : public Cost {
     std::vector<Eigen::Vector3d> centers, cost_grad, force;
     std::vector<double> cost;
     std::vector<Eigen::Vector3d> link_force, link_moment;
-    /// Smallest sphere clearance d = D(x) - r per waypoint of the last evaluation (m).
+    /// Smallest sphere clearance d = D(x) - r per waypoint of the last evaluation (m): exact
+    /// where it is <= epsilon; above the band it may be a lower bound (still > epsilon), since
+    /// spheres whose DistanceField::lowerBound clears the band are not looked up exactly (their
+    /// cost and gradient are exactly 0 either way). Exact everywhere with exact_clearance.
     std::vector<double> waypoint_clearance;
-    /// Smallest sphere clearance over the trajectory of the last evaluation (m).
+    /// Smallest sphere clearance over the trajectory of the last evaluation (m), in the same
+    /// sense (so its sign, and whether it is <= epsilon, are always exact).
     double last_min_clearance = 0.0;
+    /// Look every sphere up exactly, so the clearances above are exact at any distance.
+    bool exact_clearance = false;
     ObstacleCostTimings timings;  ///< filled only when the cost is profiling
   };
 

@@ -21,9 +21,16 @@
 // gradient points outward; the extension is continuous, 1-Lipschitz and positive wherever the
 // obstacles lie inside the box (obstacles beyond the box are not represented). Queries do not
 // allocate. The obstacle cost of CHOMP (Eq. 4.1) reads D(x) and its gradient from here.
+// Lower bounds. Each block of kBoundBlock^3 cells also keeps the smallest sample on its nodes
+// (faces included). A trilinear value is a convex combination of its cell's 8 corners and the
+// outside term is >= 0, so that minimum bounds value(p) from below for every p whose (clamped)
+// cell lies in the block: lowerBound() reads it with one lookup in a table ~64x smaller than
+// the field, which lets the obstacle cost skip the exact query of spheres far from everything.
 #pragma once
 
+#include <algorithm>
 #include <atomic>
+#include <limits>
 #include <vector>
 
 #include "legible/world/scene.hpp"
@@ -56,6 +63,21 @@ class DistanceField {
   double value(const Eigen::Vector3d& p) const;
   /// Signed distance at p and its gradient.
   double valueAndGradient(const Eigen::Vector3d& p, Eigen::Vector3d& gradient) const;
+  /// A lower bound on value(p) (see the file comment): exact arithmetic on the stored floats,
+  /// so value(p) >= lowerBound(p) holds up to the rounding of the interpolation (~1e-16 m).
+  /// -infinity for a non-finite p.
+  double lowerBound(const Eigen::Vector3d& p) const {
+    if (!p.allFinite()) return -std::numeric_limits<double>::infinity();
+    const Eigen::Vector3d u = (p.cwiseMax(bounds_.min()).cwiseMin(bounds_.max()) - bounds_.min()) * inv_resolution_;
+    std::size_t index = 0;
+    for (int a = 0; a < 3; ++a) {
+      const int cell = std::min(static_cast<int>(u[a]), size_[a] - 2);
+      index = index * static_cast<std::size_t>(bound_size_[a]) + static_cast<std::size_t>(cell / kBoundBlock);
+    }
+    return block_min_[index];
+  }
+  /// Cells per side of the blocks behind lowerBound().
+  static constexpr int kBoundBlock = 4;
 
   /// The grid's box: from the requested lower corner to the last node (>= the requested upper).
   const Eigen::AlignedBox3d& bounds() const { return bounds_; }
@@ -75,6 +97,7 @@ class DistanceField {
   void addPrimitives(const std::vector<const SceneObject*>& objects, const std::atomic<bool>* cancel);
   void addMeshes(const std::vector<const SceneObject*>& meshes, const std::atomic<bool>* cancel);
   double interpolate(const Eigen::Vector3d& p, Eigen::Vector3d* gradient) const;
+  void buildBlockMinima();
 
   Eigen::AlignedBox3d bounds_;
   double resolution_ = 0.0;
@@ -82,6 +105,8 @@ class DistanceField {
   Eigen::Vector3i size_ = Eigen::Vector3i::Zero();
   std::size_t stride_x_ = 0, stride_y_ = 0;
   std::vector<float> values_;
+  Eigen::Vector3i bound_size_ = Eigen::Vector3i::Zero();  ///< blocks along x, y, z
+  std::vector<float> block_min_;                          ///< per block, x-major like values_
   double build_seconds_ = 0.0;
   std::uint64_t scene_version_ = 0;
 };
