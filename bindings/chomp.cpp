@@ -251,6 +251,7 @@ void bindChomp(py::module_& m) {
       .def_readwrite("collision_check_resolution", &ChompOptions::collision_check_resolution)
       .def_readwrite("check_interval", &ChompOptions::check_interval)
       .def_readwrite("stop_when_feasible", &ChompOptions::stop_when_feasible)
+      .def_readwrite("defer_checks", &ChompOptions::defer_checks)
       .def_readwrite("restarts", &ChompOptions::restarts)
       .def_readwrite("seed", &ChompOptions::seed)
       .def_readwrite("perturbation", &ChompOptions::perturbation)

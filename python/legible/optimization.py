@@ -43,6 +43,8 @@ class ChompOptions(_core.ChompOptions):
     - ``time_limit_s`` [10.0]: wall-time budget of the whole call (s).
     - ``collision_check_resolution`` [0.01]: largest joint step between FCL checks (rad).
     - ``check_interval`` [5]: after the first feasible iterate, FCL-check every k iterations.
+    - ``defer_checks`` [True]: safeguarded solves without constraints keep those checks until the
+      end and run them newest first (same trajectory and status; fewer FCL checks).
     - ``stop_when_feasible`` [False]: return the first collision-free iterate at once.
     - ``restarts`` [0]: randomized restarts (smooth perturbations) after an infeasible run.
     - ``seed`` [0]: seed of those perturbations (the default run is deterministic).
