@@ -24,6 +24,7 @@
 
 #include "legible/chomp/chomp_solver.hpp"
 #include "legible/chomp/distance_field_cache.hpp"
+#include "legible/chomp/obstacle_cost.hpp"
 #include "legible/chomp/plan.hpp"
 #include "legible/robot/builtin_robots.hpp"
 #include "bench_util.hpp"
@@ -116,6 +117,7 @@ int main(int argc, char** argv) {
   if (argc > 5 && std::atoi(argv[5]) != 0) options.relative_tolerance = options.absolute_tolerance = 0.0;
 
   ChompTimings total;
+  std::vector<double> t_exact, t_bounded;  // U_obs with its gradient at the final trajectories
   double sum_time = 0.0;
   long sum_iterations = 0, sum_rejected = 0;
   std::printf("[\n");
@@ -139,6 +141,23 @@ int main(int argc, char** argv) {
       runs.emplace_back(r.time_s, timings);
     }
     std::sort(runs.begin(), runs.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    // The obstacle term at the final trajectory, every sphere looked up exactly (as before the
+    // lower bounds) vs the default, interleaved.
+    {
+      ObstacleCost obstacle(robot, problem.sdf, options.epsilon);
+      auto fast = obstacle.makeWorkspace(), exact = obstacle.makeWorkspace();
+      static_cast<ObstacleCost::Workspace&>(*exact).exact_clearance = true;
+      Trajectory g;
+      for (int rep = 0; rep < 20; ++rep) {
+        const auto a = Clock::now();
+        obstacle.valueAndGradient(r.trajectory, g, *exact);
+        const auto b = Clock::now();
+        obstacle.valueAndGradient(r.trajectory, g, *fast);
+        const auto c = Clock::now();
+        t_exact.push_back(std::chrono::duration<double, std::micro>(b - a).count());
+        t_bounded.push_back(std::chrono::duration<double, std::micro>(c - b).count());
+      }
+    }
     const auto& [t, tm] = runs[runs.size() / 2];
     sum_time += t;
     sum_iterations += r.iterations;
@@ -170,11 +189,13 @@ int main(int argc, char** argv) {
               "\"counts\": {\"gradient_evaluations\": %d, \"value_evaluations\": %d, \"steps\": %d, "
               "\"path_checks\": %d}, \"us_per_iteration_by_stage\": {\"prepare\": %.2f, "
               "\"gradient_evaluations\": %.2f, \"value_evaluations\": %.2f, \"steps_and_solves\": %.2f, "
-              "\"fcl_path_checks\": %.2f, \"finalise\": %.2f, \"other\": %.2f}}\n]\n",
+              "\"fcl_path_checks\": %.2f, \"finalise\": %.2f, \"other\": %.2f}, "
+              "\"obstacle_value_and_gradient_us\": {\"every_sphere_exact\": %.2f, \"with_lower_bounds\": %.2f}}\n]\n",
               toString(control).c_str(), suite.size(), sum_iterations, sum_rejected, 1e6 * sum_time,
               1e6 * sum_time / it, total.gradient_evaluations, total.value_evaluations, total.steps,
               total.path_checks, 1e6 * total.prepare_s / it, 1e6 * total.gradient_evaluations_s / it,
               1e6 * total.value_evaluations_s / it, 1e6 * total.steps_s / it, 1e6 * total.checks_s / it,
-              1e6 * total.finalise_s / it, 1e6 * (sum_time - known) / it);
+              1e6 * total.finalise_s / it, 1e6 * (sum_time - known) / it, bench::median(t_exact),
+              bench::median(t_bounded));
   return 0;
 }

@@ -83,6 +83,8 @@ double ObstacleCost::evaluate(const Trajectory& xi, bool with_gradient, Workspac
     w.cost.resize(total);
   }
   w.waypoint_clearance.assign(n, std::numeric_limits<double>::infinity());
+  w.active.clear();
+  w.touched.assign(n, 0);
   Clock::time_point t0 = profiling_ ? Clock::now() : Clock::time_point{};
   for (int i = 0; i < n; ++i) {
     forwardKinematics(*robot_, w.kinematics[i], xi.row(i).transpose());
@@ -101,8 +103,6 @@ double ObstacleCost::evaluate(const Trajectory& xi, bool with_gradient, Workspac
       const double bound = sdf_->lowerBound(w.centers[k]) - spheres_[u].radius;
       if (!w.exact_clearance && bound > epsilon_ + kBoundMargin) {
         at_waypoint = std::min(at_waypoint, bound);
-        w.cost[k] = 0.0;
-        w.cost_grad[k].setZero();
         continue;
       }
       const double d = sdf_->valueAndGradient(w.centers[k], w.cost_grad[k]) - spheres_[u].radius;
@@ -110,6 +110,11 @@ double ObstacleCost::evaluate(const Trajectory& xi, bool with_gradient, Workspac
       double slope = 0.0;
       w.cost[k] = workspaceCost(d, &slope);
       w.cost_grad[k] *= slope;
+      // Only active spheres (cost or slope nonzero) reach the sums below, in the order of k.
+      if (w.cost[k] > 0.0 || w.cost_grad[k].squaredNorm() > 0.0) {
+        w.active.push_back(k);
+        for (int r = std::max(i - 1, 0); r <= std::min(i + 1, n - 1); ++r) w.touched[r] = 1;
+      }
     }
     w.waypoint_clearance[i] = at_waypoint;
     min_clearance = std::min(min_clearance, at_waypoint);
@@ -118,23 +123,22 @@ double ObstacleCost::evaluate(const Trajectory& xi, bool with_gradient, Workspac
   w.last_min_clearance = min_clearance;
 
   double total_cost = 0.0;
+  // Forces are written, and later read, only on the waypoints next to an active sphere.
   if (with_gradient)
-    for (auto& f : w.force) f.setZero();
+    for (int i = 0; i < n; ++i)
+      if (w.touched[i])
+        for (int u = 0; u < s; ++u) w.force[static_cast<std::size_t>(i) * s + u].setZero();
   Eigen::Vector3d unit;
-  for (int i = 0; i < n; ++i) {
+  for (const std::size_t k : w.active) {
+    const int i = static_cast<int>(k / s), u = static_cast<int>(k % s);
     const int lo = std::max(i - 1, 0), hi = std::min(i + 1, n - 1);
-    for (int u = 0; u < s; ++u) {
-      const std::size_t k = static_cast<std::size_t>(i) * s + u;
-      const double c = w.cost[k];
-      const bool active = c > 0.0 || w.cost_grad[k].squaredNorm() > 0.0;
-      if (!active) continue;
-      const double len = 0.5 * normAndDirection(w.centers[hi * s + u] - w.centers[lo * s + u], unit);
-      total_cost += c * len;
-      if (!with_gradient) continue;
-      w.force[k] += len * w.cost_grad[k];
-      w.force[hi * s + u] += 0.5 * c * unit;
-      w.force[lo * s + u] -= 0.5 * c * unit;
-    }
+    const double c = w.cost[k];
+    const double len = 0.5 * normAndDirection(w.centers[hi * s + u] - w.centers[lo * s + u], unit);
+    total_cost += c * len;
+    if (!with_gradient) continue;
+    w.force[k] += len * w.cost_grad[k];
+    w.force[hi * s + u] += 0.5 * c * unit;
+    w.force[lo * s + u] -= 0.5 * c * unit;
   }
   if (profiling_) {
     w.timings.kinematics_s += seconds(t0, t1);
@@ -161,6 +165,7 @@ double ObstacleCost::valueAndGradient(const Trajectory& xi, Trajectory& gradient
     // J^T f summed over the spheres, without forming J: per link the force F and its moment M
     // about the world origin, summed over each subtree (parents precede children); a revolute
     // joint with world axis w at o then gets w . (M - o x F), a prismatic one w . F.
+    if (!w.touched[i]) continue;  // no force on this waypoint
     bool any = false;
     for (int a = 0; a < n_links; ++a) {
       w.link_force[a].setZero();

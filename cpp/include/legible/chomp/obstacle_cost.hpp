@@ -43,6 +43,10 @@ class ObstacleCost : public Cost {
     std::vector<Eigen::Vector3d> centers, cost_grad, force;
     std::vector<double> cost;
     std::vector<Eigen::Vector3d> link_force, link_moment;
+    /// Indices k = i * spheres + u of the spheres with a nonzero cost or slope, ascending, and
+    /// per waypoint whether it or a neighbour holds one (only those carry forces).
+    std::vector<std::size_t> active;
+    std::vector<char> touched;
     /// Smallest sphere clearance d = D(x) - r per waypoint of the last evaluation (m): exact
     /// where it is <= epsilon; above the band it may be a lower bound (still > epsilon), since
     /// spheres whose DistanceField::lowerBound clears the band are not looked up exactly (their
