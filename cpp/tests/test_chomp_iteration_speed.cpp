@@ -58,7 +58,8 @@ TEST(DistanceFieldLowerBound, NeverExceedsTheFieldInsideOrOutsideTheGrid) {
       if (k % 10 == 0) p = box.max();  // the last node, where the clamped cell index is capped
       const double v = sdf->value(p), b = sdf->lowerBound(p);
       ASSERT_LE(b, v + 1e-12) << "at " << p.transpose() << ", resolution " << resolution;
-      tight += v - b < 4.0 * std::sqrt(3.0) * resolution;  // 1-Lipschitz: within a block diagonal
+      // 1-Lipschitz samples: within a block diagonal (plus a cell) of the field.
+      tight += v - b < (DistanceField::kBoundBlock + 1) * std::sqrt(3.0) * resolution;
     }
     // Away from the grid's border the bound is within a block of the field.
     EXPECT_GT(tight, 15000) << "resolution " << resolution;

@@ -24,7 +24,7 @@
 // Lower bounds. Each block of kBoundBlock^3 cells also keeps the smallest sample on its nodes
 // (faces included). A trilinear value is a convex combination of its cell's 8 corners and the
 // outside term is >= 0, so that minimum bounds value(p) from below for every p whose (clamped)
-// cell lies in the block: lowerBound() reads it with one lookup in a table ~64x smaller than
+// cell lies in the block: lowerBound() reads it with one lookup in a table ~8x smaller than
 // the field, which lets the obstacle cost skip the exact query of spheres far from everything.
 #pragma once
 
@@ -77,7 +77,7 @@ class DistanceField {
     return block_min_[index];
   }
   /// Cells per side of the blocks behind lowerBound().
-  static constexpr int kBoundBlock = 4;
+  static constexpr int kBoundBlock = 2;
 
   /// The grid's box: from the requested lower corner to the last node (>= the requested upper).
   const Eigen::AlignedBox3d& bounds() const { return bounds_; }
