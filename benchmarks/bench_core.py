@@ -10,7 +10,14 @@ Cases (one process; the compared variants run interleaved problem by problem):
   and 2 of the 7 Panda scenarios (N = 100); cap 500 iterations.
 - ``per_iteration``: microseconds per CHOMP iteration for the WAM at N = 100 on a high-clutter
   problem (tolerances 0, so every solve runs its 200 iterations; median of repeats), per step
-  control; the safeguarded figure includes its rejected trials.
+  control; the safeguarded figure includes its rejected trials. "Per iteration" is the whole
+  solve time (``Result.time_s``; the SDF comes from the cache) over the accepted iterations.
+  Through Python with ``defer_checks`` on and off (interleaved), and through the C++ bench
+  ``build/bench_chomp_suite`` (the same problems, dumped to a text file) with the solver's stage
+  timers (evaluations, steps and A^-1 solves, FCL path checks, prepare, finalise), wall and
+  thread-CPU time, also on the whole 32-problem suite at the default tolerances. With
+  ``--baseline-bench PATH`` (the same bench built from an earlier commit) before and after run
+  interleaved in one process.
 - ``threads``: two CHOMP solves (WAM, high clutter, N = 100) in two Python threads vs one after
   the other (the solves release the GIL); median wall-time ratio over repeats.
 - ``matrix``: the property matrix of tests/python/test_property_matrix.py (4 robots x 3 observer
@@ -26,6 +33,8 @@ import importlib.util
 import json
 import os
 import statistics
+import subprocess
+import tempfile
 import time
 
 import numpy as np
@@ -95,20 +104,94 @@ def pose_goals(max_iterations=500):
 
 def per_iteration(repeats=5):
     p = lg.scenes.grasp_in_clutter(split="test", levels=("high",))[0]
-    out = {"problem": p.name}
-    times = {"fixed": [], "safeguarded": []}
-    iters = {}
+    out = {"problem": p.name, "load_average_1min_before": os.getloadavg()[0]}
+    variants = {"fixed": dict(step_control="fixed"), "safeguarded": dict(step_control="safeguarded"),
+                "safeguarded_checks_at_once": dict(step_control="safeguarded", defer_checks=False)}
+    times = {v: [] for v in variants}
+    info = {}
     for _ in lg.log.progress(range(repeats), desc="core: rounds"):
-        for control in times:
-            r = lg.chomp(p.robot, p.scene, p.start, p.goal, step_control=control, max_iterations=200,
-                         relative_tolerance=0.0, absolute_tolerance=0.0, **TUNED)
-            times[control].append(r.time_s / max(r.iterations, 1))
-            iters[control] = (r.iterations, r.rejected_steps)
-    for control, ts in times.items():
-        out[control] = {"us_per_iteration": 1e6 * statistics.median(ts), "iterations": iters[control][0],
-                        "rejected_steps": iters[control][1]}
+        for name, opts in variants.items():
+            r = lg.chomp(p.robot, p.scene, p.start, p.goal, max_iterations=200, relative_tolerance=0.0,
+                         absolute_tolerance=0.0, **opts, **TUNED)
+            times[name].append(r.time_s / max(r.iterations, 1))
+            info[name] = (r.iterations, r.rejected_steps, r.collision_checks, np.asarray(r.trajectory))
+    for name, ts in times.items():
+        out[name] = {"us_per_iteration": 1e6 * statistics.median(ts), "iterations": info[name][0],
+                     "rejected_steps": info[name][1], "collision_checks": info[name][2]}
+    out["deferred_same_trajectory"] = bool(np.array_equal(info["safeguarded"][3],
+                                                          info["safeguarded_checks_at_once"][3]))
     out["ratio_safeguarded_over_fixed"] = (out["safeguarded"]["us_per_iteration"]
                                            / out["fixed"]["us_per_iteration"])
+    out["load_average_1min_after"] = os.getloadavg()[0]
+    return out
+
+
+def dump_suite(problems, path):
+    """The problems in the text format bench_chomp_suite reads (start, goal, primitives)."""
+    with open(path, "w") as fh:
+        for p in problems:
+            fh.write(f"problem {p.name}\n")
+            fh.write("start " + " ".join(repr(float(v)) for v in p.start) + "\n")
+            fh.write("goal " + " ".join(repr(float(v)) for v in p.goal) + "\n")
+            for o in p.scene.objects:
+                pose = " ".join(repr(float(v)) for v in np.asarray(o["pose"])[:3, :].ravel())
+                if o["type"] == "box":
+                    dims = " ".join(repr(float(v)) for v in o["size"])
+                elif o["type"] == "cylinder":
+                    dims = f"{float(o['radius'])!r} {float(o['length'])!r}"
+                elif o["type"] == "sphere":
+                    dims = f"{float(o['radius'])!r}"
+                else:
+                    raise ValueError(f"bench_chomp_suite reads no {o['type']} objects")
+                fh.write(f"{o['type']} {o['name']} {dims} {pose}\n")
+            fh.write("end\n")
+
+
+def _run_suite_bench(binary, path, control, repeats, cap, zero_tolerance, name=None):
+    args = [binary, path, control, str(repeats), str(cap), "1" if zero_tolerance else "0"] + ([name] if name else [])
+    rows = json.loads(subprocess.run(args, check=True, capture_output=True, text=True).stdout)
+    return rows[-1], rows[:-1]
+
+
+def per_iteration_cpp(binary, baseline=None, rounds=3):
+    """Per-iteration cost through bench_chomp_suite: the 200-iteration case of per_iteration and
+    the 32-problem suite at the default tolerances, per step control; `baseline` (a bench_chomp_suite
+    built from an earlier commit) runs interleaved with `binary` when given."""
+    problems = lg.scenes.grasp_in_clutter(split="test")
+    forced = lg.scenes.grasp_in_clutter(split="test", levels=("high",))[0].name
+    cases = {"forced_200": dict(repeats=5, cap=200, zero_tolerance=True, name=forced),
+             "suite": dict(repeats=3, cap=1000, zero_tolerance=False)}
+    binaries = {"after": binary} | ({"before": baseline} if baseline else {})
+    out = {"load_average_1min_before": os.getloadavg()[0], "cpus": os.cpu_count(), "rounds": rounds,
+           "uptime": subprocess.run(["uptime"], capture_output=True, text=True).stdout.strip()}
+    with tempfile.TemporaryDirectory() as tmp:
+        path = os.path.join(tmp, "suite.txt")
+        dump_suite(problems, path)
+        samples = {}
+        for _ in lg.log.progress(range(rounds), desc="core: C++ rounds"):
+            for case, kw in cases.items():
+                for control in ("fixed", "safeguarded"):
+                    for which, b in binaries.items():
+                        summary, rows = _run_suite_bench(b, path, control, **kw)
+                        samples.setdefault((case, control, which), []).append((summary, rows))
+    for (case, control, which), runs in samples.items():
+        summaries = [r[0] for r in runs]
+        mid = sorted(summaries, key=lambda x: x["us_per_iteration"])[len(summaries) // 2]
+        out.setdefault(case, {}).setdefault(control, {})[which] = {
+            "us_per_iteration": statistics.median(x["us_per_iteration"] for x in summaries),
+            "cpu_us_per_iteration": statistics.median(x["cpu_us_per_iteration"] for x in summaries),
+            "iterations": mid["iterations"], "rejected": mid["rejected"], "counts": mid["counts"],
+            "us_per_iteration_by_stage": mid["us_per_iteration_by_stage"],
+            "obstacle_value_and_gradient_us": mid["obstacle_value_and_gradient_us"],
+            "results": [(r["problem"], r["status"], r["iterations"], r["final_U"]) for r in runs[0][1]]}
+    if baseline:
+        for case in cases:
+            for control in ("fixed", "safeguarded"):
+                a, b = out[case][control]["after"], out[case][control]["before"]
+                a["same_results_as_before"] = a["results"] == b["results"]
+                a["ratio_after_over_before"] = a["us_per_iteration"] / b["us_per_iteration"]
+                a["cpu_ratio_after_over_before"] = a["cpu_us_per_iteration"] / b["cpu_us_per_iteration"]
+    out["load_average_1min_after"] = os.getloadavg()[0]
     return out
 
 
@@ -174,7 +257,62 @@ def _pose_markdown(rows):
     return lines
 
 
-def _markdown(step_rows, step_summary, per_it, mrows, thr, pose_rows=()):
+def _stage_line(st):
+    return ", ".join(f"{k.replace('_', ' ')} {v:.1f}" for k, v in st.items())
+
+
+def _per_iteration_markdown(per_it, cpp):
+    lines = ["", "## Per-iteration cost, WAM, N = 100", "",
+             "Per iteration = whole solve time (`Result.time_s`: prepare, iterations, FCL checks, "
+             "finalise; the SDF comes from the cache) / accepted iterations. Target (issue 10): <= 100 us "
+             "with the default (safeguarded) step.", "",
+             f"### Through Python ({per_it['problem']}, 200 iterations forced by tolerances 0; 1-min load "
+             f"{per_it['load_average_1min_before']:.1f} -> {per_it['load_average_1min_after']:.1f} on "
+             f"{os.cpu_count()} CPUs)", "",
+             "| step | us / iteration (median, wall) | iterations | rejected trials | FCL configurations checked |",
+             "|---|---|---|---|---|"]
+    for c, label in (("fixed", "fixed"), ("safeguarded", "safeguarded (default: deferred checks)"),
+                     ("safeguarded_checks_at_once", "safeguarded, defer_checks=False")):
+        x = per_it[c]
+        lines.append(f"| {label} | {x['us_per_iteration']:.0f} | {x['iterations']} | {x['rejected_steps']} | "
+                     f"{x['collision_checks']} |")
+    lines += ["", f"Deferred and immediate checks return the same trajectory: {per_it['deferred_same_trajectory']}."]
+    if not cpp:
+        return lines + ["", "(build/bench_chomp_suite not built: no C++ break-down.)"]
+    lines += ["", f"### Through the C++ bench `build/bench_chomp_suite` ({cpp['rounds']} interleaved rounds; "
+              f"`uptime` at the start: {cpp['uptime']}; 1-min load after: {cpp['load_average_1min_after']:.1f})", "",
+              "Wall time counts the time the solve waits for a core, which on this loaded machine is much of "
+              "it; thread CPU time leaves that out (still inflated by the other jobs sharing the caches). "
+              "'before' is the same bench built from commit 35a808d (stage timers only, no speed change).", "",
+              "| case | step | build | us / it (wall) | us / it (CPU) | iterations | rejected | "
+              "U_obs value+gradient, every sphere exact / with lower bounds (us) | same results as before |",
+              "|---|---|---|---|---|---|---|---|---|"]
+    for case, label in (("forced_200", "1 problem, 200 it"), ("suite", "32 problems, defaults")):
+        for control in ("fixed", "safeguarded"):
+            for which, x in cpp[case][control].items():
+                ob = x["obstacle_value_and_gradient_us"]
+                ob_text = (f"{ob['every_sphere_exact']:.0f} / {ob['with_lower_bounds']:.0f}"
+                           if ob["every_sphere_exact"] >= 0 else "(not in that build)")
+                same = x.get("same_results_as_before", "")
+                lines.append(f"| {label} | {control} | {which} | {x['us_per_iteration']:.0f} | "
+                             f"{x['cpu_us_per_iteration']:.0f} | {x['iterations']} | {x['rejected']} | "
+                             f"{ob_text} | {same} |")
+    lines += ["", "Break-down of the 'after' runs, us per iteration (wall; stage timers of the solver):", ""]
+    for case in ("forced_200", "suite"):
+        for control in ("fixed", "safeguarded"):
+            x = cpp[case][control]["after"]
+            lines.append(f"- {case}, {control}: {_stage_line(x['us_per_iteration_by_stage'])} "
+                         f"(evaluations {x['counts']['gradient_evaluations']}, path checks "
+                         f"{x['counts']['path_checks']})")
+    for case in ("forced_200", "suite"):
+        x = cpp[case]["safeguarded"]["after"]
+        if "ratio_after_over_before" in x:
+            lines.append(f"- {case}, safeguarded: after / before = {x['ratio_after_over_before']:.2f} (wall), "
+                         f"{x['cpu_ratio_after_over_before']:.2f} (CPU)")
+    return lines
+
+
+def _markdown(step_rows, step_summary, per_it, mrows, thr, pose_rows=(), cpp=None):
     lines = ["# Planning core (issue 10)", "",
              "Machine shared with other jobs while this ran: compare ratios, not seconds.",
              "Command: `PYTHONPATH=python:build/python python3 benchmarks/bench_core.py`.", "",
@@ -196,15 +334,8 @@ def _markdown(step_rows, step_summary, per_it, mrows, thr, pose_rows=()):
                      f"{s['status']}, {s['iterations']}, {s['rejected_steps']}, {s['final_U']:.4f} |")
     if pose_rows:
         lines += _pose_markdown(pose_rows)
-    lines += ["", "## Per-iteration cost, WAM, N = 100 (" + per_it["problem"] + ")", "",
-              "| step | us / accepted iteration (median) | iterations | rejected trials |", "|---|---|---|---|"]
-    for c in ("fixed", "safeguarded"):
-        lines.append(f"| {c} | {per_it[c]['us_per_iteration']:.0f} | {per_it[c]['iterations']} | "
-                     f"{per_it[c]['rejected_steps']} |")
-    lines += ["", f"Ratio safeguarded / fixed: {per_it['ratio_safeguarded_over_fixed']:.2f} (tolerances 0 "
-              "force 200 iterations, most of them past convergence, where the SDF's gradient kinks make "
-              "the safeguard backtrack; time_s includes the FCL checks).", "",
-              "## Two solves in two threads vs in a row (WAM, high clutter, N = 100, 200 iterations)", "",
+    lines += _per_iteration_markdown(per_it, cpp)
+    lines += ["", "## Two solves in two threads vs in a row (WAM, high clutter, N = 100, 200 iterations)", "",
               f"Median wall time: in a row {thr['serial_s']:.3f} s, two threads {thr['two_threads_s']:.3f} s, "
               f"ratio {thr['ratio_two_threads_over_serial']:.2f}, at a 1-minute load average of "
               f"{thr['load_average_1min']:.1f} on {thr['cpus']} CPUs: a ratio near 1 under such load says "
@@ -231,19 +362,25 @@ def main(argv=None):
     ap.add_argument("--out", default=os.path.join(HERE, "results"))
     ap.add_argument("--quick", action="store_true", help="fewer repeats")
     ap.add_argument("--full", action="store_true", help="(same as the default)")
+    ap.add_argument("--bench-binary", default=os.path.join(HERE, "..", "build", "bench_chomp_suite"),
+                    help="the C++ per-iteration bench (skipped when missing)")
+    ap.add_argument("--baseline-bench", default=None,
+                    help="bench_chomp_suite built from an earlier commit, run interleaved as 'before'")
     args = ap.parse_args(argv)
     os.makedirs(args.out, exist_ok=True)
     step_rows, step_summary = step_control()
     pose_rows = pose_goals()
     per_it = per_iteration(2 if args.quick else 5)
+    cpp = (per_iteration_cpp(args.bench_binary, args.baseline_bench, 1 if args.quick else 3)
+           if os.path.exists(args.bench_binary) else None)
     thr = threads(2 if args.quick else 5)
     mrows = matrix()
     summary = {"step_control": {"summary": step_summary, "problems": step_rows}, "per_iteration": per_it,
-               "threads": thr, "matrix": mrows, "pose_goals": pose_rows}
+               "per_iteration_cpp": cpp, "threads": thr, "matrix": mrows, "pose_goals": pose_rows}
     with open(os.path.join(args.out, "core.json"), "w") as fh:
         json.dump(summary, fh, indent=2)
     with open(os.path.join(args.out, "core.md"), "w") as fh:
-        fh.write(_markdown(step_rows, step_summary, per_it, mrows, thr, pose_rows))
+        fh.write(_markdown(step_rows, step_summary, per_it, mrows, thr, pose_rows, cpp))
     print(json.dumps({"step_control": step_summary, "per_iteration": per_it, "threads": thr}, indent=2))
     return summary
 

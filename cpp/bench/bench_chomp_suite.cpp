@@ -15,6 +15,7 @@
 // Prints one JSON object per problem (median over repeats of the solve time) and a summary.
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -93,6 +94,14 @@ std::vector<SuiteProblem> readSuite(const std::string& path) {
   return out;
 }
 
+/// CPU time of the calling thread (s): unlike wall time it leaves out the time the thread
+/// waits for a core, which on a loaded machine is most of it.
+double threadSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -118,7 +127,7 @@ int main(int argc, char** argv) {
 
   ChompTimings total;
   std::vector<double> t_exact, t_bounded;  // U_obs with its gradient at the final trajectories
-  double sum_time = 0.0;
+  double sum_time = 0.0, sum_cpu = 0.0;
   long sum_iterations = 0, sum_rejected = 0;
   std::printf("[\n");
   for (const SuiteProblem& sp : suite) {
@@ -132,12 +141,15 @@ int main(int argc, char** argv) {
                                                  Clock::now() + std::chrono::seconds(60));
     // The median solve by time, with its own stage timings.
     std::vector<std::pair<double, ChompTimings>> runs;
+    std::vector<double> cpu;
     Result r;
     for (int rep = 0; rep < repeats; ++rep) {
       ChompTimings timings;
       ChompOptions o = options;
       o.timings = &timings;
+      const double c0 = threadSeconds();
       r = plan(problem, o);
+      cpu.push_back(threadSeconds() - c0);
       runs.emplace_back(r.time_s, timings);
     }
     std::sort(runs.begin(), runs.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
@@ -160,6 +172,7 @@ int main(int argc, char** argv) {
     }
     const auto& [t, tm] = runs[runs.size() / 2];
     sum_time += t;
+    sum_cpu += bench::median(cpu);
     sum_iterations += r.iterations;
     sum_rejected += r.rejected_steps;
     total.prepare_s += tm.prepare_s;
@@ -185,14 +198,14 @@ int main(int argc, char** argv) {
   const double known = total.prepare_s + total.finalise_s + total.gradient_evaluations_s +
                        total.value_evaluations_s + total.steps_s + total.checks_s;
   std::printf("  {\"summary\": true, \"step_control\": \"%s\", \"problems\": %zu, \"iterations\": %ld, "
-              "\"rejected\": %ld, \"time_us\": %.1f, \"us_per_iteration\": %.2f, "
+              "\"rejected\": %ld, \"time_us\": %.1f, \"us_per_iteration\": %.2f, \"cpu_us_per_iteration\": %.2f, "
               "\"counts\": {\"gradient_evaluations\": %d, \"value_evaluations\": %d, \"steps\": %d, "
               "\"path_checks\": %d}, \"us_per_iteration_by_stage\": {\"prepare\": %.2f, "
               "\"gradient_evaluations\": %.2f, \"value_evaluations\": %.2f, \"steps_and_solves\": %.2f, "
               "\"fcl_path_checks\": %.2f, \"finalise\": %.2f, \"other\": %.2f}, "
               "\"obstacle_value_and_gradient_us\": {\"every_sphere_exact\": %.2f, \"with_lower_bounds\": %.2f}}\n]\n",
               toString(control).c_str(), suite.size(), sum_iterations, sum_rejected, 1e6 * sum_time,
-              1e6 * sum_time / it, total.gradient_evaluations, total.value_evaluations, total.steps,
+              1e6 * sum_time / it, 1e6 * sum_cpu / it, total.gradient_evaluations, total.value_evaluations, total.steps,
               total.path_checks, 1e6 * total.prepare_s / it, 1e6 * total.gradient_evaluations_s / it,
               1e6 * total.value_evaluations_s / it, 1e6 * total.steps_s / it, 1e6 * total.checks_s / it,
               1e6 * total.finalise_s / it, 1e6 * (sum_time - known) / it, bench::median(t_exact),
