@@ -302,7 +302,7 @@ def _per_iteration_markdown(per_it, cpp):
         for control in ("fixed", "safeguarded"):
             x = cpp[case][control]["after"]
             lines.append(f"- {case}, {control}: {_stage_line(x['us_per_iteration_by_stage'])} "
-                         f"(evaluations {x['counts']['gradient_evaluations']}, path checks "
+                         f"(evaluations {x['counts']['evaluations']}, path checks "
                          f"{x['counts']['path_checks']})")
     for case in ("forced_200", "suite"):
         x = cpp[case]["safeguarded"]["after"]

@@ -177,37 +177,35 @@ int main(int argc, char** argv) {
     sum_rejected += r.rejected_steps;
     total.prepare_s += tm.prepare_s;
     total.finalise_s += tm.finalise_s;
-    total.gradient_evaluations_s += tm.gradient_evaluations_s;
-    total.value_evaluations_s += tm.value_evaluations_s;
+    total.evaluations_s += tm.evaluations_s;
     total.steps_s += tm.steps_s;
     total.checks_s += tm.checks_s;
-    total.gradient_evaluations += tm.gradient_evaluations;
-    total.value_evaluations += tm.value_evaluations;
+    total.evaluations += tm.evaluations;
     total.steps += tm.steps;
     total.path_checks += tm.path_checks;
     std::printf("  {\"problem\": \"%s\", \"status\": \"%s\", \"iterations\": %d, \"rejected\": %d, "
-                "\"final_U\": %.17g, \"time_us\": %.1f, \"us_per_iteration\": %.1f, \"gradient_evaluations\": %d, "
-                "\"value_evaluations\": %d, \"path_checks\": %d, \"collision_checks\": %lld, "
+                "\"final_U\": %.17g, \"time_us\": %.1f, \"us_per_iteration\": %.1f, \"evaluations\": %d, "
+                "\"path_checks\": %d, \"collision_checks\": %lld, "
                 "\"trajectory_sum\": %.17g},\n",
                 sp.name.c_str(), toString(r.status).c_str(), r.iterations, r.rejected_steps,
                 r.cost_history.at("total").back(), 1e6 * t, 1e6 * t / std::max(r.iterations, 1),
-                tm.gradient_evaluations, tm.value_evaluations, tm.path_checks,
+                tm.evaluations, tm.path_checks,
                 static_cast<long long>(r.collision_checks), r.trajectory.sum());
   }
   const double it = static_cast<double>(std::max(sum_iterations, 1L));
-  const double known = total.prepare_s + total.finalise_s + total.gradient_evaluations_s +
-                       total.value_evaluations_s + total.steps_s + total.checks_s;
+  const double known =
+      total.prepare_s + total.finalise_s + total.evaluations_s + total.steps_s + total.checks_s;
   std::printf("  {\"summary\": true, \"step_control\": \"%s\", \"problems\": %zu, \"iterations\": %ld, "
               "\"rejected\": %ld, \"time_us\": %.1f, \"us_per_iteration\": %.2f, \"cpu_us_per_iteration\": %.2f, "
-              "\"counts\": {\"gradient_evaluations\": %d, \"value_evaluations\": %d, \"steps\": %d, "
+              "\"counts\": {\"evaluations\": %d, \"steps\": %d, "
               "\"path_checks\": %d}, \"us_per_iteration_by_stage\": {\"prepare\": %.2f, "
-              "\"gradient_evaluations\": %.2f, \"value_evaluations\": %.2f, \"steps_and_solves\": %.2f, "
+              "\"evaluations\": %.2f, \"steps_and_solves\": %.2f, "
               "\"fcl_path_checks\": %.2f, \"finalise\": %.2f, \"other\": %.2f}, "
               "\"obstacle_value_and_gradient_us\": {\"every_sphere_exact\": %.2f, \"with_lower_bounds\": %.2f}}\n]\n",
               toString(control).c_str(), suite.size(), sum_iterations, sum_rejected, 1e6 * sum_time,
-              1e6 * sum_time / it, 1e6 * sum_cpu / it, total.gradient_evaluations, total.value_evaluations, total.steps,
-              total.path_checks, 1e6 * total.prepare_s / it, 1e6 * total.gradient_evaluations_s / it,
-              1e6 * total.value_evaluations_s / it, 1e6 * total.steps_s / it, 1e6 * total.checks_s / it,
+              1e6 * sum_time / it, 1e6 * sum_cpu / it, total.evaluations, total.steps,
+              total.path_checks, 1e6 * total.prepare_s / it, 1e6 * total.evaluations_s / it,
+              1e6 * total.steps_s / it, 1e6 * total.checks_s / it,
               1e6 * total.finalise_s / it, 1e6 * (sum_time - known) / it, bench::median(t_exact),
               bench::median(t_bounded));
   return 0;

@@ -139,7 +139,9 @@ TEST(ObstacleCostBounds, SkippingFarSpheresChangesNoBitOfValueOrGradient) {
       EXPECT_EQ(fw.last_min_clearance < 0.0, ew.last_min_clearance < 0.0);
     }
     EXPECT_GT(in_band, 0) << "no waypoint near the clutter: the test would not see the band";
-    if (epsilon < 0.1) EXPECT_GT(bounded, 0) << "no sphere was skipped";
+    if (epsilon < 0.1) {
+      EXPECT_GT(bounded, 0) << "no sphere was skipped";
+    }
   }
 }
 

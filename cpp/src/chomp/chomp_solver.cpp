@@ -325,7 +325,7 @@ std::optional<Result> ChompRun::prepare() {
 
 /// U at `xi` and dU/dxi into `gradient`; each term's value is kept in Term::trial_value.
 double ChompRun::evaluate(const Trajectory& xi, Trajectory& gradient) {
-  ScopeTimer timer(options_.timings, &ChompTimings::gradient_evaluations_s, &ChompTimings::gradient_evaluations);
+  ScopeTimer timer(options_.timings, &ChompTimings::evaluations_s, &ChompTimings::evaluations);
   gradient.setZero();
   double total = 0.0;
   for (Term& t : terms_) {

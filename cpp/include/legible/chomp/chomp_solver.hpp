@@ -98,11 +98,10 @@ using IterationObserver = std::function<bool(const IterationInfo&)>;
 struct ChompTimings {
   double prepare_s = 0.0;   ///< checks, collision checker, SDF from the cache, terms, buffers
   double finalise_s = 0.0;  ///< status, scores, clearance
-  double gradient_evaluations_s = 0.0;  ///< U with dU/dxi (iterates and accepted trials)
-  double value_evaluations_s = 0.0;     ///< U alone (backtracking trials)
-  double steps_s = 0.0;   ///< step rule (A^-1 solves), stationarity residual, joint limits
-  double checks_s = 0.0;  ///< FCL path checks of iterates
-  int gradient_evaluations = 0, value_evaluations = 0, steps = 0, path_checks = 0;
+  double evaluations_s = 0.0;  ///< U with dU/dxi (the initial iterate and every trial)
+  double steps_s = 0.0;        ///< step rule (A^-1 solves), stationarity residual, joint limits
+  double checks_s = 0.0;       ///< FCL path checks of iterates
+  int evaluations = 0, steps = 0, path_checks = 0;
 };
 
 /// Solver settings. Units: radians, metres, seconds. With the discretisation of metric.hpp the
