@@ -304,6 +304,13 @@ def _per_iteration_markdown(per_it, cpp):
             lines.append(f"- {case}, {control}: {_stage_line(x['us_per_iteration_by_stage'])} "
                          f"(evaluations {x['counts']['evaluations']}, path checks "
                          f"{x['counts']['path_checks']})")
+    lines += ["", "Target <= 100 us per iteration with the safeguarded step (this run, this load):", ""]
+    for case, label in (("forced_200", "1 problem, 200 iterations"), ("suite", "32 problems, default tolerances")):
+        x = cpp[case]["safeguarded"]["after"]
+        met = x["us_per_iteration"] <= 100.0 and x["cpu_us_per_iteration"] <= 100.0
+        lines.append(f"- {label}: {x['us_per_iteration']:.0f} us wall, {x['cpu_us_per_iteration']:.0f} us CPU: "
+                     f"target {'met' if met else 'not met'}")
+    lines.append("")
     for case in ("forced_200", "suite"):
         x = cpp[case]["safeguarded"]["after"]
         if "ratio_after_over_before" in x:
