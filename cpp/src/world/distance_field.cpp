@@ -259,36 +259,38 @@ void DistanceField::addMeshes(const std::vector<const SceneObject*>& meshes, con
 }
 
 void DistanceField::buildBlockMinima() {
-  // Block b along an axis covers cells [b B, (b + 1) B), i.e. nodes [b B, min(b B + B, n - 1)];
-  // the minima are taken axis by axis (z, then y, then x).
+  // Block b along an axis covers cells [b B, (b + 1) B), i.e. nodes [b B, min(b B + B, n - 1)].
+  // Slab by slab in x: the minima along z, then along y, then into every block holding the slab
+  // (a slab on a block face belongs to two), so the scratch is two slabs, not a field.
   constexpr int B = kBoundBlock;
   const int nx = size_[0], ny = size_[1], nz = size_[2];
   for (int a = 0; a < 3; ++a) bound_size_[a] = (size_[a] - 2) / B + 1;
   const int bx = bound_size_[0], by = bound_size_[1], bz = bound_size_[2];
   const float inf = std::numeric_limits<float>::infinity();
-  std::vector<float> along_z(static_cast<std::size_t>(nx) * ny * bz, inf);
-  for (int i = 0; i < nx; ++i)
+  const std::size_t slab = static_cast<std::size_t>(by) * bz;
+  block_min_.assign(static_cast<std::size_t>(bx) * slab, inf);
+  std::vector<float> along_z(static_cast<std::size_t>(ny) * bz), along_y(slab);
+  for (int i = 0; i < nx; ++i) {
+    std::fill(along_z.begin(), along_z.end(), inf);
+    std::fill(along_y.begin(), along_y.end(), inf);
     for (int j = 0; j < ny; ++j) {
       const float* row = values_.data() + (static_cast<std::size_t>(i) * ny + j) * nz;
-      float* out = along_z.data() + (static_cast<std::size_t>(i) * ny + j) * bz;
+      float* out = along_z.data() + static_cast<std::size_t>(j) * bz;
       for (int b = 0; b < bz; ++b)
         for (int k = b * B; k <= std::min(b * B + B, nz - 1); ++k) out[b] = std::min(out[b], row[k]);
     }
-  std::vector<float> along_y(static_cast<std::size_t>(nx) * by * bz, inf);
-  for (int i = 0; i < nx; ++i)
     for (int b = 0; b < by; ++b)
       for (int j = b * B; j <= std::min(b * B + B, ny - 1); ++j)
-        for (int k = 0; k < bz; ++k) {
-          float& m = along_y[(static_cast<std::size_t>(i) * by + b) * bz + k];
-          m = std::min(m, along_z[(static_cast<std::size_t>(i) * ny + j) * bz + k]);
-        }
-  block_min_.assign(static_cast<std::size_t>(bx) * by * bz, inf);
-  for (int b = 0; b < bx; ++b)
-    for (int i = b * B; i <= std::min(b * B + B, nx - 1); ++i)
-      for (std::size_t jk = 0; jk < static_cast<std::size_t>(by) * bz; ++jk) {
-        float& m = block_min_[static_cast<std::size_t>(b) * by * bz + jk];
-        m = std::min(m, along_y[static_cast<std::size_t>(i) * by * bz + jk]);
-      }
+        for (int k = 0; k < bz; ++k)
+          along_y[static_cast<std::size_t>(b) * bz + k] =
+              std::min(along_y[static_cast<std::size_t>(b) * bz + k], along_z[static_cast<std::size_t>(j) * bz + k]);
+    // Slab i lies in block i / B, and also in block i / B - 1 when it is that block's last face.
+    for (int b = std::max(0, (i - 1) / B); b <= std::min(i / B, bx - 1); ++b) {
+      if (i < b * B || i > std::min(b * B + B, nx - 1)) continue;
+      float* out = block_min_.data() + static_cast<std::size_t>(b) * slab;
+      for (std::size_t jk = 0; jk < slab; ++jk) out[jk] = std::min(out[jk], along_y[jk]);
+    }
+  }
 }
 
 double DistanceField::interpolate(const Eigen::Vector3d& p, Eigen::Vector3d* gradient) const {
