@@ -92,6 +92,7 @@ DistanceField::DistanceField(const Scene& scene, const Eigen::AlignedBox3d& boun
     (object.shape.type == ShapeType::Mesh ? meshes : primitives).push_back(&object);
   if (!primitives.empty()) addPrimitives(primitives, cancel);
   if (!meshes.empty()) addMeshes(meshes, cancel);
+  buildBlockMinima();
   build_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
@@ -254,6 +255,41 @@ void DistanceField::addMeshes(const std::vector<const SceneObject*>& meshes, con
     const double d = outside[idx] > 0.0 ? (std::sqrt(outside[idx]) - 0.5) * h
                                         : -(std::sqrt(inside[idx]) - 0.5) * h;
     if (d < values_[idx]) values_[idx] = static_cast<float>(d);
+  }
+}
+
+void DistanceField::buildBlockMinima() {
+  // Block b along an axis covers cells [b B, (b + 1) B), i.e. nodes [b B, min(b B + B, n - 1)].
+  // Slab by slab in x: the minima along z, then along y, then into every block holding the slab
+  // (a slab on a block face belongs to two), so the scratch is two slabs, not a field.
+  constexpr int B = kBoundBlock;
+  const int nx = size_[0], ny = size_[1], nz = size_[2];
+  for (int a = 0; a < 3; ++a) bound_size_[a] = (size_[a] - 2) / B + 1;
+  const int bx = bound_size_[0], by = bound_size_[1], bz = bound_size_[2];
+  const float inf = std::numeric_limits<float>::infinity();
+  const std::size_t slab = static_cast<std::size_t>(by) * bz;
+  block_min_.assign(static_cast<std::size_t>(bx) * slab, inf);
+  std::vector<float> along_z(static_cast<std::size_t>(ny) * bz), along_y(slab);
+  for (int i = 0; i < nx; ++i) {
+    std::fill(along_z.begin(), along_z.end(), inf);
+    std::fill(along_y.begin(), along_y.end(), inf);
+    for (int j = 0; j < ny; ++j) {
+      const float* row = values_.data() + (static_cast<std::size_t>(i) * ny + j) * nz;
+      float* out = along_z.data() + static_cast<std::size_t>(j) * bz;
+      for (int b = 0; b < bz; ++b)
+        for (int k = b * B; k <= std::min(b * B + B, nz - 1); ++k) out[b] = std::min(out[b], row[k]);
+    }
+    for (int b = 0; b < by; ++b)
+      for (int j = b * B; j <= std::min(b * B + B, ny - 1); ++j)
+        for (int k = 0; k < bz; ++k)
+          along_y[static_cast<std::size_t>(b) * bz + k] =
+              std::min(along_y[static_cast<std::size_t>(b) * bz + k], along_z[static_cast<std::size_t>(j) * bz + k]);
+    // Slab i lies in block i / B, and also in block i / B - 1 when it is that block's last face.
+    for (int b = std::max(0, (i - 1) / B); b <= std::min(i / B, bx - 1); ++b) {
+      if (i < b * B || i > std::min(b * B + B, nx - 1)) continue;
+      float* out = block_min_.data() + static_cast<std::size_t>(b) * slab;
+      for (std::size_t jk = 0; jk < slab; ++jk) out[jk] = std::min(out[jk], along_y[jk]);
+    }
   }
 }
 

@@ -93,6 +93,17 @@ struct IterationInfo {
 /// PlanStatus::Stopped (the best feasible iterate so far, or the current one, comes back).
 using IterationObserver = std::function<bool(const IterationInfo&)>;
 
+/// Where one solve's wall time went, for benchmarks (ChompOptions::timings). The stages add up
+/// to Result::time_s except for the SDF lookup and the gaps between the timers.
+struct ChompTimings {
+  double prepare_s = 0.0;   ///< checks, collision checker, SDF from the cache, terms, buffers
+  double finalise_s = 0.0;  ///< status, scores, clearance
+  double evaluations_s = 0.0;  ///< U with dU/dxi (the initial iterate and every trial)
+  double steps_s = 0.0;        ///< step rule (A^-1 solves), stationarity residual, joint limits
+  double checks_s = 0.0;       ///< FCL path checks of iterates
+  int evaluations = 0, steps = 0, path_checks = 0;
+};
+
 /// Solver settings. Units: radians, metres, seconds. With the discretisation of metric.hpp the
 /// prior's Hessian is A itself, so eta = 1 is a full Newton step on the smoothness prior.
 struct ChompOptions {
@@ -111,6 +122,12 @@ struct ChompOptions {
   /// After the first feasible iterate, FCL-check only every this many iterations (>= 1);
   /// before it, every iterate whose body spheres clear the SDF is checked.
   int check_interval = 5;
+  /// Safeguarded step without constraints: after the first feasible iterate, the scheduled
+  /// FCL checks wait and run newest first at the end, so a feasible final iterate is the only
+  /// one checked. The trajectory, status and scores equal those of checking at once (see
+  /// chomp_solver.cpp; the first step that does not lower U returns to checking at once); only
+  /// Result::collision_checks and the time differ. false: check at once.
+  bool defer_checks = true;
   bool stop_when_feasible = false;   ///< return the first FCL-feasible iterate at once
   int restarts = 0;                  ///< randomized restarts after an infeasible run (>= 0)
   std::uint64_t seed = 0;            ///< seed of the restart perturbations
@@ -119,6 +136,8 @@ struct ChompOptions {
   double sdf_resolution = 0.02;      ///< voxel size of the SDF built when none is given (m)
   int joint_limit_iterations = 10;   ///< smoothed joint-limit corrections per step (>= 0)
   IterationObserver on_iteration;    ///< optional per-iteration observer (empty: none)
+  /// When set, the solve adds its stage timings here (not thread-safe: one per solve).
+  ChompTimings* timings = nullptr;
 };
 
 /// One planning problem. Trajectories follow DESIGN.md: (N, dof), row 0 the start, row N-1
