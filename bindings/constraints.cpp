@@ -286,8 +286,6 @@ void bindConstraints(py::module_& m) {
       .def("distance", [](const DiscreteGoalSet& s, const py::object& q) {
              return s.distance(toVector(q, "q", s.dof()));
            }, py::arg("q"), "Euclidean distance from q to the set.")
-      .def_property_readonly("last_target", &DiscreteGoalSet::lastTarget,
-                             "Member the last evaluation linearised about (-1 before any).")
       .def("__repr__", [](const DiscreteGoalSet& s) {
              return "DiscreteGoalSet(k=" + std::to_string(s.count()) + ", dof=" + std::to_string(s.dof()) + ")";
            });

@@ -82,9 +82,9 @@ TEST(DiscreteGoalSet, StepLandsOnTheMemberNearestTheTrialEndpoint) {
     KktProjectionStep kkt({set}, [] { ProjectionOptions o; o.free_goal = true; return o; }());
     Trajectory d419, dkkt;
     eq419.step(StepContext{xi, grad, metric, eta, 1, rows - 1}, d419);
-    EXPECT_EQ(set->lastTarget(), 1);
+    EXPECT_EQ(set->target(xi + d419, free), 1);
     kkt.step(StepContext{xi, grad, metric, eta, 1, rows - 1}, dkkt);
-    EXPECT_EQ(set->lastTarget(), 1);
+    EXPECT_EQ(set->target(xi + dkkt, free), 1);
     EXPECT_TRUE(kkt.lastReport().feasible);
     const Trajectory next = xi + d419;
     EXPECT_LT((next.row(rows - 1) - goals.row(1)).norm(), 1e-12);

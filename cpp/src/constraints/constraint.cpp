@@ -24,7 +24,16 @@ void FreeRows::check() const {
                           "]");
 }
 
-SparseMatrix constraintJacobian(Constraint& constraint, const Trajectory& trajectory,
+ConstraintScratch::ConstraintScratch(const std::vector<ConstraintPtr>& constraints)
+    : blocks(constraints.size()) {
+  workspaces.reserve(constraints.size());
+  for (std::size_t c = 0; c < constraints.size(); ++c) {
+    if (!constraints[c]) throw InvalidArgument("constraints[" + std::to_string(c) + "] is null");
+    workspaces.push_back(constraints[c]->makeWorkspace());
+  }
+}
+
+SparseMatrix constraintJacobian(const Constraint& constraint, const Trajectory& trajectory,
                                 const FreeRows& free) {
   ConstraintBlock block;
   constraint.evaluate(trajectory, free, block);
@@ -45,14 +54,16 @@ double constraintViolation(const ConstraintBlock& block) {
 
 double worstViolation(const std::vector<ConstraintPtr>& constraints,
                       const Trajectory& trajectory, const FreeRows& free,
-                      std::vector<ConstraintBlock>& blocks) {
+                      ConstraintScratch& scratch) {
   free.check();
   checkTrajectoryLayout(trajectory, free, "trajectory");
-  blocks.resize(constraints.size());
+  if (scratch.blocks.size() != constraints.size() || scratch.workspaces.size() != constraints.size())
+    throw InvalidArgument("constraint scratch was made for " + std::to_string(scratch.workspaces.size()) +
+                          " constraints, not " + std::to_string(constraints.size()));
   double worst = 0.0;
   for (std::size_t c = 0; c < constraints.size(); ++c) {
-    constraints[c]->evaluate(trajectory, free, blocks[c]);
-    worst = std::max(worst, constraintViolation(blocks[c]));
+    constraints[c]->evaluate(trajectory, free, scratch.blocks[c], *scratch.workspaces[c]);
+    worst = std::max(worst, constraintViolation(scratch.blocks[c]));
   }
   return worst;
 }

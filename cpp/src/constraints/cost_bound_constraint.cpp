@@ -4,10 +4,16 @@
 
 namespace legible {
 
+namespace {
+struct CostBoundWorkspace : ConstraintWorkspace {
+  std::unique_ptr<CostWorkspace> cost;
+  Trajectory gradient;
+};
+}  // namespace
+
 CostBoundConstraint::CostBoundConstraint(CostPtr cost, double bound, bool relative)
     : cost_(std::move(cost)), relative_(relative) {
   if (!cost_) throw InvalidArgument("cost must not be null");
-  workspace_ = cost_->makeWorkspace();
   setBound(bound);
 }
 
@@ -22,11 +28,18 @@ int CostBoundConstraint::size(const FreeRows& free) const {
   return 1;
 }
 
+std::unique_ptr<ConstraintWorkspace> CostBoundConstraint::makeWorkspace() const {
+  auto w = std::make_unique<CostBoundWorkspace>();
+  w->cost = cost_->makeWorkspace();
+  return w;
+}
+
 void CostBoundConstraint::evaluate(const Trajectory& trajectory, const FreeRows& free,
-                                   ConstraintBlock& out) {
+                                   ConstraintBlock& out, ConstraintWorkspace& workspace) const {
   size(free);
-  gradient_.setZero(trajectory.rows(), trajectory.cols());
-  const double value = cost_->valueAndGradient(trajectory, gradient_, *workspace_);
+  auto& w = workspaceAs<CostBoundWorkspace>(workspace, "CostBoundConstraint");
+  w.gradient.setZero(trajectory.rows(), trajectory.cols());
+  const double value = cost_->valueAndGradient(trajectory, w.gradient, *w.cost);
   out.value.resize(1);
   const double scale = relative_ ? 1.0 / bound_ : 1.0;
   out.value[0] = scale * (value - bound_);
@@ -34,7 +47,7 @@ void CostBoundConstraint::evaluate(const Trajectory& trajectory, const FreeRows&
   out.clear();
   for (int i = free.first; i <= free.last; ++i)
     for (int j = 0; j < free.dof; ++j)
-      if (gradient_(i, j) != 0.0) out.jacobian.emplace_back(0, free.column(i, j), scale * gradient_(i, j));
+      if (w.gradient(i, j) != 0.0) out.jacobian.emplace_back(0, free.column(i, j), scale * w.gradient(i, j));
 }
 
 }  // namespace legible

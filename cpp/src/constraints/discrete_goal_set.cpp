@@ -39,9 +39,14 @@ double DiscreteGoalSet::distance(const Eigen::Ref<const Vector>& q) const {
   return (goals_.row(nearest(q)).transpose() - q).norm();
 }
 
+int DiscreteGoalSet::target(const Trajectory& trajectory, const FreeRows& free) const {
+  size(free);
+  checkTrajectoryLayout(trajectory, free, "trajectory");
+  return nearest(trajectory.row(free.last).transpose());
+}
+
 void DiscreteGoalSet::fill(const Trajectory& trajectory, const FreeRows& free, int target,
-                           ConstraintBlock& out) {
-  last_target_ = target;
+                           ConstraintBlock& out) const {
   const int dof = free.dof;
   out.value = trajectory.row(free.last).transpose() - goals_.row(target).transpose();
   out.kind.assign(dof, ConstraintKind::Equality);
@@ -50,13 +55,14 @@ void DiscreteGoalSet::fill(const Trajectory& trajectory, const FreeRows& free, i
 }
 
 void DiscreteGoalSet::evaluate(const Trajectory& trajectory, const FreeRows& free,
-                               ConstraintBlock& out) {
+                               ConstraintBlock& out, ConstraintWorkspace&) const {
   size(free);
   fill(trajectory, free, nearest(trajectory.row(free.last).transpose()), out);
 }
 
 void DiscreteGoalSet::evaluateTowards(const Trajectory& trajectory, const Trajectory& trial,
-                                      const FreeRows& free, ConstraintBlock& out) {
+                                      const FreeRows& free, ConstraintBlock& out,
+                                      ConstraintWorkspace&) const {
   size(free);
   if (trial.rows() != free.rows || trial.cols() != free.dof)
     throw InvalidArgument("trial trajectory must have the trajectory's shape");

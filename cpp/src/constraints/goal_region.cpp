@@ -12,6 +12,14 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
+struct GoalRegionWorkspace : ConstraintWorkspace {
+  detail::TipFrame tip;
+  Vector q, value;
+  std::vector<ConstraintKind> kind;
+  RowMatrix jacobian;
+  explicit GoalRegionWorkspace(const detail::TipFrame& frame) : tip(frame) {}
+};
+
 Eigen::Vector3d rollPitchYaw(const Eigen::Matrix3d& r) {
   const double pitch = std::asin(std::clamp(-r(2, 0), -1.0, 1.0));
   return {std::atan2(r(2, 1), r(2, 2)), pitch, std::atan2(r(1, 0), r(0, 0))};
@@ -101,7 +109,10 @@ GoalRegionConstraint::GoalRegionConstraint(RobotModelPtr robot, GoalRegion regio
     if (std::isfinite(hi)) rows_.push_back({a, hi, 1.0, ConstraintKind::Inequality});
     if (std::isfinite(lo)) rows_.push_back({a, lo, -1.0, ConstraintKind::Inequality});
   }
-  kind_.resize(rows_.size());
+}
+
+std::unique_ptr<ConstraintWorkspace> GoalRegionConstraint::makeWorkspace() const {
+  return std::make_unique<GoalRegionWorkspace>(*tip_);
 }
 
 const RobotModel* GoalRegionConstraint::robotModel() const { return &tip_->robot(); }
@@ -114,16 +125,19 @@ int GoalRegionConstraint::size(const FreeRows& free) const {
   return rows();
 }
 
-Pose GoalRegionConstraint::tipPose(const Eigen::Ref<const Vector>& q) {
-  tip_->updatePose(q);
-  return tip_->pose() * region_.offset;
+Pose GoalRegionConstraint::tipPose(const Eigen::Ref<const Vector>& q) const {
+  detail::TipFrame tip(*tip_);
+  tip.updatePose(q);
+  return tip.pose() * region_.offset;
 }
 
 void GoalRegionConstraint::evaluateConfiguration(const Eigen::Ref<const Vector>& q, Vector& value,
                                                  std::vector<ConstraintKind>& kind,
-                                                 RowMatrix* jacobian) {
-  if (jacobian) tip_->update(q); else tip_->updatePose(q);
-  const Pose w = region_.pose.inverse() * tip_->pose();
+                                                 RowMatrix* jacobian,
+                                                 ConstraintWorkspace& workspace) const {
+  detail::TipFrame& tip = workspaceAs<GoalRegionWorkspace>(workspace, "GoalRegionConstraint").tip;
+  if (jacobian) tip.update(q); else tip.updatePose(q);
+  const Pose w = region_.pose.inverse() * tip.pose();
   Eigen::Matrix<double, 6, 1> d;
   d.head<3>() = w.translation();
   const Eigen::Vector3d rpy = rollPitchYaw(w.linear());
@@ -144,27 +158,28 @@ void GoalRegionConstraint::evaluateConfiguration(const Eigen::Ref<const Vector>&
   const double cy = std::cos(rpy[2]), sy = std::sin(rpy[2]);
   Eigen::Matrix3d e;
   e << cy * cp, -sy, 0, sy * cp, cy, 0, -sp, 0, 1;
-  Eigen::Matrix<double, 6, Eigen::Dynamic> jd(6, tip_->robot().dof());
-  jd.topRows<3>() = r0t * tip_->jacobian().topRows<3>();
-  jd.bottomRows<3>() = e.inverse() * (r0t * tip_->jacobian().bottomRows<3>());
-  jacobian->resize(k, tip_->robot().dof());
+  Eigen::Matrix<double, 6, Eigen::Dynamic> jd(6, tip.robot().dof());
+  jd.topRows<3>() = r0t * tip.jacobian().topRows<3>();
+  jd.bottomRows<3>() = e.inverse() * (r0t * tip.jacobian().bottomRows<3>());
+  jacobian->resize(k, tip.robot().dof());
   for (int r = 0; r < k; ++r) jacobian->row(r) = rows_[r].sign * jd.row(rows_[r].axis);
 }
 
 void GoalRegionConstraint::evaluate(const Trajectory& trajectory, const FreeRows& free,
-                                    ConstraintBlock& out) {
+                                    ConstraintBlock& out, ConstraintWorkspace& workspace) const {
   size(free);
-  q_ = trajectory.row(free.last).transpose();
-  evaluateConfiguration(q_, value_, kind_, &jacobian_);
-  out.value = value_;
-  out.kind = kind_;
+  auto& w = workspaceAs<GoalRegionWorkspace>(workspace, "GoalRegionConstraint");
+  w.q = trajectory.row(free.last).transpose();
+  evaluateConfiguration(w.q, w.value, w.kind, &w.jacobian, w);
+  out.value = w.value;
+  out.kind = w.kind;
   out.clear();
   for (int r = 0; r < rows(); ++r)
     for (int j = 0; j < free.dof; ++j)
-      if (jacobian_(r, j) != 0.0) out.jacobian.emplace_back(r, free.column(free.last, j), jacobian_(r, j));
+      if (w.jacobian(r, j) != 0.0) out.jacobian.emplace_back(r, free.column(free.last, j), w.jacobian(r, j));
 }
 
-std::optional<Vector> solveGoalRegionIk(GoalRegionConstraint& constraint, const Vector& seed,
+std::optional<Vector> solveGoalRegionIk(const GoalRegionConstraint& constraint, const Vector& seed,
                                         int max_iterations, double tolerance) {
   const RobotModel& robot = *constraint.robotModel();
   robot.checkConfiguration(seed, "seed", false);
@@ -174,8 +189,9 @@ std::optional<Vector> solveGoalRegionIk(GoalRegionConstraint& constraint, const 
   Vector value;
   std::vector<ConstraintKind> kind;
   RowMatrix jacobian;
+  const std::unique_ptr<ConstraintWorkspace> workspace = constraint.makeWorkspace();
   for (int it = 0; it < max_iterations; ++it) {
-    constraint.evaluateConfiguration(q, value, kind, &jacobian);
+    constraint.evaluateConfiguration(q, value, kind, &jacobian, *workspace);
     // Only violated rows (and equalities) pull; satisfied inequalities are left alone.
     Vector error = value;
     for (Eigen::Index r = 0; r < value.size(); ++r) {
@@ -193,7 +209,7 @@ std::optional<Vector> solveGoalRegionIk(GoalRegionConstraint& constraint, const 
     if (longest > 0.3) step *= 0.3 / longest;
     q = (q + step).cwiseMax(lower).cwiseMin(upper);
   }
-  constraint.evaluateConfiguration(q, value, kind, nullptr);
+  constraint.evaluateConfiguration(q, value, kind, nullptr, *workspace);
   double worst = 0.0;
   for (Eigen::Index r = 0; r < value.size(); ++r)
     worst = std::max(worst, kind[r] == ConstraintKind::Equality ? std::abs(value[r]) : value[r]);

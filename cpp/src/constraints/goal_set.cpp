@@ -8,6 +8,13 @@
 
 namespace legible {
 
+namespace {
+struct ConfigurationGoalWorkspace : ConstraintWorkspace {
+  Vector q, value;
+  RowMatrix jacobian;
+};
+}  // namespace
+
 ConfigurationGoalConstraint::ConfigurationGoalConstraint(Function f, int k, int dof,
                                                          ConstraintKind kind, std::string name)
     : f_(std::move(f)), k_(k), dof_(dof), kind_(kind), name_(std::move(name)) {
@@ -50,21 +57,26 @@ int ConfigurationGoalConstraint::size(const FreeRows& free) const {
   return k_;
 }
 
+std::unique_ptr<ConstraintWorkspace> ConfigurationGoalConstraint::makeWorkspace() const {
+  return std::make_unique<ConfigurationGoalWorkspace>();
+}
+
 void ConfigurationGoalConstraint::evaluate(const Trajectory& trajectory, const FreeRows& free,
-                                           ConstraintBlock& out) {
+                                           ConstraintBlock& out, ConstraintWorkspace& workspace) const {
   size(free);
-  q_ = trajectory.row(free.last).transpose();
-  f_(q_, value_, jacobian_);
-  if (value_.size() != k_ || jacobian_.rows() != k_ || jacobian_.cols() != dof_)
+  auto& w = workspaceAs<ConfigurationGoalWorkspace>(workspace, name_.c_str());
+  w.q = trajectory.row(free.last).transpose();
+  f_(w.q, w.value, w.jacobian);
+  if (w.value.size() != k_ || w.jacobian.rows() != k_ || w.jacobian.cols() != dof_)
     throw InvalidArgument(name_ + ": the goal function must return " + std::to_string(k_) +
                           " values and a (" + std::to_string(k_) + ", " + std::to_string(dof_) +
                           ") Jacobian");
-  out.value = value_;
+  out.value = w.value;
   out.kind.assign(k_, kind_);
   out.clear();
   for (int r = 0; r < k_; ++r)
     for (int j = 0; j < dof_; ++j)
-      if (jacobian_(r, j) != 0.0) out.jacobian.emplace_back(r, free.column(free.last, j), jacobian_(r, j));
+      if (w.jacobian(r, j) != 0.0) out.jacobian.emplace_back(r, free.column(free.last, j), w.jacobian(r, j));
 }
 
 GoalSetStep::GoalSetStep(std::vector<ConstraintPtr> goal_constraints, double regularization)
@@ -72,7 +84,7 @@ GoalSetStep::GoalSetStep(std::vector<ConstraintPtr> goal_constraints, double reg
   for (std::size_t c = 0; c < constraints_.size(); ++c)
     if (!constraints_[c]) throw InvalidArgument("goal_constraints[" + std::to_string(c) + "] is null");
   if (!(regularization_ > 0.0)) throw InvalidArgument("regularization must be positive");
-  blocks_.resize(constraints_.size());
+  scratch_ = ConstraintScratch(constraints_);
 }
 
 void GoalSetStep::step(const StepContext& context, Trajectory& delta) {
@@ -114,15 +126,15 @@ void GoalSetStep::step(const StepContext& context, Trajectory& delta) {
   const Trajectory& trial = needs_trial ? trial_ : context.trajectory;
   int k = 0;
   for (std::size_t c = 0; c < constraints_.size(); ++c) {
-    constraints_[c]->evaluateTowards(context.trajectory, trial, free, blocks_[c]);
-    k += static_cast<int>(blocks_[c].value.size());
+    constraints_[c]->evaluateTowards(context.trajectory, trial, free, scratch_.blocks[c], *scratch_.workspaces[c]);
+    k += static_cast<int>(scratch_.blocks[c].value.size());
   }
   RowMatrix Bt = RowMatrix::Zero(k, dof);
   Vector b(k);
   std::vector<ConstraintKind> kind(k);
   int offset = 0;
   for (std::size_t c = 0; c < constraints_.size(); ++c) {
-    const ConstraintBlock& block = blocks_[c];
+    const ConstraintBlock& block = scratch_.blocks[c];
     const int kc = static_cast<int>(block.value.size());
     for (const Triplet& t : block.jacobian) {
       const int j = t.col() - free.column(free.last, 0);
@@ -189,7 +201,7 @@ void GoalSetStep::step(const StepContext& context, Trajectory& delta) {
 }
 
 double GoalSetStep::violation(const Trajectory& trajectory) const {
-  return worstViolation(constraints_, trajectory, FreeRows::of(trajectory, true), blocks_);
+  return worstViolation(constraints_, trajectory, FreeRows::of(trajectory, true), scratch_);
 }
 
 }  // namespace legible

@@ -29,7 +29,7 @@ int JointLimitConstraint::size(const FreeRows& free) const {
 }
 
 void JointLimitConstraint::evaluate(const Trajectory& trajectory, const FreeRows& free,
-                                    ConstraintBlock& out) {
+                                    ConstraintBlock& out, ConstraintWorkspace&) const {
   const int k = size(free);
   out.value.resize(k);
   out.kind.assign(k, ConstraintKind::Inequality);

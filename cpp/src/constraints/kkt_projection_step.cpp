@@ -19,7 +19,7 @@ KktProjectionStep::KktProjectionStep(std::vector<ConstraintPtr> constraints,
     throw InvalidArgument(
         "projection options: need regularization > 0, refinement_steps >= 0, "
         "max_active_set_passes >= 1, feasibility_tolerance > 0");
-  blocks_.resize(constraints_.size());
+  scratch_ = ConstraintScratch(constraints_);
 }
 
 // A per joint: w_j times the metric's bands (read every step: O(n * bandwidth), negligible
@@ -42,8 +42,8 @@ void KktProjectionStep::evaluateAll(const Trajectory& trajectory, const Trajecto
                                     const FreeRows& free) {
   offsets_.assign(constraints_.size() + 1, 0);
   for (std::size_t c = 0; c < constraints_.size(); ++c) {
-    constraints_[c]->evaluateTowards(trajectory, trial, free, blocks_[c]);
-    const ConstraintBlock& block = blocks_[c];
+    constraints_[c]->evaluateTowards(trajectory, trial, free, scratch_.blocks[c], *scratch_.workspaces[c]);
+    const ConstraintBlock& block = scratch_.blocks[c];
     if (static_cast<Eigen::Index>(block.kind.size()) != block.value.size())
       throw InvalidArgument("constraint '" + constraints_[c]->name() +
                             "' returned mismatched value and kind sizes");
@@ -57,7 +57,7 @@ void KktProjectionStep::evaluateAll(const Trajectory& trajectory, const Trajecto
   kind_.resize(m);
   triplets_.clear();
   for (std::size_t c = 0; c < constraints_.size(); ++c) {
-    const ConstraintBlock& block = blocks_[c];
+    const ConstraintBlock& block = scratch_.blocks[c];
     const int k = static_cast<int>(block.value.size());
     b_.segment(offsets_[c], k) = block.value;
     std::copy(block.kind.begin(), block.kind.end(), kind_.begin() + offsets_[c]);
@@ -261,7 +261,7 @@ double KktProjectionStep::violation(const Trajectory& trajectory) const {
   FreeRows free = free_;
   if (free.rows != trajectory.rows() || free.dof != trajectory.cols())
     free = FreeRows::of(trajectory, options_.free_goal);
-  return worstViolation(constraints_, trajectory, free, blocks_);
+  return worstViolation(constraints_, trajectory, free, scratch_);
 }
 
 }  // namespace legible

@@ -2,6 +2,12 @@
 
 namespace legible {
 
+namespace {
+struct LinearWorkspace : ConstraintWorkspace {
+  Vector x;
+};
+}  // namespace
+
 LinearConstraint::LinearConstraint(SparseMatrix G, Vector c, ConstraintKind kind, std::string name)
     : G_(std::move(G)), c_(std::move(c)), kind_(kind), name_(std::move(name)) {
   if (G_.rows() != c_.size())
@@ -18,13 +24,18 @@ int LinearConstraint::size(const FreeRows& free) const {
   return static_cast<int>(G_.rows());
 }
 
+std::unique_ptr<ConstraintWorkspace> LinearConstraint::makeWorkspace() const {
+  return std::make_unique<LinearWorkspace>();
+}
+
 void LinearConstraint::evaluate(const Trajectory& trajectory, const FreeRows& free,
-                                ConstraintBlock& out) {
+                                ConstraintBlock& out, ConstraintWorkspace& workspace) const {
   const int k = size(free);
-  x_.resize(free.variables());
+  Vector& x = workspaceAs<LinearWorkspace>(workspace, name_.c_str()).x;
+  x.resize(free.variables());
   for (int i = free.first; i <= free.last; ++i)
-    for (int j = 0; j < free.dof; ++j) x_[free.column(i, j)] = trajectory(i, j);
-  out.value = G_ * x_ - c_;
+    for (int j = 0; j < free.dof; ++j) x[free.column(i, j)] = trajectory(i, j);
+  out.value = G_ * x - c_;
   out.kind.assign(k, kind_);
   out.clear();
   for (int r = 0; r < G_.outerSize(); ++r)

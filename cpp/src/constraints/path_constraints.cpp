@@ -47,9 +47,26 @@ struct PathConstraint::Frames {
   }
 };
 
+struct PathConstraint::Workspace : ConstraintWorkspace {
+  Frames frames;
+  Vector q, value;
+  RowMatrix jacobian;
+  explicit Workspace(const PathConstraint& c) : frames(c) {}
+};
+
 PathConstraint::PathConstraint(std::shared_ptr<detail::TipFrame> tip,
                                std::shared_ptr<detail::TipFrame> other)
     : tip_(std::move(tip)), other_(std::move(other)) {}
+
+std::unique_ptr<ConstraintWorkspace> PathConstraint::makeWorkspace() const {
+  return std::make_unique<Workspace>(*this);
+}
+
+void PathConstraint::evaluateConfiguration(const Eigen::Ref<const Vector>& q,
+                                           Eigen::Ref<Vector> value, RowMatrix* jacobian,
+                                           ConstraintWorkspace& workspace) const {
+  evaluateIn(workspaceAs<Workspace>(workspace, "PathConstraint").frames, q, value, jacobian);
+}
 
 void PathConstraint::evaluateConfiguration(const Eigen::Ref<const Vector>& q,
                                            Eigen::Ref<Vector> value, RowMatrix* jacobian) const {
@@ -65,18 +82,21 @@ int PathConstraint::size(const FreeRows& free) const {
 }
 
 void PathConstraint::evaluate(const Trajectory& trajectory, const FreeRows& free,
-                              ConstraintBlock& out) {
+                              ConstraintBlock& out, ConstraintWorkspace& workspace) const {
   const int k = size(free);
   const int r = rowsPerWaypoint();
   out.value.resize(k);
   out.kind.assign(k, ConstraintKind::Equality);
   out.clear();
-  Frames frames(*this);
-  Vector q, value(r);
-  RowMatrix jacobian(r, free.dof);
+  auto& w = workspaceAs<Workspace>(workspace, "PathConstraint");
+  Vector& q = w.q;
+  Vector& value = w.value;
+  RowMatrix& jacobian = w.jacobian;
+  value.resize(r);
+  jacobian.resize(r, free.dof);
   for (int i = free.first; i <= free.last; ++i) {
     q = trajectory.row(i).transpose();
-    evaluateIn(frames, q, value, &jacobian);
+    evaluateIn(w.frames, q, value, &jacobian);
     const int row0 = (i - free.first) * r;
     out.value.segment(row0, r) = value;
     for (int a = 0; a < r; ++a)

@@ -9,11 +9,25 @@
 
 namespace legible {
 
+namespace {
+struct RegionConstraintWorkspace : ConstraintWorkspace {
+  std::unique_ptr<ObservationScratch> scratch;
+  Vector y, world, value;
+  RowMatrix dy, dh;
+  std::vector<ConstraintKind> kind;
+};
+}  // namespace
+
 RegionConstraint::RegionConstraint(RegionObserverPtr observer, int region_index)
     : observer_(std::move(observer)), region_(region_index) {
   if (!observer_) throw InvalidArgument("region observer must not be null");
   observer_->checkRegionIndex(region_index);
-  scratch_ = observer_->base().model().makeScratch();
+}
+
+std::unique_ptr<ConstraintWorkspace> RegionConstraint::makeWorkspace() const {
+  auto w = std::make_unique<RegionConstraintWorkspace>();
+  w->scratch = observer_->base().model().makeScratch();
+  return w;
 }
 
 int RegionConstraint::size(const FreeRows& free) const {
@@ -28,21 +42,23 @@ int RegionConstraint::size(const FreeRows& free) const {
   return static_cast<int>(v.size());
 }
 
-void RegionConstraint::evaluate(const Trajectory& trajectory, const FreeRows& free, ConstraintBlock& out) {
+void RegionConstraint::evaluate(const Trajectory& trajectory, const FreeRows& free, ConstraintBlock& out,
+                                ConstraintWorkspace& workspace) const {
   size(free);
+  auto& w = workspaceAs<RegionConstraintWorkspace>(workspace, "RegionConstraint");
   const ObservationModel& model = observer_->base().model();
   const int n = free.rows;
-  y_.resize(model.observedDim());
-  world_.resize(model.worldDim());
-  dy_.resize(model.observedDim(), model.configurationDim());
+  w.y.resize(model.observedDim());
+  w.world.resize(model.worldDim());
+  w.dy.resize(model.observedDim(), model.configurationDim());
   const Vector q = trajectory.row(n - 1).transpose();
-  model.observe(q, *scratch_, y_, world_, &dy_);
-  if (model.isIdentity()) dy_.setIdentity(model.observedDim(), model.configurationDim());
-  observer_->region(region_).membership(y_, observer_->base().weights(), value_, kind_, dh_);
-  out.value = value_;
-  out.kind = kind_;
+  model.observe(q, *w.scratch, w.y, w.world, &w.dy);
+  if (model.isIdentity()) w.dy.setIdentity(model.observedDim(), model.configurationDim());
+  observer_->region(region_).membership(w.y, observer_->base().weights(), w.value, w.kind, w.dh);
+  out.value = w.value;
+  out.kind = w.kind;
   out.clear();
-  const RowMatrix b = dh_ * dy_;
+  const RowMatrix b = w.dh * w.dy;
   for (Eigen::Index r = 0; r < b.rows(); ++r)
     for (int j = 0; j < free.dof; ++j)
       if (b(r, j) != 0.0) out.jacobian.emplace_back(static_cast<int>(r), free.column(n - 1, j), b(r, j));

@@ -17,8 +17,11 @@ class CostBoundConstraint : public Constraint {
   CostBoundConstraint(CostPtr cost, double bound, bool relative = false);
   std::string name() const override { return "cost_bound(" + cost_->name() + ")"; }
   int size(const FreeRows& free) const override;
-  void evaluate(const Trajectory& trajectory, const FreeRows& free,
-                ConstraintBlock& out) override;
+  /// Holds the cost's workspace and its gradient.
+  std::unique_ptr<ConstraintWorkspace> makeWorkspace() const override;
+  using Constraint::evaluate;
+  void evaluate(const Trajectory& trajectory, const FreeRows& free, ConstraintBlock& out,
+                ConstraintWorkspace& workspace) const override;
   double bound() const { return bound_; }
   bool relative() const { return relative_; }
   const CostPtr& cost() const { return cost_; }
@@ -28,8 +31,6 @@ class CostBoundConstraint : public Constraint {
   CostPtr cost_;
   double bound_;
   bool relative_;
-  Trajectory gradient_;
-  std::unique_ptr<CostWorkspace> workspace_;  ///< the cost's scratch
 };
 
 }  // namespace legible

@@ -27,13 +27,16 @@ class DiscreteGoalSet : public Constraint {
   std::string name() const override { return "discrete_goal_set"; }
   /// dof rows on the last waypoint; throws InvalidArgument for a dof mismatch or a fixed goal.
   int size(const FreeRows& free) const override;
+  using Constraint::evaluate;
+  using Constraint::evaluateTowards;
   /// h = xi(1) - (member nearest the current endpoint).
-  void evaluate(const Trajectory& trajectory, const FreeRows& free,
-                ConstraintBlock& out) override;
+  void evaluate(const Trajectory& trajectory, const FreeRows& free, ConstraintBlock& out,
+                ConstraintWorkspace& workspace) const override;
   bool usesTrial() const override { return true; }
   /// h = xi(1) - (member nearest the trial endpoint).
   void evaluateTowards(const Trajectory& trajectory, const Trajectory& trial,
-                       const FreeRows& free, ConstraintBlock& out) override;
+                       const FreeRows& free, ConstraintBlock& out,
+                       ConstraintWorkspace& workspace) const override;
 
   const RowMatrix& goals() const { return goals_; }
   int count() const { return static_cast<int>(goals_.rows()); }
@@ -43,15 +46,14 @@ class DiscreteGoalSet : public Constraint {
   int nearest(const Eigen::Ref<const Vector>& q) const;
   /// Euclidean distance from q to the set.
   double distance(const Eigen::Ref<const Vector>& q) const;
-  /// Member the last evaluation linearised about (-1 before the first one).
-  int lastTarget() const { return last_target_; }
+  /// The member evaluate() linearises about: the one nearest the endpoint of `trajectory`.
+  int target(const Trajectory& trajectory, const FreeRows& free) const;
 
  private:
   void fill(const Trajectory& trajectory, const FreeRows& free, int target,
-            ConstraintBlock& out);
+            ConstraintBlock& out) const;
 
   RowMatrix goals_;
-  int last_target_ = -1;
 };
 
 }  // namespace legible

@@ -59,16 +59,21 @@ class GoalRegionConstraint : public Constraint {
 
   std::string name() const override { return "goal_region"; }
   int size(const FreeRows& free) const override;
-  void evaluate(const Trajectory& trajectory, const FreeRows& free,
-                ConstraintBlock& out) override;
+  /// Holds the tip frame's kinematics and the rows at the last waypoint.
+  std::unique_ptr<ConstraintWorkspace> makeWorkspace() const override;
+  using Constraint::evaluate;
+  void evaluate(const Trajectory& trajectory, const FreeRows& free, ConstraintBlock& out,
+                ConstraintWorkspace& workspace) const override;
   const RobotModel* robotModel() const override;
 
-  /// Rows at one configuration: value (k), kinds, and the k x dof Jacobian if requested.
+  /// Rows at one configuration: value (k), kinds, and the k x dof Jacobian if requested;
+  /// `workspace` from makeWorkspace().
   void evaluateConfiguration(const Eigen::Ref<const Vector>& q, Vector& value,
-                             std::vector<ConstraintKind>& kind, RowMatrix* jacobian);
+                             std::vector<ConstraintKind>& kind, RowMatrix* jacobian,
+                             ConstraintWorkspace& workspace) const;
   const GoalRegion& region() const { return region_; }
   /// Tip pose at q (link pose times tip offset).
-  Pose tipPose(const Eigen::Ref<const Vector>& q);
+  Pose tipPose(const Eigen::Ref<const Vector>& q) const;
   int rows() const { return static_cast<int>(rows_.size()); }
 
  private:
@@ -78,18 +83,15 @@ class GoalRegionConstraint : public Constraint {
     double sign;   // +1: d - hi <= 0 (or equality d - lo = 0); -1: lo - d <= 0
     ConstraintKind kind;
   };
-  std::shared_ptr<detail::TipFrame> tip_;
+  std::shared_ptr<const detail::TipFrame> tip_;  ///< read-only template of the workspace's frame
   GoalRegion region_;
   std::vector<Row> rows_;
-  Vector q_, value_;
-  std::vector<ConstraintKind> kind_;
-  RowMatrix jacobian_;
 };
 
 /// A configuration whose tip lies in the region, found by damped least squares on the bound
 /// violations from `seed`, kept within joint limits; std::nullopt if none is found within
 /// `max_iterations` (the region may be unreachable). Deterministic.
-std::optional<Vector> solveGoalRegionIk(GoalRegionConstraint& constraint, const Vector& seed,
+std::optional<Vector> solveGoalRegionIk(const GoalRegionConstraint& constraint, const Vector& seed,
                                         int max_iterations = 200, double tolerance = 1e-8);
 
 }  // namespace legible

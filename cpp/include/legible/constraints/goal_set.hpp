@@ -35,16 +35,17 @@ class ConfigurationGoalConstraint : public Constraint {
 
   std::string name() const override { return name_; }
   int size(const FreeRows& free) const override;
-  void evaluate(const Trajectory& trajectory, const FreeRows& free,
-                ConstraintBlock& out) override;
+  /// Holds q, f(q) and its Jacobian.
+  std::unique_ptr<ConstraintWorkspace> makeWorkspace() const override;
+  using Constraint::evaluate;
+  void evaluate(const Trajectory& trajectory, const FreeRows& free, ConstraintBlock& out,
+                ConstraintWorkspace& workspace) const override;
 
  private:
   Function f_;
   int k_, dof_;
   ConstraintKind kind_;
   std::string name_;
-  Vector q_, value_;
-  RowMatrix jacobian_;
 };
 
 /// Throws InvalidArgument unless `free` has a free goal (goal constraints need one).
@@ -69,7 +70,7 @@ class GoalSetStep : public StepRule {
   std::vector<ConstraintPtr> constraints_;
   double regularization_;
   double residual_ = 0.0;
-  mutable std::vector<ConstraintBlock> blocks_;
+  mutable ConstraintScratch scratch_;
   Vector smoothing_;  ///< a_i / a_n: last column of A^-1, normalised to 1 at the goal
   Trajectory trial_;  ///< xi_i plus the unconstrained step (for Constraint::evaluateTowards)
 };

@@ -18,8 +18,9 @@ class JointLimitConstraint : public Constraint {
 
   std::string name() const override { return "joint_limits"; }
   int size(const FreeRows& free) const override;
-  void evaluate(const Trajectory& trajectory, const FreeRows& free,
-                ConstraintBlock& out) override;
+  using Constraint::evaluate;
+  void evaluate(const Trajectory& trajectory, const FreeRows& free, ConstraintBlock& out,
+                ConstraintWorkspace& workspace) const override;
 
   const Vector& lower() const { return lower_; }
   const Vector& upper() const { return upper_; }

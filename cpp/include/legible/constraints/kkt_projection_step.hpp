@@ -95,7 +95,7 @@ class KktProjectionStep : public StepRule {
   std::vector<RowMatrix> bands_;
 
   // Per-solve workspace, sized on first use.
-  mutable std::vector<ConstraintBlock> blocks_;
+  mutable ConstraintScratch scratch_;
   std::vector<int> offsets_;
   Vector b_;
   std::vector<ConstraintKind> kind_;

@@ -16,15 +16,17 @@ class LinearConstraint : public Constraint {
 
   std::string name() const override { return name_; }
   int size(const FreeRows& free) const override;
-  void evaluate(const Trajectory& trajectory, const FreeRows& free,
-                ConstraintBlock& out) override;
+  /// Holds the free variables x.
+  std::unique_ptr<ConstraintWorkspace> makeWorkspace() const override;
+  using Constraint::evaluate;
+  void evaluate(const Trajectory& trajectory, const FreeRows& free, ConstraintBlock& out,
+                ConstraintWorkspace& workspace) const override;
 
  private:
   SparseMatrix G_;
   Vector c_;
   ConstraintKind kind_;
   std::string name_;
-  Vector x_;
 };
 
 }  // namespace legible

@@ -18,23 +18,33 @@ namespace detail {
 class TipFrame;
 }
 
-/// A constraint with `rowsPerWaypoint()` rows at every free waypoint. Evaluation keeps no
-/// state in the constraint: each call works on its own copy of the tip frames (the kinematics
-/// scratch), so threads may share one constraint.
+/// A constraint with `rowsPerWaypoint()` rows at every free waypoint. A new one is two
+/// methods: rowsPerWaypoint() and evaluateIn() (h and its rows at one configuration, given the
+/// kinematics scratch `Frames`); the workspace, the loop over waypoints and the Jacobian layout
+/// are shared here. Evaluation keeps no state in the constraint (the frames live in the
+/// workspace), so threads may share one constraint.
 class PathConstraint : public Constraint {
  public:
   int size(const FreeRows& free) const override;
-  void evaluate(const Trajectory& trajectory, const FreeRows& free,
-                ConstraintBlock& out) override;
+  /// Holds copies of the tip frames (the kinematics scratch).
+  std::unique_ptr<ConstraintWorkspace> makeWorkspace() const override;
+  using Constraint::evaluate;
+  void evaluate(const Trajectory& trajectory, const FreeRows& free, ConstraintBlock& out,
+                ConstraintWorkspace& workspace) const override;
   const RobotModel* robotModel() const override;
   virtual int rowsPerWaypoint() const = 0;
-  /// h at one configuration (rowsPerWaypoint() values) and, if `jacobian`, its rows (r x dof).
+  /// h at one configuration (rowsPerWaypoint() values) and, if `jacobian`, its rows (r x dof),
+  /// with a workspace from makeWorkspace(), or a temporary one.
+  void evaluateConfiguration(const Eigen::Ref<const Vector>& q, Eigen::Ref<Vector> value,
+                             RowMatrix* jacobian, ConstraintWorkspace& workspace) const;
   void evaluateConfiguration(const Eigen::Ref<const Vector>& q, Eigen::Ref<Vector> value,
                              RowMatrix* jacobian) const;
 
  protected:
-  /// The per-call workspace: copies of the tip frame and, for two-link constraints, the other.
+  /// The kinematics scratch of one workspace: copies of the tip frame and, for two-link
+  /// constraints, the other.
   struct Frames;
+  struct Workspace;
   PathConstraint(std::shared_ptr<detail::TipFrame> tip,
                  std::shared_ptr<detail::TipFrame> other = nullptr);
   virtual void evaluateIn(Frames& frames, const Eigen::Ref<const Vector>& q,

@@ -27,15 +27,15 @@ class RegionConstraint : public Constraint {
   RegionConstraint(RegionObserverPtr observer, int region_index);
   std::string name() const override { return "goal_region(observer)"; }
   int size(const FreeRows& free) const override;
-  void evaluate(const Trajectory& trajectory, const FreeRows& free, ConstraintBlock& out) override;
+  /// Holds the observation model's scratch and the rows at the last waypoint.
+  std::unique_ptr<ConstraintWorkspace> makeWorkspace() const override;
+  using Constraint::evaluate;
+  void evaluate(const Trajectory& trajectory, const FreeRows& free, ConstraintBlock& out,
+                ConstraintWorkspace& workspace) const override;
 
  private:
   RegionObserverPtr observer_;
   int region_;
-  std::unique_ptr<ObservationScratch> scratch_;
-  Vector y_, world_, value_;
-  RowMatrix dy_, dh_;
-  std::vector<ConstraintKind> kind_;
 };
 
 struct RegionPlanOptions {
