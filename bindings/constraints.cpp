@@ -77,10 +77,11 @@ py::dict reportDict(const ProjectionReport& r) {
   return d;
 }
 
-// One projection step from Python: (trajectory, gradient) -> delta.
+// One projection step from Python, (trajectory, gradient) -> delta, in a fresh workspace
+// (the rules are stateless; a Python call is one step of its own).
 template <typename Rule>
-RowMatrix stepFromPython(Rule& rule, const py::object& traj, const py::object& grad,
-                         const Metric& metric, double eta, bool free_goal) {
+RowMatrix stepFromPython(const Rule& rule, const py::object& traj, const py::object& grad,
+                         const Metric& metric, double eta, bool free_goal, StepWorkspace& workspace) {
   const RowMatrix t = toMatrix(traj, "trajectory");
   const RowMatrix g = toMatrix(grad, "gradient");
   if (g.rows() != t.rows() || g.cols() != t.cols())
@@ -88,7 +89,7 @@ RowMatrix stepFromPython(Rule& rule, const py::object& traj, const py::object& g
   const FreeRows free = layout(t, free_goal);
   RowMatrix delta;
   py::gil_scoped_release release;
-  rule.step(StepContext{t, g, metric, eta, free.first, free.last}, delta);
+  rule.step(StepContext{t, g, metric, eta, free.first, free.last}, delta, workspace);
   return delta;
 }
 
@@ -299,11 +300,16 @@ void bindConstraints(py::module_& m) {
              o.regularization = regularization;
              return std::make_shared<KktProjectionStep>(constraints, o);
            }), py::arg("constraints"), py::arg("free_goal") = false, py::arg("regularization") = 1e-7)
-      .def("step", &stepFromPython<KktProjectionStep>, py::arg("trajectory"), py::arg("gradient"),
-           py::arg("metric"), py::arg("eta") = 1.0, py::arg("free_goal") = false,
-           "The update delta (N, dof) for one iteration.")
+      .def("step", [](const KktProjectionStep& r, const py::object& traj, const py::object& grad, const Metric& metric,
+                      double eta, bool free_goal, bool report) -> py::object {
+             const auto workspace = r.makeWorkspace();
+             RowMatrix delta = stepFromPython(r, traj, grad, metric, eta, free_goal, *workspace);
+             if (!report) return py::cast(std::move(delta));
+             return py::make_tuple(std::move(delta), reportDict(r.lastReport(*workspace)));
+           }, py::arg("trajectory"), py::arg("gradient"), py::arg("metric"), py::arg("eta") = 1.0,
+           py::arg("free_goal") = false, py::arg("report") = false,
+           "The update delta (N, dof) for one iteration; with report=True, (delta, the step's report dict).")
       .def("violation", [](const KktProjectionStep& r, const py::object& t) { return r.violation(toMatrix(t, "trajectory")); })
-      .def_property_readonly("last_report", [](const KktProjectionStep& r) { return reportDict(r.lastReport()); })
       .def("__repr__", [](const KktProjectionStep& r) {
              return "KktProjectionStep(constraints=" + std::to_string(r.constraints().size()) + ")";
            });
@@ -311,8 +317,11 @@ void bindConstraints(py::module_& m) {
   py::class_<GoalSetStep, std::shared_ptr<GoalSetStep>>(
       m, "GoalSetStep", "The goal-set update of Eq. 4.19 (endpoint projection smoothed back).")
       .def(py::init<std::vector<ConstraintPtr>, double>(), py::arg("constraints"), py::arg("regularization") = 1e-12)
-      .def("step", &stepFromPython<GoalSetStep>, py::arg("trajectory"), py::arg("gradient"),
-           py::arg("metric"), py::arg("eta") = 1.0, py::arg("free_goal") = true)
+      .def("step", [](const GoalSetStep& r, const py::object& traj, const py::object& grad, const Metric& metric,
+                      double eta, bool free_goal) {
+             return stepFromPython(r, traj, grad, metric, eta, free_goal, *r.makeWorkspace());
+           }, py::arg("trajectory"), py::arg("gradient"), py::arg("metric"), py::arg("eta") = 1.0,
+           py::arg("free_goal") = true)
       .def("violation", [](const GoalSetStep& r, const py::object& t) { return r.violation(toMatrix(t, "trajectory")); })
       .def("__repr__", [](const GoalSetStep&) { return std::string("GoalSetStep()"); });
 

@@ -44,11 +44,13 @@ TEST(GoalSet, Eq419EqualsGeneralProjectorOnEndpointConstraints) {
     KktProjectionStep general(constraints);
     Trajectory a, b;
     const StepContext context{xi, g, metric, 4.0, free.first, free.last};
-    special.step(context, a);
-    general.step(context, b);
+    const auto special_ws = special.makeWorkspace();
+    special.step(context, a, *special_ws);
+    const auto general_ws = general.makeWorkspace();
+    general.step(context, b, *general_ws);
     EXPECT_LT((a - b).cwiseAbs().maxCoeff(), 1e-9 * (1.0 + b.cwiseAbs().maxCoeff()));
-    EXPECT_LT(special.lastLinearisedResidual(), 1e-10);
-    EXPECT_TRUE(general.lastReport().feasible);
+    EXPECT_LT(special.lastLinearisedResidual(*special_ws), 1e-10);
+    EXPECT_TRUE(general.lastReport(*general_ws).feasible);
     // The start does not move; the correction is smoothed back linearly (Fig. 4.10).
     EXPECT_EQ(a.row(0).cwiseAbs().maxCoeff(), 0.0);
   }

@@ -83,9 +83,10 @@ TEST(DiscreteGoalSet, StepLandsOnTheMemberNearestTheTrialEndpoint) {
     Trajectory d419, dkkt;
     eq419.step(StepContext{xi, grad, metric, eta, 1, rows - 1}, d419);
     EXPECT_EQ(set->target(xi + d419, free), 1);
-    kkt.step(StepContext{xi, grad, metric, eta, 1, rows - 1}, dkkt);
+    const auto kkt_ws = kkt.makeWorkspace();
+    kkt.step(StepContext{xi, grad, metric, eta, 1, rows - 1}, dkkt, *kkt_ws);
     EXPECT_EQ(set->target(xi + dkkt, free), 1);
-    EXPECT_TRUE(kkt.lastReport().feasible);
+    EXPECT_TRUE(kkt.lastReport(*kkt_ws).feasible);
     const Trajectory next = xi + d419;
     EXPECT_LT((next.row(rows - 1) - goals.row(1)).norm(), 1e-12);
     EXPECT_LT(((xi + dkkt).row(rows - 1) - goals.row(1)).norm(), 1e-10);

@@ -71,9 +71,10 @@ TEST(KktProjection, FeasibleTrajectoryWithZeroGradientIsFixed) {
   const Metric metric = Metric::velocity(free.count());
   const Trajectory zero = Trajectory::Zero(rows, dof);
   Trajectory delta;
-  rule.step(StepContext{xi, zero, metric, 5.0, free.first, free.last}, delta);
+  const auto rule_ws = rule.makeWorkspace();
+  rule.step(StepContext{xi, zero, metric, 5.0, free.first, free.last}, delta, *rule_ws);
   EXPECT_LT(delta.cwiseAbs().maxCoeff(), 1e-12);
-  EXPECT_TRUE(rule.lastReport().feasible);
+  EXPECT_TRUE(rule.lastReport(*rule_ws).feasible);
   EXPECT_LT(rule.violation(xi), 1e-10);
 }
 
@@ -90,13 +91,14 @@ TEST(KktProjection, LinearisedConstraintHoldsAfterOneStepAndMatchesEq416) {
     const double eta = 7.0;
     KktProjectionStep rule({c});
     Trajectory delta;
-    rule.step(StepContext{xi, g, metric, eta, free.first, free.last}, delta);
+    const auto rule_ws = rule.makeWorkspace();
+    rule.step(StepContext{xi, g, metric, eta, free.first, free.last}, delta, *rule_ws);
     const SparseMatrix B = constraintJacobian(*c, xi, free);
     ConstraintBlock block;
     c->evaluate(xi, free, block);
     const Vector d = freeVector(delta, free);
     EXPECT_LT((B * d + block.value).lpNorm<Eigen::Infinity>(), 1e-10);
-    EXPECT_TRUE(rule.lastReport().feasible);
+    EXPECT_TRUE(rule.lastReport(*rule_ws).feasible);
     // Eq. 4.16 with dense inverses (small problem only).
     const Eigen::MatrixXd Ainv = expanded(metric, dof).inverse();
     const Eigen::MatrixXd Bd = Eigen::MatrixXd(B);
@@ -132,14 +134,15 @@ TEST(KktProjection, JointLimitsActiveSetWhereUnconstrainedStepViolates) {
 
   KktProjectionStep rule({limits});
   Trajectory delta;
-  rule.step(StepContext{xi, g, metric, eta, free.first, free.last}, delta);
+  const auto rule_ws = rule.makeWorkspace();
+  rule.step(StepContext{xi, g, metric, eta, free.first, free.last}, delta, *rule_ws);
   const Trajectory next = xi + delta;
   EXPECT_LE(next.maxCoeff(), 1.0 + 1e-10);
   EXPECT_GE(next.minCoeff(), -1.0 - 1e-10);
-  EXPECT_GT(rule.lastReport().active_inequalities, 0);
-  EXPECT_TRUE(rule.lastReport().feasible);
+  EXPECT_GT(rule.lastReport(*rule_ws).active_inequalities, 0);
+  EXPECT_TRUE(rule.lastReport(*rule_ws).feasible);
   // KKT conditions of the QP: multipliers of inequality rows are >= 0, and zero off the set.
-  EXPECT_GE(rule.multipliers().minCoeff(), -1e-9);
+  EXPECT_GE(rule.multipliers(*rule_ws).minCoeff(), -1e-9);
   // The projected step beats clipping the unconstrained step, in the model of Eq. 4.13.
   const Eigen::MatrixXd H = eta * expanded(metric, dof);
   auto model = [&](const Trajectory& step) {
@@ -164,7 +167,7 @@ TEST(KktProjection, JointLimitsActiveSetWhereUnconstrainedStepViolates) {
     EXPECT_LE(model(delta), model(other) + 1e-9);
   }
   // Warm start: a second step at the projected point keeps the limits.
-  rule.step(StepContext{next, g, metric, eta, free.first, free.last}, delta);
+  rule.step(StepContext{next, g, metric, eta, free.first, free.last}, delta, *rule_ws);
   EXPECT_LE((next + delta).maxCoeff(), 1.0 + 1e-10);
 }
 
@@ -184,14 +187,16 @@ TEST(KktProjection, RedundantRowsAreFineContradictoryRowsGiveStatusNotNaN) {
   KktProjectionStep one({fix(0.3)});
   one.step(StepContext{xi, g, metric, 3.0, free.first, free.last}, single);
   KktProjectionStep two({fix(0.3), fix(0.3)});
-  two.step(StepContext{xi, g, metric, 3.0, free.first, free.last}, redundant);
-  EXPECT_TRUE(two.lastReport().feasible);
+  const auto two_ws = two.makeWorkspace();
+  two.step(StepContext{xi, g, metric, 3.0, free.first, free.last}, redundant, *two_ws);
+  EXPECT_TRUE(two.lastReport(*two_ws).feasible);
   EXPECT_LT((single - redundant).cwiseAbs().maxCoeff(), 1e-8);
   EXPECT_NEAR(xi(5, 1) + redundant(5, 1), 0.3, 1e-9);
 
   KktProjectionStep bad({fix(0.3), fix(0.7)});
-  bad.step(StepContext{xi, g, metric, 3.0, free.first, free.last}, contradictory);
-  EXPECT_FALSE(bad.lastReport().feasible);
+  const auto bad_ws = bad.makeWorkspace();
+  bad.step(StepContext{xi, g, metric, 3.0, free.first, free.last}, contradictory, *bad_ws);
+  EXPECT_FALSE(bad.lastReport(*bad_ws).feasible);
   EXPECT_TRUE(contradictory.allFinite());
   // The regularised least-squares step lands between the two demands.
   EXPECT_NEAR(xi(5, 1) + contradictory(5, 1), 0.5, 1e-3);
@@ -267,19 +272,21 @@ TEST(KktProjection, CostBoundIsTheTrustRegionOfEq620) {
   // Loose bound: inactive, the plain natural-gradient step (Eq. 6.18).
   KktProjectionStep loose({std::make_shared<CostBoundConstraint>(cost, c0 + 1e6)});
   Trajectory delta;
-  loose.step(StepContext{xi, g, metric, 1.0, free.first, free.last}, delta);
+  const auto loose_ws = loose.makeWorkspace();
+  loose.step(StepContext{xi, g, metric, 1.0, free.first, free.last}, delta, *loose_ws);
   RowMatrix plain = -g.middleRows(1, free.count());
   metric.solveInPlace(plain);
   EXPECT_LT((delta.middleRows(1, free.count()) - plain).cwiseAbs().maxCoeff(), 1e-9);
-  EXPECT_EQ(loose.lastReport().active_rows, 0);
+  EXPECT_EQ(loose.lastReport(*loose_ws).active_rows, 0);
   // Tight bound: active, the linearised cost meets beta exactly (Eq. 6.20).
   const double beta = c0 + 1e-3;
   const double linear_plain = c0 + freeVector(cg, free).dot(freeVector(delta, free));
   ASSERT_GT(linear_plain, beta);
   KktProjectionStep tight({std::make_shared<CostBoundConstraint>(cost, beta)});
-  tight.step(StepContext{xi, g, metric, 1.0, free.first, free.last}, delta);
+  const auto tight_ws = tight.makeWorkspace();
+  tight.step(StepContext{xi, g, metric, 1.0, free.first, free.last}, delta, *tight_ws);
   EXPECT_NEAR(c0 + freeVector(cg, free).dot(freeVector(delta, free)), beta, 1e-9);
-  EXPECT_GT(tight.multipliers()[0], 0.0);
+  EXPECT_GT(tight.multipliers(*tight_ws)[0], 0.0);
 }
 
 }  // namespace

@@ -42,10 +42,11 @@ TEST(TrustRegion, InactiveEqualsNaturalGradient) {
   Trajectory a, b;
   NaturalGradientStep().step(ctx, a);
   TrustRegionStep wide(s.c, 100.0);
-  wide.step(ctx, b);
+  const auto wide_ws = wide.makeWorkspace();
+  wide.step(ctx, b, *wide_ws);
   EXPECT_LT((a - b).cwiseAbs().maxCoeff(), 1e-15);
-  EXPECT_EQ(wide.activeSteps(), 0);
-  EXPECT_EQ(wide.lastLambda(), 0.0);
+  EXPECT_EQ(wide.activeSteps(*wide_ws), 0);
+  EXPECT_EQ(wide.lastLambda(*wide_ws), 0.0);
 }
 
 TEST(TrustRegion, ActiveStepLandsOnTheBoundary) {
@@ -57,11 +58,12 @@ TEST(TrustRegion, ActiveStepLandsOnTheBoundary) {
   NaturalGradientStep().step(ctx, free_step);
   ASSERT_GT(s.c->value(s.xi + free_step), beta);
   TrustRegionStep rule(s.c, beta);
-  rule.step(ctx, d);
+  const auto rule_ws = rule.makeWorkspace();
+  rule.step(ctx, d, *rule_ws);
   const double c1 = s.c->value(s.xi + d);
   EXPECT_LE(c1, beta);
   EXPECT_GT(c1, beta * (1 - 1e-5));
-  EXPECT_GT(rule.lastLambda(), 0.0);
+  EXPECT_GT(rule.lastLambda(*rule_ws), 0.0);
   EXPECT_EQ(rule.violation(s.xi + d), 0.0);
   // The endpoints do not move and legibility still improves.
   EXPECT_EQ(d.row(0).norm() + d.row(29).norm(), 0.0);

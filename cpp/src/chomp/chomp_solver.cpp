@@ -169,7 +169,8 @@ class ChompRun {
   std::vector<Term> terms_;
   std::vector<double>* total_history_ = nullptr;
   NaturalGradientStep default_rule_;
-  StepRule* rule_ = nullptr;
+  const StepRule* rule_ = nullptr;
+  std::unique_ptr<StepWorkspace> rule_workspace_;  // this solve's state of the (shared) rule
   bool safeguarded_ = true;
   // Buffers, allocated once.
   Trajectory xi_, gradient_, trial_, trial_gradient_, term_gradient_, delta_, violation_, best_, a_delta_;
@@ -290,6 +291,7 @@ std::optional<Result> ChompRun::prepare() {
   a_delta_.setZero(n_free_, dof_);
   best_ = init;
   rule_ = problem_.step_rule ? problem_.step_rule.get() : &default_rule_;
+  rule_workspace_ = rule_->makeWorkspace();
   safeguarded_ = options_.step_control == StepControl::Safeguarded;
   rng_.seed(options_.seed);
   return std::nullopt;
@@ -329,7 +331,7 @@ bool ChompRun::sdfClear() const {
 
 // Feasibility of xi_: FCL over the whole path, unless disabled (SDF spheres then decide).
 bool ChompRun::feasible() {
-  if (rule_->violation(xi_) > kViolationTolerance) return false;
+  if (rule_->violation(xi_, *rule_workspace_) > kViolationTolerance) return false;
   if (!options_.verify_with_fcl)
     return !obstacle_ || ObstacleCost::workspace(*obstacle_workspace_).last_min_clearance >= 0.0;
   const Clock::time_point c0 = Clock::now();
@@ -383,8 +385,8 @@ double ChompRun::residualOf(double eta_k) {
 // delta_); returns the stationarity residual and the slope g . (trial - xi).
 double ChompRun::propose(double eta_k, double& slope, bool with_residual) {
   StepContext context{xi_, gradient_, *metric_, eta_k, first_, last_};
-  const double r_rule = with_residual ? rule_->stationarity(context) : -1.0;
-  rule_->step(context, delta_);
+  const double r_rule = with_residual ? rule_->stationarity(context, *rule_workspace_) : -1.0;
+  rule_->step(context, delta_, *rule_workspace_);
   const double r = !with_residual ? -1.0 : (r_rule >= 0.0 ? r_rule : residualOf(eta_k));
   trial_ = xi_ + delta_;
   enforceJointLimits(trial_, violation_, *metric_, lower_, upper_, first_, n_free_, options_.joint_limit_iterations);
@@ -401,7 +403,7 @@ double ChompRun::propose(double eta_k, double& slope, bool with_residual) {
 // rejected only because of curvature (the Maratos effect). Updates trial_, delta_ and the slope;
 // unconstrained rules (violation 0) never get here.
 void ChompRun::correct(double eta_k, double& slope) {
-  double v_trial = rule_->violation(trial_);
+  double v_trial = rule_->violation(trial_, *rule_workspace_);
   if (!safeguarded_ || !(v_trial > kViolationTolerance)) return;
   if (zero_gradient_.rows() != n_points_) {
     zero_gradient_.setZero(n_points_, dof_);
@@ -410,11 +412,11 @@ void ChompRun::correct(double eta_k, double& slope) {
   bool moved = false;
   for (int pass = 0; pass < kCorrections && v_trial > kViolationTolerance; ++pass) {
     StepContext context{trial_, zero_gradient_, *metric_, eta_k, first_, last_};
-    rule_->step(context, correction_);
+    rule_->step(context, correction_, *rule_workspace_);
     candidate_ = trial_ + correction_;
     enforceJointLimits(candidate_, violation_, *metric_, lower_, upper_, first_, n_free_,
                        options_.joint_limit_iterations);
-    const double v_corrected = rule_->violation(candidate_);
+    const double v_corrected = rule_->violation(candidate_, *rule_workspace_);
     if (!(v_corrected < v_trial)) break;
     trial_.swap(candidate_);
     v_trial = v_corrected;
@@ -466,7 +468,7 @@ void ChompRun::runAttempt(int attempt) {
   if (attempt > 0 && options_.perturbation > 0.0) perturb();
   double u = evaluate(xi_, gradient_);
   record(u);
-  double v_now = rule_->violation(xi_);
+  double v_now = rule_->violation(xi_, *rule_workspace_);
   double eta_k = options_.eta;
   double initial_residual = -1.0;
   converged_ = stalled_ = false;
@@ -506,7 +508,7 @@ void ChompRun::runAttempt(int attempt) {
         accepted = true;
         break;
       }
-      const double v_trial = rule_->violation(trial_);
+      const double v_trial = rule_->violation(trial_, *rule_workspace_);
       if (std::isfinite(u_trial)) {
         accepted = v_trial <= kViolationTolerance
                        ? (v_now > kViolationTolerance || u_trial <= u + kArmijo * std::min(0.0, slope))
@@ -529,7 +531,7 @@ void ChompRun::runAttempt(int attempt) {
     checked_ = false;
     best_is_current_ = false;
     u = u_trial;
-    v_now = rule_->violation(xi_);
+    v_now = rule_->violation(xi_, *rule_workspace_);
     // Lengthen the step again only after a first-trial success (no reject/accept cycling).
     const double eta_used = eta_k;
     if (safeguarded_ && trials == 0) eta_k = std::max(options_.eta, eta_k / 1.5);
@@ -569,7 +571,7 @@ Result ChompRun::finalise() {
   result.stationarity_tolerance = tolerance_;
   result.path_length = pathLength(result.trajectory);
   if (result.collision_checks > 0) result.us_per_check = 1e6 * check_seconds_ / result.collision_checks;
-  result.constraint_violation = rule_->violation(result.trajectory);
+  result.constraint_violation = rule_->violation(result.trajectory, *rule_workspace_);
   for (Term& t : terms_) result.scores[t.cost->name()] = t.cost->value(result.trajectory, *t.workspace);
   // Clearance: FCL signed distance at every waypoint (SDF body spheres without FCL).
   if (options_.verify_with_fcl) {

@@ -2,7 +2,7 @@
 
 namespace legible {
 
-void NaturalGradientStep::step(const StepContext& c, Trajectory& delta) {
+void NaturalGradientStep::step(const StepContext& c, Trajectory& delta, StepWorkspace&) const {
   const int n = c.last_free - c.first_free + 1;
   if (n != c.metric.size())
     throw InvalidArgument("metric size " + std::to_string(c.metric.size()) +

@@ -15,6 +15,13 @@ struct ConfigurationGoalWorkspace : ConstraintWorkspace {
 };
 }  // namespace
 
+struct GoalSetStep::Workspace : StepWorkspace {
+  ConstraintScratch constraints;
+  double residual = 0.0;
+  Vector smoothing;  ///< a_i / a_n: last column of A^-1, normalised to 1 at the goal
+  Trajectory trial;  ///< xi_i plus the unconstrained step (for Constraint::evaluateTowards)
+};
+
 ConfigurationGoalConstraint::ConfigurationGoalConstraint(Function f, int k, int dof,
                                                          ConstraintKind kind, std::string name)
     : f_(std::move(f)), k_(k), dof_(dof), kind_(kind), name_(std::move(name)) {
@@ -84,10 +91,20 @@ GoalSetStep::GoalSetStep(std::vector<ConstraintPtr> goal_constraints, double reg
   for (std::size_t c = 0; c < constraints_.size(); ++c)
     if (!constraints_[c]) throw InvalidArgument("goal_constraints[" + std::to_string(c) + "] is null");
   if (!(regularization_ > 0.0)) throw InvalidArgument("regularization must be positive");
-  scratch_ = ConstraintScratch(constraints_);
 }
 
-void GoalSetStep::step(const StepContext& context, Trajectory& delta) {
+std::unique_ptr<StepWorkspace> GoalSetStep::makeWorkspace() const {
+  auto w = std::make_unique<Workspace>();
+  w->constraints = ConstraintScratch(constraints_);
+  return w;
+}
+
+double GoalSetStep::lastLinearisedResidual(const StepWorkspace& workspace) const {
+  return workspaceAs<Workspace>(workspace, "GoalSetStep").residual;
+}
+
+void GoalSetStep::step(const StepContext& context, Trajectory& delta, StepWorkspace& workspace) const {
+  Workspace& w = workspaceAs<Workspace>(workspace, "GoalSetStep");
   FreeRows free;
   free.rows = static_cast<int>(context.trajectory.rows());
   free.dof = static_cast<int>(context.trajectory.cols());
@@ -111,7 +128,7 @@ void GoalSetStep::step(const StepContext& context, Trajectory& delta) {
   RowMatrix unit = RowMatrix::Zero(n, dof);
   unit.row(n - 1).setOnes();
   context.metric.solveInPlace(unit);
-  smoothing_ = unit.col(0) / unit(n - 1, 0);
+  w.smoothing = unit.col(0) / unit(n - 1, 0);
   Vector weights = Vector::Ones(dof);
   if (context.metric.jointWeights().size() == dof) weights = context.metric.jointWeights();
 
@@ -120,21 +137,21 @@ void GoalSetStep::step(const StepContext& context, Trajectory& delta) {
   const bool needs_trial = std::any_of(constraints_.begin(), constraints_.end(),
                                        [](const ConstraintPtr& c) { return c->usesTrial(); });
   if (needs_trial) {
-    trial_ = context.trajectory;
-    trial_.middleRows(free.first, n) += step;
+    w.trial = context.trajectory;
+    w.trial.middleRows(free.first, n) += step;
   }
-  const Trajectory& trial = needs_trial ? trial_ : context.trajectory;
+  const Trajectory& trial = needs_trial ? w.trial : context.trajectory;
   int k = 0;
   for (std::size_t c = 0; c < constraints_.size(); ++c) {
-    constraints_[c]->evaluateTowards(context.trajectory, trial, free, scratch_.blocks[c], *scratch_.workspaces[c]);
-    k += static_cast<int>(scratch_.blocks[c].value.size());
+    constraints_[c]->evaluateTowards(context.trajectory, trial, free, w.constraints.blocks[c], *w.constraints.workspaces[c]);
+    k += static_cast<int>(w.constraints.blocks[c].value.size());
   }
   RowMatrix Bt = RowMatrix::Zero(k, dof);
   Vector b(k);
   std::vector<ConstraintKind> kind(k);
   int offset = 0;
   for (std::size_t c = 0; c < constraints_.size(); ++c) {
-    const ConstraintBlock& block = scratch_.blocks[c];
+    const ConstraintBlock& block = w.constraints.blocks[c];
     const int kc = static_cast<int>(block.value.size());
     for (const Triplet& t : block.jacobian) {
       const int j = t.col() - free.column(free.last, 0);
@@ -187,9 +204,9 @@ void GoalSetStep::step(const StepContext& context, Trajectory& delta) {
     active[drop] = 0;
   }
   const Vector lin = Bt * (u + dq) + b;
-  residual_ = 0.0;
+  w.residual = 0.0;
   for (int r = 0; r < k; ++r)
-    residual_ = std::max(residual_, kind[r] == ConstraintKind::Equality || active[r]
+    w.residual = std::max(w.residual, kind[r] == ConstraintKind::Equality || active[r]
                                         ? std::abs(lin[r])
                                         : std::max(lin[r], 0.0));
   if (!dq.allFinite()) dq.setZero();
@@ -197,11 +214,12 @@ void GoalSetStep::step(const StepContext& context, Trajectory& delta) {
   // Smooth the endpoint correction back linearly (the 1/beta A_1^T term of Eq. 4.19).
   delta.setZero(free.rows, dof);
   for (int i = 0; i < n; ++i)
-    delta.row(free.first + i) = step.row(i) + smoothing_[i] * dq.transpose();
+    delta.row(free.first + i) = step.row(i) + w.smoothing[i] * dq.transpose();
 }
 
-double GoalSetStep::violation(const Trajectory& trajectory) const {
-  return worstViolation(constraints_, trajectory, FreeRows::of(trajectory, true), scratch_);
+double GoalSetStep::violation(const Trajectory& trajectory, StepWorkspace& workspace) const {
+  return worstViolation(constraints_, trajectory, FreeRows::of(trajectory, true),
+                        workspaceAs<Workspace>(workspace, "GoalSetStep").constraints);
 }
 
 }  // namespace legible

@@ -9,7 +9,8 @@ namespace legible {
 class NaturalGradientStep : public StepRule {
  public:
   std::string name() const override { return "natural_gradient"; }
-  void step(const StepContext& context, Trajectory& delta) override;
+  using StepRule::step;
+  void step(const StepContext& context, Trajectory& delta, StepWorkspace& workspace) const override;
 };
 
 }  // namespace legible

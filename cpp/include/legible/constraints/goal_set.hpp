@@ -60,19 +60,20 @@ class GoalSetStep : public StepRule {
   explicit GoalSetStep(std::vector<ConstraintPtr> goal_constraints, double regularization = 1e-12);
 
   std::string name() const override { return "goal_set"; }
+  /// Holds the constraints' workspaces, the smoothing column and the last residual.
+  std::unique_ptr<StepWorkspace> makeWorkspace() const override;
+  using StepRule::step;
+  using StepRule::violation;
   /// Throws InvalidArgument if the last waypoint is not free or a constraint acts elsewhere.
-  void step(const StepContext& context, Trajectory& delta) override;
-  double violation(const Trajectory& trajectory) const override;
-  /// Largest |B~ dq + b| over the active rows after the last step.
-  double lastLinearisedResidual() const { return residual_; }
+  void step(const StepContext& context, Trajectory& delta, StepWorkspace& workspace) const override;
+  double violation(const Trajectory& trajectory, StepWorkspace& workspace) const override;
+  /// Largest |B~ dq + b| over the active rows after the last step taken with `workspace`.
+  double lastLinearisedResidual(const StepWorkspace& workspace) const;
 
  private:
+  struct Workspace;
   std::vector<ConstraintPtr> constraints_;
   double regularization_;
-  double residual_ = 0.0;
-  mutable ConstraintScratch scratch_;
-  Vector smoothing_;  ///< a_i / a_n: last column of A^-1, normalised to 1 at the goal
-  Trajectory trial_;  ///< xi_i plus the unconstrained step (for Constraint::evaluateTowards)
 };
 
 }  // namespace legible

@@ -23,6 +23,9 @@
 // Inequalities (h <= 0) are handled by an active set (thesis §4.2.1 margin note), warm-started
 // from the previous iteration and updated every iteration: violated linearised rows are added,
 // the active row with the most negative multiplier is dropped, until the set is stable.
+//
+// The rule is stateless (step_rule.hpp): the factorisation, its pattern, the active set, the
+// multipliers, the last report and the constraints' workspaces live in its StepWorkspace.
 #pragma once
 
 #include <memory>
@@ -68,47 +71,32 @@ class KktProjectionStep : public StepRule {
                              ProjectionOptions options = {});
 
   std::string name() const override { return "kkt_projection"; }
+  std::unique_ptr<StepWorkspace> makeWorkspace() const override;
+  using StepRule::step;
+  using StepRule::violation;
   /// Eq. 4.16 with the active set: writes delta (zero outside the free rows). Throws
   /// InvalidArgument if the metric does not match the free rows, or if the equality rows
   /// outnumber the free variables.
-  void step(const StepContext& context, Trajectory& delta) override;
+  void step(const StepContext& context, Trajectory& delta, StepWorkspace& workspace) const override;
   /// Largest violation over all constraints (max |h| for equalities, max(h, 0) otherwise).
-  double violation(const Trajectory& trajectory) const override;
+  double violation(const Trajectory& trajectory, StepWorkspace& workspace) const override;
 
-  const ProjectionReport& lastReport() const { return report_; }
+  /// The report of the last step taken with `workspace`.
+  const ProjectionReport& lastReport(const StepWorkspace& workspace) const;
   const std::vector<ConstraintPtr>& constraints() const { return constraints_; }
-  /// Multipliers lambda of the last step, one per evaluated row (0 for inactive rows).
-  const Vector& multipliers() const { return lambda_all_; }
+  /// Multipliers lambda of the last step taken with `workspace`, one per evaluated row (0 for
+  /// inactive rows).
+  const Vector& multipliers(const StepWorkspace& workspace) const;
 
  private:
-  void extractBands(const Metric& metric, int n, int dof);
-  void evaluateAll(const Trajectory& trajectory, const Trajectory& trial, const FreeRows& free);
-  void solveActive(double eta, int n_vars);
+  struct Workspace;
+  void extractBands(Workspace& w, const Metric& metric, int n, int dof) const;
+  void evaluateAll(Workspace& w, const Trajectory& trajectory, const Trajectory& trial,
+                   const FreeRows& free) const;
+  void solveActive(Workspace& w, double eta, int n_vars) const;
 
   std::vector<ConstraintPtr> constraints_;
   ProjectionOptions options_;
-  ProjectionReport report_;
-  FreeRows free_;
-
-  // Banded metric, per joint: bands_[j](k, i) = (w_j A)(i + k, i).
-  int bandwidth_ = 0;
-  std::vector<RowMatrix> bands_;
-
-  // Per-solve workspace, sized on first use.
-  mutable ConstraintScratch scratch_;
-  std::vector<int> offsets_;
-  Vector b_;
-  std::vector<ConstraintKind> kind_;
-  std::vector<char> active_;
-  std::vector<Triplet> triplets_;
-  SparseMatrix B_;
-  Eigen::SparseMatrix<double> kkt_;
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt_;
-  std::vector<int> active_rows_;
-  std::vector<int> pattern_outer_, pattern_inner_;  ///< KKT pattern of the last analysis
-  Vector gradient_, rhs_, solution_, residual_, correction_, delta_vars_, lambda_all_;
-  RowMatrix trial_step_;  ///< unconstrained step over the free rows
-  Trajectory trial_;      ///< xi + trial_step_ (Constraint::evaluateTowards)
 };
 
 }  // namespace legible

@@ -37,35 +37,35 @@ class TrustRegionStep : public StepRule {
   /// Throws InvalidArgument for a null cost or a negative or non-finite beta.
   TrustRegionStep(CostPtr cost, double beta, Trajectory anchor = {});
   std::string name() const override { return "trust_region"; }
-  void step(const StepContext& context, Trajectory& delta) override;
+  /// Holds the cost's workspace, the anchor of this solve, the counters and the buffers.
+  std::unique_ptr<StepWorkspace> makeWorkspace() const override;
+  using StepRule::step;
+  using StepRule::violation;
+  void step(const StepContext& context, Trajectory& delta, StepWorkspace& workspace) const override;
   /// Relative excess max(0, C[xi] - beta) / beta (absolute when beta = 0), so the solver's
   /// feasibility tolerance 1e-6 means C <= beta (1 + 1e-6).
-  double violation(const Trajectory& trajectory) const override;
+  double violation(const Trajectory& trajectory, StepWorkspace& workspace) const override;
   /// The KKT residual of the file comment.
-  double stationarity(const StepContext& context) override;
+  double stationarity(const StepContext& context, StepWorkspace& workspace) const override;
 
   double beta() const { return beta_; }
-  /// Steps so far in which the constraint was active.
-  int activeSteps() const { return active_steps_; }
-  /// Active steps that fell back to the projection toward the anchor.
-  int anchorProjections() const { return anchor_projections_; }
+  /// Steps taken with `workspace` in which the constraint was active.
+  int activeSteps(const StepWorkspace& workspace) const;
+  /// Active steps taken with `workspace` that fell back to the projection toward the anchor.
+  int anchorProjections(const StepWorkspace& workspace) const;
   /// The slide length mu of the last step along A^-1 grad C (0 when inactive or projected).
-  double lastLambda() const { return last_lambda_; }
+  double lastLambda(const StepWorkspace& workspace) const;
 
  private:
-  /// Moves trial_ (free rows [first, first + n)) onto C <= beta; true by sliding.
-  bool slide(const StepContext& c, int n);
-  void projectTowardAnchor(int first, int n);
+  struct Workspace;
+  /// Moves w.trial (free rows [first, first + n)) onto C <= beta; true by sliding.
+  bool slide(Workspace& w, const StepContext& c, int n) const;
+  void projectTowardAnchor(Workspace& w, int first, int n) const;
 
   NaturalGradientStep unconstrained_;  ///< Eq. 4.12's step, taken first
   CostPtr cost_;
-  std::unique_ptr<CostWorkspace> workspace_;  ///< the cost's scratch (one rule serves one solve)
   double beta_;
-  Trajectory anchor_;
-  int active_steps_ = 0;
-  int anchor_projections_ = 0;
-  double last_lambda_ = 0.0;
-  Trajectory grad_c_, dir_c_, trial_, probe_, scratch_;
+  Trajectory anchor_;  ///< empty: each solve anchors at its first trajectory
 };
 
 }  // namespace legible
