@@ -18,6 +18,7 @@
 #include "legible/chomp/natural_gradient_step.hpp"
 #include "legible/chomp/obstacle_cost.hpp"
 #include "legible/chomp/smoothness_cost.hpp"
+#include "legible/core/status_decision.hpp"
 
 namespace legible {
 namespace {
@@ -185,7 +186,7 @@ class ChompRun {
   double best_cost_ = std::numeric_limits<double>::infinity();
   double residual_ = -1.0, tolerance_ = -1.0, check_seconds_ = 0.0;
 
-  static constexpr double kViolationTolerance = 1e-6;  // the feasibility threshold of feasible()
+  static constexpr double kViolationTolerance = kConstraintTolerance;  // feasibility threshold of feasible()
   static constexpr double kArmijo = 1e-4;
   static constexpr int kCorrections = 3;
 };
@@ -561,12 +562,6 @@ Result ChompRun::finalise() {
   Result& result = result_;
   result.trajectory = have_feasible_ ? best_ : xi_;
   result.collision_free = have_feasible_;
-  result.success = have_feasible_;
-  result.status = stopped_       ? PlanStatus::Stopped
-                  : out_of_time_ ? PlanStatus::TimeLimit
-                  : stalled_     ? PlanStatus::Stalled
-                  : converged_   ? PlanStatus::Converged
-                                 : PlanStatus::IterationLimit;
   result.stationarity = residual_;
   result.stationarity_tolerance = tolerance_;
   result.path_length = pathLength(result.trajectory);
@@ -595,17 +590,20 @@ Result ChompRun::finalise() {
                        shortNumber(tolerance_)
                    : "iteration limit reached (||A^-1 grad U||_A = " + shortNumber(residual_) + " > " +
                        shortNumber(tolerance_) + ")";
-  result.message = why + (have_feasible_ ? "; returned the best collision-free iterate"
-                                         : "; no collision-free iterate found");
-  // Constraints still violated at the returned trajectory: never success, whatever stopped the
-  // iteration (a start in collision has returned in prepare).
-  if (result.constraint_violation > kViolationTolerance) {
-    result.status = PlanStatus::ConstraintsInfeasible;
-    result.success = false;
-    std::ostringstream os;
-    os << "constraints not met: violation " << result.constraint_violation << " (" << result.message << ")";
-    result.message = os.str();
-  }
+  // The status decision shared with the OMPL planner (status_decision.hpp): constraints still
+  // violated at the returned trajectory are never success, whatever stopped the iteration (a
+  // start in collision has returned in prepare).
+  RunOutcome outcome;
+  outcome.kind = PlannerKind::Optimisation;
+  outcome.stopped = stopped_;
+  outcome.out_of_time = out_of_time_;
+  outcome.stalled = stalled_;
+  outcome.finished = converged_;
+  outcome.collision_free = have_feasible_;
+  outcome.constraint_violation = result.constraint_violation;
+  outcome.reason = why;
+  outcome.returned = have_feasible_ ? "returned the best collision-free iterate" : "no collision-free iterate found";
+  applyStatus(outcome, result);
   result.time_s = since(t0_);
   return std::move(result);
 }

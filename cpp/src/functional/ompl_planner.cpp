@@ -28,6 +28,7 @@
 #include <ompl/util/Exception.h>
 #include <ompl/util/RandomNumbers.h>
 
+#include "legible/core/status_decision.hpp"
 #include "legible/world/sphere_collision.hpp"
 #include "joint_space.hpp"
 #include "resample.hpp"
@@ -583,17 +584,23 @@ Result OmplPlanner::planToAny(const Vector& start, const RowMatrix& goals,
         result.min_clearance, exact_spheres ? spheres->distance(q).distance : checker.distance(q).distance);
   }
   result.scores["direct_motion"] = direct ? 1.0 : 0.0;
-  result.success = report.collision_free;
   result.time_to_first_feasible_s = first_solution_s;
   result.path_length = pathLength(result.trajectory);
   result.iterations = static_cast<int>(path.getStateCount());
-  return finish(PlanStatus::Solved,
-                report.collision_free
-                    ? how
-                    : "solved, but the resampled path collides when re-checked " +
-                          (swept ? std::string("continuously") : "at " + std::to_string(verify_resolution) + " rad") +
-                          " (segment " +
-                          std::to_string(report.first_colliding_segment) + ")");
+  // The status decision shared with CHOMP (status_decision.hpp): an exact solution is Solved,
+  // and success only if the returned (resampled) path is verified collision-free.
+  RunOutcome outcome;
+  outcome.kind = PlannerKind::Sampling;
+  outcome.finished = true;
+  outcome.collision_free = report.collision_free;
+  outcome.reason = report.collision_free
+                       ? how
+                       : "solved, but the resampled path collides when re-checked " +
+                             (swept ? std::string("continuously") : "at " + std::to_string(verify_resolution) + " rad") +
+                             " (segment " + std::to_string(report.first_colliding_segment) + ")";
+  applyStatus(outcome, result);
+  result.time_s = secondsSince(t0);
+  return result;
 }
 
 Result planFunctional(RobotModelPtr robot, ScenePtr scene, const Vector& start, const Vector& goal,
