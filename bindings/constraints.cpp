@@ -10,6 +10,7 @@
 #include "bindings.hpp"
 #include "conversions.hpp"
 #include "legible/chomp/chomp_solver.hpp"
+#include "legible/chomp/goal_region_choice.hpp"
 #include "legible/constraints/discrete_goal_set.hpp"
 #include "legible/constraints/goal_region.hpp"
 #include "legible/constraints/goal_set.hpp"
@@ -247,7 +248,27 @@ void bindConstraints(py::module_& m) {
              if (!q) return py::none();
              return py::cast(*q);
            }, py::arg("seed"), py::arg("max_iterations") = 200, py::arg("tolerance") = 1e-8,
-           "A configuration with the tip in the region (damped least squares from seed), or None.");
+           "A configuration with the tip in the region (damped least squares from seed), or None.")
+      .def("choose_configuration", [](const GoalRegionConstraint& c, const py::object& start, const py::object& scene,
+                                      std::uint64_t seed, int attempts) -> py::object {
+             const Vector q0 = start.is_none() ? Vector() : toVector(start, "start", c.robotModel()->dof());
+             ScenePtr snapshot;
+             if (!scene.is_none()) {
+               const SceneHolder s = scene.cast<SceneHolder>();
+               if (!s) throw InvalidArgument("scene must be a legible.Scene or None");
+               snapshot = std::make_shared<const Scene>(*s);
+             }
+             std::optional<Vector> q;
+             {
+               py::gil_scoped_release release;
+               q = chooseGoalRegionConfiguration(c, snapshot, q0, seed, attempts);
+             }
+             if (!q) return py::none();
+             return py::cast(*q);
+           }, py::arg("start") = py::none(), py::arg("scene") = py::none(), py::arg("seed") = 0,
+           py::arg("attempts") = kGoalRegionIkAttempts,
+           "The goal configuration planners start from (C++ goal_region_choice.hpp): the collision-free "
+           "IK solution nearest start, from start and `attempts` seeded restarts; None if there is none.");
 
   py::class_<ConfigurationGoalConstraint, Constraint, std::shared_ptr<ConfigurationGoalConstraint>>(
       m, "ConfigurationGoalConstraint",

@@ -7,8 +7,8 @@ shared by every planner:
   (1e-4 m per axis, 1e-3 rad per roll-pitch-yaw angle): ``pose_goal(T)``; ``pose_goal(T, 1e-3,
   1e-2)`` loosens them. Any other array is a joint configuration as before.
 - ``chomp`` treats a region goal as a goal set (thesis §4.2.3): the last waypoint is free inside
-  the region and starts at the configuration of ``region_configuration`` (below); when IK finds
-  none, the call returns status ``goal_unreachable``.
+  the region and starts at the configuration ``plan()`` chooses in C++ (``region_configuration``
+  below is the same choice); when IK finds none, the call returns status ``goal_unreachable``.
 - ``plan_functional`` (OMPL) draws goal configurations in the region by IK from seeded restarts
   and plans to any of them (``GoalRegion`` support of ``legible.functional``).
 - The observer-aware planners (``plan_predictable/legible/deceptive``) need one goal
@@ -25,7 +25,7 @@ import numpy as np
 from . import _core
 from ._core import GoalRegion, GoalRegionConstraint
 
-__all__ = ["pose_goal", "as_goal_region", "region_configuration", "initial_goal", "observer_goals"]
+__all__ = ["pose_goal", "as_goal_region", "region_configuration", "observer_goals"]
 
 #: MoveIt's default goal tolerances (position in m, orientation in rad).
 POSITION_TOLERANCE, ORIENTATION_TOLERANCE = 1e-4, 1e-3
@@ -61,37 +61,18 @@ def region_configuration(robot, region, start=None, scene=None, seed=0, attempts
     """A configuration with the robot's first tip in ``region`` (a GoalRegion or a (4, 4)
     pose), collision-free in ``scene`` (and with itself), nearest ``start`` among the solutions
     of 6-D damped-least-squares IK from ``start`` and from ``attempts`` random configurations
-    drawn with ``seed``. Raises PlanningError when none is found."""
+    drawn with ``seed``: the choice ``plan()`` makes for a region goal (C++
+    ``GoalRegionConstraint.choose_configuration``, the one owner). Raises PlanningError when
+    none is found."""
     region = as_goal_region(region)
     if region is None:
         raise _core.InvalidArgumentError("region must be a GoalRegion or a (4, 4) pose")
-    lower, upper = (np.clip(b, -np.pi, np.pi) for b in robot.joint_limits)
-    rng = np.random.default_rng(seed)
-    seeds = [np.asarray(start, dtype=float)] if start is not None else []
-    seeds += [rng.uniform(lower, upper) for _ in range(int(attempts))]
-    constraint = GoalRegionConstraint(robot, region)
-    checker = _core.CollisionChecker(robot, scene if scene is not None else _core.Scene())
-    solutions = []
-    for s in seeds:
-        q = constraint.ik(np.clip(s, *robot.joint_limits))
-        if q is not None and not checker.in_collision(q):
-            solutions.append(np.asarray(q, dtype=float))
-    if not solutions:
+    q = GoalRegionConstraint(robot, region).choose_configuration(start, scene, int(seed), int(attempts))
+    if q is None:
         raise _core.PlanningError(
             f"no collision-free IK solution puts the tip in the goal region at "
-            f"{np.round(region.pose[:3, 3], 4).tolist()} ({len(seeds)} IK starts)")
-    if start is None:
-        return solutions[0]
-    return min(solutions, key=lambda q: float(np.linalg.norm(q - np.asarray(start, dtype=float))))
-
-
-def initial_goal(robot, region, start, scene=None, seed=0):
-    """``region_configuration``, or None when it finds no configuration (the planner then
-    reports the goal unreachable in its result)."""
-    try:
-        return region_configuration(robot, region, start, scene, seed)
-    except _core.PlanningError:
-        return None
+            f"{np.round(region.pose[:3, 3], 4).tolist()} ({int(attempts) + (start is not None)} IK starts)")
+    return np.asarray(q, dtype=float)
 
 
 def observer_goals(robot, goals, space, start=None, seed=0, scene=None):

@@ -18,7 +18,7 @@ import numpy as np
 
 from . import _core
 from ._core import Cost, IterationInfo, Metric, PlanStatus, Result, path_length
-from .goals import as_goal_region, initial_goal
+from .goals import as_goal_region
 
 __all__ = ["chomp", "plan", "TrajectoryProblem", "Cost", "ChompOptions", "Result", "Metric", "PlanStatus",
            "IterationInfo", "path_length", "straight_line"]
@@ -261,7 +261,7 @@ def _chomp(robot, scene, start, goal, n_waypoints, init, opts, goal_set, constra
         if goal_set is not None:
             raise _core.InvalidArgumentError("goal is a pose or GoalRegion: give it as goal or as goal_set, not both")
         start = _vector(start, "start", robot.dof)
-        goal, goal_set = initial_goal(robot, region, start, scene), region
+        goal, goal_set = None, region  # plan() chooses the initial goal in the region (C++)
     problem = TrajectoryProblem(robot, scene, start=start, goal=goal, goal_set=goal_set,
                                 n_waypoints=100 if init is not None else n_waypoints, initial=init, metric=metric,
                                 costs=costs, constraints=constraints, projection=projection)

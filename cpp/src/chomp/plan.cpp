@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "legible/chomp/goal_region_choice.hpp"
 #include "legible/chomp/trajectory_init.hpp"
 #include "legible/constraints/constrained_chomp.hpp"
 #include "legible/constraints/cost_bound_constraint.hpp"
@@ -51,9 +52,11 @@ std::optional<Vector> initialGoal(const TrajectoryProblem& p, std::string& why) 
     if (const auto* set = dynamic_cast<const DiscreteGoalSet*>(c.get()))
       return Vector(set->goals().row(set->nearest(p.start)).transpose());
   for (const ConstraintPtr& c : p.goal_set)
-    if (auto* region = dynamic_cast<GoalRegionConstraint*>(c.get())) {
-      std::optional<Vector> q = solveGoalRegionIk(*region, p.start);
-      if (!q) why = "no configuration reaches the goal region (IK failed)";
+    if (const auto* region = dynamic_cast<const GoalRegionConstraint*>(c.get())) {
+      std::optional<Vector> q = chooseGoalRegionConfiguration(*region, p.scene, p.start);
+      if (!q)
+        why = "no collision-free IK solution puts the tip in the goal region (IK from the start and " +
+              std::to_string(kGoalRegionIkAttempts) + " seeded restarts)";
       return q;
     }
   throw InvalidArgument(

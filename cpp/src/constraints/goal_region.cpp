@@ -117,6 +117,8 @@ std::unique_ptr<ConstraintWorkspace> GoalRegionConstraint::makeWorkspace() const
 
 const RobotModel* GoalRegionConstraint::robotModel() const { return &tip_->robot(); }
 
+const RobotModelPtr& GoalRegionConstraint::robot() const { return tip_->robotPtr(); }
+
 int GoalRegionConstraint::size(const FreeRows& free) const {
   tip_->checkDof(free.dof, name());
   if (!free.goalFree())

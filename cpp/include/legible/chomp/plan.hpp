@@ -7,8 +7,9 @@
 // data (TrajectoryProblem); what follows from it is decided in three stages:
 //   prepare  validation (once); the initial trajectory: `initial`, else the straight line to
 //            the goal, for a goal set to `goal`, else to the DiscreteGoalSet member nearest the
-//            start, else to an IK solution into the first goal region (an empty region, or one
-//            IK cannot reach, is GoalUnreachable); constraints that cannot hold are reported
+//            start, else to the collision-free IK solution into the first goal region nearest
+//            the start, from the start and seeded restarts (goal_region_choice.hpp; an empty
+//            region, or one IK cannot reach, is GoalUnreachable); constraints that cannot hold are reported
 //            before any iteration (path constraints violated at a fixed endpoint or at a goal-
 //            set member: ConstraintsInfeasible); more equality rows than free variables throw;
 //   iterate  the step rule follows from the problem, never from a string: no constraints ->
@@ -17,9 +18,10 @@
 //            projection Eq. 4.19 -> GoalSetStep; anything else -> one KKT projection of all
 //            constraints and the joint limits (Eq. 4.16). solveChomp runs it (its own set-up:
 //            collision checker, the SDF from the shared cache inside the time budget, terms);
-//   finalise one status decision (chomp_solver.cpp): stopped, time limit, stalled, converged
-//            (stationarity), iteration limit, and ConstraintsInfeasible whenever the returned
-//            trajectory violates a constraint by more than 1e-6 — never success.
+//   finalise one status decision, shared with the OMPL planner (status_decision.hpp): stopped,
+//            time limit, stalled, converged (stationarity), iteration limit, and
+//            ConstraintsInfeasible whenever the returned trajectory violates a constraint by
+//            more than 1e-6 — never success.
 #pragma once
 
 #include "legible/chomp/chomp_solver.hpp"

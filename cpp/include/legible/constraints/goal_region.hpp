@@ -65,6 +65,8 @@ class GoalRegionConstraint : public Constraint {
   void evaluate(const Trajectory& trajectory, const FreeRows& free, ConstraintBlock& out,
                 ConstraintWorkspace& workspace) const override;
   const RobotModel* robotModel() const override;
+  /// The robot the region constrains (shared).
+  const RobotModelPtr& robot() const;
 
   /// Rows at one configuration: value (k), kinds, and the k x dof Jacobian if requested;
   /// `workspace` from makeWorkspace().
