@@ -1,6 +1,7 @@
 // TipFrame (internal): a frame rigidly attached to a robot link, with its world pose and its
 // 6 x dof geometric Jacobian (linear velocity of the frame origin, then angular velocity).
-// Holds the kinematics scratch, so one instance serves one evaluation at a time.
+// Holds the kinematics scratch, so one instance serves one evaluation at a time: constraints
+// keep a read-only template and copy it into each workspace (constraint.hpp).
 #pragma once
 
 #include <string>
