@@ -10,6 +10,7 @@
 #include "bindings.hpp"
 #include "conversions.hpp"
 #include "legible/chomp/chomp_solver.hpp"
+#include "legible/chomp/goal_region_choice.hpp"
 #include "legible/constraints/discrete_goal_set.hpp"
 #include "legible/constraints/goal_region.hpp"
 #include "legible/constraints/goal_set.hpp"
@@ -77,10 +78,11 @@ py::dict reportDict(const ProjectionReport& r) {
   return d;
 }
 
-// One projection step from Python: (trajectory, gradient) -> delta.
+// One projection step from Python, (trajectory, gradient) -> delta, in a fresh workspace
+// (the rules are stateless; a Python call is one step of its own).
 template <typename Rule>
-RowMatrix stepFromPython(Rule& rule, const py::object& traj, const py::object& grad,
-                         const Metric& metric, double eta, bool free_goal) {
+RowMatrix stepFromPython(const Rule& rule, const py::object& traj, const py::object& grad,
+                         const Metric& metric, double eta, bool free_goal, StepWorkspace& workspace) {
   const RowMatrix t = toMatrix(traj, "trajectory");
   const RowMatrix g = toMatrix(grad, "gradient");
   if (g.rows() != t.rows() || g.cols() != t.cols())
@@ -88,7 +90,7 @@ RowMatrix stepFromPython(Rule& rule, const py::object& traj, const py::object& g
   const FreeRows free = layout(t, free_goal);
   RowMatrix delta;
   py::gil_scoped_release release;
-  rule.step(StepContext{t, g, metric, eta, free.first, free.last}, delta);
+  rule.step(StepContext{t, g, metric, eta, free.first, free.last}, delta, workspace);
   return delta;
 }
 
@@ -246,7 +248,27 @@ void bindConstraints(py::module_& m) {
              if (!q) return py::none();
              return py::cast(*q);
            }, py::arg("seed"), py::arg("max_iterations") = 200, py::arg("tolerance") = 1e-8,
-           "A configuration with the tip in the region (damped least squares from seed), or None.");
+           "A configuration with the tip in the region (damped least squares from seed), or None.")
+      .def("choose_configuration", [](const GoalRegionConstraint& c, const py::object& start, const py::object& scene,
+                                      std::uint64_t seed, int attempts) -> py::object {
+             const Vector q0 = start.is_none() ? Vector() : toVector(start, "start", c.robotModel()->dof());
+             ScenePtr snapshot;
+             if (!scene.is_none()) {
+               const SceneHolder s = scene.cast<SceneHolder>();
+               if (!s) throw InvalidArgument("scene must be a legible.Scene or None");
+               snapshot = std::make_shared<const Scene>(*s);
+             }
+             std::optional<Vector> q;
+             {
+               py::gil_scoped_release release;
+               q = chooseGoalRegionConfiguration(c, snapshot, q0, seed, attempts);
+             }
+             if (!q) return py::none();
+             return py::cast(*q);
+           }, py::arg("start") = py::none(), py::arg("scene") = py::none(), py::arg("seed") = 0,
+           py::arg("attempts") = kGoalRegionIkAttempts,
+           "The goal configuration planners start from (C++ goal_region_choice.hpp): the collision-free "
+           "IK solution nearest start, from start and `attempts` seeded restarts; None if there is none.");
 
   py::class_<ConfigurationGoalConstraint, Constraint, std::shared_ptr<ConfigurationGoalConstraint>>(
       m, "ConfigurationGoalConstraint",
@@ -286,8 +308,6 @@ void bindConstraints(py::module_& m) {
       .def("distance", [](const DiscreteGoalSet& s, const py::object& q) {
              return s.distance(toVector(q, "q", s.dof()));
            }, py::arg("q"), "Euclidean distance from q to the set.")
-      .def_property_readonly("last_target", &DiscreteGoalSet::lastTarget,
-                             "Member the last evaluation linearised about (-1 before any).")
       .def("__repr__", [](const DiscreteGoalSet& s) {
              return "DiscreteGoalSet(k=" + std::to_string(s.count()) + ", dof=" + std::to_string(s.dof()) + ")";
            });
@@ -301,11 +321,16 @@ void bindConstraints(py::module_& m) {
              o.regularization = regularization;
              return std::make_shared<KktProjectionStep>(constraints, o);
            }), py::arg("constraints"), py::arg("free_goal") = false, py::arg("regularization") = 1e-7)
-      .def("step", &stepFromPython<KktProjectionStep>, py::arg("trajectory"), py::arg("gradient"),
-           py::arg("metric"), py::arg("eta") = 1.0, py::arg("free_goal") = false,
-           "The update delta (N, dof) for one iteration.")
+      .def("step", [](const KktProjectionStep& r, const py::object& traj, const py::object& grad, const Metric& metric,
+                      double eta, bool free_goal, bool report) -> py::object {
+             const auto workspace = r.makeWorkspace();
+             RowMatrix delta = stepFromPython(r, traj, grad, metric, eta, free_goal, *workspace);
+             if (!report) return py::cast(std::move(delta));
+             return py::make_tuple(std::move(delta), reportDict(r.lastReport(*workspace)));
+           }, py::arg("trajectory"), py::arg("gradient"), py::arg("metric"), py::arg("eta") = 1.0,
+           py::arg("free_goal") = false, py::arg("report") = false,
+           "The update delta (N, dof) for one iteration; with report=True, (delta, the step's report dict).")
       .def("violation", [](const KktProjectionStep& r, const py::object& t) { return r.violation(toMatrix(t, "trajectory")); })
-      .def_property_readonly("last_report", [](const KktProjectionStep& r) { return reportDict(r.lastReport()); })
       .def("__repr__", [](const KktProjectionStep& r) {
              return "KktProjectionStep(constraints=" + std::to_string(r.constraints().size()) + ")";
            });
@@ -313,8 +338,11 @@ void bindConstraints(py::module_& m) {
   py::class_<GoalSetStep, std::shared_ptr<GoalSetStep>>(
       m, "GoalSetStep", "The goal-set update of Eq. 4.19 (endpoint projection smoothed back).")
       .def(py::init<std::vector<ConstraintPtr>, double>(), py::arg("constraints"), py::arg("regularization") = 1e-12)
-      .def("step", &stepFromPython<GoalSetStep>, py::arg("trajectory"), py::arg("gradient"),
-           py::arg("metric"), py::arg("eta") = 1.0, py::arg("free_goal") = true)
+      .def("step", [](const GoalSetStep& r, const py::object& traj, const py::object& grad, const Metric& metric,
+                      double eta, bool free_goal) {
+             return stepFromPython(r, traj, grad, metric, eta, free_goal, *r.makeWorkspace());
+           }, py::arg("trajectory"), py::arg("gradient"), py::arg("metric"), py::arg("eta") = 1.0,
+           py::arg("free_goal") = true)
       .def("violation", [](const GoalSetStep& r, const py::object& t) { return r.violation(toMatrix(t, "trajectory")); })
       .def("__repr__", [](const GoalSetStep&) { return std::string("GoalSetStep()"); });
 

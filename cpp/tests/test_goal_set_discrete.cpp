@@ -82,10 +82,11 @@ TEST(DiscreteGoalSet, StepLandsOnTheMemberNearestTheTrialEndpoint) {
     KktProjectionStep kkt({set}, [] { ProjectionOptions o; o.free_goal = true; return o; }());
     Trajectory d419, dkkt;
     eq419.step(StepContext{xi, grad, metric, eta, 1, rows - 1}, d419);
-    EXPECT_EQ(set->lastTarget(), 1);
-    kkt.step(StepContext{xi, grad, metric, eta, 1, rows - 1}, dkkt);
-    EXPECT_EQ(set->lastTarget(), 1);
-    EXPECT_TRUE(kkt.lastReport().feasible);
+    EXPECT_EQ(set->target(xi + d419, free), 1);
+    const auto kkt_ws = kkt.makeWorkspace();
+    kkt.step(StepContext{xi, grad, metric, eta, 1, rows - 1}, dkkt, *kkt_ws);
+    EXPECT_EQ(set->target(xi + dkkt, free), 1);
+    EXPECT_TRUE(kkt.lastReport(*kkt_ws).feasible);
     const Trajectory next = xi + d419;
     EXPECT_LT((next.row(rows - 1) - goals.row(1)).norm(), 1e-12);
     EXPECT_LT(((xi + dkkt).row(rows - 1) - goals.row(1)).norm(), 1e-10);

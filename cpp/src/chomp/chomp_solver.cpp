@@ -18,6 +18,7 @@
 #include "legible/chomp/natural_gradient_step.hpp"
 #include "legible/chomp/obstacle_cost.hpp"
 #include "legible/chomp/smoothness_cost.hpp"
+#include "legible/core/status_decision.hpp"
 
 namespace legible {
 namespace {
@@ -191,7 +192,8 @@ class ChompRun {
   std::vector<Term> terms_;
   std::vector<double>* total_history_ = nullptr;
   NaturalGradientStep default_rule_;
-  StepRule* rule_ = nullptr;
+  const StepRule* rule_ = nullptr;
+  std::unique_ptr<StepWorkspace> rule_workspace_;  // this solve's state of the (shared) rule
   bool safeguarded_ = true;
   // Buffers, allocated once.
   Trajectory xi_, gradient_, trial_, trial_gradient_, term_gradient_, delta_, violation_, best_, a_delta_;
@@ -211,7 +213,7 @@ class ChompRun {
   double best_cost_ = std::numeric_limits<double>::infinity();
   double residual_ = -1.0, tolerance_ = -1.0, check_seconds_ = 0.0;
 
-  static constexpr double kViolationTolerance = 1e-6;  // the feasibility threshold of feasible()
+  static constexpr double kViolationTolerance = kConstraintTolerance;  // feasibility threshold of feasible()
   static constexpr double kArmijo = 1e-4;
   static constexpr int kCorrections = 3;
   static constexpr std::size_t kMaxDeferred = 16;  // deferred iterates held before a flush
@@ -318,6 +320,7 @@ std::optional<Result> ChompRun::prepare() {
   a_delta_.setZero(n_free_, dof_);
   best_ = init;
   rule_ = problem_.step_rule ? problem_.step_rule.get() : &default_rule_;
+  rule_workspace_ = rule_->makeWorkspace();
   safeguarded_ = options_.step_control == StepControl::Safeguarded;
   rng_.seed(options_.seed);
   return std::nullopt;
@@ -359,7 +362,7 @@ bool ChompRun::sdfClear() const {
 // Feasibility of xi (xi_ when FCL is off): FCL over the whole path, unless disabled (the SDF
 // spheres of the last evaluation then decide).
 bool ChompRun::feasible(const Trajectory& xi) {
-  if (rule_->violation(xi) > kViolationTolerance) return false;
+  if (rule_->violation(xi, *rule_workspace_) > kViolationTolerance) return false;
   if (!options_.verify_with_fcl)
     return !obstacle_ || ObstacleCost::workspace(*obstacle_workspace_).last_min_clearance >= 0.0;
   ScopeTimer timer(options_.timings, &ChompTimings::checks_s, &ChompTimings::path_checks);
@@ -415,8 +418,8 @@ double ChompRun::residualOf(double eta_k) {
 double ChompRun::propose(double eta_k, double& slope, bool with_residual) {
   ScopeTimer timer(options_.timings, &ChompTimings::steps_s, &ChompTimings::steps);
   StepContext context{xi_, gradient_, *metric_, eta_k, first_, last_};
-  const double r_rule = with_residual ? rule_->stationarity(context) : -1.0;
-  rule_->step(context, delta_);
+  const double r_rule = with_residual ? rule_->stationarity(context, *rule_workspace_) : -1.0;
+  rule_->step(context, delta_, *rule_workspace_);
   const double r = !with_residual ? -1.0 : (r_rule >= 0.0 ? r_rule : residualOf(eta_k));
   trial_ = xi_ + delta_;
   enforceJointLimits(trial_, violation_, *metric_, lower_, upper_, first_, n_free_, options_.joint_limit_iterations);
@@ -434,7 +437,7 @@ double ChompRun::propose(double eta_k, double& slope, bool with_residual) {
 // unconstrained rules (violation 0) never get here.
 void ChompRun::correct(double eta_k, double& slope) {
   ScopeTimer timer(options_.timings, &ChompTimings::steps_s);
-  double v_trial = rule_->violation(trial_);
+  double v_trial = rule_->violation(trial_, *rule_workspace_);
   if (!safeguarded_ || !(v_trial > kViolationTolerance)) return;
   if (zero_gradient_.rows() != n_points_) {
     zero_gradient_.setZero(n_points_, dof_);
@@ -443,11 +446,11 @@ void ChompRun::correct(double eta_k, double& slope) {
   bool moved = false;
   for (int pass = 0; pass < kCorrections && v_trial > kViolationTolerance; ++pass) {
     StepContext context{trial_, zero_gradient_, *metric_, eta_k, first_, last_};
-    rule_->step(context, correction_);
+    rule_->step(context, correction_, *rule_workspace_);
     candidate_ = trial_ + correction_;
     enforceJointLimits(candidate_, violation_, *metric_, lower_, upper_, first_, n_free_,
                        options_.joint_limit_iterations);
-    const double v_corrected = rule_->violation(candidate_);
+    const double v_corrected = rule_->violation(candidate_, *rule_workspace_);
     if (!(v_corrected < v_trial)) break;
     trial_.swap(candidate_);
     v_trial = v_corrected;
@@ -527,7 +530,7 @@ void ChompRun::runAttempt(int attempt) {
   if (attempt > 0 && options_.perturbation > 0.0) perturb();
   double u = evaluate(xi_, gradient_);
   record(u);
-  double v_now = rule_->violation(xi_);
+  double v_now = rule_->violation(xi_, *rule_workspace_);
   double eta_k = options_.eta;
   double initial_residual = -1.0;
   converged_ = stalled_ = false;
@@ -573,7 +576,7 @@ void ChompRun::runAttempt(int attempt) {
         accepted = true;
         break;
       }
-      const double v_trial = rule_->violation(trial_);
+      const double v_trial = rule_->violation(trial_, *rule_workspace_);
       if (std::isfinite(u_trial)) {
         accepted = v_trial <= kViolationTolerance
                        ? (v_now > kViolationTolerance || u_trial <= u + kArmijo * std::min(0.0, slope))
@@ -601,7 +604,7 @@ void ChompRun::runAttempt(int attempt) {
       deferring = false;
     }
     u = u_trial;
-    v_now = rule_->violation(xi_);
+    v_now = rule_->violation(xi_, *rule_workspace_);
     // Lengthen the step again only after a first-trial success (no reject/accept cycling).
     const double eta_used = eta_k;
     if (safeguarded_ && trials == 0) eta_k = std::max(options_.eta, eta_k / 1.5);
@@ -635,17 +638,11 @@ Result ChompRun::finalise() {
   Result& result = result_;
   result.trajectory = have_feasible_ ? best_ : xi_;
   result.collision_free = have_feasible_;
-  result.success = have_feasible_;
-  result.status = stopped_       ? PlanStatus::Stopped
-                  : out_of_time_ ? PlanStatus::TimeLimit
-                  : stalled_     ? PlanStatus::Stalled
-                  : converged_   ? PlanStatus::Converged
-                                 : PlanStatus::IterationLimit;
   result.stationarity = residual_;
   result.stationarity_tolerance = tolerance_;
   result.path_length = pathLength(result.trajectory);
   if (result.collision_checks > 0) result.us_per_check = 1e6 * check_seconds_ / result.collision_checks;
-  result.constraint_violation = rule_->violation(result.trajectory);
+  result.constraint_violation = rule_->violation(result.trajectory, *rule_workspace_);
   // Without FCL the SDF clearance below is reported: evaluate it exactly at any distance.
   if (obstacle_ && !options_.verify_with_fcl)
     workspaceAs<ObstacleCost::Workspace>(*obstacle_workspace_, "ObstacleCost").exact_clearance = true;
@@ -672,17 +669,20 @@ Result ChompRun::finalise() {
                        shortNumber(tolerance_)
                    : "iteration limit reached (||A^-1 grad U||_A = " + shortNumber(residual_) + " > " +
                        shortNumber(tolerance_) + ")";
-  result.message = why + (have_feasible_ ? "; returned the best collision-free iterate"
-                                         : "; no collision-free iterate found");
-  // Constraints still violated at the returned trajectory: never success, whatever stopped the
-  // iteration (a start in collision has returned in prepare).
-  if (result.constraint_violation > kViolationTolerance) {
-    result.status = PlanStatus::ConstraintsInfeasible;
-    result.success = false;
-    std::ostringstream os;
-    os << "constraints not met: violation " << result.constraint_violation << " (" << result.message << ")";
-    result.message = os.str();
-  }
+  // The status decision shared with the OMPL planner (status_decision.hpp): constraints still
+  // violated at the returned trajectory are never success, whatever stopped the iteration (a
+  // start in collision has returned in prepare).
+  RunOutcome outcome;
+  outcome.kind = PlannerKind::Optimisation;
+  outcome.stopped = stopped_;
+  outcome.out_of_time = out_of_time_;
+  outcome.stalled = stalled_;
+  outcome.finished = converged_;
+  outcome.collision_free = have_feasible_;
+  outcome.constraint_violation = result.constraint_violation;
+  outcome.reason = why;
+  outcome.returned = have_feasible_ ? "returned the best collision-free iterate" : "no collision-free iterate found";
+  applyStatus(outcome, result);
   result.time_s = since(t0_);
   return std::move(result);
 }
