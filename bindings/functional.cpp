@@ -60,7 +60,7 @@ void bindFunctional(py::module_& m) {
       .def_readwrite("motion_check", &FunctionalOptions::motion_check,
                      "'auto', 'swept' (continuous sphere test of every motion) or 'sampled' (states at resolution)")
       .def_readwrite("sweep_step", &FunctionalOptions::sweep_step,
-                     "piece length (rad) of the swept motion test; 0: the default (1/64 rad)")
+                     "largest box (rad) of the swept motion test (conservative advancement); 0: the default (1/8 rad)")
       .def_readwrite("direct_first", &FunctionalOptions::direct_first,
                      "check the straight motion to each goal before growing a tree; return the first free one")
       .def_readwrite("collision_checker", &FunctionalOptions::collision_checker,

@@ -139,34 +139,38 @@ void bindSphereCollision(py::module_& m) {
       }, py::arg("trajectory"), py::arg("resolution") = 0.01,
          "Checks every waypoint and segment of a trajectory (N, dof); dict as check_segment.")
       .def("check_motion", [](PySphereChecker& c, const py::object& q0, const py::object& q1, double step,
-                              double tolerance) {
+                              double tolerance, const std::string& method) {
         const Vector a = toVector(q0, "q0"), b = toVector(q1, "q1");
+        const SweepMethod how = parseSweepMethod(method);
         PathCheckReport r;
         {
           c.sync();
           py::gil_scoped_release release;
           std::lock_guard<std::mutex> lock(c.mutex);
-          r = c.checker.checkMotion(a, b, step, tolerance);
+          r = c.checker.checkMotion(a, b, step, tolerance, how);
         }
         return pathDict(r);
       }, py::arg("q0"), py::arg("q1"), py::arg("step") = 1.0 / 32.0,
-         py::arg("tolerance") = SphereCollisionChecker::kSweepTolerance,
-         "Continuous check of the straight motion q0 -> q1 (every configuration on it): pieces of\n"
-         "`step` rad with spheres grown by a bound on their travel, halved near obstacles down to\n"
-         "a growth of `tolerance` m (unprovable counts as colliding). first_colliding_fraction:\n"
-         "end of the part proven free.")
-      .def("check_path_swept", [](PySphereChecker& c, const py::object& traj, double step, double tolerance) {
+         py::arg("tolerance") = SphereCollisionChecker::kSweepTolerance, py::arg("method") = "pieces",
+         "Continuous check of the straight motion q0 -> q1 (every configuration on it). method\n"
+         "\"pieces\": pieces of `step` rad with spheres grown by a bound on their travel, halved\n"
+         "near obstacles down to a growth of `tolerance` m; \"advance\": conservative advancement,\n"
+         "boxes of up to `step` rad sized by the clearance (sphereMotionAdvance). Unprovable counts\n"
+         "as colliding. first_colliding_fraction: end of the part proven free.")
+      .def("check_path_swept", [](PySphereChecker& c, const py::object& traj, double step, double tolerance,
+                                  const std::string& method) {
         const RowMatrix T = rowsArg(traj, c.robot->dof(), "trajectory");
+        const SweepMethod how = parseSweepMethod(method);
         PathCheckReport r;
         {
           c.sync();
           py::gil_scoped_release release;
           std::lock_guard<std::mutex> lock(c.mutex);
-          r = c.checker.checkPathSwept(T, step, tolerance);
+          r = c.checker.checkPathSwept(T, step, tolerance, how);
         }
         return pathDict(r);
       }, py::arg("trajectory"), py::arg("step") = 1.0 / 32.0,
-         py::arg("tolerance") = SphereCollisionChecker::kSweepTolerance,
+         py::arg("tolerance") = SphereCollisionChecker::kSweepTolerance, py::arg("method") = "pieces",
          "check_motion over every segment of a trajectory (N, dof); dict as check_path.")
       .def("sweep_margins", [](PySphereChecker& c, const py::object& q, const py::object& h) {
         const Vector a = toVector(q, "q"), b = toVector(h, "h");

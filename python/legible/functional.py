@@ -85,11 +85,11 @@ def plan_functional(robot, scene, start, goal, planner="rrt_connect", time_limit
         The final verification uses the exact model either way.
     motion_check : "auto" ("swept" whenever the sphere checker plans), "swept" (every motion,
         shortcut and the final verification proven free for every configuration on it: spheres
-        grown by a bound on their travel over pieces of ``sweep_step`` rad, halved near
-        obstacles; needs the sphere checker) or "sampled" (states at ``resolution``, final
-        check at ``verify_resolution``).
-    sweep_step : piece length (rad) of the swept test; ``None``: 1/64 rad (fewest checks per
-        plan on MotionBenchMaker Panda among 1/128 .. 1/2, ``benchmarks/bench_mbm_rrt.py``).
+        grown by a bound on their travel, by conservative advancement over boxes of up to
+        ``sweep_step`` rad sized by the clearance; needs the sphere checker) or "sampled"
+        (states at ``resolution``, final check at ``verify_resolution``).
+    sweep_step : largest box (rad) of the swept test; ``None``: 1/8 rad (longer boxes gain
+        little on MotionBenchMaker Panda, ``benchmarks/bench_mbm_rrt.py``).
     direct_first : check the straight joint motion to each goal (nearest first) before growing
         a tree and return the first free one, as MoveIt's and VAMP's RRT-Connect do
         (``scores["direct_motion"]`` says which happened). ``select_least_legible`` turns it off:

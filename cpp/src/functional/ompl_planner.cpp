@@ -418,9 +418,10 @@ Result OmplPlanner::planToAny(const Vector& start, const RowMatrix& goals,
   // alone exceeds the limit the call stops now; otherwise up to half the budget is reserved.
   double span = 0.0;
   for (const auto& g : free_goals) span = std::max(span, (g - start).lpNorm<Eigen::Infinity>());
-  // A swept check costs about two configurations per piece of sweep_step.
+  // A swept check: boxes shrink near obstacles; estimated as boxes of an eighth of sweep_step
+  // at about three configurations' cost each.
   const double verify_checks =
-      options.n_waypoints + (swept ? 3.0 * span / sweep_step : 1.5 * span / verify_resolution);
+      options.n_waypoints + (swept ? 24.0 * span / sweep_step : 1.5 * span / verify_resolution);
   const double verify_estimate =
       std::min(verify_checks * check_s + options.n_waypoints * distance_s, 0.5 * options.time_limit);
   if (verify_checks * check_s + options.n_waypoints * distance_s > options.time_limit)
@@ -455,7 +456,7 @@ Result OmplPlanner::planToAny(const Vector& start, const RowMatrix& goals,
     si->setMotionValidator(std::make_shared<functional::SweptMotionValidator>(
         si, validity, [&sc, sweep_step, tolerance](const Vector& q0, const Vector& q1, bool in_order,
                                                    std::int64_t& checks) {
-          return sphereMotionCheck(sc.model(), sc.data(), q0, q1, sweep_step, tolerance, in_order, checks);
+          return sphereMotionAdvance(sc.model(), sc.data(), q0, q1, sweep_step, tolerance, in_order, checks);
         }));
   } else {
     si->setMotionValidator(motion_validator);
@@ -547,7 +548,7 @@ Result OmplPlanner::planToAny(const Vector& start, const RowMatrix& goals,
   // are the robot's model; else FCL, skipped when covering spheres already find the path free.
   auto verify = [&](const Trajectory& t) {
     if (swept) {
-      PathCheckReport r = spheres->checkPathSwept(t, sweep_step, tolerance);
+      PathCheckReport r = spheres->checkPathSwept(t, sweep_step, tolerance, SweepMethod::Advance);
       if (exact_spheres || r.collision_free) return r;
     } else if (spheres) {
       PathCheckReport r = spheres->checkPath(t, verify_resolution);

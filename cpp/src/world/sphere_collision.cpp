@@ -199,6 +199,16 @@ SphereCollisionModel::SphereCollisionModel(RobotModelPtr robot, const Scene& sce
       links_[b].pairs_end = static_cast<int>(self_pairs_.size());
     }
   }
+  // The chains are leaf first, so the joints two links share are a common tail.
+  for (const auto& [a, b] : self_pairs_) {
+    const auto& ca = links_[a].chain;
+    const auto& cb = links_[b].chain;
+    std::size_t shared = 0;
+    while (shared < ca.size() && shared < cb.size() && ca[ca.size() - 1 - shared] == cb[cb.size() - 1 - shared])
+      ++shared;
+    self_depths_.emplace_back(static_cast<int>(ca.size() - shared), static_cast<int>(cb.size() - shared));
+  }
+  for (const Link& l : links_) max_chain_ = std::max(max_chain_, static_cast<int>(l.chain.size()));
 
   // Scene primitives as columns.
   std::vector<double> b[15], s[4], c[8], k[8], bb[15], rounding;
@@ -283,6 +293,8 @@ SphereCollisionData::SphereCollisionData(const SphereCollisionModel& model)
       swept_radius(model.radius_),
       link_margin(model.links_.size(), 0.0),
       swept_bound(model.bound_radii_),
+      partial_margin(Eigen::ArrayXXd::Zero(model.numSpheres(), model.max_chain_ + 1)),
+      link_partial_margin(Eigen::ArrayXXd::Zero(model.links_.size(), model.max_chain_ + 1)),
       sweep_q(model.robot().dof()),
       sweep_h(model.robot().dof()) {}
 
@@ -465,7 +477,8 @@ struct SphereKernels {
     for (int li = 0; li < m.fk_links_; ++li) linkMargins(m, d, li, h);
   }
   /// sweepMargins of link li's spheres (its chain placed), and their maximum in link_margin.
-  static void linkMargins(const M& m, SphereCollisionData& d, int li, const Vector& h) {
+  /// With `partials`, also the margins after each joint of the chain (partial_margin).
+  static void linkMargins(const M& m, SphereCollisionData& d, int li, const Vector& h, bool partials = false) {
     {
       const M::Link& l = m.links_[li];
       d.link_margin[li] = 0.0;
@@ -473,7 +486,13 @@ struct SphereKernels {
       auto acc = d.sweep_margin.segment(l.begin, l.count);
       acc.setZero();
       const auto C = d.centers.middleRows(l.begin, l.count).array();
+      int e = 0;
       for (int k : l.chain) {
+        if (partials) {
+          d.partial_margin.col(e).segment(l.begin, l.count) = acc;
+          d.link_partial_margin(li, e) = e == 0 ? 0.0 : acc.maxCoeff();
+        }
+        ++e;
         const M::Link& joint_link = m.links_[k];
         const double hj = h[joint_link.joint];
         if (hj == 0.0) continue;
@@ -489,6 +508,10 @@ struct SphereKernels {
         acc = acc * (1.0 + hj) + dist * hj;
       }
       d.link_margin[li] = acc.maxCoeff();
+      if (partials) {
+        d.partial_margin.col(e).segment(l.begin, l.count) = acc;
+        d.link_partial_margin(li, e) = d.link_margin[li];
+      }
     }
   }
 
@@ -536,6 +559,132 @@ struct SphereKernels {
   static double motion(const M& m, SphereCollisionData& d, const Eigen::Ref<const Vector>& q0,
                        const Eigen::Ref<const Vector>& q1, double step, double tolerance, bool in_order,
                        std::int64_t& checks);
+
+  /// Distances (m) of many centres (a block of data.centers) to primitive k: to the solid, so
+  /// 0 or less inside; to out.head(n). The sphere of radius r is clear of it by out - r.
+  template <typename C>
+  static void boxDistances(const M::Boxes& o, int k, const C& X, const C& Y, const C& Z, Eigen::Index n,
+                           Eigen::ArrayXd& out) {
+    const auto px = X - o.cx[k];
+    const auto py = Y - o.cy[k];
+    const auto pz = Z - o.cz[k];
+    const auto dx = ((px * o.r[0][k] + py * o.r[3][k] + pz * o.r[6][k]).abs() - o.hx[k]).max(0.0);
+    const auto dy = ((px * o.r[1][k] + py * o.r[4][k] + pz * o.r[7][k]).abs() - o.hy[k]).max(0.0);
+    const auto dz = ((px * o.r[2][k] + py * o.r[5][k] + pz * o.r[8][k]).abs() - o.hz[k]).max(0.0);
+    out.head(n) = (dx.square() + dy.square() + dz.square()).sqrt();
+  }
+  template <typename C>
+  static void sphereDistances(const M::Spheres& o, int k, const C& X, const C& Y, const C& Z, Eigen::Index n,
+                              Eigen::ArrayXd& out) {
+    out.head(n) = ((X - o.cx[k]).square() + (Y - o.cy[k]).square() + (Z - o.cz[k]).square()).sqrt() - o.radius[k];
+  }
+  template <typename C>
+  static void axialDistances(const M::Axial& o, bool capsule, int k, const C& X, const C& Y, const C& Z,
+                             Eigen::Index n, Eigen::ArrayXd& out) {
+    const auto px = X - o.cx[k];
+    const auto py = Y - o.cy[k];
+    const auto pz = Z - o.cz[k];
+    const auto t = px * o.ax[k] + py * o.ay[k] + pz * o.az[k];
+    if (capsule) {
+      const auto tc = t.max(-o.half[k]).min(o.half[k]);
+      out.head(n) = ((px - tc * o.ax[k]).square() + (py - tc * o.ay[k]).square() +
+                     (pz - tc * o.az[k]).square()).sqrt() - o.radius[k];
+    } else {
+      const auto radial2 = (px.square() + py.square() + pz.square() - t.square()).max(0.0);
+      const auto dr = (radial2.sqrt() - o.radius[k]).max(0.0);
+      const auto da = (t.abs() - o.half[k]).max(0.0);
+      out.head(n) = (dr.square() + da.square()).sqrt();
+    }
+  }
+
+  /// One step of conservative advancement (Schwarzer, Saha & Latombe, "Adaptive dynamic
+  /// collision checking for single and multiple articulated robots in complex environments",
+  /// IEEE T-RO 2005): the robot at c, its sweep margins m_i for the box of half-widths H
+  /// around c (sweepMargins), and the clearance s_i of every sphere that its grown sphere
+  /// (radius r_i + m_i) reaches: to a primitive (distance of the centre minus r_i) or, for an
+  /// enabled self pair, the gap |c_i - c_j| - r_i - r_j. The margins are polynomials in the
+  /// half-widths with no constant term and non-negative coefficients (the recursion of
+  /// sweepMargins), so m_i(t H) <= t m_i(H) for t in [0, 1]: with
+  ///   t = min(1, min_i s_i / m_i(H), min_pairs gap_ij / (m'_i(H) + m'_j(H)))
+  /// (m' the margins over the joints the pair's links do not share: the shared ones move both
+  /// rigidly, which leaves |c_i - c_j| unchanged; partial_margin)
+  /// no sphere of the box |q - c| <= t H reaches a primitive or its partner (the argument of
+  /// sphereMotionCheck with margins below the clearances). Spheres whose grown sphere touches
+  /// nothing (the broadphase on grown bounds) have s_i >= m_i(H) and do not limit t.
+  /// Returns -1 if the robot at c collides (exact test; stops there), else t. `nearest` is the
+  /// smallest clearance of the spheres (or pairs) that limit t below 1 (+inf if none does).
+  /// One pass, FK interleaved as in collides().
+  static double certify(const M& m, SphereCollisionData& d, const Eigen::Ref<const Vector>& c,
+                        const Vector& H, double& nearest) {
+    nearest = std::numeric_limits<double>::infinity();
+    double t = 1.0;
+    constexpr double tiny = std::numeric_limits<double>::min();
+    d.placed_links = 0;
+    const auto nb = m.bounds_.box.cx.size();
+    for (int i = 0; i < m.fk_links_; ++i) {
+      place(m, d, i, c);
+      d.placed_links = i + 1;
+      const M::Link& l = m.links_[i];
+      if (l.count == 0) continue;
+      linkMargins(m, d, i, H, true);
+      d.swept_bound[i] = m.bound_radii_[i] + d.link_margin[i];
+      const auto margin = d.sweep_margin.segment(l.begin, l.count);
+      const auto radius = m.radius_.segment(l.begin, l.count);
+      const auto block = d.centers.middleRows(l.begin, l.count);
+      const auto X = block.col(0).array(), Y = block.col(1).array(), Z = block.col(2).array();
+      if (nb > 0) {
+        boundsOne(m.bounds_, d.bound_centers[i], d.swept_bound[i], d.broad);
+        for (Eigen::Index k = 0; k < nb; ++k) {
+          if (!(d.broad[k] > 0.0)) continue;
+          const int kind = m.bounds_.kind[k], index = m.bounds_.index[k];
+          switch (kind) {
+            case 0: boxDistances(m.boxes_, index, X, Y, Z, l.count, d.scratch); break;
+            case 1: sphereDistances(m.spheres_, index, X, Y, Z, l.count, d.scratch); break;
+            case 2: axialDistances(m.cylinders_, false, index, X, Y, Z, l.count, d.scratch); break;
+            default: axialDistances(m.capsules_, true, index, X, Y, Z, l.count, d.scratch); break;
+          }
+          auto s = d.scratch.head(l.count);
+          s -= radius;
+          if (s.minCoeff() < 0.0) return -1.0;
+          // s / m (a zero margin, no motion, limits nothing); clearances of the limiting spheres.
+          t = std::min(t, (s / margin.max(tiny)).minCoeff());
+          nearest = std::min(nearest, (s < margin).select(s, nearest).minCoeff());
+        }
+      }
+      // Self pairs: only the joints the two links do not share change their distance, so the
+      // margins relative to each other count those (partial_margin at the pair's depths).
+      for (int p = l.pairs_begin; p < l.pairs_end; ++p) {
+        const int a = m.self_pairs_[p].first;
+        const auto [depth_a, depth_i] = m.self_depths_[p];
+        const M::Link& la = m.links_[a];
+        const double grown_i = m.bound_radii_[i] + d.link_partial_margin(i, depth_i);
+        const double reach = m.bound_radii_[a] + d.link_partial_margin(a, depth_a) + grown_i;
+        const Eigen::Vector3d& bi = d.bound_centers[i];
+        if ((d.bound_centers[a] - bi).squaredNorm() >= reach * reach) continue;
+        const auto relative = d.partial_margin.col(depth_i).segment(l.begin, l.count);
+        for (int j = la.begin; j < la.begin + la.count; ++j) {
+          const double cx = d.centers(j, 0), cy = d.centers(j, 1), cz = d.centers(j, 2);
+          const double mj = d.partial_margin(j, depth_a);
+          // Sphere j (grown) against link i's grown bound first.
+          const double near = m.radius_[j] + mj + grown_i;
+          if ((cx - bi.x()) * (cx - bi.x()) + (cy - bi.y()) * (cy - bi.y()) + (cz - bi.z()) * (cz - bi.z()) >=
+              near * near)
+            continue;
+          auto gap = d.scratch.head(l.count);
+          gap = ((X - cx).square() + (Y - cy).square() + (Z - cz).square()).sqrt() - radius - m.radius_[j];
+          if (gap.minCoeff() < 0.0) return -1.0;
+          const auto both = relative + mj;
+          t = std::min(t, (gap / both.max(tiny)).minCoeff());
+          nearest = std::min(nearest, (gap < both).select(gap, nearest).minCoeff());
+        }
+      }
+    }
+    return std::max(0.0, t);
+  }
+
+  static double advance(const M& m, SphereCollisionData& d, const Eigen::Ref<const Vector>& q0,
+                        const Eigen::Ref<const Vector>& q1, double max_step, double tolerance, bool in_order,
+                        std::int64_t& checks);
 
   /// Signed distance of sphere i (placed) to primitive `object` of a kind; n is the direction
   /// from the primitive to the sphere at the closest points.
@@ -769,12 +918,80 @@ double SphereKernels::motion(const M& m, SphereCollisionData& d, const Eigen::Re
   return 1.0;
 }
 
+double SphereKernels::advance(const M& m, SphereCollisionData& d, const Eigen::Ref<const Vector>& q0,
+                              const Eigen::Ref<const Vector>& q1, double max_step, double tolerance,
+                              bool in_order, std::int64_t& checks) {
+  const Vector delta = q1 - q0;
+  const Vector extent = delta.cwiseAbs();
+  const double span = extent.maxCoeff();
+  // Non-finite input, or more boxes than a path check may take even in free space: not provable.
+  if (!std::isfinite(span) || !q0.allFinite() ||
+      !(span / max_step <= static_cast<double>(CollisionChecker::kMaxPathChecks)))
+    return 0.0;
+  // Largest half-width of a box, as a fraction of the motion (1 for a zero-length motion:
+  // its one box has no width).
+  const double cap = span > 0.0 ? std::min(1.0, 0.5 * max_step / span) : 1.0;
+  // Parts of [0, 1] not yet proven free, as closed intervals (lo, hi). In bisection order a
+  // FIFO (coarse boxes all along the motion first, so a collision anywhere is met early); in
+  // order a stack whose top is the leftmost part, so everything left of it is proven free.
+  std::vector<std::pair<double, double>>& parts = d.sweep_queue;
+  parts.clear();
+  parts.emplace_back(0.0, 1.0);
+  std::size_t head = 0;
+  std::int64_t evaluations = 0;
+  while (in_order ? !parts.empty() : head < parts.size()) {
+    std::pair<double, double> part;
+    if (in_order) {
+      part = parts.back();
+      parts.pop_back();
+    } else {
+      part = parts[head++];
+    }
+    const auto [lo, hi] = part;
+    const double half = 0.5 * (hi - lo);
+    // The box: centred on the part when it fits in one box, else the first box of it in
+    // order, the middle one in bisection order.
+    const double width = std::min(half, cap);
+    const double middle = in_order && half > cap ? lo + cap : lo + half;
+    if (++evaluations > CollisionChecker::kMaxPathChecks) return in_order ? lo : 0.0;
+    d.sweep_q = q0 + middle * delta;
+    d.sweep_h = width * extent;
+    ++checks;
+    double nearest = 0.0;
+    const double t = certify(m, d, d.sweep_q, d.sweep_h, nearest);
+    if (t < 0.0) return in_order ? lo : 0.0;  // the robot at `middle` collides
+    // A part that fits in one box is covered when the box may keep its full width (decided
+    // exactly, not by rounded end points, which could leave slivers that never shrink).
+    if (t >= 1.0 && half <= cap) continue;
+    const double w = t * width;
+    const double left = middle - w, right = middle + w;
+    if (left <= lo && right >= hi) continue;
+    // Not provable: a sphere that keeps the box from covering the part is within the tolerance
+    // of contact (bounds the work near a contact, as the halving limit of sphereMotionCheck).
+    if (nearest < tolerance) return in_order ? lo : 0.0;
+    if (in_order) {
+      if (right < hi) parts.emplace_back(right, hi);
+      if (left > lo) parts.emplace_back(lo, left);
+    } else {
+      if (left > lo) parts.emplace_back(lo, left);
+      if (right < hi) parts.emplace_back(right, hi);
+    }
+  }
+  return 1.0;
+}
+
 const Eigen::ArrayXd& sphereSweepMargins(const SphereCollisionModel& model, SphereCollisionData& data,
                                          const Eigen::Ref<const Vector>& q, const Eigen::Ref<const Vector>& h) {
   SphereKernels::placeAll(model, data, q);
   data.sweep_h = h;
   SphereKernels::sweepMargins(model, data, data.sweep_h);
   return data.sweep_margin;
+}
+
+double sphereMotionAdvance(const SphereCollisionModel& model, SphereCollisionData& data,
+                           const Eigen::Ref<const Vector>& q0, const Eigen::Ref<const Vector>& q1,
+                           double max_step, double tolerance, bool in_order, std::int64_t& checks) {
+  return SphereKernels::advance(model, data, q0, q1, max_step, tolerance, in_order, checks);
 }
 
 double sphereMotionCheck(const SphereCollisionModel& model, SphereCollisionData& data,
@@ -884,15 +1101,31 @@ void checkSweep(double step, double tolerance) {
 }
 }  // namespace
 
+namespace {
+double sweep(SweepMethod method, const SphereCollisionModel& model, SphereCollisionData& data,
+             const Eigen::Ref<const Vector>& q0, const Eigen::Ref<const Vector>& q1, double step,
+             double tolerance, std::int64_t& checks) {
+  return method == SweepMethod::Advance
+             ? sphereMotionAdvance(model, data, q0, q1, step, tolerance, true, checks)
+             : sphereMotionCheck(model, data, q0, q1, step, tolerance, true, checks);
+}
+}  // namespace
+
+SweepMethod parseSweepMethod(const std::string& name, const std::string& arg) {
+  if (name == "pieces") return SweepMethod::Pieces;
+  if (name == "advance") return SweepMethod::Advance;
+  throw InvalidArgument(arg + " must be one of pieces, advance; got '" + name + "'");
+}
+
 PathCheckReport SphereCollisionChecker::checkMotion(const Eigen::Ref<const Vector>& q0,
                                                     const Eigen::Ref<const Vector>& q1, double step,
-                                                    double tolerance) {
+                                                    double tolerance, SweepMethod method) {
   checkSize(q0, robot_->dof(), "q0");
   checkSize(q1, robot_->dof(), "q1");
   checkSweep(step, tolerance);
   refresh();
   PathCheckReport report;
-  const double f = sphereMotionCheck(*model_, *data_, q0, q1, step, tolerance, true, report.checks);
+  const double f = sweep(method, *model_, *data_, q0, q1, step, tolerance, report.checks);
   checks_ += report.checks;
   if (f < 1.0) {
     report.collision_free = false;
@@ -903,7 +1136,7 @@ PathCheckReport SphereCollisionChecker::checkMotion(const Eigen::Ref<const Vecto
 }
 
 PathCheckReport SphereCollisionChecker::checkPathSwept(const Eigen::Ref<const RowMatrix>& trajectory,
-                                                       double step, double tolerance) {
+                                                       double step, double tolerance, SweepMethod method) {
   world::checkTrajectory(trajectory, robot_->dof());
   checkSweep(step, tolerance);
   refresh();
@@ -919,9 +1152,8 @@ PathCheckReport SphereCollisionChecker::checkPathSwept(const Eigen::Ref<const Ro
     }
   }
   for (Eigen::Index i = 0; i + 1 < n && report.collision_free; ++i) {
-    const double f = sphereMotionCheck(*model_, *data_, trajectory.row(i).transpose(),
-                                       trajectory.row(i + 1).transpose(), step, tolerance, true,
-                                       report.checks);
+    const double f = sweep(method, *model_, *data_, trajectory.row(i).transpose(),
+                           trajectory.row(i + 1).transpose(), step, tolerance, report.checks);
     if (f < 1.0) {
       report.collision_free = false;
       report.first_colliding_segment = static_cast<int>(i);

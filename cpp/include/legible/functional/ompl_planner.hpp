@@ -64,14 +64,16 @@ struct FunctionalOptions {
   std::string collision_checker = "auto";
   /// How motions (edges, shortcuts, the final verification) are checked: "swept" proves every
   /// configuration of a motion free with the sphere checker's continuous test
-  /// (sphereMotionCheck: spheres grown by a bound on their travel over pieces of sweep_step
-  /// rad, halved near obstacles), so the returned path is free between samples too; "sampled"
+  /// (sphereMotionAdvance: spheres grown by a bound on their travel over boxes of up to
+  /// sweep_step rad sized by the clearance), so the returned path is free between samples too; "sampled"
   /// checks states at `resolution` and verifies at verify_resolution; "auto" is "swept"
   /// whenever the planner checks with spheres (collision_checker) and "sampled" otherwise.
   /// "swept" with FCL checking is an InvalidArgument.
   std::string motion_check = "auto";
-  /// Piece length (rad, max-norm) of the swept test; 0: kDefaultSweepStep. Longer pieces mean
-  /// fewer checks in free space and more halving near obstacles; every length is sound.
+  /// Largest box (rad, max-norm) one evaluation of the swept test may prove free; 0:
+  /// kDefaultSweepStep. The swept test is conservative advancement (sphereMotionAdvance):
+  /// each box is sized by the clearance at its centre, so near obstacles boxes are smaller;
+  /// every length is sound.
   double sweep_step = 0.0;
   /// Check the straight joint-space motion from the start to each goal (nearest first) with
   /// the planner's motion validator before growing any tree, and return the first free one
@@ -80,8 +82,10 @@ struct FunctionalOptions {
   bool direct_first = true;
 };
 
-/// Default FunctionalOptions::sweep_step (rad).
-constexpr double kDefaultSweepStep = 1.0 / 64.0;
+/// Default FunctionalOptions::sweep_step (rad): on the MotionBenchMaker Panda problems longer
+/// boxes gain little (the clearance limits them), and the linear bound of the margins is
+/// tight for short ones (benchmarks/results/mbm_rrt.md).
+constexpr double kDefaultSweepStep = 1.0 / 8.0;
 
 /// Plans collision-free joint-space paths with OMPL for one robot in one scene.
 ///
@@ -96,7 +100,7 @@ constexpr double kDefaultSweepStep = 1.0 / 64.0;
 /// consecutive waypoints differ by less than pi.
 ///
 /// Motion validation (FunctionalOptions::motion_check): with the sphere checker, "swept" by
-/// default: every configuration of a motion is proven free (sphereMotionCheck), so edges,
+/// default: every configuration of a motion is proven free (sphereMotionAdvance), so edges,
 /// shortcuts and the final verification leave no gap between samples. Otherwise ("sampled") a
 /// segment is valid if every state on it at a max-norm joint step of `resolution` is
 /// collision-free (states checked in bisection order, as OMPL's DiscreteMotionValidator, so

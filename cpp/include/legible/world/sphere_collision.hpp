@@ -139,6 +139,10 @@ class SphereCollisionModel {
   std::vector<int> sphere_link_;
   std::vector<double> bound_radii_;  ///< links_[i].bound_radius, as one array for the kernels
   std::vector<std::pair<int, int>> self_pairs_;  ///< (earlier link, later link), by later link
+  /// Per self pair (a, b): how many joints of a's chain, and of b's, are not shared with the
+  /// other (the shared ones move both links rigidly and leave their distance unchanged).
+  std::vector<std::pair<int, int>> self_depths_;
+  int max_chain_ = 0;  ///< longest chain
   int fk_links_ = 0;  ///< links FK has to visit (up to the last one carrying spheres)
   Boxes boxes_;
   Spheres spheres_;
@@ -170,9 +174,12 @@ struct SphereCollisionData {
   Eigen::ArrayXd sweep_margin;   ///< sphereMotionCheck: per-sphere travel bound of the piece
   Eigen::ArrayXd swept_radius;   ///< radius + margin of the piece being checked
   std::vector<double> link_margin, swept_bound;  ///< per link: largest margin, bound + margin
+  /// Sweep margins counting only the first e joints of each chain (column e, leaf first), and
+  /// their maximum per link (row = link): the margins relative to a link sharing the rest.
+  Eigen::ArrayXXd partial_margin, link_partial_margin;
   Vector sweep_q;                ///< the middle of the piece being checked
   Vector sweep_h;                ///< its half-widths (per joint)
-  std::vector<std::pair<double, double>> sweep_queue;  ///< parts still to check (middle, scale)
+  std::vector<std::pair<double, double>> sweep_queue;  ///< parts still to check: (middle, scale), or (lo, hi) when advancing
   int placed_links = 0;  ///< links whose pose and spheres the last call computed
 };
 
@@ -207,12 +214,40 @@ double sphereMotionCheck(const SphereCollisionModel& model, SphereCollisionData&
                          const Eigen::Ref<const Vector>& q0, const Eigen::Ref<const Vector>& q1,
                          double step, double tolerance, bool in_order, std::int64_t& checks);
 
+/// Continuous check of q0 -> q1 by conservative advancement (Schwarzer, Saha & Latombe, IEEE
+/// T-RO 2005), sound as sphereMotionCheck but with boxes sized by the clearance: a box of
+/// half-widths w |q1 - q0| around a configuration c of the motion is free when every
+/// sphere's sweep margin for it is below that sphere's clearance at c (to the primitives and
+/// to its enabled self partners, computed where the grown spheres reach something). One
+/// evaluation at c gives the largest such w up to max_step / 2 rad (max-norm), by the linear
+/// bound m_i(t H) <= t m_i(H) of the margins (t <= 1); far from obstacles one evaluation
+/// proves a whole box of max_step, near them boxes shrink with the clearance. The parts not
+/// yet proven are split around each box and checked in bisection order (in_order false:
+/// returns 1 or 0) or from q0 on (in_order true: returns f, [0, f] proven free). An exact
+/// collision at an evaluated configuration ends the check; a part whose box is limited by a
+/// sphere closer than `tolerance` (m) to contact is not provable and counts as colliding
+/// (this bounds the work near a contact). A motion needing
+/// more than CollisionChecker::kMaxPathChecks boxes in free space, or with non-finite
+/// entries, is not provable (0). `checks` is increased by the configurations evaluated.
+/// Sizes are not checked here; max_step and tolerance must be positive.
+double sphereMotionAdvance(const SphereCollisionModel& model, SphereCollisionData& data,
+                           const Eigen::Ref<const Vector>& q0, const Eigen::Ref<const Vector>& q1,
+                           double max_step, double tolerance, bool in_order, std::int64_t& checks);
+
 /// Smallest signed distance (m) between a robot sphere and a primitive or another sphere of an
 /// enabled self pair, with the pair's names; exact for spheres against primitives (negative:
 /// the depth of the deepest overlap along the centre's closest-point direction). +inf when
 /// there is nothing to measure. Bounding spheres prune pairs that cannot beat the best so far.
 DistanceReport sphereDistance(const SphereCollisionModel& model, SphereCollisionData& data,
                               const Eigen::Ref<const Vector>& q);
+
+/// How a continuous motion check covers the motion: fixed pieces halved near obstacles
+/// (sphereMotionCheck, `step` = piece length) or conservative advancement (sphereMotionAdvance,
+/// `step` = largest box). Both are sound.
+enum class SweepMethod { Pieces, Advance };
+
+/// Parses "pieces" or "advance"; throws InvalidArgument naming `arg` otherwise.
+SweepMethod parseSweepMethod(const std::string& name, const std::string& arg = "method");
 
 /// CollisionChecker's interface over a shared SphereCollisionModel. Re-reads the scene (builds
 /// a new model) when its version changes, as CollisionChecker does.
@@ -235,14 +270,17 @@ class SphereCollisionChecker {
                                const Eigen::Ref<const Vector>& q1, double resolution);
   /// As CollisionChecker::checkPath: every waypoint and every segment at `resolution`.
   PathCheckReport checkPath(const Eigen::Ref<const RowMatrix>& trajectory, double resolution);
-  /// Continuous check of the motion q0 -> q1 (sphereMotionCheck, pieces from q0 on): the
+  /// Continuous check of the motion q0 -> q1 (sphereMotionCheck or, with SweepMethod::Advance,
+  /// sphereMotionAdvance; from q0 on): the
   /// report's first_colliding_fraction is the end of the part proven free. Throws
   /// InvalidArgument for wrong sizes, non-finite entries, a non-positive step or tolerance.
   PathCheckReport checkMotion(const Eigen::Ref<const Vector>& q0, const Eigen::Ref<const Vector>& q1,
-                              double step, double tolerance = kSweepTolerance);
+                              double step, double tolerance = kSweepTolerance,
+                              SweepMethod method = SweepMethod::Pieces);
   /// Continuous check of every segment of a trajectory (checkMotion, segment by segment).
   PathCheckReport checkPathSwept(const Eigen::Ref<const RowMatrix>& trajectory, double step,
-                                 double tolerance = kSweepTolerance);
+                                 double tolerance = kSweepTolerance,
+                                 SweepMethod method = SweepMethod::Pieces);
   /// Default margin (m) below which sphereMotionCheck stops halving a piece.
   static constexpr double kSweepTolerance = 1e-4;
 
