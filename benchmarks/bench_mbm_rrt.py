@@ -24,8 +24,9 @@ VAMP is a benchmark peer only: install its wheel (``pip install
 
 What differs between the two sides: VAMP vectorises the collision checks of 8 configurations
 of an edge at once (AVX2) and samples edges at 1/32 rad, ours checks one configuration at a
-time and proves every motion free continuously (``motion_check="swept"``: a grown-sphere check
-per piece of 1/64 rad, more near obstacles), so our "free" claims more than VAMP's;
+time and proves every motion free continuously (``motion_check="swept"``: conservative
+advancement, each evaluation proving a box of up to 1/8 rad around a configuration free by
+comparing the spheres' travel bounds with their clearances there), so our "free" claims more than VAMP's;
 VAMP over-approximates cylinders as capsules (as boxes in the ``box`` scenario, as its own
 MBM script does), ours tests cylinders exactly; VAMP uses a Halton sampler and its own RRT-
 Connect, ours OMPL's. The machine is shared: ratios from this interleaved run are meaningful,
@@ -55,8 +56,8 @@ TARGETS = {"check_us": 1.0, "solved": 0.99, "time_ratio": 20.0}
 # (our RRT-Connect default is 0.075 of the joint-space extent, 1.0 rad on the Panda, since
 # bench_rrt_range.py; before it, OMPL's 0.2, 2.7 rad), and VAMP's range and edge resolution. The final verification stays at our fine default, so a coarse edge that clips
 # an obstacle makes the run fail (Solved but not collision-free).
-# Our default checks every motion continuously (motion_check="swept": spheres grown by a bound
-# on their travel over pieces of 1/64 rad, so a path reported free has no gap between samples);
+# Our default checks every motion continuously (motion_check="swept": conservative advancement,
+# boxes of up to 1/8 rad sized by the clearance, so a path reported free has no gap between samples);
 # "sampled" is the previous default (states every 0.0042 rad, a 2 cm workspace step, verified at
 # 0.0021 rad), "vamp_settings" samples at VAMP's 1/32 rad (not sound: up to ~15 cm of hand travel
 # between samples) and is verified at the fine step, so a clipped corner fails the run.
@@ -137,7 +138,7 @@ def run_vamp(vamp, env, start, goal, budget, checker, verify_resolution):
     if result.solved:
         path = np.asarray(result.path.numpy(), float)
         out["exact_free"] = bool(checker.check_path(path, resolution=verify_resolution)["collision_free"])
-        out["proven_free"] = bool(checker.check_path_swept(path)["collision_free"])
+        out["proven_free"] = bool(checker.check_path_swept(path, step=0.125, method="advance")["collision_free"])
     return out
 
 
@@ -211,6 +212,7 @@ def main(argv=None):
     if args.quick:
         scenarios, n = scenarios[:2], 3
     vamp = import_vamp()
+    load_at_start = os.getloadavg()
     robot = load_problem(scenarios[0], 1)[0]
     engine_resolution = lg.OmplPlanner(robot, lg.Scene()).joint_resolution(0.02)
     verify_resolution = 0.5 * engine_resolution
@@ -305,7 +307,8 @@ def main(argv=None):
     }
     result = {
         "machine": {"platform": platform.platform(), "processor": platform.processor(),
-                    "cpus": os.cpu_count(), "load_average": os.getloadavg()},
+                    "cpus": os.cpu_count(), "load_average": os.getloadavg(),
+                    "load_average_at_start": load_at_start},
         "time_limit_s": args.time_limit,
         "command": "PYTHONPATH=python:build/python python3 benchmarks/bench_mbm_rrt.py"
                    + (f" --problems {n}" if n != 100 else "")
@@ -348,19 +351,22 @@ def markdown(r):
         f"interleaved problem by problem; "
         f"budget {r['time_limit_s']} s, one thread, no simplification on either side. "
         f"Machine: {r['machine']['platform']}, {r['machine']['cpus']} CPUs shared with other jobs "
-        f"(load average {', '.join(f'{x:.1f}' for x in r['machine']['load_average'])} at the end): "
+        f"(load average {', '.join(f'{x:.1f}' for x in r['machine'].get('load_average_at_start', ()))} at the start, "
+        f"{', '.join(f'{x:.1f}' for x in r['machine']['load_average'])} at the end): "
         "absolute times are pessimistic, ratios are from the same run.",
         "",
         f"Ours: `plan_functional(robot, scene, start, goal, planner='rrt_connect', simplify=False)` "
         f"on `panda_spherized.urdf` + SRDF disabled pairs, validated by the SphereCollisionChecker "
         f"(exact spheres vs exact primitives), every motion (edges and the final verification) checked "
-        f"continuously (`motion_check='swept'`, pieces of 1/64 rad, spheres grown by a bound on their "
-        f"travel, halved near obstacles: a path reported free is free between samples too). "
+        f"continuously (`motion_check='swept'`: conservative advancement after Schwarzer, Saha and "
+        f"Latombe 2005, each evaluation proves a box of up to 1/8 rad around a configuration free by "
+        f"comparing every sphere's travel bound with its clearance there, self pairs counting only "
+        f"the joints their links do not share: a path reported free is free between samples too). "
         + ("VAMP 0.6.4 (prebuilt AVX2 wheel) `panda.rrtc`, Halton sampler reset per problem, range 1.0, "
            "edges at 1/32 rad, 8 configurations per SIMD check, cylinders as capsules (boxes in `box`)."
            if has_vamp else "VAMP was not importable: only our side ran."),
         "",
-        "| scenario | n | ours solved | VAMP solved | ours median first solution | VAMP median | ours/VAMP (median of ratios) | ours: checks per plan, time after the first solution | ours per check in planning | ours check, random q (C++ loop) | FCL check | ours / VAMP per Python call | VAMP paths free under our exact check: sampled at 0.0021 rad / proven (swept) |",
+        "| scenario | n | ours solved | VAMP solved | ours median first solution | VAMP median | ours/VAMP (median of ratios) | ours: checks per plan, time after the first solution | ours per check in planning | ours check, random q (C++ loop) | FCL check | ours / VAMP per Python call | VAMP paths free under our exact check: sampled at 0.0021 rad / proven (swept, advancement) |",
         "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for name, row in r["scenarios"].items():
