@@ -423,6 +423,14 @@ def markdown(r):
         "our exact checker at our finer resolution can also fail where VAMP's 1/32 rad step "
         "skipped a contact.",
         "",
+        "History. Before conservative advancement the swept test cut every motion into pieces of "
+        "1/64 rad (one grown-sphere check each, halved near obstacles; `method='pieces'` of "
+        "`check_motion`): on all 700 problems that run (the results of commit f97adea) gave 99.7% "
+        "solved and a ratio of medians of 54x, about 2,000-3,000 checks per plan. Advancement sizes "
+        "each box by the clearance at its centre, and self pairs count only the joints their links "
+        "do not share (a shared joint moves both rigidly); together that is about 6x fewer "
+        "evaluations per plan.",
+        "",
     ]
     return "\n".join(lines)
 

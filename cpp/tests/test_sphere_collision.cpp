@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <limits>
 #include <random>
 #include <regex>
 #include <sstream>
@@ -456,6 +457,130 @@ TEST(SphereCollision, RejectsBadInput) {
   SphereCheckerOptions bad;
   bad.spacing = -1.0;
   EXPECT_THROW(SphereCollisionChecker(robots::wam7(), mixedScene(), bad), InvalidArgument);
+}
+
+// Conservative advancement (sphereMotionAdvance, Schwarzer, Saha & Latombe 2005): sound as
+// the fixed pieces (no motion proven free has a colliding sample at 1 mrad; in order, the
+// part proven free ends before the first colliding sample), and as decisive: where the fine
+// samples collide both refuse the motion, and it proves (almost) every motion the pieces prove.
+TEST(SphereAdvance, ProvenFreeMotionsAreFreeAtEveryFineSampleAndAgreeWithPieces) {
+  const RobotModelPtr wam = spherizedWam();
+  const ScenePtr scene = mixedScene();
+  SphereCollisionChecker spheres(wam, scene);
+  SphereCollisionModel model(wam, *scene);
+  SphereCollisionData data(model);
+  int fine_free = 0, proven = 0, pieces_proven = 0, both = 0, colliding = 0;
+  for (const auto& [q0, q1] : randomMotions(*wam, spheres, 300, 0.8, 11)) {
+    const PathCheckReport fine = spheres.checkSegment(q0, q1, 1e-3);
+    const PathCheckReport pieces = spheres.checkMotion(q0, q1, 1.0 / 64.0);
+    for (double step : {1.0 / 32.0, 1.0 / 8.0, 0.5, 4.0}) {
+      const PathCheckReport swept = spheres.checkMotion(q0, q1, step, SphereCollisionChecker::kSweepTolerance,
+                                                        SweepMethod::Advance);
+      std::int64_t checks = 0;
+      const double any_order = sphereMotionAdvance(model, data, q0, q1, step,
+                                                   SphereCollisionChecker::kSweepTolerance, false, checks);
+      EXPECT_EQ(any_order == 1.0, swept.collision_free) << "step " << step;
+      EXPECT_TRUE(any_order == 0.0 || any_order == 1.0);
+      if (swept.collision_free) {
+        EXPECT_TRUE(fine.collision_free) << "step " << step;
+      } else {
+        EXPECT_GE(swept.first_colliding_fraction, 0.0);
+        EXPECT_LT(swept.first_colliding_fraction, 1.0);
+        if (!fine.collision_free)
+          EXPECT_LE(swept.first_colliding_fraction, fine.first_colliding_fraction + 1e-12) << "step " << step;
+      }
+      if (step == 1.0 / 8.0) {
+        fine_free += fine.collision_free;
+        proven += swept.collision_free;
+        pieces_proven += pieces.collision_free;
+        both += swept.collision_free && pieces.collision_free;
+        colliding += !fine.collision_free;
+      }
+    }
+  }
+  EXPECT_GT(colliding, 20);
+  EXPECT_GT(fine_free, 50);
+  EXPECT_GE(proven, 0.9 * fine_free);
+  EXPECT_GE(both, 0.97 * pieces_proven);
+}
+
+// Near-contact motions: from a free start towards a colliding configuration, stopped just
+// before the contact (found by bisection to 1e-9 of the motion) and just after it. Past the
+// contact the motion is never proven free; just before it, it is proven free or refused,
+// never with a colliding fine sample.
+TEST(SphereAdvance, NearContactMotionsAreNeverWronglyFree) {
+  const RobotModelPtr wam = spherizedWam();
+  const ScenePtr scene = mixedScene();
+  SphereCollisionChecker spheres(wam, scene);
+  int tested = 0;
+  for (const auto& [q0, q1] : randomMotions(*wam, spheres, 400, 1.5, 23)) {
+    if (!spheres.inCollision(q1) || tested >= 40) continue;
+    double lo = 0.0, hi = 1.0;  // q(lo) free, q(hi) colliding
+    for (int k = 0; k < 30; ++k) {
+      const double mid = 0.5 * (lo + hi);
+      (spheres.inCollision(Vector(q0 + mid * (q1 - q0))) ? hi : lo) = mid;
+    }
+    const Vector before = q0 + lo * (q1 - q0), after = q0 + hi * (q1 - q0);
+    const PathCheckReport up_to = spheres.checkMotion(q0, before, 1.0 / 8.0, SphereCollisionChecker::kSweepTolerance,
+                                                      SweepMethod::Advance);
+    if (up_to.collision_free) EXPECT_TRUE(spheres.checkSegment(q0, before, 1e-3).collision_free);
+    EXPECT_LT(up_to.checks, 20000);
+    const PathCheckReport past = spheres.checkMotion(q0, after, 1.0 / 8.0, SphereCollisionChecker::kSweepTolerance,
+                                                     SweepMethod::Advance);
+    EXPECT_FALSE(past.collision_free);
+    ++tested;
+  }
+  EXPECT_EQ(tested, 40);
+}
+
+// Off the happy path: a zero-length motion is the exact check of its one configuration; a
+// motion too long for the check budget, or with NaN or inf, is not provable (0, never 1);
+// the checker rejects them by name before that.
+TEST(SphereAdvance, DegenerateMotions) {
+  const RobotModelPtr wam = spherizedWam();
+  const ScenePtr scene = mixedScene();
+  SphereCollisionModel model(wam, *scene);
+  SphereCollisionData data(model);
+  SphereCollisionChecker spheres(wam, scene);
+  std::mt19937_64 rng(5);
+  int free_seen = 0, colliding_seen = 0;
+  for (int k = 0; k < 200; ++k) {
+    const Vector q = test::randomConfiguration(*wam, rng);
+    std::int64_t checks = 0;
+    const double f = sphereMotionAdvance(model, data, q, q, 1.0 / 8.0, 1e-4, true, checks);
+    EXPECT_EQ(checks, 1);
+    EXPECT_EQ(f, spheres.inCollision(q) ? 0.0 : 1.0);
+    (f == 1.0 ? free_seen : colliding_seen)++;
+  }
+  EXPECT_GT(free_seen, 10);
+  EXPECT_GT(colliding_seen, 10);
+  const Vector q0 = Vector::Zero(wam->dof());
+  Vector huge = q0;
+  huge[0] = 1e9;
+  Vector nan = q0;
+  nan[1] = std::numeric_limits<double>::quiet_NaN();
+  Vector inf = q0;
+  inf[2] = std::numeric_limits<double>::infinity();
+  for (const Vector& q1 : {huge, nan, inf}) {
+    for (bool in_order : {false, true}) {
+      std::int64_t checks = 0;
+      EXPECT_EQ(sphereMotionAdvance(model, data, q0, q1, 1.0 / 8.0, 1e-4, in_order, checks), 0.0);
+      EXPECT_EQ(sphereMotionAdvance(model, data, q1, q0, 1.0 / 8.0, 1e-4, in_order, checks), 0.0);
+      EXPECT_EQ(sphereMotionCheck(model, data, q0, q1, 1.0 / 64.0, 1e-4, in_order, checks), 0.0);
+      EXPECT_EQ(sphereMotionCheck(model, data, q1, q0, 1.0 / 64.0, 1e-4, in_order, checks), 0.0);
+      EXPECT_EQ(checks, 0);
+    }
+  }
+  EXPECT_THROW(spheres.checkMotion(q0, nan, 0.1, 1e-4, SweepMethod::Advance), InvalidArgument);
+  EXPECT_THROW(spheres.checkMotion(q0, q0, 0.0, 1e-4, SweepMethod::Advance), InvalidArgument);
+  EXPECT_THROW(parseSweepMethod("bisect"), InvalidArgument);
+  // In an empty scene long motions are proven free with few evaluations (boxes of max_step).
+  SphereCollisionChecker empty(wam, std::make_shared<Scene>());
+  Vector q1 = q0;
+  q1[0] = 2.0;
+  const PathCheckReport r = empty.checkMotion(q0, q1, 0.5, 1e-4, SweepMethod::Advance);
+  EXPECT_TRUE(r.collision_free);
+  EXPECT_LE(r.checks, 8);
 }
 
 }  // namespace

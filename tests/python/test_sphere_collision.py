@@ -170,3 +170,60 @@ def test_swept_motions_proven_free_are_free_under_fcl_at_a_fine_step(scenario):
         spheres.check_motion(q0, q1, step=0.1, tolerance=float("nan"))
     with pytest.raises(ValueError, match="h"):
         spheres.sweep_margins(p.start, -np.ones(p.robot.dof))
+
+
+@needs_mbm
+@pytest.mark.parametrize("scenario", ["cage", "table_under_pick"])
+def test_advancement_is_sound_and_agrees_with_the_pieces_on_panda_motions(scenario):
+    """Conservative advancement (check_motion(method="advance"), the planner's swept test): no
+    motion proven free has a colliding sample at 1 mrad, also for motions stopped just before
+    or just after a contact; where the fine samples collide both methods refuse the motion."""
+    p = lg.scenes.motion_bench_maker(robot="panda", scenario=scenario, index=5)
+    spheres = lg.SphereCollisionChecker(p.robot, p.scene)
+    proven = fine_free = near = 0
+    for q0, q1 in random_motions(p.robot, spheres, 60, 1.0, 3):
+        motions = [(q0, q1)]
+        if spheres.in_collision(q1):  # near contact: bisect the first contact to 1e-9
+            lo, hi = 0.0, 1.0
+            for _ in range(30):
+                mid = 0.5 * (lo + hi)
+                if spheres.in_collision(q0 + mid * (q1 - q0)):
+                    hi = mid
+                else:
+                    lo = mid
+            motions += [(q0, q0 + lo * (q1 - q0)), (q0, q0 + hi * (q1 - q0))]
+            near += 1
+        for k, (a, b) in enumerate(motions):
+            advance = spheres.check_motion(a, b, step=0.125, method="advance")
+            pieces = spheres.check_motion(a, b, step=1 / 64, method="pieces")
+            fine = spheres.check_segment(a, b, resolution=0.001)
+            if advance["collision_free"]:
+                assert fine["collision_free"]
+            if not fine["collision_free"]:
+                assert not advance["collision_free"] and not pieces["collision_free"]
+                assert advance["first_colliding_fraction"] <= fine["first_colliding_fraction"] + 1e-9
+            if k == 0:
+                proven += advance["collision_free"]
+                fine_free += fine["collision_free"]
+    assert near > 5 and fine_free > 5 and proven >= 0.9 * fine_free
+    path = np.array([q for q0, q1 in random_motions(p.robot, spheres, 3, 0.3, 2) for q in (q0, q1)])
+    if spheres.check_path_swept(path, step=0.125, method="advance")["collision_free"]:
+        assert spheres.check_path(path, resolution=0.001)["collision_free"]
+    with pytest.raises(ValueError, match="method"):
+        spheres.check_motion(q0, q1, method="bisect")
+
+
+@needs_mbm
+def test_planner_default_paths_are_proven_free_on_panda():
+    """plan_functional's default (swept by advancement) on MBM problems: every returned path
+    is free at 1 mrad under the exact sphere check and under FCL."""
+    for scenario, index in [("bookshelf_thin", 7), ("cage", 8), ("box", 9)]:
+        p = lg.scenes.motion_bench_maker(robot="panda", scenario=scenario, index=index)
+        res = lg.plan_functional(p.robot, p.scene, p.start, p.goal, planner="rrt_connect", time_limit=2.0,
+                                 seed=index, simplify=False)
+        assert res.scores["swept_motion_check"] == 1.0
+        assert res.success, res.message
+        spheres = lg.SphereCollisionChecker(p.robot, p.scene)
+        assert spheres.check_path(res.trajectory, resolution=0.001)["collision_free"]
+        fcl = lg.CollisionChecker(p.robot, p.scene)
+        assert fcl.check_path(res.trajectory, resolution=0.001)["collision_free"]

@@ -849,6 +849,7 @@ double SphereKernels::motion(const M& m, SphereCollisionData& d, const Eigen::Re
                              const Eigen::Ref<const Vector>& q1, double step, double tolerance,
                              bool in_order, std::int64_t& checks) {
   const Vector delta = q1 - q0;
+  if (!delta.allFinite() || !q0.allFinite()) return 0.0;  // not provable
   const double span = delta.lpNorm<Eigen::Infinity>();
   const double pieces = std::max(1.0, std::ceil(span / step - 1e-12));
   if (!(pieces <= static_cast<double>(CollisionChecker::kMaxPathChecks))) return 0.0;
@@ -925,7 +926,8 @@ double SphereKernels::advance(const M& m, SphereCollisionData& d, const Eigen::R
   const Vector extent = delta.cwiseAbs();
   const double span = extent.maxCoeff();
   // Non-finite input, or more boxes than a path check may take even in free space: not provable.
-  if (!std::isfinite(span) || !q0.allFinite() ||
+  // (allFinite on both: a maximum over entries with a NaN may skip it.)
+  if (!delta.allFinite() || !q0.allFinite() ||
       !(span / max_step <= static_cast<double>(CollisionChecker::kMaxPathChecks)))
     return 0.0;
   // Largest half-width of a box, as a fraction of the motion (1 for a zero-length motion:
