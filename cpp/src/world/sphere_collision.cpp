@@ -183,6 +183,15 @@ SphereCollisionModel::SphereCollisionModel(RobotModelPtr robot, const Scene& sce
     fk_links_ = i + 1;
   }
   for (const Link& l : links_) bound_radii_.push_back(l.bound_radius);
+  offset_ = Eigen::ArrayXd::Zero(n);
+  for (const Link& l : links_) {
+    double largest = 0.0;
+    for (int i = l.begin; i < l.begin + l.count; ++i) {
+      offset_[i] = (local_.row(i).transpose() - l.bound_center).norm();
+      largest = std::max(largest, offset_[i]);
+    }
+    max_offset_.push_back(largest);
+  }
 
   // For the sweep margins: the links with a joint from each link up to the root, leaf first.
   for (int i = 0; i < r.numLinks(); ++i)
@@ -293,8 +302,8 @@ SphereCollisionData::SphereCollisionData(const SphereCollisionModel& model)
       swept_radius(model.radius_),
       link_margin(model.links_.size(), 0.0),
       swept_bound(model.bound_radii_),
-      partial_margin(Eigen::ArrayXXd::Zero(model.numSpheres(), model.max_chain_ + 1)),
-      link_partial_margin(Eigen::ArrayXXd::Zero(model.links_.size(), model.max_chain_ + 1)),
+      partial_a(Eigen::ArrayXXd::Zero(model.links_.size(), model.max_chain_ + 1)),
+      partial_b(Eigen::ArrayXXd::Zero(model.links_.size(), model.max_chain_ + 1)),
       sweep_q(model.robot().dof()),
       sweep_h(model.robot().dof()) {}
 
@@ -477,8 +486,7 @@ struct SphereKernels {
     for (int li = 0; li < m.fk_links_; ++li) linkMargins(m, d, li, h);
   }
   /// sweepMargins of link li's spheres (its chain placed), and their maximum in link_margin.
-  /// With `partials`, also the margins after each joint of the chain (partial_margin).
-  static void linkMargins(const M& m, SphereCollisionData& d, int li, const Vector& h, bool partials = false) {
+  static void linkMargins(const M& m, SphereCollisionData& d, int li, const Vector& h) {
     {
       const M::Link& l = m.links_[li];
       d.link_margin[li] = 0.0;
@@ -486,13 +494,7 @@ struct SphereKernels {
       auto acc = d.sweep_margin.segment(l.begin, l.count);
       acc.setZero();
       const auto C = d.centers.middleRows(l.begin, l.count).array();
-      int e = 0;
       for (int k : l.chain) {
-        if (partials) {
-          d.partial_margin.col(e).segment(l.begin, l.count) = acc;
-          d.link_partial_margin(li, e) = e == 0 ? 0.0 : acc.maxCoeff();
-        }
-        ++e;
         const M::Link& joint_link = m.links_[k];
         const double hj = h[joint_link.joint];
         if (hj == 0.0) continue;
@@ -508,10 +510,6 @@ struct SphereKernels {
         acc = acc * (1.0 + hj) + dist * hj;
       }
       d.link_margin[li] = acc.maxCoeff();
-      if (partials) {
-        d.partial_margin.col(e).segment(l.begin, l.count) = acc;
-        d.link_partial_margin(li, e) = d.link_margin[li];
-      }
     }
   }
 
@@ -597,17 +595,54 @@ struct SphereKernels {
     }
   }
 
+  /// The sweep margins of link li's spheres (its chain placed) for the advancement, from one
+  /// distance per joint: the distance of a centre from an axis is 1-Lipschitz in the centre, so
+  /// it is at most D (the link's bound centre's distance from the axis) + offset_i, and the
+  /// recursion of sweepMargins, linear in that distance, gives margin_i = A + B offset_i with
+  ///   A <- A (1 + h_j) + D h_j,  B <- B (1 + h_j) + h_j   (revolute),   A <- A + h_j (prismatic).
+  /// A and B after each joint go to partial_a / partial_b (column = joints counted), the
+  /// margins to sweep_margin and their maximum to link_margin.
+  static void linkMarginsBound(const M& m, SphereCollisionData& d, int li, const Vector& h) {
+    const M::Link& l = m.links_[li];
+    double A = 0.0, B = 0.0;
+    const Eigen::Vector3d& b = d.bound_centers[li];
+    int e = 0;
+    for (int k : l.chain) {
+      d.partial_a(li, e) = A;
+      d.partial_b(li, e) = B;
+      ++e;
+      const M::Link& joint_link = m.links_[k];
+      const double hj = h[joint_link.joint];
+      if (hj == 0.0) continue;
+      if (joint_link.joint_type == JointType::Prismatic) {
+        A += hj;
+        continue;
+      }
+      const Eigen::Vector3d a = joint_link.axis_is_z ? Eigen::Vector3d(d.rotations[k].col(2))
+                                                     : Eigen::Vector3d(d.rotations[k] * joint_link.axis);
+      const Eigen::Vector3d v = b - d.translations[k];
+      const double along = v.dot(a);
+      const double D = std::sqrt(std::max(0.0, v.squaredNorm() - along * along));
+      A = A * (1.0 + hj) + D * hj;
+      B = B * (1.0 + hj) + hj;
+    }
+    d.partial_a(li, e) = A;
+    d.partial_b(li, e) = B;
+    d.sweep_margin.segment(l.begin, l.count) = A + B * m.offset_.segment(l.begin, l.count);
+    d.link_margin[li] = A + B * m.max_offset_[li];
+  }
+
   /// One step of conservative advancement (Schwarzer, Saha & Latombe, "Adaptive dynamic
   /// collision checking for single and multiple articulated robots in complex environments",
   /// IEEE T-RO 2005): the robot at c, its sweep margins m_i for the box of half-widths H
   /// around c (sweepMargins), and the clearance s_i of every sphere that its grown sphere
-  /// (radius r_i + m_i) reaches: to a primitive (distance of the centre minus r_i) or, for an
+  /// (radius r_i + m_i, linkMarginsBound) reaches: to a primitive (distance of the centre minus r_i) or, for an
   /// enabled self pair, the gap |c_i - c_j| - r_i - r_j. The margins are polynomials in the
   /// half-widths with no constant term and non-negative coefficients (the recursion of
   /// sweepMargins), so m_i(t H) <= t m_i(H) for t in [0, 1]: with
   ///   t = min(1, min_i s_i / m_i(H), min_pairs gap_ij / (m'_i(H) + m'_j(H)))
   /// (m' the margins over the joints the pair's links do not share: the shared ones move both
-  /// rigidly, which leaves |c_i - c_j| unchanged; partial_margin)
+  /// rigidly, which leaves |c_i - c_j| unchanged; partial_a, partial_b)
   /// no sphere of the box |q - c| <= t H reaches a primitive or its partner (the argument of
   /// sphereMotionCheck with margins below the clearances). Spheres whose grown sphere touches
   /// nothing (the broadphase on grown bounds) have s_i >= m_i(H) and do not limit t.
@@ -626,7 +661,7 @@ struct SphereKernels {
       d.placed_links = i + 1;
       const M::Link& l = m.links_[i];
       if (l.count == 0) continue;
-      linkMargins(m, d, i, H, true);
+      linkMarginsBound(m, d, i, H);
       d.swept_bound[i] = m.bound_radii_[i] + d.link_margin[i];
       const auto margin = d.sweep_margin.segment(l.begin, l.count);
       const auto radius = m.radius_.segment(l.begin, l.count);
@@ -657,14 +692,16 @@ struct SphereKernels {
         const int a = m.self_pairs_[p].first;
         const auto [depth_a, depth_i] = m.self_depths_[p];
         const M::Link& la = m.links_[a];
-        const double grown_i = m.bound_radii_[i] + d.link_partial_margin(i, depth_i);
-        const double reach = m.bound_radii_[a] + d.link_partial_margin(a, depth_a) + grown_i;
+        const double ai = d.partial_a(i, depth_i), bi_ = d.partial_b(i, depth_i);
+        const double aa = d.partial_a(a, depth_a), ba = d.partial_b(a, depth_a);
+        const double grown_i = m.bound_radii_[i] + ai + bi_ * m.max_offset_[i];
+        const double reach = m.bound_radii_[a] + aa + ba * m.max_offset_[a] + grown_i;
         const Eigen::Vector3d& bi = d.bound_centers[i];
         if ((d.bound_centers[a] - bi).squaredNorm() >= reach * reach) continue;
-        const auto relative = d.partial_margin.col(depth_i).segment(l.begin, l.count);
+        const auto relative = ai + bi_ * m.offset_.segment(l.begin, l.count);
         for (int j = la.begin; j < la.begin + la.count; ++j) {
           const double cx = d.centers(j, 0), cy = d.centers(j, 1), cz = d.centers(j, 2);
-          const double mj = d.partial_margin(j, depth_a);
+          const double mj = aa + ba * m.offset_[j];
           // Sphere j (grown) against link i's grown bound first.
           const double near = m.radius_[j] + mj + grown_i;
           if ((cx - bi.x()) * (cx - bi.x()) + (cy - bi.y()) * (cy - bi.y()) + (cz - bi.z()) * (cz - bi.z()) >=

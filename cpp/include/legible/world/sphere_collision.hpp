@@ -143,6 +143,8 @@ class SphereCollisionModel {
   /// other (the shared ones move both links rigidly and leave their distance unchanged).
   std::vector<std::pair<int, int>> self_depths_;
   int max_chain_ = 0;  ///< longest chain
+  Eigen::ArrayXd offset_;            ///< per sphere: distance of its centre from its link's bound centre
+  std::vector<double> max_offset_;   ///< per link: the largest offset of its spheres
   int fk_links_ = 0;  ///< links FK has to visit (up to the last one carrying spheres)
   Boxes boxes_;
   Spheres spheres_;
@@ -174,9 +176,10 @@ struct SphereCollisionData {
   Eigen::ArrayXd sweep_margin;   ///< sphereMotionCheck: per-sphere travel bound of the piece
   Eigen::ArrayXd swept_radius;   ///< radius + margin of the piece being checked
   std::vector<double> link_margin, swept_bound;  ///< per link: largest margin, bound + margin
-  /// Sweep margins counting only the first e joints of each chain (column e, leaf first), and
-  /// their maximum per link (row = link): the margins relative to a link sharing the rest.
-  Eigen::ArrayXXd partial_margin, link_partial_margin;
+  /// Advancement margins, per link (row) after the first e joints of its chain (column e,
+  /// leaf first): sphere i of the link has margin partial_a + partial_b * offset_i. Column
+  /// "chain length" is the whole margin; smaller ones are relative to a link sharing the rest.
+  Eigen::ArrayXXd partial_a, partial_b;
   Vector sweep_q;                ///< the middle of the piece being checked
   Vector sweep_h;                ///< its half-widths (per joint)
   std::vector<std::pair<double, double>> sweep_queue;  ///< parts still to check: (middle, scale), or (lo, hi) when advancing
