@@ -428,8 +428,11 @@ def markdown(r):
         "`check_motion`): on all 700 problems that run (the results of commit f97adea) gave 99.7% "
         "solved and a ratio of medians of 54x, about 2,000-3,000 checks per plan. Advancement sizes "
         "each box by the clearance at its centre, and self pairs count only the joints their links "
-        "do not share (a shared joint moves both rigidly); together that is about 6x fewer "
-        "evaluations per plan.",
+        "do not share (a shared joint moves both rigidly); together that is 6-8x fewer "
+        "evaluations per plan, each costing about 1.5x a grown-sphere check (it computes the "
+        "clearances of the spheres near something instead of stopping at the first overlap). "
+        "Under load the longer-running side loses more to preemption: compare the ratios within "
+        "one run (the sampled variants are the same code as before and moved with the load).",
         "",
     ]
     return "\n".join(lines)
