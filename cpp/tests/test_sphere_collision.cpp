@@ -574,6 +574,33 @@ TEST(SphereAdvance, DegenerateMotions) {
   EXPECT_THROW(spheres.checkMotion(q0, nan, 0.1, 1e-4, SweepMethod::Advance), InvalidArgument);
   EXPECT_THROW(spheres.checkMotion(q0, q0, 0.0, 1e-4, SweepMethod::Advance), InvalidArgument);
   EXPECT_THROW(parseSweepMethod("bisect"), InvalidArgument);
+  // A sphere that does not move (the base's; or any link above the moving joints) touching an
+  // obstacle exactly limits nothing: placed at a few ulps around exact contact, every motion
+  // of the arm ends after few evaluations (it is free, or the contact is an overlap).
+  {
+    SphereCollisionModel bare(wam, Scene());
+    SphereCollisionData scratch(bare);
+    const Eigen::ArrayXd still =
+        sphereSweepMargins(bare, scratch, q0, Vector::Constant(wam->dof(), 0.1));
+    int base = -1;
+    for (int i = 0; i < bare.numSpheres() && base < 0; ++i)
+      if (still[i] == 0.0) base = i;
+    ASSERT_GE(base, 0) << "the WAM has a sphere that no joint moves";
+    const Eigen::Vector3d c = scratch.centers.row(base).transpose();
+    const double R = 0.0625, gap = bare.sphereRadius(base) + R;
+    Vector q1 = q0;
+    q1[0] = 1.0;
+    q1[3] = 0.5;
+    for (int k = -3; k <= 3; ++k) {
+      auto touching = std::make_shared<Scene>();
+      const double x = c.x() - gap + k * std::numeric_limits<double>::epsilon();
+      touching->addSphere(R, poseFromPositionQuaternion({x, c.y(), c.z()}, {0, 0, 0, 1}), "touching");
+      SphereCollisionChecker contact(wam, touching);
+      const PathCheckReport r = contact.checkMotion(q0, q1, 1.0 / 8.0, 1e-4, SweepMethod::Advance);
+      EXPECT_LT(r.checks, 1000) << "offset " << k;
+      if (r.collision_free) EXPECT_TRUE(contact.checkSegment(q0, q1, 1e-3).collision_free);
+    }
+  }
   // In an empty scene long motions are proven free with few evaluations (boxes of max_step).
   SphereCollisionChecker empty(wam, std::make_shared<Scene>());
   Vector q1 = q0;

@@ -27,7 +27,7 @@ struct CheckStats {
 /// CollisionChecker or the SphereCollisionChecker, see FunctionalOptions::collision_checker).
 using CollisionTest = std::function<bool(const Eigen::Ref<const Vector>&)>;
 
-/// A continuous motion test (sphereMotionCheck through the call's SphereCollisionChecker): the
+/// A continuous motion test (sphereMotionAdvance through the call's SphereCollisionChecker): the
 /// fraction of q0 -> q1 proven free (1: all of it; in_order false: 1 or 0), adding the
 /// configurations it checked to `checks`.
 using MotionTest = std::function<double(const Vector& q0, const Vector& q1, bool in_order, std::int64_t& checks)>;

@@ -681,8 +681,8 @@ struct SphereKernels {
           auto s = d.scratch.head(l.count);
           s -= radius;
           if (s.minCoeff() < 0.0) return -1.0;
-          // s / m (a zero margin, no motion, limits nothing); clearances of the limiting spheres.
-          t = std::min(t, (s / margin.max(tiny)).minCoeff());
+          // s / m; a sphere with a zero margin (it does not move) limits nothing, even touching.
+          t = std::min(t, (margin > 0.0).select(s / margin.max(tiny), 1.0).minCoeff());
           nearest = std::min(nearest, (s < margin).select(s, nearest).minCoeff());
         }
       }
@@ -711,7 +711,7 @@ struct SphereKernels {
           gap = ((X - cx).square() + (Y - cy).square() + (Z - cz).square()).sqrt() - radius - m.radius_[j];
           if (gap.minCoeff() < 0.0) return -1.0;
           const auto both = relative + mj;
-          t = std::min(t, (gap / both.max(tiny)).minCoeff());
+          t = std::min(t, (both > 0.0).select(gap / both.max(tiny), 1.0).minCoeff());
           nearest = std::min(nearest, (gap < both).select(gap, nearest).minCoeff());
         }
       }
