@@ -173,7 +173,7 @@ struct SphereCollisionData {
   Eigen::ArrayXd scratch;                            ///< narrow-phase measures, one per sphere
   std::vector<Eigen::Vector3d> bound_centers;        ///< world centres of the links' bounding spheres
   Eigen::ArrayXd broad;                              ///< broadphase measures, one per primitive
-  Eigen::ArrayXd sweep_margin;   ///< sphereMotionCheck: per-sphere travel bound of the piece
+  Eigen::ArrayXd sweep_margin;   ///< per-sphere travel bound of the piece (or box) being checked
   Eigen::ArrayXd swept_radius;   ///< radius + margin of the piece being checked
   std::vector<double> link_margin, swept_bound;  ///< per link: largest margin, bound + margin
   /// Advancement margins, per link (row) after the first e joints of its chain (column e,
@@ -221,7 +221,10 @@ double sphereMotionCheck(const SphereCollisionModel& model, SphereCollisionData&
 /// T-RO 2005), sound as sphereMotionCheck but with boxes sized by the clearance: a box of
 /// half-widths w |q1 - q0| around a configuration c of the motion is free when every
 /// sphere's sweep margin for it is below that sphere's clearance at c (to the primitives and
-/// to its enabled self partners, computed where the grown spheres reach something). One
+/// to its enabled self partners, computed where the grown spheres reach something; against a
+/// partner only the joints the two links do not share count, as the shared ones move both
+/// rigidly). The margins come from one axis distance per joint and link (the link's bound
+/// centre, plus each sphere's offset from it), looser than sphereSweepMargins and cheaper. One
 /// evaluation at c gives the largest such w up to max_step / 2 rad (max-norm), by the linear
 /// bound m_i(t H) <= t m_i(H) of the margins (t <= 1); far from obstacles one evaluation
 /// proves a whole box of max_step, near them boxes shrink with the clearance. The parts not
@@ -229,10 +232,10 @@ double sphereMotionCheck(const SphereCollisionModel& model, SphereCollisionData&
 /// returns 1 or 0) or from q0 on (in_order true: returns f, [0, f] proven free). An exact
 /// collision at an evaluated configuration ends the check; a part whose box is limited by a
 /// sphere closer than `tolerance` (m) to contact is not provable and counts as colliding
-/// (this bounds the work near a contact). A motion needing
-/// more than CollisionChecker::kMaxPathChecks boxes in free space, or with non-finite
-/// entries, is not provable (0). `checks` is increased by the configurations evaluated.
-/// Sizes are not checked here; max_step and tolerance must be positive.
+/// (this bounds the work near a contact). A motion needing more than
+/// CollisionChecker::kMaxPathChecks boxes in free space, or with non-finite entries, is not
+/// provable (0). `checks` is increased by the configurations evaluated. Sizes are not checked
+/// here; max_step and tolerance must be positive.
 double sphereMotionAdvance(const SphereCollisionModel& model, SphereCollisionData& data,
                            const Eigen::Ref<const Vector>& q0, const Eigen::Ref<const Vector>& q1,
                            double max_step, double tolerance, bool in_order, std::int64_t& checks);
@@ -274,8 +277,8 @@ class SphereCollisionChecker {
   /// As CollisionChecker::checkPath: every waypoint and every segment at `resolution`.
   PathCheckReport checkPath(const Eigen::Ref<const RowMatrix>& trajectory, double resolution);
   /// Continuous check of the motion q0 -> q1 (sphereMotionCheck or, with SweepMethod::Advance,
-  /// sphereMotionAdvance; from q0 on): the
-  /// report's first_colliding_fraction is the end of the part proven free. Throws
+  /// sphereMotionAdvance; from q0 on): the report's first_colliding_fraction is the end of the
+  /// part proven free. Throws
   /// InvalidArgument for wrong sizes, non-finite entries, a non-positive step or tolerance.
   PathCheckReport checkMotion(const Eigen::Ref<const Vector>& q0, const Eigen::Ref<const Vector>& q1,
                               double step, double tolerance = kSweepTolerance,
