@@ -1,6 +1,8 @@
-// CollisionChecker: FCL checks of robot configurations against a scene and the robot itself.
-// Holds posed FCL copies of the robot's links, so one checker must not be used by two threads
-// at once; create one per thread (construction is cheap).
+// CollisionChecker: FCL checks of robot configurations against a scene and the robot itself,
+// as a bundle of a shared CollisionModel (collision_model.hpp: the robot's FCL geometry, built
+// once per RobotModel, and a snapshot of the scene's objects) and a CollisionData of its own.
+// One checker must not be used by two threads at once; copies share the model and get their
+// own data, so give each thread a copy (cheap: no geometry is rebuilt).
 //
 // One check computes forward kinematics once, moves the robot's FCL objects, and tests
 // robot-scene pairs (through FCL's dynamic AABB tree over the scene, or a plain loop with AABB
@@ -8,8 +10,9 @@
 // pre-test) with FCL's narrow phase; no allocation per check. distance() measures every pair
 // whose AABB gap could beat the best so far, with FCL's signed distance (libccd). The scene is read
 // through its pointer: after any edit (Scene::version() changes) the checker re-reads it on
-// its next call, so do not edit a scene while another thread checks against it (the Python
-// bindings hand the checker an immutable snapshot, see setScene, and edit only the original).
+// its next call (a new model on the same robot geometry), so do not edit a scene while another
+// thread checks against it (the Python bindings hand the checker an immutable snapshot, see
+// setScene, and edit only the original).
 #pragma once
 
 #include <cstdint>
@@ -18,52 +21,17 @@
 #include <vector>
 
 #include "legible/robot/robot_model.hpp"
+#include "legible/world/collision_model.hpp"
 #include "legible/world/scene.hpp"
 
 namespace legible {
-
-/// Closest (or deepest penetrating) pair for a configuration.
-struct DistanceReport {
-  double distance = 0.0;  ///< signed minimum distance in metres; negative when penetrating
-  std::string link;       ///< robot link of the pair
-  std::string other;      ///< scene object name, or the other link for self-collision
-  bool self = false;      ///< true if the pair is robot-robot
-  Eigen::Vector3d point_on_link = Eigen::Vector3d::Zero();
-  Eigen::Vector3d point_on_other = Eigen::Vector3d::Zero();
-};
-
-/// Result of checking a path or a segment at a resolution.
-struct PathCheckReport {
-  bool collision_free = true;
-  int first_colliding_segment = -1;  ///< segment index (waypoint i -> i+1), -1 if free
-  double first_colliding_fraction = -1.0;  ///< in [0, 1] along that segment
-  std::int64_t checks = 0;                 ///< configurations checked
-};
-
-/// How robot-scene pairs are found.
-/// bench_world measures both on a 20-object clutter scene; the manager was faster there.
-enum class Broadphase {
-  AabbLoop,  ///< every robot object against every scene object, AABB test first
-  Manager,   ///< FCL's DynamicAABBTreeCollisionManager over the scene objects (default)
-};
-
-struct CollisionCheckerOptions {
-  Broadphase broadphase = Broadphase::Manager;
-  bool self_collision = true;  ///< also check the enabled robot-robot pairs
-  /// Covering spheres as a pre-pass of checkSegment and checkPath, for robots whose collision
-  /// shapes are not all spheres (meshes, boxes, cylinders) in scenes without meshes: the
-  /// robot's shapes lie inside the spheres (SphereModelKind::Covering), so a configuration the
-  /// spheres find free is free; FCL decides every other one, so reports equal FCL's alone.
-  /// (Robots of spheres keep FCL alone: it stays the independent reference of the sphere checker.)
-  bool sphere_prepass = true;
-};
 
 class CollisionChecker {
  public:
   /// Throws InvalidArgument if robot or scene is null.
   CollisionChecker(RobotModelPtr robot, ScenePtr scene, CollisionCheckerOptions options = {});
-  /// A copy checks the same robot and scene with a workspace of its own (so copies may be used
-  /// by different threads); its check counter starts at zero.
+  /// A copy shares the model (robot geometry and scene snapshot) and gets a CollisionData of
+  /// its own (so copies may be used by different threads); its check counter starts at zero.
   CollisionChecker(const CollisionChecker& other);
   CollisionChecker& operator=(const CollisionChecker& other);
   CollisionChecker(CollisionChecker&&) = default;
@@ -89,10 +57,15 @@ class CollisionChecker {
                                const Eigen::Ref<const Vector>& q1, double resolution);
   /// Checks every waypoint and every segment of a trajectory at `resolution`.
   PathCheckReport checkPath(const Eigen::Ref<const RowMatrix>& trajectory, double resolution);
+  /// Minimum of distance() over the rows of a trajectory, the same value bit for bit, by branch
+  /// and bound over lower bounds (fclPathDistance). Throws InvalidArgument for a trajectory without
+  /// rows, of the wrong width or with non-finite entries.
+  PathDistanceReport pathDistance(const Eigen::Ref<const RowMatrix>& trajectory);
 
-  /// Configurations checked so far (every inCollision, distance, batch row, segment sample).
-  std::int64_t numChecks() const { return checks_; }
-  void resetCounters() { checks_ = 0; }
+  /// Configurations checked so far (every inCollision, distance, batch row, segment sample,
+  /// pathDistance row).
+  std::int64_t numChecks() const { return data_->checks; }
+  void resetCounters() { data_->checks = 0; }
   /// Number of robot-robot geometry pairs checked for self-collision.
   int numSelfPairs() const;
   const RobotModel& robot() const { return *robot_; }
@@ -102,19 +75,19 @@ class CollisionChecker {
   void setScene(ScenePtr scene);
   const CollisionCheckerOptions& options() const { return options_; }
 
+ /// The current model (shared with copies); re-read from the scene before every call.
+  const CollisionModel& model() const { return *model_; }
+  const CollisionModelPtr& modelPtr() const { return model_; }
+
  private:
-  struct Impl;
   void checkQ(const Eigen::Ref<const Vector>& q, const char* arg) const;
-  bool collides(const Eigen::Ref<const Vector>& q);
-  /// collides(q) after the covering-sphere pre-pass (when enabled and applicable).
-  bool collidesWithPrepass(const Eigen::Ref<const Vector>& q);
-  /// Builds the pre-pass model for the current scene on first use; false if not applicable.
-  bool prepass();
+  /// A new model (and data, keeping the counter) when the scene's version has changed.
+  void refresh();
   RobotModelPtr robot_;
   ScenePtr scene_;
   CollisionCheckerOptions options_;
-  std::shared_ptr<Impl> impl_;
-  std::int64_t checks_ = 0;
+  CollisionModelPtr model_;
+  std::unique_ptr<CollisionData> data_;
 };
 
 }  // namespace legible

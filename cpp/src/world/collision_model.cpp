@@ -1,0 +1,580 @@
+#include "legible/world/collision_model.hpp"
+
+#include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/collision_object.h>
+#include <fcl/narrowphase/distance.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <mutex>
+
+#include "legible/robot/body_spheres.hpp"
+#include "legible/world/sphere_collision.hpp"
+#include "path_sampling.hpp"
+#include "sphere_pair_distance.hpp"
+
+namespace legible {
+
+using CollisionObject = fcl::CollisionObject<double>;
+
+struct RobotCollisionGeometry {
+  /// One collision shape of the robot.
+  struct Object {
+    int link = -1;
+    Pose origin = Pose::Identity();  ///< shape frame in the link frame
+    Shape shape;
+    /// Constructed once on the shape's FCL geometry (this computes the geometry's local AABB);
+    /// CollisionData copies it, which writes nothing to the geometry.
+    std::shared_ptr<const CollisionObject> prototype;
+    std::vector<Sphere> spheres;  ///< covering spheres in the shape frame (coveringSpheres)
+  };
+  std::vector<Object> objects;
+  std::vector<std::pair<int, int>> self_pairs;  ///< indices into objects, on enabled link pairs
+};
+
+namespace {
+
+RobotCollisionGeometryPtr buildGeometry(const RobotModel& robot) {
+  auto g = std::make_shared<RobotCollisionGeometry>();
+  for (const auto& c : robot.collisionGeometry()) {
+    RobotCollisionGeometry::Object o;
+    o.link = c.link;
+    o.origin = c.origin;
+    o.shape = c.shape;
+    o.prototype = std::make_shared<const CollisionObject>(makeFclGeometry(c.shape));
+    o.spheres = coveringSpheres(c.shape, Pose::Identity());
+    g->objects.push_back(std::move(o));
+  }
+  const int n = static_cast<int>(g->objects.size());
+  for (int a = 0; a < n; ++a)
+    for (int b = a + 1; b < n; ++b) {
+      const int la = g->objects[a].link, lb = g->objects[b].link;
+      if (la != lb && !robot.selfCollisionDisabled(la, lb)) g->self_pairs.emplace_back(a, b);
+    }
+  return g;
+}
+
+/// Robots by identity (weak pointer: owner and address), with their geometry.
+struct GeometryCache {
+  std::mutex mutex;
+  std::vector<std::pair<std::weak_ptr<const RobotModel>, RobotCollisionGeometryPtr>> entries;
+};
+
+GeometryCache& geometryCache() {
+  static GeometryCache cache;
+  return cache;
+}
+
+}  // namespace
+
+RobotCollisionGeometryPtr robotCollisionGeometry(const RobotModelPtr& robot) {
+  if (!robot) throw InvalidArgument("robot must not be null");
+  GeometryCache& cache = geometryCache();
+  std::lock_guard<std::mutex> lock(cache.mutex);
+  auto& entries = cache.entries;
+  entries.erase(std::remove_if(entries.begin(), entries.end(), [](const auto& e) { return e.first.expired(); }),
+                entries.end());
+  for (const auto& [key, geometry] : entries)
+    if (!key.owner_before(robot) && !robot.owner_before(key) && key.lock().get() == robot.get()) return geometry;
+  RobotCollisionGeometryPtr geometry = buildGeometry(*robot);
+  entries.emplace_back(robot, geometry);
+  return geometry;
+}
+
+std::size_t robotCollisionGeometryCacheSize() {
+  GeometryCache& cache = geometryCache();
+  std::lock_guard<std::mutex> lock(cache.mutex);
+  return static_cast<std::size_t>(std::count_if(cache.entries.begin(), cache.entries.end(),
+                                                [](const auto& e) { return !e.first.expired(); }));
+}
+
+/// The scene's objects as of one version.
+struct CollisionModel::Scene_ {
+  std::vector<std::shared_ptr<CollisionObject>> objects;
+  std::vector<std::string> names;
+  std::vector<Shape> shapes;  ///< keeps mesh data alive
+  std::vector<Pose> poses, inverse_poses;
+};
+
+struct CollisionModel::Covering {
+  std::once_flag once;
+  std::shared_ptr<const SphereCollisionModel> model;
+};
+
+CollisionModel::CollisionModel(RobotModelPtr robot, ScenePtr scene, CollisionCheckerOptions options)
+    : robot_(std::move(robot)), scene_(std::move(scene)), options_(options) {
+  if (!robot_) throw InvalidArgument("robot must not be null");
+  if (!scene_) throw InvalidArgument("scene must not be null");
+  geometry_ = robotCollisionGeometry(robot_);
+  scene_version_ = scene_->version();
+  scene_objects_ = std::make_unique<Scene_>();
+  for (const auto& o : scene_->objects()) {
+    scene_objects_->objects.push_back(o.fcl_object);
+    scene_objects_->names.push_back(o.name);
+    scene_objects_->shapes.push_back(o.shape);
+    scene_objects_->poses.push_back(o.pose);
+    scene_objects_->inverse_poses.push_back(o.pose.inverse());
+  }
+  covering_ = std::make_unique<Covering>();
+}
+
+CollisionModel::~CollisionModel() = default;
+
+int CollisionModel::numRobotObjects() const { return static_cast<int>(geometry_->objects.size()); }
+int CollisionModel::numSceneObjects() const { return static_cast<int>(scene_objects_->objects.size()); }
+int CollisionModel::numSelfPairs() const {
+  return options_.self_collision ? static_cast<int>(geometry_->self_pairs.size()) : 0;
+}
+
+const SphereCollisionModel* CollisionModel::covering() const {
+  std::call_once(covering_->once, [this] {
+    if (!options_.sphere_prepass || robot_->collisionGeometry().empty() ||
+        SphereCollisionModel::robotIsSpheres(*robot_) || !SphereCollisionModel::supports(*scene_))
+      return;
+    SphereCheckerOptions o;
+    o.self_collision = options_.self_collision;
+    covering_->model = std::make_shared<const SphereCollisionModel>(robot_, *scene_, o);
+  });
+  return covering_->model.get();
+}
+
+struct CollisionData::Impl {
+  /// Broadphase callback state: stops at the first colliding pair.
+  struct ManagerQuery {
+    fcl::CollisionRequest<double> request;
+    fcl::CollisionResult<double> result;
+    bool hit = false;
+  };
+  /// A pair for distance(): AABB gap, robot object, other (scene object or robot object).
+  struct Candidate {
+    double gap;
+    int robot;
+    int other;
+    bool self;
+  };
+  /// A (row, pair) of pathDistance with a lower bound `key` of its distance. stage 0: bound
+  /// from the boxes only; 1: refined by the spheres (or no sphere bound exists). prunable:
+  /// the key is a positive bound (a pair whose key cannot be pruned has key -inf).
+  struct Item {
+    double key;
+    double gap;
+    int row;
+    int robot;
+    int other;
+    bool self;
+    bool prunable;
+    int stage;
+  };
+
+  explicit Impl(const CollisionModel& model)
+      : kinematics(model.robot()), scratch(model.robot().dof()) {
+    for (const auto& o : model.robotGeometry()->objects) robot.push_back(std::make_unique<CollisionObject>(*o.prototype));
+    const auto& scene = *model.scene_objects_;
+    for (const auto& o : scene.objects) manager.registerObject(o.get());
+    manager.setup();
+    candidates.reserve(robot.size() * scene.objects.size() + model.robotGeometry()->self_pairs.size());
+    distance_request.enable_signed_distance = true;
+    distance_request.enable_nearest_points = true;
+    distance_request.gjk_solver_type = fcl::GST_LIBCCD;
+  }
+
+  KinematicsData kinematics;
+  std::vector<std::unique_ptr<CollisionObject>> robot;  ///< posed copies of the prototypes
+  fcl::DynamicAABBTreeCollisionManager<double> manager;
+  Vector scratch;
+  std::vector<Candidate> candidates;  // capacity kept across calls
+  std::unique_ptr<SphereCollisionData> covering_data;
+  fcl::CollisionRequest<double> collision_request;
+  fcl::CollisionResult<double> collision_result;
+  fcl::DistanceRequest<double> distance_request;
+  fcl::DistanceResult<double> distance_result;
+  // pathDistance: world pose of every robot object at every row, and the items.
+  std::vector<Pose> path_poses;
+  std::vector<Item> items;
+};
+
+CollisionData::CollisionData(const CollisionModel& model) : impl(std::make_unique<Impl>(model)) {}
+CollisionData::~CollisionData() = default;
+
+/// The checks, with access to the model's and data's internals.
+struct CollisionKernels {
+  using Impl = CollisionData::Impl;
+
+  static Pose worldPose(const RobotCollisionGeometry::Object& o, const KinematicsData& k) {
+    return k.link_poses[o.link] * o.origin;
+  }
+
+  static void place(CollisionObject& object, const Pose& world) {
+    object.setTransform(world.linear(), world.translation());
+    object.computeAABB();
+  }
+
+  static void pose(const CollisionModel& model, Impl& im, const Eigen::Ref<const Vector>& q) {
+    forwardKinematics(model.robot(), im.kinematics, q);
+    const auto& objects = model.geometry_->objects;
+    for (std::size_t r = 0; r < objects.size(); ++r) place(*im.robot[r], worldPose(objects[r], im.kinematics));
+  }
+
+  /// FCL treats meshes as surfaces; a robot part wholly inside a closed scene mesh touches no
+  /// triangle. Its origin (inside the convex part) is then inside the mesh: ray parity tells.
+  static bool insideSceneMesh(const CollisionModel& model, const CollisionObject* robot_object, int s) {
+    const auto& scene = *model.scene_objects_;
+    const Shape& shape = scene.shapes[s];
+    if (shape.type != ShapeType::Mesh || !robot_object->getAABB().overlap(scene.objects[s]->getAABB()))
+      return false;
+    const Mesh& mesh = *shape.mesh;
+    const Eigen::Vector3d p = scene.inverse_poses[s] * robot_object->getTranslation();
+    // A direction off every axis and diagonal keeps the ray clear of edges of regular meshes.
+    const Eigen::Vector3d dir = Eigen::Vector3d(0.5773502, 0.2113249, 0.7886751).normalized();
+    int hits = 0;
+    for (const auto& t : mesh.triangles) {
+      const Eigen::Vector3d& a = mesh.vertices[t[0]];
+      const Eigen::Vector3d e1 = mesh.vertices[t[1]] - a, e2 = mesh.vertices[t[2]] - a;
+      const Eigen::Vector3d pv = dir.cross(e2);
+      const double det = e1.dot(pv);
+      if (std::abs(det) < 1e-15) continue;
+      const Eigen::Vector3d tv = p - a;
+      const double u = tv.dot(pv) / det;
+      if (u < 0.0 || u > 1.0) continue;
+      const Eigen::Vector3d qv = tv.cross(e1);
+      const double v = dir.dot(qv) / det;
+      if (v < 0.0 || u + v > 1.0) continue;
+      if (e2.dot(qv) / det > 0.0) ++hits;
+    }
+    return hits % 2 == 1;
+  }
+
+  static bool insideAnySceneMesh(const CollisionModel& model, const Impl& im) {
+    for (const auto& r : im.robot)
+      for (int s = 0; s < model.numSceneObjects(); ++s)
+        if (insideSceneMesh(model, r.get(), s)) return true;
+    return false;
+  }
+
+  static bool pairCollides(Impl& im, const CollisionObject* a, const CollisionObject* b) {
+    if (!a->getAABB().overlap(b->getAABB())) return false;
+    im.collision_result.clear();
+    return fcl::collide(a, b, im.collision_request, im.collision_result) > 0;
+  }
+
+  static bool managerCallback(CollisionObject* o1, CollisionObject* o2, void* data) {
+    auto* query = static_cast<Impl::ManagerQuery*>(data);
+    query->result.clear();
+    if (fcl::collide(o1, o2, query->request, query->result) > 0) query->hit = true;
+    return query->hit;  // true stops the traversal
+  }
+
+  static bool sceneCollides(const CollisionModel& model, Impl& im) {
+    const auto& scene = *model.scene_objects_;
+    if (scene.objects.empty()) return false;
+    if (model.options_.broadphase == Broadphase::Manager) {
+      Impl::ManagerQuery query;
+      for (auto& r : im.robot) {
+        im.manager.collide(r.get(), &query, &CollisionKernels::managerCallback);
+        if (query.hit) return true;
+      }
+      return insideAnySceneMesh(model, im);
+    }
+    for (const auto& r : im.robot)
+      for (int s = 0; s < static_cast<int>(scene.objects.size()); ++s)
+        if (pairCollides(im, r.get(), scene.objects[s].get()) || insideSceneMesh(model, r.get(), s)) return true;
+    return false;
+  }
+
+  static bool selfCollides(const CollisionModel& model, Impl& im) {
+    for (const auto& [a, b] : model.geometry_->self_pairs)
+      if (pairCollides(im, im.robot[a].get(), im.robot[b].get())) return true;
+    return false;
+  }
+
+  static bool collides(const CollisionModel& model, CollisionData& data, const Eigen::Ref<const Vector>& q) {
+    ++data.checks;
+    Impl& im = *data.impl;
+    pose(model, im, q);
+    if (sceneCollides(model, im)) return true;
+    return model.options_.self_collision && selfCollides(model, im);
+  }
+
+  /// collides(q) after the covering-sphere pre-pass (when it applies).
+  static bool collidesWithPrepass(const CollisionModel& model, const SphereCollisionModel* covering,
+                                  CollisionData& data, const Eigen::Ref<const Vector>& q) {
+    if (covering && !sphereInCollision(*covering, *data.impl->covering_data, q)) {
+      ++data.checks;
+      return false;
+    }
+    return collides(model, data, q);
+  }
+
+  /// The pre-pass model, with this data's scratch for it.
+  static const SphereCollisionModel* prepass(const CollisionModel& model, Impl& im) {
+    const SphereCollisionModel* covering = model.covering();
+    if (covering && !im.covering_data) im.covering_data = std::make_unique<SphereCollisionData>(*covering);
+    return covering;
+  }
+
+  /// For a colliding pair: minus the deepest contact depth FCL's collision query reports (at
+  /// least 1e-9), with the contact point; false if the pair does not collide.
+  static bool contactDepth(const CollisionObject* a, const CollisionObject* b, double& d, Eigen::Vector3d& pa,
+                           Eigen::Vector3d& pb) {
+    fcl::CollisionRequest<double> request(16, true);
+    fcl::CollisionResult<double> result;
+    if (fcl::collide(a, b, request, result) == 0) return false;
+    double depth = 0.0;
+    for (std::size_t c = 0; c < result.numContacts(); ++c) {
+      const auto& contact = result.getContact(c);
+      if (contact.penetration_depth >= depth) {
+        depth = contact.penetration_depth;
+        pa = pb = contact.pos;
+      }
+    }
+    if (result.numContacts() > 0 && depth == 0.0) pa = pb = result.getContact(0).pos;
+    d = -std::max(depth, 1e-9);
+    return true;
+  }
+
+  /// Signed distance of one pair. FCL computes no signed distance for meshes: a colliding mesh
+  /// pair reports minus the deepest contact depth FCL gives, and at least 1e-9 m below zero
+  /// (the sign is right; the magnitude is a lower bound of the penetration).
+  static double pairDistance(Impl& im, const CollisionObject* a, const Shape& sa, const CollisionObject* b,
+                             const Shape& sb, Eigen::Vector3d& pa, Eigen::Vector3d& pb) {
+    // A sphere against a primitive: closed form (libccd may not terminate on such pairs).
+    double d = 0.0;
+    if (sa.type == ShapeType::Sphere &&
+        detail::spherePrimitiveDistance(a->getTranslation(), sa.radius, sb, b->getTransform(), d, pa, pb))
+      return d;
+    if (sb.type == ShapeType::Sphere &&
+        detail::spherePrimitiveDistance(b->getTranslation(), sb.radius, sa, a->getTransform(), d, pb, pa))
+      return d;
+    const bool mesh = sa.type == ShapeType::Mesh || sb.type == ShapeType::Mesh;
+    if (mesh && contactDepth(a, b, d, pa, pb)) return d;
+    im.distance_result.clear();
+    try {
+      fcl::distance(a, b, im.distance_request, im.distance_result);
+    } catch (const std::exception&) {
+      // libccd's EPA throws for some exactly coincident pairs (two equal boxes folded onto
+      // each other give a zero-area polytope face). Only penetrating pairs reach EPA, so the
+      // contact depth is the answer; failing that, the sign alone.
+      try {
+        if (contactDepth(a, b, d, pa, pb)) return d;
+      } catch (const std::exception&) {
+      }
+      pa = pb = 0.5 * (a->getTranslation() + b->getTranslation());
+      return -1e-9;
+    }
+    pa = im.distance_result.nearest_points[0];
+    pb = im.distance_result.nearest_points[1];
+    return im.distance_result.min_distance;
+  }
+
+  /// The signed distance fclDistance gives a pair at the current pose (a robot object wholly
+  /// inside a scene mesh counts as penetrating).
+  static double measure(const CollisionModel& model, Impl& im, int r, int other, bool self, Eigen::Vector3d& pa,
+                        Eigen::Vector3d& pb) {
+    const auto& objects = model.geometry_->objects;
+    const auto& scene = *model.scene_objects_;
+    const CollisionObject* a = im.robot[r].get();
+    const CollisionObject* b = self ? im.robot[other].get() : scene.objects[other].get();
+    const Shape& sb = self ? objects[other].shape : scene.shapes[other];
+    double d = pairDistance(im, a, objects[r].shape, b, sb, pa, pb);
+    // Wholly inside a scene mesh: FCL measured the gap to its surface; the pair penetrates.
+    if (!self && d > 0.0 && insideSceneMesh(model, a, other)) d = -d;
+    return d;
+  }
+
+  static void name(const CollisionModel& model, int r, int other, bool self, DistanceReport& report) {
+    const auto& links = model.robot().links();
+    const auto& objects = model.geometry_->objects;
+    report.link = links[objects[r].link].name;
+    report.self = self;
+    report.other = self ? links[objects[other].link].name : model.scene_objects_->names[other];
+  }
+
+  static DistanceReport distance(const CollisionModel& model, CollisionData& data, const Eigen::Ref<const Vector>& q) {
+    ++data.checks;
+    Impl& im = *data.impl;
+    pose(model, im, q);
+    const auto& scene = *model.scene_objects_;
+    DistanceReport report;
+    report.distance = std::numeric_limits<double>::infinity();
+    int best_robot = -1, best_other = -1;
+    bool best_self = false;
+    Eigen::Vector3d pa = Eigen::Vector3d::Zero(), pb = Eigen::Vector3d::Zero();
+    // Candidate pairs nearest-AABB first, so the best distance drops fast and the positive AABB
+    // gaps (lower bounds of the pair distances) cut the rest. Overlapping boxes bound nothing
+    // (the pair may penetrate deeply), so all of them are measured.
+    auto& candidates = im.candidates;
+    candidates.clear();
+    for (int r = 0; r < static_cast<int>(im.robot.size()); ++r)
+      for (int s = 0; s < static_cast<int>(scene.objects.size()); ++s)
+        candidates.push_back({im.robot[r]->getAABB().distance(scene.objects[s]->getAABB()), r, s, false});
+    if (model.options_.self_collision)
+      for (const auto& [a, b] : model.geometry_->self_pairs)
+        candidates.push_back({im.robot[a]->getAABB().distance(im.robot[b]->getAABB()), a, b, true});
+    std::sort(candidates.begin(), candidates.end(),
+              [](const Impl::Candidate& x, const Impl::Candidate& y) { return x.gap < y.gap; });
+    for (const auto& c : candidates) {
+      if (c.gap > 0.0 && c.gap >= report.distance) break;
+      const double d = measure(model, im, c.robot, c.other, c.self, pa, pb);
+      if (d < report.distance) {
+        report.distance = d;
+        report.point_on_link = pa;
+        report.point_on_other = pb;
+        best_robot = c.robot;
+        best_other = c.other;
+        best_self = c.self;
+      }
+    }
+    if (best_robot >= 0) name(model, best_robot, best_other, best_self, report);
+    return report;
+  }
+
+  /// FCL's GJK distance tolerance (GJKSolver_libccd::distance_tolerance): a sphere bound is
+  /// lowered by it before it may prune, so that FCL's rounding cannot let a pruned pair hold
+  /// the minimum.
+  static constexpr double kSphereBoundSlack = 1e-6;
+
+  /// Lower bound of the distance of a (row, pair) from the covering spheres of the robot
+  /// shape(s); -inf when there is none (spheres touching or penetrating, a scene mesh).
+  static double sphereBound(const CollisionModel& model, const Impl& im, const Impl::Item& item) {
+    const auto& objects = model.geometry_->objects;
+    const std::size_t m = objects.size();
+    const Pose& wa = im.path_poses[static_cast<std::size_t>(item.row) * m + item.robot];
+    const auto& sa = objects[item.robot].spheres;
+    double bound = std::numeric_limits<double>::infinity();
+    if (item.self) {
+      const Pose& wb = im.path_poses[static_cast<std::size_t>(item.row) * m + item.other];
+      const auto& sb = objects[item.other].spheres;
+      for (const Sphere& x : sa) {
+        const Eigen::Vector3d cx = wa * x.center;
+        for (const Sphere& y : sb) {
+          bound = std::min(bound, (cx - wb * y.center).norm() - x.radius - y.radius);
+          if (bound <= kSphereBoundSlack) return -std::numeric_limits<double>::infinity();
+        }
+      }
+    } else {
+      const auto& scene = *model.scene_objects_;
+      const Shape& shape = scene.shapes[item.other];
+      if (shape.type == ShapeType::Mesh) return -std::numeric_limits<double>::infinity();
+      const Pose& pose = scene.poses[item.other];
+      Eigen::Vector3d pa, pb;
+      for (const Sphere& x : sa) {
+        double d = 0.0;
+        if (!detail::spherePrimitiveDistance(wa * x.center, x.radius, shape, pose, d, pa, pb))
+          return -std::numeric_limits<double>::infinity();
+        bound = std::min(bound, d);
+        if (bound <= kSphereBoundSlack) return -std::numeric_limits<double>::infinity();
+      }
+    }
+    return sa.empty() ? -std::numeric_limits<double>::infinity() : bound - kSphereBoundSlack;
+  }
+
+  static PathDistanceReport pathDistance(const CollisionModel& model, CollisionData& data,
+                                         const Eigen::Ref<const RowMatrix>& trajectory) {
+    Impl& im = *data.impl;
+    const auto& objects = model.geometry_->objects;
+    const auto& scene = *model.scene_objects_;
+    const std::size_t m = objects.size();
+    const int rows = static_cast<int>(trajectory.rows());
+    PathDistanceReport out;
+    out.closest.distance = std::numeric_limits<double>::infinity();
+    data.checks += rows;
+    // Pass 1: every row's object poses and boxes, every (row, pair) with its box gap.
+    im.path_poses.resize(static_cast<std::size_t>(rows) * m);
+    auto& items = im.items;
+    items.clear();
+    const double minus_inf = -std::numeric_limits<double>::infinity();
+    auto add = [&](int row, int r, int other, bool self, double gap) {
+      // fclDistance prunes a pair by its gap only when the gap is positive; so does this.
+      items.push_back({gap > 0.0 ? gap : minus_inf, gap, row, r, other, self, gap > 0.0, 0});
+    };
+    for (int i = 0; i < rows; ++i) {
+      forwardKinematics(model.robot(), im.kinematics, trajectory.row(i).transpose());
+      for (std::size_t r = 0; r < m; ++r) {
+        const Pose world = worldPose(objects[r], im.kinematics);
+        im.path_poses[i * m + r] = world;
+        place(*im.robot[r], world);
+      }
+      for (std::size_t r = 0; r < m; ++r)
+        for (int s = 0; s < static_cast<int>(scene.objects.size()); ++s)
+          add(i, static_cast<int>(r), s, false, im.robot[r]->getAABB().distance(scene.objects[s]->getAABB()));
+      if (model.options_.self_collision)
+        for (const auto& [a, b] : model.geometry_->self_pairs)
+          add(i, a, b, true, im.robot[a]->getAABB().distance(im.robot[b]->getAABB()));
+    }
+    out.pairs = static_cast<std::int64_t>(items.size());
+    // Pass 2: lowest bound first; refine a box bound by the spheres before measuring.
+    const auto later = [](const Impl::Item& x, const Impl::Item& y) { return x.key > y.key; };
+    std::make_heap(items.begin(), items.end(), later);
+    int posed_row = -1;
+    Eigen::Vector3d pa = Eigen::Vector3d::Zero(), pb = Eigen::Vector3d::Zero();
+    int best_robot = -1, best_other = -1;
+    bool best_self = false;
+    while (!items.empty()) {
+      std::pop_heap(items.begin(), items.end(), later);
+      Impl::Item item = items.back();
+      items.pop_back();
+      if (item.prunable && item.key >= out.closest.distance) break;  // no bound left can win
+      if (item.stage == 0) {
+        const double sphere = sphereBound(model, im, item);
+        item.stage = 1;
+        if (sphere > 0.0 && sphere > item.key) {
+          item.key = sphere;
+          item.prunable = true;
+          items.push_back(item);
+          std::push_heap(items.begin(), items.end(), later);
+          continue;
+        }
+      }
+      if (item.row != posed_row) {
+        for (std::size_t r = 0; r < m; ++r) place(*im.robot[r], im.path_poses[item.row * m + r]);
+        posed_row = item.row;
+      }
+      ++out.exact_pairs;
+      const double d = measure(model, im, item.robot, item.other, item.self, pa, pb);
+      if (d < out.closest.distance) {
+        out.closest.distance = d;
+        out.closest.point_on_link = pa;
+        out.closest.point_on_other = pb;
+        out.waypoint = item.row;
+        best_robot = item.robot;
+        best_other = item.other;
+        best_self = item.self;
+      }
+    }
+    if (best_robot >= 0) name(model, best_robot, best_other, best_self, out.closest);
+    return out;
+  }
+};
+
+bool fclInCollision(const CollisionModel& model, CollisionData& data, const Eigen::Ref<const Vector>& q) {
+  return CollisionKernels::collides(model, data, q);
+}
+
+DistanceReport fclDistance(const CollisionModel& model, CollisionData& data, const Eigen::Ref<const Vector>& q) {
+  return CollisionKernels::distance(model, data, q);
+}
+
+PathDistanceReport fclPathDistance(const CollisionModel& model, CollisionData& data,
+                                   const Eigen::Ref<const RowMatrix>& trajectory) {
+  return CollisionKernels::pathDistance(model, data, trajectory);
+}
+
+PathCheckReport fclCheckSegment(const CollisionModel& model, CollisionData& data, const Eigen::Ref<const Vector>& q0,
+                                const Eigen::Ref<const Vector>& q1, double resolution) {
+  const SphereCollisionModel* covering = CollisionKernels::prepass(model, *data.impl);
+  return world::sampleSegment(q0, q1, resolution, data.impl->scratch, [&](const Vector& q) {
+    return CollisionKernels::collidesWithPrepass(model, covering, data, q);
+  });
+}
+
+PathCheckReport fclCheckPath(const CollisionModel& model, CollisionData& data,
+                             const Eigen::Ref<const RowMatrix>& trajectory, double resolution) {
+  const SphereCollisionModel* covering = CollisionKernels::prepass(model, *data.impl);
+  return world::samplePath(trajectory, resolution, data.impl->scratch, [&](const Vector& q) {
+    return CollisionKernels::collidesWithPrepass(model, covering, data, q);
+  });
+}
+
+}  // namespace legible
