@@ -124,7 +124,7 @@ test-asan: deps
 # instrumented, so races inside them are not seen; our code and the calls into them are
 # (tests/tsan/tsan.supp: the one report whose other side runs inside OMPL, and why).
 TSAN_BUILD_DIR ?= build-tsan
-TSAN_GTESTS ?= test_concurrent_solvers test_path_constraint_threads test_sphere_collision
+TSAN_GTESTS ?= test_concurrent_solvers test_path_constraint_threads test_sphere_collision test_collision_model
 TSAN_FILTER ?= *Thread*
 TSAN_ENV := TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1:history_size=4:suppressions=$(CURDIR)/tests/tsan/tsan.supp
 test-tsan: deps

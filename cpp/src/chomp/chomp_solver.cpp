@@ -571,12 +571,11 @@ Result ChompRun::finalise() {
   if (result.collision_checks > 0) result.us_per_check = 1e6 * check_seconds_ / result.collision_checks;
   result.constraint_violation = rule_->violation(result.trajectory);
   for (Term& t : terms_) result.scores[t.cost->name()] = t.cost->value(result.trajectory, *t.workspace);
-  // Clearance: FCL signed distance at every waypoint (SDF body spheres without FCL).
+  // Clearance: the minimum of FCL's signed distance over the waypoints, by branch and bound
+  // on covering-sphere bounds (the same value as one query per waypoint; SDF body spheres
+  // without FCL).
   if (options_.verify_with_fcl) {
-    double clearance = std::numeric_limits<double>::infinity();
-    for (int i = 0; i < n_points_; ++i)
-      clearance = std::min(clearance, checker_->distance(result.trajectory.row(i).transpose()).distance);
-    result.min_clearance = clearance;
+    result.min_clearance = checker_->pathDistance(result.trajectory).closest.distance;
   } else {
     result.min_clearance = obstacle_ ? ObstacleCost::workspace(*obstacle_workspace_).last_min_clearance
                                      : std::numeric_limits<double>::infinity();
