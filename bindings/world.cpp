@@ -157,11 +157,15 @@ py::tuple boundsTuple(const Eigen::AlignedBox3d& b) {
 /// A checker with a lock: Python threads may share one, while the core's checker may not be
 /// used by two threads at once. Checks run without the GIL on an immutable snapshot of the
 /// scene, re-taken (under the GIL) after each edit, so that another Python thread editing the
-/// scene cannot change it under a running check.
+/// scene cannot change it under a running check. A copy shares the core checker's model and
+/// has its own data and lock, so copies check in parallel.
 struct PyChecker {
   PyChecker(RobotHolder r, SceneHolder s, CollisionCheckerOptions o)
       : robot(std::move(r)), scene(std::move(s)), snapshot(std::make_shared<const Scene>(*scene)),
         checker(robot, snapshot, o) {}
+  /// Copies under other's lock (a running check may replace its model on a scene edit).
+  PyChecker(PyChecker& other, std::lock_guard<std::mutex>&)
+      : robot(other.robot), scene(other.scene), snapshot(other.snapshot), checker(other.checker) {}
   RobotHolder robot;
   SceneHolder scene;
   std::shared_ptr<const Scene> snapshot;  // read and replaced under the GIL only
@@ -320,6 +324,27 @@ void bindWorld(py::module_& m) {
         return pathDict(r);
       }, py::arg("trajectory"), py::arg("resolution") = 0.01,
          "Checks every waypoint and segment of a trajectory (N, dof); dict as check_segment.")
+      .def("path_distance", [](PyChecker& c, const py::object& traj) {
+        const RowMatrix T = matrixArg(traj, c.robot->dof(), "trajectory");
+        const PathDistanceReport r = c.run([&](CollisionChecker& k) { return k.pathDistance(T); });
+        py::dict d = distanceDict(r.closest);
+        d["waypoint"] = r.waypoint;
+        d["pairs"] = r.pairs;
+        d["exact_pairs"] = r.exact_pairs;
+        return d;
+      }, py::arg("trajectory"),
+         "Closest pair over the waypoints of a trajectory (N, dof): min of distance() over the rows,\n"
+         "the same value, by branch and bound on covering-sphere and box bounds. Dict as closest()\n"
+         "plus waypoint (row, -1 when nothing to measure), pairs and exact_pairs (FCL queries).")
+      .def("copy", [](PyChecker& c) {
+        std::lock_guard<std::mutex> lock(c.mutex);
+        return std::make_shared<PyChecker>(c, lock);
+      }, "A checker on the same robot, scene and options that shares this one's FCL model (no\n"
+         "geometry rebuilt) and has its own state, for use in another thread.")
+      .def("__copy__", [](PyChecker& c) {
+        std::lock_guard<std::mutex> lock(c.mutex);
+        return std::make_shared<PyChecker>(c, lock);
+      })
       .def_property_readonly("num_checks", [](PyChecker& c) {
         std::lock_guard<std::mutex> lock(c.mutex);
         return c.checker.numChecks();
