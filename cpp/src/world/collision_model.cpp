@@ -29,12 +29,45 @@ struct RobotCollisionGeometry {
     /// CollisionData copies it, which writes nothing to the geometry.
     std::shared_ptr<const CollisionObject> prototype;
     std::vector<Sphere> spheres;  ///< covering spheres in the shape frame (coveringSpheres)
+    /// Meshes only: spheres covering every triangle (FCL's mesh is its surface), of radius at
+    /// most kFineRadius, a tighter second bound than the capsule of coveringSpheres.
+    std::vector<Sphere> fine;
   };
   std::vector<Object> objects;
   std::vector<std::pair<int, int>> self_pairs;  ///< indices into objects, on enabled link pairs
 };
 
 namespace {
+
+/// Largest radius of the spheres covering a mesh's triangles (m).
+constexpr double kFineRadius = 0.015;
+
+/// Covers triangle (a, b, c) by spheres about the centroids of its pieces, halving the longest
+/// edge until a piece's farthest vertex from its centroid is within kFineRadius (a ball about
+/// the centroid through the farthest vertex contains the triangle: both are convex).
+void coverTriangle(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
+                   std::vector<Sphere>& out, int depth = 0) {
+  const Eigen::Vector3d g = (a + b + c) / 3.0;
+  const double r = std::sqrt(std::max({(a - g).squaredNorm(), (b - g).squaredNorm(), (c - g).squaredNorm()}));
+  if (r <= kFineRadius || depth >= 16) {
+    out.push_back({g, r});
+    return;
+  }
+  const double ab = (a - b).squaredNorm(), bc = (b - c).squaredNorm(), ca = (c - a).squaredNorm();
+  if (ab >= bc && ab >= ca) {
+    const Eigen::Vector3d m = 0.5 * (a + b);
+    coverTriangle(a, m, c, out, depth + 1);
+    coverTriangle(m, b, c, out, depth + 1);
+  } else if (bc >= ca) {
+    const Eigen::Vector3d m = 0.5 * (b + c);
+    coverTriangle(a, b, m, out, depth + 1);
+    coverTriangle(a, m, c, out, depth + 1);
+  } else {
+    const Eigen::Vector3d m = 0.5 * (c + a);
+    coverTriangle(a, b, m, out, depth + 1);
+    coverTriangle(m, b, c, out, depth + 1);
+  }
+}
 
 RobotCollisionGeometryPtr buildGeometry(const RobotModel& robot) {
   auto g = std::make_shared<RobotCollisionGeometry>();
@@ -45,6 +78,9 @@ RobotCollisionGeometryPtr buildGeometry(const RobotModel& robot) {
     o.shape = c.shape;
     o.prototype = std::make_shared<const CollisionObject>(makeFclGeometry(c.shape));
     o.spheres = coveringSpheres(c.shape, Pose::Identity());
+    if (c.shape.type == ShapeType::Mesh)
+      for (const auto& t : c.shape.mesh->triangles)
+        coverTriangle(c.shape.mesh->vertices[t[0]], c.shape.mesh->vertices[t[1]], c.shape.mesh->vertices[t[2]], o.fine);
     g->objects.push_back(std::move(o));
   }
   const int n = static_cast<int>(g->objects.size());
@@ -155,8 +191,9 @@ struct CollisionData::Impl {
     bool self;
   };
   /// A (row, pair) of pathDistance with a lower bound `key` of its distance. stage 0: bound
-  /// from the boxes only; 1: refined by the spheres (or no sphere bound exists). prunable:
-  /// the key is a positive bound (a pair whose key cannot be pruned has key -inf).
+  /// from the boxes only; 1: refined by the covering spheres; 2: by the triangle spheres of
+  /// meshes (or no finer bound exists). prunable: the key is a positive bound (a pair whose
+  /// key cannot be pruned has key -inf).
   struct Item {
     double key;
     double gap;
@@ -435,39 +472,77 @@ struct CollisionKernels {
   /// the minimum.
   static constexpr double kSphereBoundSlack = 1e-6;
 
-  /// Lower bound of the distance of a (row, pair) from the covering spheres of the robot
-  /// shape(s); -inf when there is none (spheres touching or penetrating, a scene mesh).
-  static double sphereBound(const CollisionModel& model, const Impl& im, const Impl::Item& item) {
-    const auto& objects = model.geometry_->objects;
-    const std::size_t m = objects.size();
-    const Pose& wa = im.path_poses[static_cast<std::size_t>(item.row) * m + item.robot];
-    const auto& sa = objects[item.robot].spheres;
+  /// Lower bound of the distance between sphere sets x (placed by wx) and y (by wy); -inf
+  /// once it reaches kSphereBoundSlack (touching or penetrating spheres bound nothing).
+  static double setBound(const std::vector<Sphere>& x, const Pose& wx, const std::vector<Sphere>& y, const Pose& wy) {
     double bound = std::numeric_limits<double>::infinity();
-    if (item.self) {
-      const Pose& wb = im.path_poses[static_cast<std::size_t>(item.row) * m + item.other];
-      const auto& sb = objects[item.other].spheres;
-      for (const Sphere& x : sa) {
-        const Eigen::Vector3d cx = wa * x.center;
-        for (const Sphere& y : sb) {
-          bound = std::min(bound, (cx - wb * y.center).norm() - x.radius - y.radius);
-          if (bound <= kSphereBoundSlack) return -std::numeric_limits<double>::infinity();
-        }
-      }
-    } else {
-      const auto& scene = *model.scene_objects_;
-      const Shape& shape = scene.shapes[item.other];
-      if (shape.type == ShapeType::Mesh) return -std::numeric_limits<double>::infinity();
-      const Pose& pose = scene.poses[item.other];
-      Eigen::Vector3d pa, pb;
-      for (const Sphere& x : sa) {
-        double d = 0.0;
-        if (!detail::spherePrimitiveDistance(wa * x.center, x.radius, shape, pose, d, pa, pb))
-          return -std::numeric_limits<double>::infinity();
-        bound = std::min(bound, d);
+    for (const Sphere& u : x) {
+      const Eigen::Vector3d cu = wx * u.center;
+      for (const Sphere& v : y) {
+        bound = std::min(bound, (cu - wy * v.center).norm() - u.radius - v.radius);
         if (bound <= kSphereBoundSlack) return -std::numeric_limits<double>::infinity();
       }
     }
-    return sa.empty() ? -std::numeric_limits<double>::infinity() : bound - kSphereBoundSlack;
+    return x.empty() || y.empty() ? -std::numeric_limits<double>::infinity() : bound - kSphereBoundSlack;
+  }
+
+  /// Lower bound of the distance between sphere set x (placed by wx) and a scene primitive.
+  static double primitiveBound(const std::vector<Sphere>& x, const Pose& wx, const Shape& shape, const Pose& pose) {
+    double bound = std::numeric_limits<double>::infinity();
+    Eigen::Vector3d pa, pb;
+    for (const Sphere& u : x) {
+      double d = 0.0;
+      if (!detail::spherePrimitiveDistance(wx * u.center, u.radius, shape, pose, d, pa, pb))
+        return -std::numeric_limits<double>::infinity();
+      bound = std::min(bound, d);
+      if (bound <= kSphereBoundSlack) return -std::numeric_limits<double>::infinity();
+    }
+    return x.empty() ? -std::numeric_limits<double>::infinity() : bound - kSphereBoundSlack;
+  }
+
+  /// Whether a (row, pair) has a bound of stage `stage` (1: covering spheres, 2: triangle spheres).
+  static bool hasStage(const CollisionModel& model, const Impl::Item& item, int stage) {
+    const auto& objects = model.geometry_->objects;
+    if (!item.self && model.scene_objects_->shapes[item.other].type == ShapeType::Mesh) return false;
+    if (stage == 1) return true;
+    return !objects[item.robot].fine.empty() || (item.self && !objects[item.other].fine.empty());
+  }
+
+  /// Lower bound of the distance of a (row, pair) at stage 1 or 2 (hasStage); -inf when the
+  /// spheres touch or penetrate.
+  static double sphereBound(const CollisionModel& model, const Impl& im, const Impl::Item& item, int stage) {
+    const auto& objects = model.geometry_->objects;
+    const std::size_t m = objects.size();
+    const auto& oa = objects[item.robot];
+    const Pose& wa = im.path_poses[static_cast<std::size_t>(item.row) * m + item.robot];
+    if (item.self) {
+      const auto& ob = objects[item.other];
+      const Pose& wb = im.path_poses[static_cast<std::size_t>(item.row) * m + item.other];
+      if (stage == 1) return setBound(oa.spheres, wa, ob.spheres, wb);
+      // Triangle spheres of one side against the covering spheres of the other (all pairs of
+      // triangle spheres would cost more than FCL's own query).
+      double bound = -std::numeric_limits<double>::infinity();
+      if (!oa.fine.empty()) bound = std::max(bound, setBound(oa.fine, wa, ob.spheres, wb));
+      if (!ob.fine.empty()) bound = std::max(bound, setBound(ob.fine, wb, oa.spheres, wa));
+      return bound;
+    }
+    const auto& scene = *model.scene_objects_;
+    return primitiveBound(stage == 1 ? oa.spheres : oa.fine, wa, scene.shapes[item.other], scene.poses[item.other]);
+  }
+
+  /// With the best value found below -kPruneDepth, a pair FCL finds apart cannot hold the
+  /// minimum: its signed distance is not below -kPruneDepth (libccd's sign near contact is
+  /// within this of FCL's boolean query; a robot object wholly inside a scene mesh is apart
+  /// for FCL yet penetrating, so that test comes first).
+  static constexpr double kPruneDepth = 1e-6;
+
+  static bool apart(const CollisionModel& model, Impl& im, const Impl::Item& item) {
+    const auto& scene = *model.scene_objects_;
+    const CollisionObject* a = im.robot[item.robot].get();
+    const CollisionObject* b = item.self ? im.robot[item.other].get() : scene.objects[item.other].get();
+    if (!item.self && insideSceneMesh(model, a, item.other)) return false;
+    im.collision_result.clear();
+    return fcl::collide(a, b, im.collision_request, im.collision_result) == 0;
   }
 
   static PathDistanceReport pathDistance(const CollisionModel& model, CollisionData& data,
@@ -516,21 +591,28 @@ struct CollisionKernels {
       Impl::Item item = items.back();
       items.pop_back();
       if (item.prunable && item.key >= out.closest.distance) break;  // no bound left can win
-      if (item.stage == 0) {
-        const double sphere = sphereBound(model, im, item);
-        item.stage = 1;
+      // Refine the bound stage by stage; a better bound goes back into the heap.
+      bool refined = false;
+      while (item.stage < 2 && !refined) {
+        ++item.stage;
+        if (!hasStage(model, item, item.stage)) continue;
+        const double sphere = sphereBound(model, im, item, item.stage);
         if (sphere > 0.0 && sphere > item.key) {
           item.key = sphere;
           item.prunable = true;
-          items.push_back(item);
-          std::push_heap(items.begin(), items.end(), later);
-          continue;
+          refined = true;
         }
+      }
+      if (refined) {
+        items.push_back(item);
+        std::push_heap(items.begin(), items.end(), later);
+        continue;
       }
       if (item.row != posed_row) {
         for (std::size_t r = 0; r < m; ++r) place(*im.robot[r], im.path_poses[item.row * m + r]);
         posed_row = item.row;
       }
+      if (out.closest.distance < -kPruneDepth && apart(model, im, item)) continue;
       ++out.exact_pairs;
       const double d = measure(model, im, item.robot, item.other, item.self, pa, pb);
       if (d < out.closest.distance) {

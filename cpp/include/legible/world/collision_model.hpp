@@ -53,7 +53,7 @@ struct PathDistanceReport {
   DistanceReport closest;  ///< closest.distance: +inf when there is nothing to measure
   int waypoint = -1;       ///< row of the trajectory the closest pair belongs to
   std::int64_t pairs = 0;        ///< (waypoint, pair) combinations the minimum ranges over
-  std::int64_t exact_pairs = 0;  ///< of those, measured with FCL's narrow phase
+  std::int64_t exact_pairs = 0;  ///< of those, measured (FCL distance or contact depth)
 };
 
 /// Result of checking a path or a segment at a resolution.
@@ -161,14 +161,17 @@ DistanceReport fclDistance(const CollisionModel& model, CollisionData& data, con
 
 /// The minimum over the rows q_i of `trajectory` of fclDistance(q_i).distance, the same value
 /// bit for bit, by branch and bound instead of one full query per row. Every (row, pair) gets a
-/// lower bound of its distance: the gap of the two FCL boxes, refined (when the box bound is
-/// the lowest left) by the covering spheres of the robot shape, which contain the shape, so a
-/// positive sphere distance bounds the shape's distance from below (a penetrating or touching
-/// sphere bounds nothing; a scene mesh has no sphere bound). Pairs are measured with FCL in
-/// increasing order of their bounds until the lowest bound left cannot beat the best measured
-/// value (the sphere bound less 1e-6 m, FCL's GJK tolerance, so rounding in FCL never lets a
-/// pruned pair hold the minimum; the box bound exactly as fclDistance prunes). Penetrating
-/// rows have no positive bound and are always measured. Counts one check per row.
+/// lower bound of its distance: the gap of the two FCL boxes, refined (each time it is the
+/// lowest bound left) by the covering spheres of the robot shape, then, for meshes, by spheres
+/// of at most 1.5 cm covering each triangle (FCL's mesh is its surface). Spheres containing the
+/// shape (its triangles) bound its distance from below when their own distance is positive; a
+/// touching or penetrating sphere bounds nothing, and a scene mesh has no sphere bound. Pairs
+/// are measured with FCL in increasing order of their bounds until the lowest bound left cannot
+/// beat the best measured value (sphere bounds less 1e-6 m, FCL's GJK tolerance, so FCL's
+/// rounding never lets a pruned pair hold the minimum; box gaps exactly as fclDistance prunes).
+/// Once the best value is a penetration (below -1e-6 m), a pair without a bound is measured
+/// only if FCL's boolean query finds it colliding (or it lies inside a scene mesh): an apart
+/// pair's distance is not negative. Counts one check per row.
 PathDistanceReport fclPathDistance(const CollisionModel& model, CollisionData& data,
                                    const Eigen::Ref<const RowMatrix>& trajectory);
 
