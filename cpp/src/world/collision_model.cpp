@@ -32,6 +32,13 @@ struct RobotCollisionGeometry {
     /// Meshes only: spheres covering every triangle (FCL's mesh is its surface), of radius at
     /// most kFineRadius, a tighter second bound than the capsule of coveringSpheres.
     std::vector<Sphere> fine;
+    /// Groups of consecutive fine spheres (at most kClusterSize) with a ball containing them,
+    /// so that a bound visits only the groups whose ball could lower it.
+    struct Cluster {
+      Sphere ball;
+      int begin = 0, end = 0;
+    };
+    std::vector<Cluster> clusters;
   };
   std::vector<Object> objects;
   std::vector<std::pair<int, int>> self_pairs;  ///< indices into objects, on enabled link pairs
@@ -69,6 +76,33 @@ void coverTriangle(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eig
   }
 }
 
+constexpr std::size_t kClusterSize = 24;
+
+/// Orders spheres[begin, end) into clusters by halving along the longest extent of their
+/// centres, and appends each cluster with its containing ball.
+void cluster(std::vector<Sphere>& spheres, std::size_t begin, std::size_t end,
+             std::vector<RobotCollisionGeometry::Object::Cluster>& out) {
+  Eigen::AlignedBox3d box;
+  for (std::size_t i = begin; i < end; ++i) box.extend(spheres[i].center);
+  if (end - begin <= kClusterSize) {
+    RobotCollisionGeometry::Object::Cluster c;
+    c.ball.center = box.center();
+    for (std::size_t i = begin; i < end; ++i)
+      c.ball.radius = std::max(c.ball.radius, (spheres[i].center - c.ball.center).norm() + spheres[i].radius);
+    c.begin = static_cast<int>(begin);
+    c.end = static_cast<int>(end);
+    out.push_back(c);
+    return;
+  }
+  int axis = 0;
+  box.sizes().maxCoeff(&axis);
+  const std::size_t mid = begin + (end - begin) / 2;
+  std::nth_element(spheres.begin() + begin, spheres.begin() + mid, spheres.begin() + end,
+                   [axis](const Sphere& x, const Sphere& y) { return x.center[axis] < y.center[axis]; });
+  cluster(spheres, begin, mid, out);
+  cluster(spheres, mid, end, out);
+}
+
 RobotCollisionGeometryPtr buildGeometry(const RobotModel& robot) {
   auto g = std::make_shared<RobotCollisionGeometry>();
   for (const auto& c : robot.collisionGeometry()) {
@@ -81,6 +115,7 @@ RobotCollisionGeometryPtr buildGeometry(const RobotModel& robot) {
     if (c.shape.type == ShapeType::Mesh)
       for (const auto& t : c.shape.mesh->triangles)
         coverTriangle(c.shape.mesh->vertices[t[0]], c.shape.mesh->vertices[t[1]], c.shape.mesh->vertices[t[2]], o.fine);
+    if (!o.fine.empty()) cluster(o.fine, 0, o.fine.size(), o.clusters);
     g->objects.push_back(std::move(o));
   }
   const int n = static_cast<int>(g->objects.size());
@@ -230,6 +265,8 @@ struct CollisionData::Impl {
   // pathDistance: world pose of every robot object at every row, and the items.
   std::vector<Pose> path_poses;
   std::vector<Item> items;
+  std::vector<std::pair<double, int>> cluster_order;  ///< (ball distance, cluster) of a bound
+  std::vector<Eigen::Vector3d> coarse_centers;        ///< world centres of a self bound's covering spheres
 };
 
 CollisionData::CollisionData(const CollisionModel& model) : impl(std::make_unique<Impl>(model)) {}
@@ -374,8 +411,16 @@ struct CollisionKernels {
   /// Signed distance of one pair. FCL computes no signed distance for meshes: a colliding mesh
   /// pair reports minus the deepest contact depth FCL gives, and at least 1e-9 m below zero
   /// (the sign is right; the magnitude is a lower bound of the penetration).
+  /// Mesh pairs at least this far apart under FCL's distance query do not touch (m).
+  static constexpr double kApartDistance = 1e-6;
+
+  /// With a positive finite `cutoff`, FCL's distance query starts from it as the best value
+  /// (its traversal prunes what cannot beat it) and `cutoff` comes back when the pair does not
+  /// beat it; a value below it is the same as without the cutoff (the same narrow-phase
+  /// computations on the pair that holds the minimum).
   static double pairDistance(Impl& im, const CollisionObject* a, const Shape& sa, const CollisionObject* b,
-                             const Shape& sb, Eigen::Vector3d& pa, Eigen::Vector3d& pb) {
+                             const Shape& sb, Eigen::Vector3d& pa, Eigen::Vector3d& pb,
+                             double cutoff = std::numeric_limits<double>::infinity()) {
     // A sphere against a primitive: closed form (libccd may not terminate on such pairs).
     double d = 0.0;
     if (sa.type == ShapeType::Sphere &&
@@ -385,8 +430,25 @@ struct CollisionKernels {
         detail::spherePrimitiveDistance(b->getTranslation(), sb.radius, sa, a->getTransform(), d, pb, pa))
       return d;
     const bool mesh = sa.type == ShapeType::Mesh || sb.type == ShapeType::Mesh;
+    const bool seeded = cutoff > 0.0 && std::isfinite(cutoff);
+    if (seeded && sa.type == ShapeType::Mesh && sb.type == ShapeType::Mesh) {
+      // Two meshes: FCL's BVH distance (closed-form triangle distances) is 0 for intersecting
+      // triangles, so a clearly positive value means FCL's collision query finds no contact,
+      // and the contact query below can be skipped with the same answer.
+      im.distance_result.clear();
+      im.distance_result.min_distance = cutoff;
+      fcl::distance(a, b, im.distance_request, im.distance_result);
+      const double md = im.distance_result.min_distance;
+      if (md > kApartDistance) {
+        if (!(md < cutoff)) return cutoff;
+        pa = im.distance_result.nearest_points[0];
+        pb = im.distance_result.nearest_points[1];
+        return md;
+      }
+    }
     if (mesh && contactDepth(a, b, d, pa, pb)) return d;
     im.distance_result.clear();
+    if (seeded) im.distance_result.min_distance = cutoff;
     try {
       fcl::distance(a, b, im.distance_request, im.distance_result);
     } catch (const std::exception&) {
@@ -400,6 +462,7 @@ struct CollisionKernels {
       pa = pb = 0.5 * (a->getTranslation() + b->getTranslation());
       return -1e-9;
     }
+    if (seeded && !(im.distance_result.min_distance < cutoff)) return cutoff;
     pa = im.distance_result.nearest_points[0];
     pb = im.distance_result.nearest_points[1];
     return im.distance_result.min_distance;
@@ -407,14 +470,17 @@ struct CollisionKernels {
 
   /// The signed distance fclDistance gives a pair at the current pose (a robot object wholly
   /// inside a scene mesh counts as penetrating).
+  /// With a cutoff (pairDistance), a pair that cannot beat it reports the cutoff instead.
   static double measure(const CollisionModel& model, Impl& im, int r, int other, bool self, Eigen::Vector3d& pa,
-                        Eigen::Vector3d& pb) {
+                        Eigen::Vector3d& pb, double cutoff = std::numeric_limits<double>::infinity()) {
     const auto& objects = model.geometry_->objects;
     const auto& scene = *model.scene_objects_;
     const CollisionObject* a = im.robot[r].get();
     const CollisionObject* b = self ? im.robot[other].get() : scene.objects[other].get();
     const Shape& sb = self ? objects[other].shape : scene.shapes[other];
-    double d = pairDistance(im, a, objects[r].shape, b, sb, pa, pb);
+    if (!self && std::isfinite(cutoff) && insideSceneMesh(model, a, other))
+      cutoff = std::numeric_limits<double>::infinity();  // its gap is negated below: measure it
+    double d = pairDistance(im, a, objects[r].shape, b, sb, pa, pb, cutoff);
     // Wholly inside a scene mesh: FCL measured the gap to its surface; the pair penetrates.
     if (!self && d > 0.0 && insideSceneMesh(model, a, other)) d = -d;
     return d;
@@ -500,6 +566,29 @@ struct CollisionKernels {
     return x.empty() ? -std::numeric_limits<double>::infinity() : bound - kSphereBoundSlack;
   }
 
+  /// Lower bound over the fine spheres of `o` (placed by wx) of `distance(centre, radius)`, a
+  /// signed distance to the other side that is exact or a lower bound for each sphere: groups
+  /// in increasing order of their ball's distance (a ball's distance bounds its spheres'),
+  /// stopping when no group left can lower it. -inf once it reaches kSphereBoundSlack.
+  template <typename Distance>
+  static double clusterBound(const RobotCollisionGeometry::Object& o, const Pose& wx, Impl& im, Distance distance) {
+    auto& order = im.cluster_order;
+    order.clear();
+    for (std::size_t k = 0; k < o.clusters.size(); ++k)
+      order.emplace_back(distance(wx * o.clusters[k].ball.center, o.clusters[k].ball.radius), static_cast<int>(k));
+    std::sort(order.begin(), order.end());
+    double bound = std::numeric_limits<double>::infinity();
+    for (const auto& [ball, k] : order) {
+      if (ball >= bound) break;
+      const auto& c = o.clusters[k];
+      for (int i = c.begin; i < c.end; ++i) {
+        bound = std::min(bound, distance(wx * o.fine[i].center, o.fine[i].radius));
+        if (bound <= kSphereBoundSlack) return -std::numeric_limits<double>::infinity();
+      }
+    }
+    return o.clusters.empty() ? -std::numeric_limits<double>::infinity() : bound - kSphereBoundSlack;
+  }
+
   /// Whether a (row, pair) has a bound of stage `stage` (1: covering spheres, 2: triangle spheres).
   static bool hasStage(const CollisionModel& model, const Impl::Item& item, int stage) {
     const auto& objects = model.geometry_->objects;
@@ -510,7 +599,7 @@ struct CollisionKernels {
 
   /// Lower bound of the distance of a (row, pair) at stage 1 or 2 (hasStage); -inf when the
   /// spheres touch or penetrate.
-  static double sphereBound(const CollisionModel& model, const Impl& im, const Impl::Item& item, int stage) {
+  static double sphereBound(const CollisionModel& model, Impl& im, const Impl::Item& item, int stage) {
     const auto& objects = model.geometry_->objects;
     const std::size_t m = objects.size();
     const auto& oa = objects[item.robot];
@@ -522,12 +611,30 @@ struct CollisionKernels {
       // Triangle spheres of one side against the covering spheres of the other (all pairs of
       // triangle spheres would cost more than FCL's own query).
       double bound = -std::numeric_limits<double>::infinity();
-      if (!oa.fine.empty()) bound = std::max(bound, setBound(oa.fine, wa, ob.spheres, wb));
-      if (!ob.fine.empty()) bound = std::max(bound, setBound(ob.fine, wb, oa.spheres, wa));
+      auto against = [&im](const std::vector<Sphere>& coarse, const Pose& w) {
+        auto& centers = im.coarse_centers;
+        centers.clear();
+        for (const Sphere& v : coarse) centers.push_back(w * v.center);
+        return [&coarse, &centers](const Eigen::Vector3d& c, double r) {
+          double d = std::numeric_limits<double>::infinity();
+          for (std::size_t j = 0; j < coarse.size(); ++j) d = std::min(d, (c - centers[j]).norm() - r - coarse[j].radius);
+          return d;
+        };
+      };
+      if (!oa.fine.empty()) bound = std::max(bound, clusterBound(oa, wa, im, against(ob.spheres, wb)));
+      if (!ob.fine.empty()) bound = std::max(bound, clusterBound(ob, wb, im, against(oa.spheres, wa)));
       return bound;
     }
     const auto& scene = *model.scene_objects_;
-    return primitiveBound(stage == 1 ? oa.spheres : oa.fine, wa, scene.shapes[item.other], scene.poses[item.other]);
+    const Shape& shape = scene.shapes[item.other];
+    const Pose& pose = scene.poses[item.other];
+    if (stage == 1) return primitiveBound(oa.spheres, wa, shape, pose);
+    return clusterBound(oa, wa, im, [&shape, &pose](const Eigen::Vector3d& c, double r) {
+      double d = 0.0;
+      Eigen::Vector3d pa, pb;
+      detail::spherePrimitiveDistance(c, r, shape, pose, d, pa, pb);  // a primitive: never false here
+      return d;
+    });
   }
 
   /// With the best value found below -kPruneDepth, a pair FCL finds apart cannot hold the
@@ -614,7 +721,7 @@ struct CollisionKernels {
       }
       if (out.closest.distance < -kPruneDepth && apart(model, im, item)) continue;
       ++out.exact_pairs;
-      const double d = measure(model, im, item.robot, item.other, item.self, pa, pb);
+      const double d = measure(model, im, item.robot, item.other, item.self, pa, pb, out.closest.distance);
       if (d < out.closest.distance) {
         out.closest.distance = d;
         out.closest.point_on_link = pa;
