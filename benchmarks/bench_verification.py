@@ -126,11 +126,18 @@ def main():
     ratios = {key: statistics.median(r["before"][key] / r["after"][key] for r in rows)
               for key in ("build_s", "clearance_s", "verify_s", "total_s")}
     within_goal = sum(r["after"]["total_s"] <= GOAL_S for r in rows)
+    free = [r for r in rows if r["collision_free"]]
+    free_after = statistics.median(r["after"]["total_s"] for r in free) if free else float("nan")
+    free_before = statistics.median(r["before"]["total_s"] for r in free) if free else float("nan")
+    free_within = sum(r["after"]["total_s"] <= GOAL_S for r in free)
     out = {"problems": len(rows), "waypoints": args.waypoints, "resolution": resolution, "budget_s": args.budget,
            "load_average_1_5_15": {"start": load_before, "end": load_after}, "cpus": os.cpu_count(),
            "machine": platform.processor() or platform.machine(), "summary": summary,
            "median_ratio_before_over_after": ratios, "after_total_within_20ms": within_goal,
-           "penetrating_results": sum(r["min_clearance"] < 0 for r in rows), "rows": rows}
+           "penetrating_results": sum(r["min_clearance"] < 0 for r in rows),
+           "collision_free_results": {"count": len(free), "median_after_total_s": free_after,
+                                      "median_before_total_s": free_before, "after_total_within_20ms": free_within},
+           "rows": rows}
     os.makedirs(args.out, exist_ok=True)
     with open(os.path.join(args.out, "verification.json"), "w") as f:
         json.dump(out, f, indent=1)
@@ -165,8 +172,10 @@ def main():
         "",
         f"After: build + verification within 20 ms on {within_goal} of {len(rows)} results. The clearance is the "
         "same value bit for bit both ways (asserted, and equal to the solver's `min_clearance`); "
-        f"{out['penetrating_results']} of the results penetrate (negative clearance: every pair of those rows is "
-        "measured).",
+        f"{out['penetrating_results']} of the results penetrate (negative clearance; there, once a penetration "
+        "is found, a pair without a positive bound is measured only if FCL's boolean query finds it colliding). "
+        f"Collision-free results only ({len(free)}): median build + verification {ms(free_after)} ms after, "
+        f"{ms(free_before)} ms before; within 20 ms on {free_within} of them.",
         "",
         "Before: every checker built the robot's BVHs (a fresh RobotModel here) and the clearance was one full FCL "
         "distance query per waypoint. After: the robot's FCL geometry is built once per RobotModel and shared "

@@ -83,8 +83,9 @@ struct CollisionCheckerOptions {
 };
 
 /// The FCL geometry of one robot: a posed-object prototype per collision shape (geometry built
-/// and its local AABB computed once), the covering spheres of each shape in its own frame, and
-/// the robot-robot pairs of shapes on links whose pair is enabled. Immutable; shared.
+/// and its local AABB computed once), the covering spheres of each shape in its own frame (and,
+/// for meshes, spheres of at most 1.5 cm covering each triangle, in clusters), and the
+/// robot-robot pairs of shapes on links whose pair is enabled. Immutable; shared.
 struct RobotCollisionGeometry;
 using RobotCollisionGeometryPtr = std::shared_ptr<const RobotCollisionGeometry>;
 
@@ -171,7 +172,10 @@ DistanceReport fclDistance(const CollisionModel& model, CollisionData& data, con
 /// rounding never lets a pruned pair hold the minimum; box gaps exactly as fclDistance prunes).
 /// Once the best value is a penetration (below -1e-6 m), a pair without a bound is measured
 /// only if FCL's boolean query finds it colliding (or it lies inside a scene mesh): an apart
-/// pair's distance is not negative. Counts one check per row.
+/// pair's distance is not negative. A measured pair starts FCL's distance query from the best
+/// value so far (its BVH traversal prunes what cannot beat it; the pair holding the minimum
+/// gets the same computations as without), and two meshes clearly apart under that query
+/// (> 1e-6 m) skip the contact query, which would find nothing. Counts one check per row.
 PathDistanceReport fclPathDistance(const CollisionModel& model, CollisionData& data,
                                    const Eigen::Ref<const RowMatrix>& trajectory);
 
