@@ -180,8 +180,12 @@ def main():
         "Before: every checker built the robot's BVHs (a fresh RobotModel here) and the clearance was one full FCL "
         "distance query per waypoint. After: the robot's FCL geometry is built once per RobotModel and shared "
         "(CollisionModel), and the clearance is `path_distance`: each (waypoint, pair) gets a lower bound (box gap, "
-        "then the covering spheres of the link's mesh), and FCL measures pairs in increasing order of bound until "
-        "no bound left can beat the best measured value.",
+        "then the capsule of covering spheres of the link's mesh, then spheres of at most 1.5 cm over its triangles), "
+        "and FCL measures pairs in increasing order of bound, each query starting from the best value so far, until "
+        "no bound left can beat the best measured value. Most of the remaining queries are self pairs: probed on "
+        "bookshelf_small-0050 and box-0050, the scene pairs alone need 7-8 FCL queries (1-2 ms) and the self pairs "
+        "100-165; on box-0050 the closest self pair at every waypoint is panda_link5 - panda_link7, 2.13-2.2 cm "
+        "apart along the whole path, so nearly every waypoint lies within a bound's slack of the minimum.",
         "",
         "| problem | CHOMP | clearance (m) | before: build / check / clearance (ms) | after: build / check / clearance (ms) | FCL pair queries after |",
         "|---|---|---|---|---|---|",

@@ -7,6 +7,9 @@
 // (free and penetrating).
 #include <gtest/gtest.h>
 
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/collision_object.h>
+
 #include <cstring>
 #include <random>
 #include <regex>
@@ -209,6 +212,60 @@ TEST(CollisionModel, CheckerCopiesInThreadsAgree) {
     });
   for (auto& th : threads) th.join();
   for (int t = 0; t < 3; ++t) EXPECT_EQ(mismatches[t], 0) << "thread " << t;
+}
+
+/// Reference verdict: FK, then fcl::collide on every scene and enabled self pair, no pre-tests.
+bool directFclCollides(const RobotModel& robot, const Scene& scene, const Vector& q, bool self) {
+  KinematicsData kin(robot);
+  forwardKinematics(robot, kin, q);
+  std::vector<std::unique_ptr<fcl::CollisionObjectd>> objects;
+  for (const auto& g : robot.collisionGeometry()) {
+    const Pose w = kin.link_poses[g.link] * g.origin;
+    objects.push_back(std::make_unique<fcl::CollisionObjectd>(makeFclGeometry(g.shape), w.linear(), w.translation()));
+  }
+  auto collide = [](const fcl::CollisionObjectd* a, const fcl::CollisionObjectd* b) {
+    fcl::CollisionRequestd request;
+    fcl::CollisionResultd result;
+    return fcl::collide(a, b, request, result) > 0;
+  };
+  for (const auto& o : objects)
+    for (const auto& s : scene.objects())
+      if (collide(o.get(), s.fcl_object.get())) return true;
+  const auto& g = robot.collisionGeometry();
+  if (self)
+    for (std::size_t a = 0; a < objects.size(); ++a)
+      for (std::size_t b = a + 1; b < objects.size(); ++b)
+        if (g[a].link != g[b].link && !robot.selfCollisionDisabled(g[a].link, g[b].link) &&
+            collide(objects[a].get(), objects[b].get()))
+          return true;
+  return false;
+}
+
+// The sphere pre-tests of each pair (covering and triangle spheres) only skip FCL where it
+// would find no contact: verdicts equal FCL on every pair (scenes without meshes inside which
+// a link could hide, so that the ray-parity rule does not apply).
+TEST(CollisionModel, PairSpherePreTestsKeepFclsVerdict) {
+  auto scene = std::make_shared<Scene>(*primitiveScene());
+  scene->addMesh(cube(0.15), at(0.5, 0.3, 0.1), "crate");
+  int collisions = 0, total = 0;
+  for (const RobotModelPtr& robot : {meshFixture(), robots::wam7()})
+    for (Broadphase broadphase : {Broadphase::Manager, Broadphase::AabbLoop})
+      for (bool self : {true, false}) {
+        CollisionCheckerOptions options;
+        options.broadphase = broadphase;
+        options.self_collision = self;
+        CollisionChecker checker(robot, scene, options);
+        std::mt19937_64 rng(19);
+        for (int i = 0; i < 150; ++i) {
+          const Vector q = test::randomConfiguration(*robot, rng);
+          const bool expected = directFclCollides(*robot, *scene, q, self);
+          EXPECT_EQ(checker.inCollision(q), expected) << robot->name() << " " << q.transpose();
+          collisions += expected;
+          ++total;
+        }
+      }
+  EXPECT_GT(collisions, total / 10);
+  EXPECT_LT(collisions, total - total / 10);
 }
 
 TEST(CollisionModel, PathDistanceEqualsTheMinimumOfThePerWaypointDistances) {

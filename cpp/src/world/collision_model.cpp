@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 #include <mutex>
+#include <unordered_map>
 
 #include "legible/robot/body_spheres.hpp"
 #include "legible/world/sphere_collision.hpp"
@@ -164,6 +165,7 @@ std::size_t robotCollisionGeometryCacheSize() {
 /// The scene's objects as of one version.
 struct CollisionModel::Scene_ {
   std::vector<std::shared_ptr<CollisionObject>> objects;
+  std::unordered_map<const CollisionObject*, int> index;  ///< position in objects
   std::vector<std::string> names;
   std::vector<Shape> shapes;  ///< keeps mesh data alive
   std::vector<Pose> poses, inverse_poses;
@@ -187,6 +189,7 @@ CollisionModel::CollisionModel(RobotModelPtr robot, ScenePtr scene, CollisionChe
     scene_objects_->shapes.push_back(o.shape);
     scene_objects_->poses.push_back(o.pose);
     scene_objects_->inverse_poses.push_back(o.pose.inverse());
+    scene_objects_->index.emplace(o.fcl_object.get(), static_cast<int>(scene_objects_->objects.size()) - 1);
   }
   covering_ = std::make_unique<Covering>();
 }
@@ -217,6 +220,9 @@ struct CollisionData::Impl {
     fcl::CollisionRequest<double> request;
     fcl::CollisionResult<double> result;
     bool hit = false;
+    const CollisionModel* model = nullptr;
+    Impl* data = nullptr;
+    int robot = -1;  ///< the robot object being queried
   };
   /// A pair for distance(): AABB gap, robot object, other (scene object or robot object).
   struct Candidate {
@@ -335,6 +341,11 @@ struct CollisionKernels {
 
   static bool managerCallback(CollisionObject* o1, CollisionObject* o2, void* data) {
     auto* query = static_cast<Impl::ManagerQuery*>(data);
+    const auto& index = query->model->scene_objects_->index;
+    const CollisionObject* scene_object = o1 == query->data->robot[query->robot].get() ? o2 : o1;
+    const auto found = index.find(scene_object);
+    if (found != index.end() && spheresApart(*query->model, *query->data, query->robot, found->second, false))
+      return false;
     query->result.clear();
     if (fcl::collide(o1, o2, query->request, query->result) > 0) query->hit = true;
     return query->hit;  // true stops the traversal
@@ -345,21 +356,31 @@ struct CollisionKernels {
     if (scene.objects.empty()) return false;
     if (model.options_.broadphase == Broadphase::Manager) {
       Impl::ManagerQuery query;
-      for (auto& r : im.robot) {
-        im.manager.collide(r.get(), &query, &CollisionKernels::managerCallback);
+      query.model = &model;
+      query.data = &im;
+      for (std::size_t r = 0; r < im.robot.size(); ++r) {
+        query.robot = static_cast<int>(r);
+        im.manager.collide(im.robot[r].get(), &query, &CollisionKernels::managerCallback);
         if (query.hit) return true;
       }
       return insideAnySceneMesh(model, im);
     }
-    for (const auto& r : im.robot)
-      for (int s = 0; s < static_cast<int>(scene.objects.size()); ++s)
-        if (pairCollides(im, r.get(), scene.objects[s].get()) || insideSceneMesh(model, r.get(), s)) return true;
+    for (std::size_t r = 0; r < im.robot.size(); ++r)
+      for (int s = 0; s < static_cast<int>(scene.objects.size()); ++s) {
+        const CollisionObject* a = im.robot[r].get();
+        if (insideSceneMesh(model, a, s)) return true;
+        if (!a->getAABB().overlap(scene.objects[s]->getAABB()) || spheresApart(model, im, static_cast<int>(r), s, false))
+          continue;
+        if (pairCollides(im, a, scene.objects[s].get())) return true;
+      }
     return false;
   }
 
   static bool selfCollides(const CollisionModel& model, Impl& im) {
-    for (const auto& [a, b] : model.geometry_->self_pairs)
+    for (const auto& [a, b] : model.geometry_->self_pairs) {
+      if (!im.robot[a]->getAABB().overlap(im.robot[b]->getAABB()) || spheresApart(model, im, a, b, true)) continue;
       if (pairCollides(im, im.robot[a].get(), im.robot[b].get())) return true;
+    }
     return false;
   }
 
@@ -591,22 +612,44 @@ struct CollisionKernels {
 
   /// Whether a (row, pair) has a bound of stage `stage` (1: covering spheres, 2: triangle spheres).
   static bool hasStage(const CollisionModel& model, const Impl::Item& item, int stage) {
+    return hasStage(model, item.robot, item.other, item.self, stage);
+  }
+  static bool hasStage(const CollisionModel& model, int r, int other, bool self, int stage) {
     const auto& objects = model.geometry_->objects;
-    if (!item.self && model.scene_objects_->shapes[item.other].type == ShapeType::Mesh) return false;
+    if (!self && model.scene_objects_->shapes[other].type == ShapeType::Mesh) return false;
     if (stage == 1) return true;
-    return !objects[item.robot].fine.empty() || (item.self && !objects[item.other].fine.empty());
+    return !objects[r].fine.empty() || (self && !objects[other].fine.empty());
+  }
+
+  /// True if the spheres prove robot object r apart from scene object `other` (or robot object
+  /// `other`) at the current poses: a positive bound, so FCL's collision query would find no
+  /// contact (the spheres contain the shape, for meshes its triangles, which are what FCL tests).
+  static bool spheresApart(const CollisionModel& model, Impl& im, int r, int other, bool self) {
+    const Pose& wa = im.robot[r]->getTransform();
+    const Pose& wb = self ? im.robot[other]->getTransform() : wa;
+    for (int stage = 1; stage <= 2; ++stage)
+      if (hasStage(model, r, other, self, stage) && pairBound(model, im, r, other, self, wa, wb, stage) > 0.0)
+        return true;
+    return false;
   }
 
   /// Lower bound of the distance of a (row, pair) at stage 1 or 2 (hasStage); -inf when the
   /// spheres touch or penetrate.
   static double sphereBound(const CollisionModel& model, Impl& im, const Impl::Item& item, int stage) {
+    const std::size_t m = model.geometry_->objects.size();
+    const std::size_t row = static_cast<std::size_t>(item.row) * m;
+    return pairBound(model, im, item.robot, item.other, item.self, im.path_poses[row + item.robot],
+                     item.self ? im.path_poses[row + item.other] : im.path_poses[row + item.robot], stage);
+  }
+
+  /// The stage-1 or stage-2 sphere bound of robot object r (at world pose wa) against scene
+  /// object `other` or, if self, robot object `other` (at wb); the pair must have the stage.
+  static double pairBound(const CollisionModel& model, Impl& im, int r, int other, bool self, const Pose& wa,
+                          const Pose& wb, int stage) {
     const auto& objects = model.geometry_->objects;
-    const std::size_t m = objects.size();
-    const auto& oa = objects[item.robot];
-    const Pose& wa = im.path_poses[static_cast<std::size_t>(item.row) * m + item.robot];
-    if (item.self) {
-      const auto& ob = objects[item.other];
-      const Pose& wb = im.path_poses[static_cast<std::size_t>(item.row) * m + item.other];
+    const auto& oa = objects[r];
+    if (self) {
+      const auto& ob = objects[other];
       if (stage == 1) return setBound(oa.spheres, wa, ob.spheres, wb);
       // Triangle spheres of one side against the covering spheres of the other (all pairs of
       // triangle spheres would cost more than FCL's own query).
@@ -626,8 +669,8 @@ struct CollisionKernels {
       return bound;
     }
     const auto& scene = *model.scene_objects_;
-    const Shape& shape = scene.shapes[item.other];
-    const Pose& pose = scene.poses[item.other];
+    const Shape& shape = scene.shapes[other];
+    const Pose& pose = scene.poses[other];
     if (stage == 1) return primitiveBound(oa.spheres, wa, shape, pose);
     return clusterBound(oa, wa, im, [&shape, &pose](const Eigen::Vector3d& c, double r) {
       double d = 0.0;
