@@ -8,11 +8,13 @@ meshes, the MBM scene's boxes and cylinders). For each result trajectory the ver
 ends with is timed both ways, interleaved in one process (the order alternates per problem):
 
 - before (round 1): the checker is built from scratch (every checker built the robot's BVHs),
-  ``check_path`` at CHOMP's ``collision_check_resolution`` (with its covering-sphere pre-pass),
-  and the clearance as one FCL ``distance`` query per waypoint (the minimum over them);
+  ``check_path`` at CHOMP's ``collision_check_resolution`` (with its covering-sphere pre-pass,
+  FCL's narrow phase on every pair whose boxes overlap: ``pair_spheres=False``), and the
+  clearance as one FCL ``distance`` query per waypoint (the minimum over them);
 - after: the checker for a robot whose geometry is already cached (any earlier checker of the
-  same RobotModel, e.g. the solve's own), the same ``check_path``, and ``path_distance`` (branch
-  and bound on covering-sphere bounds, FCL only where a bound could beat the best so far).
+  same RobotModel, e.g. the solve's own), ``check_path`` with the per-pair sphere pre-tests, and
+  ``path_distance`` (branch and bound on sphere bounds, FCL only where a bound could beat the
+  best so far).
 
 The clearances must be equal (bit for bit, asserted); "cold" builds use a fresh RobotModel of
 the same URDF so that nothing is cached. Medians over the problems, with the machine's load
@@ -58,7 +60,7 @@ def timed(f):
 
 def verify_before(p, trajectory, resolution):
     robot = fresh_mesh_panda(p.features["group"])
-    build, checker = timed(lambda: lg.CollisionChecker(robot, p.scene))
+    build, checker = timed(lambda: lg.CollisionChecker(robot, p.scene, pair_spheres=False))
     check, report = timed(lambda: checker.check_path(trajectory, resolution))
     clear, clearance = timed(lambda: min(checker.distance(q) for q in trajectory))
     return {"build_s": build, "check_path_s": check, "clearance_s": clear, "clearance": clearance,
@@ -124,7 +126,7 @@ def main():
 
     summary = {"before": side("before"), "after": side("after")}
     ratios = {key: statistics.median(r["before"][key] / r["after"][key] for r in rows)
-              for key in ("build_s", "clearance_s", "verify_s", "total_s")}
+              for key in ("build_s", "check_path_s", "clearance_s", "verify_s", "total_s")}
     within_goal = sum(r["after"]["total_s"] <= GOAL_S for r in rows)
     free = [r for r in rows if r["collision_free"]]
     free_after = statistics.median(r["after"]["total_s"] for r in free) if free else float("nan")
@@ -160,7 +162,8 @@ def main():
         "|---|---|---|---|",
         f"| checker build (ms) | {ms(summary['before']['build_s'])} | {ms(summary['after']['build_s'])} | "
         f"{ratios['build_s']:.0f}x |",
-        f"| `check_path` (ms) | {ms(summary['before']['check_path_s'])} | {ms(summary['after']['check_path_s'])} | |",
+        f"| `check_path` (ms) | {ms(summary['before']['check_path_s'])} | {ms(summary['after']['check_path_s'])} | "
+        f"{ratios['check_path_s']:.1f}x |",
         f"| clearance (ms) | {ms(summary['before']['clearance_s'])} | {ms(summary['after']['clearance_s'])} | "
         f"{ratios['clearance_s']:.1f}x |",
         f"| FCL queries for the clearance | {summary['before']['fcl_queries']:.0f} waypoints | "
@@ -177,9 +180,12 @@ def main():
         f"Collision-free results only ({len(free)}): median build + verification {ms(free_after)} ms after, "
         f"{ms(free_before)} ms before; within 20 ms on {free_within} of them.",
         "",
-        "Before: every checker built the robot's BVHs (a fresh RobotModel here) and the clearance was one full FCL "
+        "Before: every checker built the robot's BVHs (a fresh RobotModel here), `check_path` sent every pair "
+        "whose boxes overlap to FCL once the whole-robot covering spheres failed (they fail on every sample of these "
+        "paths: the Panda's capsule covers overlap the shelves), and the clearance was one full FCL "
         "distance query per waypoint. After: the robot's FCL geometry is built once per RobotModel and shared "
-        "(CollisionModel), and the clearance is `path_distance`: each (waypoint, pair) gets a lower bound (box gap, "
+        "(CollisionModel), `check_path` first tests each such pair's covering and triangle spheres (FCL only where "
+        "they touch), and the clearance is `path_distance`: each (waypoint, pair) gets a lower bound (box gap, "
         "then the capsule of covering spheres of the link's mesh, then spheres of at most 1.5 cm over its triangles), "
         "and FCL measures pairs in increasing order of bound, each query starting from the best value so far, until "
         "no bound left can beat the best measured value. Most of the remaining queries are self pairs: probed on "

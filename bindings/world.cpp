@@ -283,12 +283,18 @@ void bindWorld(py::module_& m) {
 
   py::class_<PyChecker, std::shared_ptr<PyChecker>>(m, "CollisionChecker",
       "FCL collision checks of a robot against a scene and itself. Edits of the scene are seen\n"
-      "on the next call. broadphase: 'manager' (FCL dynamic AABB tree, default) or 'loop'.")
-      .def(py::init([](RobotHolder robot, SceneHolder scene, const std::string& broadphase, bool self_collision) {
+      "on the next call. broadphase: 'manager' (FCL dynamic AABB tree, default) or 'loop'.\n"
+      "pair_spheres: sphere pre-tests per pair before FCL's narrow phase (same verdicts; False\n"
+      "sends every pair whose boxes overlap to FCL, for comparisons).")
+      .def(py::init([](RobotHolder robot, SceneHolder scene, const std::string& broadphase, bool self_collision,
+                       bool pair_spheres) {
         if (!robot) throw InvalidArgument("robot must be a legible.Robot");
         if (!scene) throw InvalidArgument("scene must be a legible.Scene");
-        return std::make_shared<PyChecker>(robot, scene, CollisionCheckerOptions{broadphaseArg(broadphase), self_collision});
-      }), py::arg("robot"), py::arg("scene"), py::arg("broadphase") = "manager", py::arg("self_collision") = true)
+        CollisionCheckerOptions options{broadphaseArg(broadphase), self_collision};
+        options.pair_spheres = pair_spheres;
+        return std::make_shared<PyChecker>(robot, scene, options);
+      }), py::arg("robot"), py::arg("scene"), py::arg("broadphase") = "manager", py::arg("self_collision") = true,
+         py::arg("pair_spheres") = true)
       .def("in_collision", [](PyChecker& c, const py::object& q) {
         const Vector v = dynamicVector(q, "q");
         return c.run([&](CollisionChecker& k) { return k.inCollision(v); });

@@ -31,6 +31,8 @@ def test_checker_still_checks_measures_and_sees_scene_edits():
     flags = checker.in_collision_batch(qs)
     assert flags.tolist() == [checker.in_collision(q) for q in qs]
     assert any(flags) and not all(flags)
+    # Without the per-pair sphere pre-tests (FCL on every pair whose boxes overlap): same verdicts.
+    assert lg.CollisionChecker(robot, scene, pair_spheres=False).in_collision_batch(qs).tolist() == flags.tolist()
     for q, f in zip(qs, flags):
         assert (checker.distance(q) < 0) == f
     free = qs[~flags][0]
@@ -111,6 +113,9 @@ def test_mbm_panda_path_distance_equals_brute_force(mbm_data, spherized, scenari
     brute, _ = _brute(checker, t)
     r = checker.path_distance(t)
     assert r["distance"] == brute
+    plain = lg.CollisionChecker(p.robot, p.scene, pair_spheres=False)
+    assert plain.check_path(t, 0.02) == checker.check_path(t, 0.02)
+    assert plain.in_collision_batch(t).tolist() == checker.in_collision_batch(t).tolist()
     # And on an empty scene (self pairs only).
     alone = lg.CollisionChecker(p.robot, lg.Scene())
     assert alone.path_distance(t)["distance"] == _brute(alone, t)[0]

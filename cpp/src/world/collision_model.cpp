@@ -625,6 +625,7 @@ struct CollisionKernels {
   /// `other`) at the current poses: a positive bound, so FCL's collision query would find no
   /// contact (the spheres contain the shape, for meshes its triangles, which are what FCL tests).
   static bool spheresApart(const CollisionModel& model, Impl& im, int r, int other, bool self) {
+    if (!model.options_.pair_spheres) return false;
     const Pose& wa = im.robot[r]->getTransform();
     const Pose& wb = self ? im.robot[other]->getTransform() : wa;
     for (int stage = 1; stage <= 2; ++stage)

@@ -80,6 +80,10 @@ struct CollisionCheckerOptions {
   /// spheres find free is free; FCL decides every other one, so reports equal FCL's alone.
   /// (Robots of spheres keep FCL alone: it stays the independent reference of the sphere checker.)
   bool sphere_prepass = true;
+  /// Per pair whose boxes overlap, the covering spheres of the robot shape (for meshes also
+  /// spheres over its triangles) before FCL's narrow phase: spheres apart prove the pair apart,
+  /// so verdicts equal FCL's alone. false: FCL on every such pair (for comparisons).
+  bool pair_spheres = true;
 };
 
 /// The FCL geometry of one robot: a posed-object prototype per collision shape (geometry built
