@@ -181,8 +181,8 @@ def main():
         f"{ms(free_before)} ms before; within 20 ms on {free_within} of them.",
         "",
         "Before: every checker built the robot's BVHs (a fresh RobotModel here), `check_path` sent every pair "
-        "whose boxes overlap to FCL once the whole-robot covering spheres failed (they fail on every sample of these "
-        "paths: the Panda's capsule covers overlap the shelves), and the clearance was one full FCL "
+        "whose boxes overlap to FCL once the whole-robot covering spheres failed (they failed on all 297 samples of "
+        "each of the two paths probed, bookshelf_thin-0075 and box-0026), and the clearance was one full FCL "
         "distance query per waypoint. After: the robot's FCL geometry is built once per RobotModel and shared "
         "(CollisionModel), `check_path` first tests each such pair's covering and triangle spheres (FCL only where "
         "they touch), and the clearance is `path_distance`: each (waypoint, pair) gets a lower bound (box gap, "
