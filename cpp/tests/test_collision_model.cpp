@@ -21,6 +21,7 @@
 #include "legible/world/collision_model.hpp"
 #include "legible/world/world_scenes.hpp"
 #include "test_util.hpp"
+#include "spherized_wam.hpp"
 
 namespace legible {
 namespace {
@@ -44,26 +45,7 @@ RobotModelPtr meshFixture() {
       RobotModel::fromUrdfFile(kData + "/every_joint.urdf", "base", {"l_hand", "r_tip"}, opt));
 }
 
-/// The WAM with its body spheres as its only collision geometry: a spherized URDF.
-RobotModelPtr spherizedWam() {
-  const RobotModelPtr wam = robots::wam7();
-  std::string xml = std::regex_replace(robots::wam7Urdf(), std::regex("<collision>[\\s\\S]*?</collision>"), "");
-  for (const auto& link : wam->links()) {
-    std::ostringstream spheres;
-    spheres.precision(17);
-    for (const auto& s : wam->bodySpheres()) {
-      if (wam->links()[s.link].name != link.name) continue;
-      spheres << "<collision><origin xyz=\"" << s.center.x() << " " << s.center.y() << " " << s.center.z()
-              << "\"/><geometry><sphere radius=\"" << s.radius << "\"/></geometry></collision>";
-    }
-    const std::string open = "<link name=\"" + link.name + "\">";
-    const auto pos = xml.find(open);
-    if (pos != std::string::npos) xml.insert(pos + open.size(), spheres.str());
-  }
-  RobotModelOptions options;
-  options.disabled_collision_pairs = {{"wam_link1", "wam_link3"}};
-  return std::make_shared<const RobotModel>(RobotModel::fromUrdfString(xml, "wam_base", {"wam_hand"}, options));
-}
+using test::spherizedWam;
 
 /// A closed cube mesh with half side h.
 std::shared_ptr<const Mesh> cube(double h) {

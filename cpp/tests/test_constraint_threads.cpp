@@ -17,6 +17,7 @@
 #include "legible/constraints/path_constraints.hpp"
 #include "legible/norms/metric.hpp"
 #include "legible/robot/builtin_robots.hpp"
+#include "test_util.hpp"
 
 using namespace legible;
 
@@ -72,14 +73,8 @@ TEST(ConstraintThreads, EveryConstraintKindIsSharedRaceFree) {
   const RobotModelPtr robot = robots::wam7();
   const int rows = 12, n_traj = 4;
   std::mt19937 rng(11);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
   std::vector<Trajectory> trajectories;
-  for (int k = 0; k < n_traj; ++k) {
-    Trajectory t(rows, robot->dof());
-    for (int i = 0; i < rows; ++i)
-      for (int j = 0; j < robot->dof(); ++j) t(i, j) = u(rng);
-    trajectories.push_back(t);
-  }
+  for (int k = 0; k < n_traj; ++k) trajectories.push_back(test::uniformTrajectory(rows, robot->dof(), rng));
   for (bool free_goal : {false, true}) {
     const FreeRows free = FreeRows::of(trajectories[0], free_goal);
     const std::vector<ConstraintPtr> constraints = everyKind(robot, rows, free_goal);

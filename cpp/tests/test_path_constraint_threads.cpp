@@ -7,6 +7,7 @@
 
 #include "legible/robot/builtin_robots.hpp"
 #include "legible/constraints/path_constraints.hpp"
+#include "test_util.hpp"
 
 using namespace legible;
 
@@ -16,14 +17,8 @@ TEST(PathConstraintThreads, SharedOrientationConstraintIsRaceFree) {
                                                          Eigen::Vector3d::UnitZ());
   const int n_traj = 8, rows = 20;
   std::mt19937 rng(3);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
   std::vector<Trajectory> trajectories;
-  for (int k = 0; k < n_traj; ++k) {
-    Trajectory t(rows, robot->dof());
-    for (int i = 0; i < rows; ++i)
-      for (int j = 0; j < robot->dof(); ++j) t(i, j) = u(rng);
-    trajectories.push_back(t);
-  }
+  for (int k = 0; k < n_traj; ++k) trajectories.push_back(test::uniformTrajectory(rows, robot->dof(), rng));
   FreeRows free;
   free.rows = rows;
   free.dof = robot->dof();

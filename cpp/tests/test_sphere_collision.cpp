@@ -13,6 +13,7 @@
 #include "legible/robot/builtin_robots.hpp"
 #include "legible/world/collision_checker.hpp"
 #include "legible/functional/ompl_planner.hpp"
+#include "spherized_wam.hpp"
 #include "legible/world/sphere_collision.hpp"
 #include "test_util.hpp"
 
@@ -24,25 +25,20 @@ namespace {
 /// a tolerance; measured disagreements sit well inside 1e-6 m).
 constexpr double kMargin = 1e-6;
 
-/// The WAM with its body spheres as its only collision geometry: a spherized URDF.
-RobotModelPtr spherizedWam() {
-  const RobotModelPtr wam = robots::wam7();
-  std::string xml = std::regex_replace(robots::wam7Urdf(), std::regex("<collision>[\\s\\S]*?</collision>"), "");
-  for (const auto& link : wam->links()) {
-    std::ostringstream spheres;
-    spheres.precision(17);
-    for (const auto& s : wam->bodySpheres()) {
-      if (wam->links()[s.link].name != link.name) continue;
-      spheres << "<collision><origin xyz=\"" << s.center.x() << " " << s.center.y() << " " << s.center.z()
-              << "\"/><geometry><sphere radius=\"" << s.radius << "\"/></geometry></collision>";
-    }
-    const std::string open = "<link name=\"" + link.name + "\">";
-    const auto at = xml.find(open);
-    if (at != std::string::npos) xml.insert(at + open.size(), spheres.str());
+using test::spherizedWam;
+
+/// A swept verdict against samples at a fine step: free only if every sample is free; otherwise
+/// its proven-free part [0, f) ends inside the motion and no later than the first colliding sample.
+void expectSoundAgainstFineSamples(const PathCheckReport& swept, const PathCheckReport& fine, double step) {
+  if (swept.collision_free) {
+    EXPECT_TRUE(fine.collision_free) << "step " << step;
+    return;
   }
-  RobotModelOptions options;
-  options.disabled_collision_pairs = {{"wam_link1", "wam_link3"}};
-  return std::make_shared<const RobotModel>(RobotModel::fromUrdfString(xml, "wam_base", {"wam_hand"}, options));
+  EXPECT_GE(swept.first_colliding_fraction, 0.0);
+  EXPECT_LT(swept.first_colliding_fraction, 1.0);
+  if (!fine.collision_free) {
+    EXPECT_LE(swept.first_colliding_fraction, fine.first_colliding_fraction + 1e-12) << "step " << step;
+  }
 }
 
 /// A hand-built scene with every primitive kind, rotated, around the arm's reach.
@@ -310,14 +306,7 @@ TEST(SphereSweep, ProvenFreeMotionsAreFreeAtEveryFineSample) {
     const PathCheckReport fine = spheres.checkSegment(q0, q1, 1e-3);
     for (double step : {1.0 / 32.0, 1.0 / 8.0, 0.5}) {
       const PathCheckReport swept = spheres.checkMotion(q0, q1, step);
-      if (swept.collision_free) {
-        EXPECT_TRUE(fine.collision_free) << "step " << step;
-      } else {
-        EXPECT_GE(swept.first_colliding_fraction, 0.0);
-        EXPECT_LT(swept.first_colliding_fraction, 1.0);
-        if (!fine.collision_free)
-          EXPECT_LE(swept.first_colliding_fraction, fine.first_colliding_fraction + 1e-12) << "step " << step;
-      }
+      expectSoundAgainstFineSamples(swept, fine, step);
       if (step == 1.0 / 32.0) {
         fine_free += fine.collision_free;
         proven += swept.collision_free;
@@ -387,7 +376,9 @@ TEST(SphereSweep, PlannerPathsAreFreeBetweenSamples) {
       if (!r.success) continue;
       ++solved;
       EXPECT_TRUE(fcl.checkPath(r.trajectory, 0.001).collision_free) << mode << " problem " << k;
-      if (mode == "auto") EXPECT_TRUE(spheres.checkPathSwept(r.trajectory, 0.5).collision_free);
+      if (mode == "auto") {
+        EXPECT_TRUE(spheres.checkPathSwept(r.trajectory, 0.5).collision_free);
+      }
     }
     EXPECT_GE(solved, 2) << mode;
   }
@@ -481,14 +472,7 @@ TEST(SphereAdvance, ProvenFreeMotionsAreFreeAtEveryFineSampleAndAgreeWithPieces)
                                                    SphereCollisionChecker::kSweepTolerance, false, checks);
       EXPECT_EQ(any_order == 1.0, swept.collision_free) << "step " << step;
       EXPECT_TRUE(any_order == 0.0 || any_order == 1.0);
-      if (swept.collision_free) {
-        EXPECT_TRUE(fine.collision_free) << "step " << step;
-      } else {
-        EXPECT_GE(swept.first_colliding_fraction, 0.0);
-        EXPECT_LT(swept.first_colliding_fraction, 1.0);
-        if (!fine.collision_free)
-          EXPECT_LE(swept.first_colliding_fraction, fine.first_colliding_fraction + 1e-12) << "step " << step;
-      }
+      expectSoundAgainstFineSamples(swept, fine, step);
       if (step == 1.0 / 8.0) {
         fine_free += fine.collision_free;
         proven += swept.collision_free;
@@ -523,7 +507,9 @@ TEST(SphereAdvance, NearContactMotionsAreNeverWronglyFree) {
     const Vector before = q0 + lo * (q1 - q0), after = q0 + hi * (q1 - q0);
     const PathCheckReport up_to = spheres.checkMotion(q0, before, 1.0 / 8.0, SphereCollisionChecker::kSweepTolerance,
                                                       SweepMethod::Advance);
-    if (up_to.collision_free) EXPECT_TRUE(spheres.checkSegment(q0, before, 1e-3).collision_free);
+    if (up_to.collision_free) {
+      EXPECT_TRUE(spheres.checkSegment(q0, before, 1e-3).collision_free);
+    }
     EXPECT_LT(up_to.checks, 20000);
     const PathCheckReport past = spheres.checkMotion(q0, after, 1.0 / 8.0, SphereCollisionChecker::kSweepTolerance,
                                                      SweepMethod::Advance);
@@ -598,7 +584,9 @@ TEST(SphereAdvance, DegenerateMotions) {
       SphereCollisionChecker contact(wam, touching);
       const PathCheckReport r = contact.checkMotion(q0, q1, 1.0 / 8.0, 1e-4, SweepMethod::Advance);
       EXPECT_LT(r.checks, 1000) << "offset " << k;
-      if (r.collision_free) EXPECT_TRUE(contact.checkSegment(q0, q1, 1e-3).collision_free);
+      if (r.collision_free) {
+        EXPECT_TRUE(contact.checkSegment(q0, q1, 1e-3).collision_free);
+      }
     }
   }
   // In an empty scene long motions are proven free with few evaluations (boxes of max_step).

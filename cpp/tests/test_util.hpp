@@ -18,6 +18,15 @@ inline Trajectory randomTrajectory(int rows, int dof, std::mt19937& rng, double 
   return t;
 }
 
+/// A (rows, dof) trajectory of independent entries uniform in [lo, hi).
+inline Trajectory uniformTrajectory(int rows, int dof, std::mt19937& rng, double lo = -1.0, double hi = 1.0) {
+  std::uniform_real_distribution<double> u(lo, hi);
+  Trajectory t(rows, dof);
+  for (int i = 0; i < rows; ++i)
+    for (int j = 0; j < dof; ++j) t(i, j) = u(rng);
+  return t;
+}
+
 /// A configuration uniform within the joint limits ([-pi, pi] for continuous joints).
 inline Vector randomConfiguration(const RobotModel& m, std::mt19937_64& rng) {
   Vector q(m.dof());
