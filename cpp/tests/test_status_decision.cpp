@@ -51,7 +51,9 @@ TEST(StatusDecision, EveryCombinationFollowsTheRule) {
         // Stop, time limit and stall mean the same whichever planner reports them.
         RunOutcome other = o;
         other.kind = sampling ? PlannerKind::Optimisation : PlannerKind::Sampling;
-        if (o.stopped || o.out_of_time || o.stalled) EXPECT_EQ(decideStatus(other).status, d.status);
+        if (o.stopped || o.out_of_time || o.stalled) {
+          EXPECT_EQ(decideStatus(other).status, d.status);
+        }
       }
   RunOutcome bare;
   bare.reason = "only a reason";
