@@ -127,6 +127,9 @@ int main(int argc, char** argv) {
 
   ChompTimings total;
   std::vector<double> t_exact, t_bounded;  // U_obs with its gradient at the final trajectories
+  // Of the default evaluation: forward kinematics of the N waypoints alone, and the cost's own
+  // split (kinematics with sphere placement and the gradient pass / distance queries).
+  std::vector<double> t_fk, t_kinematics, t_distance;
   double sum_time = 0.0, sum_cpu = 0.0;
   long sum_iterations = 0, sum_rejected = 0;
   std::printf("[\n");
@@ -169,6 +172,21 @@ int main(int argc, char** argv) {
         t_exact.push_back(std::chrono::duration<double, std::micro>(b - a).count());
         t_bounded.push_back(std::chrono::duration<double, std::micro>(c - b).count());
       }
+      KinematicsData data(*robot);
+      for (int rep = 0; rep < 20; ++rep) {
+        const auto a = Clock::now();
+        for (Eigen::Index i = 0; i < r.trajectory.rows(); ++i)
+          forwardKinematics(*robot, data, r.trajectory.row(i).transpose());
+        t_fk.push_back(std::chrono::duration<double, std::micro>(Clock::now() - a).count());
+      }
+      obstacle.setProfiling(true);
+      auto& fw = static_cast<ObstacleCost::Workspace&>(*fast);
+      for (int rep = 0; rep < 20; ++rep) {
+        fw.timings = {};
+        obstacle.valueAndGradient(r.trajectory, g, *fast);
+        t_kinematics.push_back(1e6 * fw.timings.kinematics_s);
+        t_distance.push_back(1e6 * fw.timings.distance_s);
+      }
     }
     const auto& [t, tm] = runs[runs.size() / 2];
     sum_time += t;
@@ -201,12 +219,15 @@ int main(int argc, char** argv) {
               "\"path_checks\": %d}, \"us_per_iteration_by_stage\": {\"prepare\": %.2f, "
               "\"evaluations\": %.2f, \"steps_and_solves\": %.2f, "
               "\"fcl_path_checks\": %.2f, \"finalise\": %.2f, \"other\": %.2f}, "
-              "\"obstacle_value_and_gradient_us\": {\"every_sphere_exact\": %.2f, \"with_lower_bounds\": %.2f}}\n]\n",
+              "\"obstacle_value_and_gradient_us\": {\"every_sphere_exact\": %.2f, \"with_lower_bounds\": %.2f, "
+              "\"forward_kinematics_alone\": %.2f, \"kinematics_placement_and_gradient_pass\": %.2f, "
+              "\"distance_queries\": %.2f}}\n]\n",
               toString(control).c_str(), suite.size(), sum_iterations, sum_rejected, 1e6 * sum_time,
               1e6 * sum_time / it, 1e6 * sum_cpu / it, total.evaluations, total.steps,
               total.path_checks, 1e6 * total.prepare_s / it, 1e6 * total.evaluations_s / it,
               1e6 * total.steps_s / it, 1e6 * total.checks_s / it,
               1e6 * total.finalise_s / it, 1e6 * (sum_time - known) / it, bench::median(t_exact),
-              bench::median(t_bounded));
+              bench::median(t_bounded), bench::median(t_fk), bench::median(t_kinematics),
+              bench::median(t_distance));
   return 0;
 }
