@@ -283,7 +283,7 @@ def _per_iteration_markdown(per_it, cpp):
               f"`uptime` at the start: {cpp['uptime']}; 1-min load after: {cpp['load_average_1min_after']:.1f})", "",
               "Wall time counts the time the solve waits for a core, which on this loaded machine is much of "
               "it; thread CPU time leaves that out (still inflated by the other jobs sharing the caches). "
-              "'before' is the same bench built from commit 35a808d (stage timers only, no speed change).", "",
+              f"'before' is {cpp.get('baseline_label', 'the same bench built from commit 35a808d (stage timers only, no speed change)')}.", "",
               "| case | step | build | us / it (wall) | us / it (CPU) | iterations | rejected | "
               "U_obs value+gradient, every sphere exact / with lower bounds (us) | same results as before |",
               "|---|---|---|---|---|---|---|---|---|"]
@@ -304,6 +304,15 @@ def _per_iteration_markdown(per_it, cpp):
             lines.append(f"- {case}, {control}: {_stage_line(x['us_per_iteration_by_stage'])} "
                          f"(evaluations {x['counts']['evaluations']}, path checks "
                          f"{x['counts']['path_checks']})")
+    split = [(case, control, cpp[case][control]["after"]["obstacle_value_and_gradient_us"])
+             for case in ("forced_200", "suite") for control in ("fixed", "safeguarded")]
+    if all("distance_queries" in ob for _, _, ob in split):
+        lines += ["", "U_obs value+gradient at the final trajectories (with lower bounds), split (us, median of "
+                  "20; the cost's own timers): forward kinematics of the 100 waypoints alone / kinematics, "
+                  "sphere placement and the J^T f pass / SDF queries:", ""]
+        for case, control, ob in split:
+            lines.append(f"- {case}, {control}: {ob['forward_kinematics_alone']:.1f} / "
+                         f"{ob['kinematics_placement_and_gradient_pass']:.1f} / {ob['distance_queries']:.1f}")
     lines += ["", "Target <= 100 us per iteration with the safeguarded step (this run, this load):", ""]
     for case, label in (("forced_200", "1 problem, 200 iterations"), ("suite", "32 problems, default tolerances")):
         x = cpp[case]["safeguarded"]["after"]
@@ -364,6 +373,15 @@ def _markdown(step_rows, step_summary, per_it, mrows, thr, pose_rows=(), cpp=Non
     return "\n".join(lines)
 
 
+def _write(out, summary):
+    with open(os.path.join(out, "core.json"), "w") as fh:
+        json.dump(summary, fh, indent=2)
+    sc = summary["step_control"]
+    with open(os.path.join(out, "core.md"), "w") as fh:
+        fh.write(_markdown(sc["problems"], sc["summary"], summary["per_iteration"], summary["matrix"],
+                           summary["threads"], summary.get("pose_goals", ()), summary["per_iteration_cpp"]))
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--out", default=os.path.join(HERE, "results"))
@@ -373,8 +391,21 @@ def main(argv=None):
                     help="the C++ per-iteration bench (skipped when missing)")
     ap.add_argument("--baseline-bench", default=None,
                     help="bench_chomp_suite built from an earlier commit, run interleaved as 'before'")
+    ap.add_argument("--baseline-label", default=None,
+                    help="what the --baseline-bench binary is, for the table")
+    ap.add_argument("--per-iteration-cpp-only", action="store_true",
+                    help="rerun only the C++ per-iteration section, keeping the rest of core.json")
     args = ap.parse_args(argv)
     os.makedirs(args.out, exist_ok=True)
+    if args.per_iteration_cpp_only:
+        with open(os.path.join(args.out, "core.json")) as fh:
+            summary = json.load(fh)
+        summary["per_iteration_cpp"] = per_iteration_cpp(args.bench_binary, args.baseline_bench,
+                                                         1 if args.quick else 3)
+        if args.baseline_label:
+            summary["per_iteration_cpp"]["baseline_label"] = args.baseline_label
+        _write(args.out, summary)
+        return summary
     step_rows, step_summary = step_control()
     pose_rows = pose_goals()
     per_it = per_iteration(2 if args.quick else 5)
@@ -384,10 +415,9 @@ def main(argv=None):
     mrows = matrix()
     summary = {"step_control": {"summary": step_summary, "problems": step_rows}, "per_iteration": per_it,
                "per_iteration_cpp": cpp, "threads": thr, "matrix": mrows, "pose_goals": pose_rows}
-    with open(os.path.join(args.out, "core.json"), "w") as fh:
-        json.dump(summary, fh, indent=2)
-    with open(os.path.join(args.out, "core.md"), "w") as fh:
-        fh.write(_markdown(step_rows, step_summary, per_it, mrows, thr, pose_rows, cpp))
+    if cpp is not None and args.baseline_label:
+        cpp["baseline_label"] = args.baseline_label
+    _write(args.out, summary)
     print(json.dumps({"step_control": step_summary, "per_iteration": per_it, "threads": thr}, indent=2))
     return summary
 
