@@ -12,9 +12,10 @@ ends with is timed both ways, interleaved in one process (the order alternates p
   FCL's narrow phase on every pair whose boxes overlap: ``pair_spheres=False``), and the
   clearance as one FCL ``distance`` query per waypoint (the minimum over them);
 - after: the checker for a robot whose geometry is already cached (any earlier checker of the
-  same RobotModel, e.g. the solve's own), ``check_path`` with the per-pair sphere pre-tests, and
-  ``path_distance`` (branch and bound on sphere bounds, FCL only where a bound could beat the
-  best so far).
+  same RobotModel, e.g. the solve's own), ``path_distance`` (branch and bound on sphere bounds,
+  FCL only where a bound could beat the best so far), then ``check_path`` with the per-pair
+  sphere pre-tests, reusing the clearance's per-(waypoint, pair) bounds when the clearance is
+  positive (a pair whose bound less its motion since the waypoint stays positive is apart).
 
 The clearances must be equal (bit for bit, asserted); "cold" builds use a fresh RobotModel of
 the same URDF so that nothing is cached. Medians over the problems, with the machine's load
@@ -69,8 +70,11 @@ def verify_before(p, trajectory, resolution):
 
 def verify_after(p, trajectory, resolution):
     build, checker = timed(lambda: lg.CollisionChecker(p.robot, p.scene))
-    check, report = timed(lambda: checker.check_path(trajectory, resolution))
     clear, r = timed(lambda: checker.path_distance(trajectory))
+    check, report = timed(lambda: checker.check_path(trajectory, resolution))
+    plain = lg.CollisionChecker(p.robot, p.scene)  # the same check without the clearance's bounds
+    if plain.check_path(trajectory, resolution) != report:
+        raise AssertionError(f"{p.name}: check_path after path_distance differs from check_path alone")
     return {"build_s": build, "check_path_s": check, "clearance_s": clear, "clearance": r["distance"],
             "collision_free": bool(report["collision_free"]), "fcl_queries": r["exact_pairs"],
             "pairs": r["pairs"]}

@@ -309,5 +309,50 @@ TEST(CollisionModel, PathDistanceEqualsTheMinimumOfThePerWaypointDistances) {
   EXPECT_THROW(checker.pathDistance(bad), InvalidArgument);
 }
 
+/// checkPath after pathDistance on the same trajectory reuses the clearance's bounds when it is
+/// positive (a pair proven apart at a sample by its bound at a row less its motion is skipped):
+/// the reports equal those of a checker that never measured the clearance, over the robots x
+/// scenes x self matrix, on trajectories whose waypoints are all free, including ones that
+/// collide between two free waypoints (the case a wrong motion bound would miss).
+TEST(CollisionModel, CheckPathReusingTheClearanceBoundsGivesTheSameReports) {
+  const std::vector<RobotModelPtr> robots_ = {robots::wam7(), meshFixture(), spherizedWam()};
+  const std::vector<ScenePtr> scenes = {std::make_shared<Scene>(), primitiveScene(), meshScene()};
+  int reused = 0, colliding_between_free_rows = 0;
+  for (std::size_t ri = 0; ri < robots_.size(); ++ri)
+    for (std::size_t si = 0; si < scenes.size(); ++si)
+      for (bool self : {true, false}) {
+        CollisionCheckerOptions options;
+        options.self_collision = self;
+        CollisionChecker with_clearance(robots_[ri], scenes[si], options), alone(robots_[ri], scenes[si], options);
+        std::mt19937_64 rng(11 + ri * 7 + si);
+        for (int trial = 0; trial < 24; ++trial) {
+          const Vector a = test::randomConfiguration(*robots_[ri], rng);
+          const Vector b = trial % 3 ? test::randomConfiguration(*robots_[ri], rng)
+                                     : Vector(a + 0.3 * Vector::Ones(a.size()));
+          const RowMatrix t = line(a, b, 2 + trial % 5);
+          const double clearance = with_clearance.pathDistance(t).closest.distance;
+          const PathCheckReport x = with_clearance.checkPath(t, 0.02), y = alone.checkPath(t, 0.02);
+          const std::string where = "robot " + std::to_string(ri) + " / scene " + std::to_string(si) +
+                                    (self ? " / self" : "") + " / trial " + std::to_string(trial);
+          EXPECT_EQ(x.collision_free, y.collision_free) << where;
+          EXPECT_EQ(x.first_colliding_segment, y.first_colliding_segment) << where;
+          EXPECT_TRUE(sameBits(x.first_colliding_fraction, y.first_colliding_fraction)) << where;
+          EXPECT_EQ(x.checks, y.checks) << where;
+          if (clearance > 1e-5) {
+            ++reused;
+            if (!y.collision_free) ++colliding_between_free_rows;
+          }
+          // A later path of the same checker does not reuse the bounds of another trajectory.
+          RowMatrix u = t;
+          u(0, 0) += 1e-3;
+          const PathCheckReport xu = with_clearance.checkPath(u, 0.02), yu = alone.checkPath(u, 0.02);
+          EXPECT_EQ(xu.collision_free, yu.collision_free) << where;
+          EXPECT_EQ(xu.first_colliding_segment, yu.first_colliding_segment) << where;
+        }
+      }
+  EXPECT_GE(reused, 40);
+  EXPECT_GE(colliding_between_free_rows, 5);
+}
+
 }  // namespace
 }  // namespace legible

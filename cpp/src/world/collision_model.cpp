@@ -40,6 +40,8 @@ struct RobotCollisionGeometry {
       int begin = 0, end = 0;
     };
     std::vector<Cluster> clusters;
+    /// A ball containing the shape, in the shape frame (about its local box's centre).
+    Sphere ball;
   };
   std::vector<Object> objects;
   std::vector<std::pair<int, int>> self_pairs;  ///< indices into objects, on enabled link pairs
@@ -113,6 +115,7 @@ RobotCollisionGeometryPtr buildGeometry(const RobotModel& robot) {
     o.shape = c.shape;
     o.prototype = std::make_shared<const CollisionObject>(makeFclGeometry(c.shape));
     o.spheres = coveringSpheres(c.shape, Pose::Identity());
+    o.ball = {o.prototype->collisionGeometry()->aabb_center, o.prototype->collisionGeometry()->aabb_radius};
     if (c.shape.type == ShapeType::Mesh)
       for (const auto& t : c.shape.mesh->triangles)
         coverTriangle(c.shape.mesh->vertices[t[0]], c.shape.mesh->vertices[t[1]], c.shape.mesh->vertices[t[2]], o.fine);
@@ -244,6 +247,7 @@ struct CollisionData::Impl {
     bool self;
     bool prunable;
     int stage;
+    int pair;  ///< index of the pair in a row (scene pairs r * S + s first, then self pairs)
   };
 
   explicit Impl(const CollisionModel& model)
@@ -273,6 +277,12 @@ struct CollisionData::Impl {
   std::vector<Item> items;
   std::vector<std::pair<double, int>> cluster_order;  ///< (ball distance, cluster) of a bound
   std::vector<Eigen::Vector3d> coarse_centers;        ///< world centres of a self bound's covering spheres
+  // The last pathDistance with a positive clearance: its trajectory and a lower bound of every
+  // (row, pair) distance (rows x pairs), reused by checkPath on the same trajectory.
+  RowMatrix bounds_trajectory;
+  std::vector<double> pair_bounds;
+  bool bounds_valid = false;
+  std::vector<double> motion_a, motion_b;  ///< per robot object: displacement bound from rows i, i + 1
 };
 
 CollisionData::CollisionData(const CollisionModel& model) : impl(std::make_unique<Impl>(model)) {}
@@ -711,9 +721,10 @@ struct CollisionKernels {
     auto& items = im.items;
     items.clear();
     const double minus_inf = -std::numeric_limits<double>::infinity();
-    auto add = [&](int row, int r, int other, bool self, double gap) {
+    const int num_scene = static_cast<int>(scene.objects.size());
+    auto add = [&](int row, int r, int other, bool self, double gap, int pair) {
       // fclDistance prunes a pair by its gap only when the gap is positive; so does this.
-      items.push_back({gap > 0.0 ? gap : minus_inf, gap, row, r, other, self, gap > 0.0, 0});
+      items.push_back({gap > 0.0 ? gap : minus_inf, gap, row, r, other, self, gap > 0.0, 0, pair});
     };
     for (int i = 0; i < rows; ++i) {
       forwardKinematics(model.robot(), im.kinematics, trajectory.row(i).transpose());
@@ -724,11 +735,21 @@ struct CollisionKernels {
       }
       for (std::size_t r = 0; r < m; ++r)
         for (int s = 0; s < static_cast<int>(scene.objects.size()); ++s)
-          add(i, static_cast<int>(r), s, false, im.robot[r]->getAABB().distance(scene.objects[s]->getAABB()));
+          add(i, static_cast<int>(r), s, false, im.robot[r]->getAABB().distance(scene.objects[s]->getAABB()),
+              static_cast<int>(r) * num_scene + s);
       if (model.options_.self_collision)
-        for (const auto& [a, b] : model.geometry_->self_pairs)
-          add(i, a, b, true, im.robot[a]->getAABB().distance(im.robot[b]->getAABB()));
+        for (std::size_t j = 0; j < model.geometry_->self_pairs.size(); ++j) {
+          const auto [a, b] = model.geometry_->self_pairs[j];
+          add(i, a, b, true, im.robot[a]->getAABB().distance(im.robot[b]->getAABB()),
+              static_cast<int>(m) * num_scene + static_cast<int>(j));
+        }
     }
+    const std::size_t pairs_per_row = rows > 0 ? items.size() / static_cast<std::size_t>(rows) : 0;
+    im.bounds_valid = false;
+    im.pair_bounds.assign(items.size(), minus_inf);
+    auto bound = [&](const Impl::Item& item) -> double& {
+      return im.pair_bounds[static_cast<std::size_t>(item.row) * pairs_per_row + static_cast<std::size_t>(item.pair)];
+    };
     out.pairs = static_cast<std::int64_t>(items.size());
     // Pass 2: lowest bound first; refine a box bound by the spheres before measuring.
     const auto later = [](const Impl::Item& x, const Impl::Item& y) { return x.key > y.key; };
@@ -741,7 +762,10 @@ struct CollisionKernels {
       std::pop_heap(items.begin(), items.end(), later);
       Impl::Item item = items.back();
       items.pop_back();
-      if (item.prunable && item.key >= out.closest.distance) break;  // no bound left can win
+      if (item.prunable && item.key >= out.closest.distance) {  // no bound left can win
+        bound(item) = item.key;
+        break;
+      }
       // Refine the bound stage by stage; a better bound goes back into the heap.
       bool refined = false;
       while (item.stage < 2 && !refined) {
@@ -766,6 +790,7 @@ struct CollisionKernels {
       if (out.closest.distance < -kPruneDepth && apart(model, im, item)) continue;
       ++out.exact_pairs;
       const double d = measure(model, im, item.robot, item.other, item.self, pa, pb, out.closest.distance);
+      bound(item) = d;
       if (d < out.closest.distance) {
         out.closest.distance = d;
         out.closest.point_on_link = pa;
@@ -777,7 +802,94 @@ struct CollisionKernels {
       }
     }
     if (best_robot >= 0) name(model, best_robot, best_other, best_self, out.closest);
+    // With a positive clearance no pair was skipped as apart: every (row, pair) was measured
+    // (its value, or the cutoff it could not beat) or keeps a positive bound in the heap.
+    if (out.closest.distance > kReuseMargin && rows > 1) {
+      for (const auto& item : items) bound(item) = item.key;
+      im.bounds_trajectory = trajectory;
+      im.bounds_valid = true;
+    }
     return out;
+  }
+
+  /// A sample proven free by the bounds of pathDistance must have every pair's bound, less the
+  /// motion since the row, above this (m): FCL's GJK tolerance (1e-6) and rounding, with room.
+  static constexpr double kReuseMargin = 1e-5;
+
+  /// Bound of how far any point of robot object r moves between world poses `from` and `to`:
+  /// the ball (c, rho) containing it moves its centre by |from c - to c| and every other point
+  /// by at most rho |R_from - R_to| more (Frobenius norm >= spectral norm).
+  static double motion(const RobotCollisionGeometry::Object& o, const Pose& from, const Pose& to) {
+    return (from * o.ball.center - to * o.ball.center).norm() + o.ball.radius * (from.linear() - to.linear()).norm();
+  }
+
+  /// checkPath on the trajectory of the last pathDistance with a positive clearance. A sample
+  /// on segment i is q(t) between rows i and i + 1; a pair's distance moves by at most the sum
+  /// of its objects' motions (a scene object: one), so a pair whose bound at row i or i + 1,
+  /// less that motion, stays above kReuseMargin is apart at the sample (and no robot object
+  /// crossed into a scene mesh). The other pairs get the checks collides() gives them (box
+  /// overlap, sphere pre-test, FCL), so the verdicts are FCL's. Samples are visited by
+  /// samplePath, in its order (segment i's samples k = 1..steps, row 0 first).
+  static PathCheckReport checkPathReusingBounds(const CollisionModel& model, CollisionData& data,
+                                                const Eigen::Ref<const RowMatrix>& trajectory, double resolution) {
+    Impl& im = *data.impl;
+    const auto& objects = model.geometry_->objects;
+    const auto& scene = *model.scene_objects_;
+    const std::size_t m = objects.size();
+    const int num_scene = static_cast<int>(scene.objects.size());
+    const auto& self_pairs = model.geometry_->self_pairs;
+    const std::size_t per_row = im.pair_bounds.size() / static_cast<std::size_t>(trajectory.rows());
+    im.motion_a.resize(m);
+    im.motion_b.resize(m);
+    Eigen::Index segment = 0;
+    std::int64_t k = -1, steps = 0;
+    return world::samplePath(trajectory, resolution, im.scratch, [&](const Vector& q) {
+      // Track samplePath's (segment, k): k runs 0..steps on segment 0, 1..steps after.
+      if (k < 0) {
+        k = 0;
+      } else if (++k > steps) {
+        ++segment;
+        k = 1;
+      }
+      steps = static_cast<std::int64_t>(world::segmentSteps(
+          (trajectory.row(segment + 1) - trajectory.row(segment)).cwiseAbs().maxCoeff(), resolution));
+      ++data.checks;
+      pose(model, im, q);
+      const std::size_t ra = static_cast<std::size_t>(segment) * m, rb = ra + m;
+      for (std::size_t r = 0; r < m; ++r) {
+        const Pose& now = im.robot[r]->getTransform();
+        im.motion_a[r] = motion(objects[r], im.path_poses[ra + r], now);
+        im.motion_b[r] = motion(objects[r], im.path_poses[rb + r], now);
+      }
+      const double* ba = im.pair_bounds.data() + static_cast<std::size_t>(segment) * per_row;
+      const double* bb = ba + per_row;
+      auto proven = [&](int pair, int r, int other, bool self) {
+        const double ma = im.motion_a[r] + (self ? im.motion_a[other] : 0.0);
+        const double mb = im.motion_b[r] + (self ? im.motion_b[other] : 0.0);
+        return ba[pair] - ma > kReuseMargin || bb[pair] - mb > kReuseMargin;
+      };
+      for (int r = 0; r < static_cast<int>(m); ++r)
+        for (int s = 0; s < num_scene; ++s) {
+          if (proven(r * num_scene + s, r, s, false)) continue;
+          const CollisionObject* a = im.robot[r].get();
+          if (insideSceneMesh(model, a, s)) return true;
+          if (!a->getAABB().overlap(scene.objects[s]->getAABB()) || spheresApart(model, im, r, s, false)) continue;
+          if (pairCollides(im, a, scene.objects[s].get())) return true;
+        }
+      if (!model.options_.self_collision) return false;
+      for (std::size_t j = 0; j < self_pairs.size(); ++j) {
+        const auto [a, b] = self_pairs[j];
+        if (proven(static_cast<int>(m) * num_scene + static_cast<int>(j), a, b, true)) continue;
+        if (!im.robot[a]->getAABB().overlap(im.robot[b]->getAABB()) || spheresApart(model, im, a, b, true)) continue;
+        if (pairCollides(im, im.robot[a].get(), im.robot[b].get())) return true;
+      }
+      return false;
+    });
+  }
+
+  static bool reusesBounds(const Impl& im, const Eigen::Ref<const RowMatrix>& trajectory) {
+    return im.bounds_valid && im.bounds_trajectory.rows() == trajectory.rows() &&
+           im.bounds_trajectory.cols() == trajectory.cols() && im.bounds_trajectory == trajectory;
   }
 };
 
@@ -804,6 +916,8 @@ PathCheckReport fclCheckSegment(const CollisionModel& model, CollisionData& data
 
 PathCheckReport fclCheckPath(const CollisionModel& model, CollisionData& data,
                              const Eigen::Ref<const RowMatrix>& trajectory, double resolution) {
+  if (CollisionKernels::reusesBounds(*data.impl, trajectory))
+    return CollisionKernels::checkPathReusingBounds(model, data, trajectory, resolution);
   const SphereCollisionModel* covering = CollisionKernels::prepass(model, *data.impl);
   return world::samplePath(trajectory, resolution, data.impl->scratch, [&](const Vector& q) {
     return CollisionKernels::collidesWithPrepass(model, covering, data, q);

@@ -184,6 +184,12 @@ PathDistanceReport fclPathDistance(const CollisionModel& model, CollisionData& d
                                    const Eigen::Ref<const RowMatrix>& trajectory);
 
 /// As CollisionChecker::checkSegment / checkPath (sizes and resolution not checked here).
+/// fclCheckPath on the trajectory (bit for bit) of this data's last fclPathDistance, when that
+/// clearance was positive, reuses its bounds: every (row, pair) has a lower bound of its distance
+/// there (measured, or the bound that pruned it), and a pair moves between a row and a sample of
+/// an adjacent segment by at most the displacement bound of its objects' containing balls; a pair
+/// whose bound less that motion stays above 1e-5 m is apart at the sample, every other pair gets
+/// the checks it gets without reuse (box, spheres, FCL). Same samples, same verdicts.
 PathCheckReport fclCheckSegment(const CollisionModel& model, CollisionData& data, const Eigen::Ref<const Vector>& q0,
                                 const Eigen::Ref<const Vector>& q1, double resolution);
 PathCheckReport fclCheckPath(const CollisionModel& model, CollisionData& data,
