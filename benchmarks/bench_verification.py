@@ -136,11 +136,13 @@ def main():
     free_after = statistics.median(r["after"]["total_s"] for r in free) if free else float("nan")
     free_before = statistics.median(r["before"]["total_s"] for r in free) if free else float("nan")
     free_within = sum(r["after"]["total_s"] <= GOAL_S for r in free)
+    met = summary["after"]["total_s"] <= GOAL_S and free_after <= GOAL_S
     out = {"problems": len(rows), "waypoints": args.waypoints, "resolution": resolution, "budget_s": args.budget,
            "load_average_1_5_15": {"start": load_before, "end": load_after}, "cpus": os.cpu_count(),
            "machine": platform.processor() or platform.machine(), "summary": summary,
            "median_ratio_before_over_after": ratios, "after_total_within_20ms": within_goal,
            "penetrating_results": sum(r["min_clearance"] < 0 for r in rows),
+           "goal_median_total_within_20ms_met": bool(met),
            "collision_free_results": {"count": len(free), "median_after_total_s": free_after,
                                       "median_before_total_s": free_before, "after_total_within_20ms": free_within},
            "rows": rows}
@@ -177,6 +179,11 @@ def main():
         f"| build + verification (ms) | {ms(summary['before']['total_s'])} | {ms(summary['after']['total_s'])} | "
         f"{ratios['total_s']:.1f}x |",
         "",
+        f"Goal (issue 11: median build + verification <= 20 ms, also on the collision-free results): "
+        f"**{'met' if met else 'not met'}** in this run (median {ms(summary['after']['total_s'])} ms over all "
+        f"{len(rows)} results, {ms(free_after)} ms over the {len(free)} collision-free ones, at load "
+        f"{load_before[0]:.1f}-{load_after[0]:.1f} on 2 cores).",
+        "",
         f"After: build + verification within 20 ms on {within_goal} of {len(rows)} results. The clearance is the "
         "same value bit for bit both ways (asserted, and equal to the solver's `min_clearance`); "
         f"{out['penetrating_results']} of the results penetrate (negative clearance; there, once a penetration "
@@ -195,7 +202,14 @@ def main():
         "no bound left can beat the best measured value. Most of the remaining queries are self pairs: probed on "
         "bookshelf_small-0050 and box-0050, the scene pairs alone need 7-8 FCL queries (1-2 ms) and the self pairs "
         "100-165; on box-0050 the closest self pair at every waypoint is panda_link5 - panda_link7, 2.13-2.2 cm "
-        "apart along the whole path, so nearly every waypoint lies within a bound's slack of the minimum.",
+        "apart along the whole path, so nearly every waypoint lies within a bound's slack of the minimum. "
+        "`check_path` runs after `path_distance` and, when the clearance is positive, reuses its bounds on the "
+        "same trajectory (bit-equal rows): every (waypoint, pair) ends the branch and bound with a lower bound of "
+        "its distance (measured, or the bound that pruned it), a pair's distance at a sample of an adjacent segment "
+        "is at least that bound less the motion of its objects' containing balls since the waypoint, and a pair "
+        "whose remainder stays above 1e-5 m is skipped; the other pairs get the box, sphere and FCL tests as "
+        "before. The benchmark asserts the report equals that of a checker that never measured the clearance "
+        "(same samples, same verdict); penetrating results (clearance <= 0) reuse nothing.",
         "",
         "| problem | CHOMP | clearance (m) | before: build / check / clearance (ms) | after: build / check / clearance (ms) | FCL pair queries after |",
         "|---|---|---|---|---|---|",

@@ -119,3 +119,21 @@ def test_mbm_panda_path_distance_equals_brute_force(mbm_data, spherized, scenari
     # And on an empty scene (self pairs only).
     alone = lg.CollisionChecker(p.robot, lg.Scene())
     assert alone.path_distance(t)["distance"] == _brute(alone, t)[0]
+
+
+@pytest.mark.parametrize("scenario,index", [("bookshelf_small", 1), ("box", 2), ("table_pick", 2)])
+def test_mbm_panda_check_path_after_path_distance_is_the_same_check(mbm_data, scenario, index):
+    """check_path on the trajectory of a positive path_distance reuses its per-(waypoint, pair)
+    bounds; the reports equal those of a checker that never measured the clearance, on paths of
+    free waypoints whose long segments may cross the shelves and on short free paths."""
+    p = lg.scenes.motion_bench_maker(robot="panda", scenario=scenario, index=index, spherized=False)
+    rng = np.random.default_rng(index)
+    paths = [np.linspace(p.start, p.goal, n) for n in (2, 3, 4)]
+    paths += [np.linspace(q, q + 0.05 * rng.standard_normal(p.robot.dof), 12) for q in (p.start, p.goal)]
+    reused = 0
+    for t in paths:
+        checker = lg.CollisionChecker(p.robot, p.scene)
+        clearance = checker.path_distance(t)["distance"]
+        reused += clearance > 1e-5
+        assert checker.check_path(t, 0.01) == lg.CollisionChecker(p.robot, p.scene).check_path(t, 0.01)
+    assert reused >= 2
