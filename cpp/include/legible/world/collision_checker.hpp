@@ -55,7 +55,9 @@ class CollisionChecker {
   /// endpoints included, in order from q0; stops at the first collision.
   PathCheckReport checkSegment(const Eigen::Ref<const Vector>& q0,
                                const Eigen::Ref<const Vector>& q1, double resolution);
-  /// Checks every waypoint and every segment of a trajectory at `resolution`.
+  /// Checks every waypoint and every segment of a trajectory at `resolution`. Called after a
+  /// pathDistance of the same trajectory with a positive clearance, it skips the pairs that
+  /// clearance's bounds prove apart (fclCheckPath): the same report, faster.
   PathCheckReport checkPath(const Eigen::Ref<const RowMatrix>& trajectory, double resolution);
   /// Minimum of distance() over the rows of a trajectory, the same value bit for bit, by branch
   /// and bound over lower bounds (fclPathDistance). Throws InvalidArgument for a trajectory without
