@@ -12,9 +12,10 @@ ends with is timed both ways, interleaved in one process (the order alternates p
   FCL's narrow phase on every pair whose boxes overlap: ``pair_spheres=False``), and the
   clearance as one FCL ``distance`` query per waypoint (the minimum over them);
 - after: the checker for a robot whose geometry is already cached (any earlier checker of the
-  same RobotModel, e.g. the solve's own), ``check_path`` with the per-pair sphere pre-tests, and
-  ``path_distance`` (branch and bound on sphere bounds, FCL only where a bound could beat the
-  best so far).
+  same RobotModel, e.g. the solve's own), ``path_distance`` (branch and bound on sphere bounds,
+  FCL only where a bound could beat the best so far), then ``check_path`` with the per-pair
+  sphere pre-tests, reusing the clearance's per-(waypoint, pair) bounds when the clearance is
+  positive (a pair whose bound less its motion since the waypoint stays positive is apart).
 
 The clearances must be equal (bit for bit, asserted); "cold" builds use a fresh RobotModel of
 the same URDF so that nothing is cached. Medians over the problems, with the machine's load
@@ -69,8 +70,11 @@ def verify_before(p, trajectory, resolution):
 
 def verify_after(p, trajectory, resolution):
     build, checker = timed(lambda: lg.CollisionChecker(p.robot, p.scene))
-    check, report = timed(lambda: checker.check_path(trajectory, resolution))
     clear, r = timed(lambda: checker.path_distance(trajectory))
+    check, report = timed(lambda: checker.check_path(trajectory, resolution))
+    plain = lg.CollisionChecker(p.robot, p.scene)  # the same check without the clearance's bounds
+    if plain.check_path(trajectory, resolution) != report:
+        raise AssertionError(f"{p.name}: check_path after path_distance differs from check_path alone")
     return {"build_s": build, "check_path_s": check, "clearance_s": clear, "clearance": r["distance"],
             "collision_free": bool(report["collision_free"]), "fcl_queries": r["exact_pairs"],
             "pairs": r["pairs"]}
@@ -132,11 +136,13 @@ def main():
     free_after = statistics.median(r["after"]["total_s"] for r in free) if free else float("nan")
     free_before = statistics.median(r["before"]["total_s"] for r in free) if free else float("nan")
     free_within = sum(r["after"]["total_s"] <= GOAL_S for r in free)
+    met = summary["after"]["total_s"] <= GOAL_S and free_after <= GOAL_S
     out = {"problems": len(rows), "waypoints": args.waypoints, "resolution": resolution, "budget_s": args.budget,
            "load_average_1_5_15": {"start": load_before, "end": load_after}, "cpus": os.cpu_count(),
            "machine": platform.processor() or platform.machine(), "summary": summary,
            "median_ratio_before_over_after": ratios, "after_total_within_20ms": within_goal,
            "penetrating_results": sum(r["min_clearance"] < 0 for r in rows),
+           "goal_median_total_within_20ms_met": bool(met),
            "collision_free_results": {"count": len(free), "median_after_total_s": free_after,
                                       "median_before_total_s": free_before, "after_total_within_20ms": free_within},
            "rows": rows}
@@ -173,6 +179,11 @@ def main():
         f"| build + verification (ms) | {ms(summary['before']['total_s'])} | {ms(summary['after']['total_s'])} | "
         f"{ratios['total_s']:.1f}x |",
         "",
+        f"Goal (issue 11: median build + verification <= 20 ms, also on the collision-free results): "
+        f"**{'met' if met else 'not met'}** in this run (median {ms(summary['after']['total_s'])} ms over all "
+        f"{len(rows)} results, {ms(free_after)} ms over the {len(free)} collision-free ones, at load "
+        f"{load_before[0]:.1f}-{load_after[0]:.1f} on 2 cores).",
+        "",
         f"After: build + verification within 20 ms on {within_goal} of {len(rows)} results. The clearance is the "
         "same value bit for bit both ways (asserted, and equal to the solver's `min_clearance`); "
         f"{out['penetrating_results']} of the results penetrate (negative clearance; there, once a penetration "
@@ -191,7 +202,14 @@ def main():
         "no bound left can beat the best measured value. Most of the remaining queries are self pairs: probed on "
         "bookshelf_small-0050 and box-0050, the scene pairs alone need 7-8 FCL queries (1-2 ms) and the self pairs "
         "100-165; on box-0050 the closest self pair at every waypoint is panda_link5 - panda_link7, 2.13-2.2 cm "
-        "apart along the whole path, so nearly every waypoint lies within a bound's slack of the minimum.",
+        "apart along the whole path, so nearly every waypoint lies within a bound's slack of the minimum. "
+        "`check_path` runs after `path_distance` and, when the clearance is positive, reuses its bounds on the "
+        "same trajectory (bit-equal rows): every (waypoint, pair) ends the branch and bound with a lower bound of "
+        "its distance (measured, or the bound that pruned it), a pair's distance at a sample of an adjacent segment "
+        "is at least that bound less the motion of its objects' containing balls since the waypoint, and a pair "
+        "whose remainder stays above 1e-5 m is skipped; the other pairs get the box, sphere and FCL tests as "
+        "before. The benchmark asserts the report equals that of a checker that never measured the clearance "
+        "(same samples, same verdict); penetrating results (clearance <= 0) reuse nothing.",
         "",
         "| problem | CHOMP | clearance (m) | before: build / check / clearance (ms) | after: build / check / clearance (ms) | FCL pair queries after |",
         "|---|---|---|---|---|---|",
