@@ -14,15 +14,12 @@
 #include "legible/chomp/trajectory_init.hpp"
 #include "legible/world/collision_checker.hpp"
 #include "legible/robot/builtin_robots.hpp"
+#include "test_util.hpp"
 
 namespace legible {
 namespace {
 
-Pose at(double x, double y, double z) {
-  Pose p = Pose::Identity();
-  p.translation() << x, y, z;
-  return p;
-}
+using test::at;
 
 /// A table with clutter in front of the WAM (the layout of the grasp-in-clutter scenes).
 std::shared_ptr<Scene> clutter() {

@@ -10,15 +10,12 @@
 #include "legible/chomp/chomp_solver.hpp"
 #include "legible/world/collision_checker.hpp"
 #include "legible/chomp/trajectory_init.hpp"
+#include "test_util.hpp"
 
 namespace legible {
 namespace {
 
-Pose at(double x, double y, double z) {
-  Pose p = Pose::Identity();
-  p.translation() << x, y, z;
-  return p;
-}
+using test::at;
 
 Vector vec(std::initializer_list<double> v) {
   Vector out(v.size());

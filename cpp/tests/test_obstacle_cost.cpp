@@ -9,15 +9,12 @@
 #include "legible/robot/builtin_robots.hpp"
 #include "legible/chomp/obstacle_cost.hpp"
 #include "legible/chomp/trajectory_init.hpp"
+#include "test_util.hpp"
 
 namespace legible {
 namespace {
 
-Pose at(double x, double y, double z) {
-  Pose p = Pose::Identity();
-  p.translation() << x, y, z;
-  return p;
-}
+using test::at;
 
 std::shared_ptr<const DistanceField> field(const Scene& scene, double resolution = 0.01) {
   Eigen::AlignedBox3d box = scene.bounds();

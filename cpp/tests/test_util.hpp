@@ -9,6 +9,13 @@
 
 namespace legible::test {
 
+/// The pose at (x, y, z) without rotation.
+inline Pose at(double x, double y, double z) {
+  Pose p = Pose::Identity();
+  p.translation() << x, y, z;
+  return p;
+}
+
 /// A (rows, dof) trajectory of independent normal entries with standard deviation `scale`.
 inline Trajectory randomTrajectory(int rows, int dof, std::mt19937& rng, double scale = 1.0) {
   std::normal_distribution<double> normal(0.0, scale);
