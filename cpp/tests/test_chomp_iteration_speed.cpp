@@ -152,15 +152,7 @@ TEST(ObstacleCostBounds, GradientMatchesCentralFiniteDifferencesWithSkipping) {
     cost.valueAndGradient(xi, g, *ws);
   }
   ASSERT_GT(g.norm(), 0.0) << "no sweep reaches the clutter";
-  const double h = 1e-6;
-  Trajectory fd(xi.rows(), xi.cols());
-  for (int i = 0; i < xi.rows(); ++i)
-    for (int j = 0; j < xi.cols(); ++j) {
-      Trajectory p = xi, m = xi;
-      p(i, j) += h;
-      m(i, j) -= h;
-      fd(i, j) = (cost.value(p, *ws) - cost.value(m, *ws)) / (2 * h);
-    }
+  const Trajectory fd = test::centralDifferences(xi, [&](const Trajectory& x) { return cost.value(x, *ws); });
   // The interpolant's gradient jumps across cell faces: a few entries may straddle one.
   EXPECT_LT((g - fd).norm() / g.norm(), 2e-3);
 }

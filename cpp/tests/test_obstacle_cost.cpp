@@ -26,14 +26,7 @@ std::shared_ptr<const DistanceField> field(const Scene& scene, double resolution
 double fdRelativeError(ObstacleCost& cost, const Trajectory& xi, double h = 1e-6) {
   Trajectory g;
   cost.valueAndGradient(xi, g);
-  Trajectory fd(xi.rows(), xi.cols());
-  for (int i = 0; i < xi.rows(); ++i)
-    for (int j = 0; j < xi.cols(); ++j) {
-      Trajectory p = xi, m = xi;
-      p(i, j) += h;
-      m(i, j) -= h;
-      fd(i, j) = (cost.value(p) - cost.value(m)) / (2 * h);
-    }
+  const Trajectory fd = test::centralDifferences(xi, [&](const Trajectory& x) { return cost.value(x); }, h);
   EXPECT_GT(g.norm(), 0.0);
   return (g - fd).norm() / g.norm();
 }

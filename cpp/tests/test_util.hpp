@@ -9,6 +9,21 @@
 
 namespace legible::test {
 
+/// Central differences (value(xi + h e_ij) - value(xi - h e_ij)) / 2h of a scalar function of a
+/// trajectory, entry by entry.
+template <typename Value>
+Trajectory centralDifferences(const Trajectory& xi, Value value, double h = 1e-6) {
+  Trajectory fd(xi.rows(), xi.cols());
+  for (int i = 0; i < xi.rows(); ++i)
+    for (int j = 0; j < xi.cols(); ++j) {
+      Trajectory p = xi, m = xi;
+      p(i, j) += h;
+      m(i, j) -= h;
+      fd(i, j) = (value(p) - value(m)) / (2 * h);
+    }
+  return fd;
+}
+
 /// The pose at (x, y, z) without rotation.
 inline Pose at(double x, double y, double z) {
   Pose p = Pose::Identity();
