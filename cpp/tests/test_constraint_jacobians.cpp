@@ -151,6 +151,20 @@ class QuadraticCost : public Cost {
   }
 };
 
+TEST(ConstraintJacobians, RotationBoundsWithARoundedPiMeanTheWholeCircle) {
+  GoalRegion region;
+  region.bounds.setZero();
+  region.bounds.row(5) << -3.14159, 3.14159;  // pi to five decimals: the whole circle
+  region.bounds.row(4) << -3.1, 3.1;           // a real gap of 0.08 rad stays a bound
+  EXPECT_TRUE(region.freeRotation(5));
+  EXPECT_FALSE(region.freeRotation(4));
+  EXPECT_FALSE(region.freeRotation(3));
+  // A yaw of pi, in the sliver the rounded bounds leave out, is inside the region.
+  Pose tip = Pose::Identity();
+  tip.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  EXPECT_TRUE(region.contains(tip));
+}
+
 TEST(ConstraintJacobians, CostBoundAndBadInput) {
   std::mt19937 rng(24);
   const RobotModelPtr wam = robots::wam7();

@@ -51,7 +51,10 @@ bool GoalRegion::empty() const {
 }
 
 bool GoalRegion::freeRotation(int axis) const {
-  return axis >= 3 && bounds(axis, 1) - bounds(axis, 0) >= 2 * kPi - 1e-9;
+  // Bounds written with a rounded pi (+-3.14159 spans 2 pi - 5.3e-6) mean the whole circle; as
+  // inequality rows they would leave a sliver around +-pi, where the wrapped angle jumps, that
+  // IK and the projections cannot meet.
+  return axis >= 3 && bounds(axis, 1) - bounds(axis, 0) >= 2 * kPi - kFullCircleSlack;
 }
 
 Eigen::Matrix<double, 6, 1> GoalRegion::displacement(const Pose& tip) const {

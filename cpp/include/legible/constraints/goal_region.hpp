@@ -45,8 +45,10 @@ struct GoalRegion {
   /// A tip pose inside the region at fractions u in [0, 1]^6 of each bounded axis (0.5 is the
   /// centre; unbounded axes use 0, free rotations map u to [-pi, pi)).
   Pose sample(const Eigen::Matrix<double, 6, 1>& u) const;
-  /// True if axis a (3..5) spans the whole circle.
+  /// True if axis a (3..5) spans the whole circle, to within kFullCircleSlack (a rounded pi).
   bool freeRotation(int axis) const;
+  /// Rotation spans within this of 2 pi (rad) count as the whole circle.
+  static constexpr double kFullCircleSlack = 1e-4;
 };
 
 /// Rows of a GoalRegion on the last waypoint (needs a free goal).
