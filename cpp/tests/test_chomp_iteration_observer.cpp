@@ -44,7 +44,9 @@ TEST(ChompIterationObserver, SeesEveryAcceptedIteration) {
     EXPECT_EQ(seen[k].cost, total[k + 1]);
     EXPECT_EQ(seen[k].terms.at("smoothness"), smooth[k + 1]);
     EXPECT_EQ(seen[k].eta, o.eta);
-    if (k > 0) EXPECT_LT(seen[k].stationarity, seen[k - 1].stationarity);
+    if (k > 0) {
+      EXPECT_LT(seen[k].stationarity, seen[k - 1].stationarity);
+    }
   }
   EXPECT_LT(r.stationarity, seen.back().stationarity);  // the final iterate's, measured after it
 }

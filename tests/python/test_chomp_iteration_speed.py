@@ -4,9 +4,12 @@ The obstacle cost skips the exact SDF query of spheres whose block lower bound c
 and safeguarded solves defer their FCL checks after the first feasible iterate. Neither may
 change what a solve returns: on the 32 grasp-in-clutter test problems (WAM, N = 100, eta 5,
 alpha 20, cap 1000) the statuses, iteration and rejection counts must equal those recorded
-before the change (data/chomp_clutter_reference.json, written by the code of commit 35a808d),
-and the final U and the trajectory's entry sum must agree to 1e-9 relative (the floating-point
-tolerance between machines; on the machine that wrote the file they agree to the bit).
+before the change (data/chomp_clutter_reference.json: the fixed-step entries written by the code
+of commit 35a808d; the safeguarded ones rewritten when its step-length rule became the ratio
+test of chomp_solver.hpp, 514 iterations and 42 rejected trials where the old rule took 536 and
+105, every problem converged under both), and the final U and the trajectory's entry sum must
+agree to 1e-9 relative (the floating-point tolerance between machines; on the machine that
+wrote the file they agree to the bit).
 """
 
 import json

@@ -166,15 +166,16 @@ class ChompRun {
   void record(double total);
   bool outOfTime() const { return since(t0_) >= options_.time_limit_s; }
   bool sdfClear() const;
-  bool feasible(const Trajectory& xi);
+  bool feasible(const Trajectory& xi, bool measure_first = false);
   double residualOf(double eta_k);
+  double nextEta(double eta_k, int trials, double u_before, double u_after, double slope, double v_before) const;
   double propose(double eta_k, double& slope, bool with_residual);
   void correct(double eta_k, double& slope);
   bool notify(int attempt, double u, double r, double eta_used, int trials);
   void perturb();
-  void keepIfFeasible(double u);
+  void keepIfFeasible(double u, bool last_check = false);
   void defer(double u);
-  void flushDeferred();
+  void flushDeferred(bool last_check = false);
   void runAttempt(int attempt);
   Result early(PlanStatus status, const std::string& message);
 
@@ -212,9 +213,19 @@ class ChompRun {
   bool deferred_current_ = false;
   double best_cost_ = std::numeric_limits<double>::infinity();
   double residual_ = -1.0, tolerance_ = -1.0, check_seconds_ = 0.0;
+  // The FCL clearance of the trajectory the attempt's last check examined (feasible with
+  // measure_first), kept for finalise when that trajectory is the one returned.
+  std::optional<PathDistanceReport> clearance_;
+  Trajectory measured_;
 
   static constexpr double kViolationTolerance = kConstraintTolerance;  // feasibility threshold of feasible()
   static constexpr double kArmijo = 1e-4;
+  // Step-length adaptation (nextEta): on a quadratic U along the step, rho = 1 - t / (2 t*)
+  // for a step t against the best one t*, so rho >= 3/4 is a step of at most t*/2 and
+  // rho < 1/4 one of more than 1.5 t*, which the next iteration would likely have to undo.
+  static constexpr double kEtaFactor = 1.5;
+  static constexpr double kLengthenRatio = 0.75;
+  static constexpr double kShortenRatio = 0.25;
   static constexpr int kCorrections = 3;
   static constexpr std::size_t kMaxDeferred = 16;  // deferred iterates held before a flush
 };
@@ -360,12 +371,19 @@ bool ChompRun::sdfClear() const {
 }
 
 // Feasibility of xi (xi_ when FCL is off): FCL over the whole path, unless disabled (the SDF
-// spheres of the last evaluation then decide).
-bool ChompRun::feasible(const Trajectory& xi) {
+// spheres of the last evaluation then decide). With measure_first, the path's FCL clearance
+// (which finalise reports for the returned trajectory) is measured first: checkPath then
+// skips the pairs its bounds prove apart (CollisionChecker::checkPath), with the same report.
+// The attempt's last check does this, since its trajectory is usually the one returned.
+bool ChompRun::feasible(const Trajectory& xi, bool measure_first) {
   if (rule_->violation(xi, *rule_workspace_) > kViolationTolerance) return false;
   if (!options_.verify_with_fcl)
     return !obstacle_ || ObstacleCost::workspace(*obstacle_workspace_).last_min_clearance >= 0.0;
   ScopeTimer timer(options_.timings, &ChompTimings::checks_s, &ChompTimings::path_checks);
+  if (measure_first) {
+    clearance_ = checker_->pathDistance(xi);
+    measured_ = xi;
+  }
   const Clock::time_point c0 = Clock::now();
   const PathCheckReport report = checker_->checkPath(xi, options_.collision_check_resolution);
   check_seconds_ += since(c0);
@@ -411,6 +429,21 @@ double ChompRun::residualOf(double eta_k) {
     r2 += ge.dot(aff.llt().solve(ge));
   }
   return std::sqrt(std::max(r2, 0.0));
+}
+
+// eta for the next iteration of the safeguarded step, after a step accepted at eta_k (file
+// comment of chomp_solver.hpp, "Step control"): from the ratio rho of U's actual decrease to
+// the linear prediction -g . d when the step was judged on U at its first trial; otherwise
+// eta_k shrinks by 1.5 after a first-trial success and stays after backtracking.
+double ChompRun::nextEta(double eta_k, int trials, double u_before, double u_after, double slope,
+                         double v_before) const {
+  if (trials > 0) return eta_k;
+  const bool judged_on_u = v_before <= kViolationTolerance && slope < 0.0;
+  if (!judged_on_u) return std::max(options_.eta, eta_k / kEtaFactor);
+  const double rho = (u_before - u_after) / -slope;
+  if (rho >= kLengthenRatio) return std::max(options_.eta, eta_k / kEtaFactor);
+  if (rho < kShortenRatio) return eta_k * kEtaFactor;
+  return eta_k;
 }
 
 // The trial xi + delta(eta_k) with the joint limits enforced, in trial_ (and the step taken in
@@ -487,9 +520,9 @@ void ChompRun::perturb() {
 }
 
 // Keeps xi_ (objective u) as the best iterate if it beats the best so far and is feasible.
-void ChompRun::keepIfFeasible(double u) {
+void ChompRun::keepIfFeasible(double u, bool last_check) {
   checked_ = true;
-  if (!(u < best_cost_) || !feasible(xi_)) return;
+  if (!(u < best_cost_) || !feasible(xi_, last_check)) return;
   if (!have_feasible_) result_.time_to_first_feasible_s = since(t0_);
   have_feasible_ = true;
   best_cost_ = u;
@@ -512,9 +545,9 @@ void ChompRun::defer(double u) {
   if (deferred_.size() >= kMaxDeferred) flushDeferred();
 }
 
-void ChompRun::flushDeferred() {
+void ChompRun::flushDeferred(bool last_check) {
   for (std::size_t k = deferred_.size(); k-- > 0;) {
-    if (!feasible(deferred_[k])) continue;
+    if (!feasible(deferred_[k], last_check && k + 1 == deferred_.size())) continue;
     best_cost_ = deferred_cost_[k];
     best_.swap(deferred_[k]);
     best_is_current_ = deferred_current_ && k + 1 == deferred_.size();
@@ -592,6 +625,7 @@ void ChompRun::runAttempt(int attempt) {
       evaluate(xi_, gradient_);  // the obstacle term's clearances refer to xi_ again
       break;
     }
+    const double u_before = u, v_before = v_now;
     xi_.swap(trial_);
     gradient_.swap(trial_gradient_);
     record(u_trial);
@@ -605,9 +639,8 @@ void ChompRun::runAttempt(int attempt) {
     }
     u = u_trial;
     v_now = rule_->violation(xi_, *rule_workspace_);
-    // Lengthen the step again only after a first-trial success (no reject/accept cycling).
     const double eta_used = eta_k;
-    if (safeguarded_ && trials == 0) eta_k = std::max(options_.eta, eta_k / 1.5);
+    if (safeguarded_) eta_k = nextEta(eta_k, trials, u_before, u, slope, v_before);
     if (options_.on_iteration && !notify(attempt, u, residual_, eta_used, trials)) {
       stopped_ = true;
       break;
@@ -616,9 +649,9 @@ void ChompRun::runAttempt(int attempt) {
   // The final iterate is checked even if the schedule skipped it.
   if (!checked_) {
     if (deferring && have_feasible_) defer(u);
-    else keepIfFeasible(u);
+    else keepIfFeasible(u, true);
   }
-  flushDeferred();
+  flushDeferred(true);
 }
 
 void ChompRun::iterate() {
@@ -651,7 +684,9 @@ Result ChompRun::finalise() {
   // on covering-sphere bounds (the same value as one query per waypoint; SDF body spheres
   // without FCL).
   if (options_.verify_with_fcl) {
-    result.min_clearance = checker_->pathDistance(result.trajectory).closest.distance;
+    const bool measured = clearance_ && measured_.rows() == result.trajectory.rows() &&
+                          (measured_.array() == result.trajectory.array()).all();
+    result.min_clearance = (measured ? *clearance_ : checker_->pathDistance(result.trajectory)).closest.distance;
   } else {
     result.min_clearance = obstacle_ ? ObstacleCost::workspace(*obstacle_workspace_).last_min_clearance
                                      : std::numeric_limits<double>::infinity();
