@@ -43,8 +43,8 @@ int main(int argc, char** argv) {
     }
   const Vector start = Vector::LinSpaced(dof, -0.5, 0.5), goal = Vector::LinSpaced(dof, 1.0, -1.0);
   const TrajectoryNorm velocity = TrajectoryNorm::velocity(n), jerk = TrajectoryNorm::jerk(n);
-  const Metric banded_velocity = Metric::fromBands(velocity.freeBlockBands());
-  const Metric banded_jerk = Metric::fromBands(jerk.freeBlockBands());
+  const Metric banded_velocity = velocity.metric();
+  const Metric banded_jerk = jerk.metric();
   Trajectory out(n, dof);
   double sink = 0.0;
 

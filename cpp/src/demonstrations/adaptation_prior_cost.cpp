@@ -35,7 +35,7 @@ double AdaptationPriorCost::valueAndGradient(const Trajectory& trajectory, Traje
 
 Metric AdaptationPriorCost::stepMetric() const {
   if (norm_.isGeneral()) return Metric::velocity(norm_.waypoints() - 2);
-  return Metric::fromBands(norm_.freeBlockBands());
+  return norm_.metric();
 }
 
 }  // namespace legible

@@ -3,15 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
+
+#include "legible/norms/finite_difference.hpp"
 
 namespace legible {
 namespace {
-
-double binomial(int n, int k) {
-  double r = 1.0;
-  for (int i = 1; i <= k; ++i) r = r * (n - k + i) / i;
-  return r;
-}
 
 void requireBlock(Eigen::Index rows, int n, const char* arg) {
   if (rows != n)
@@ -24,25 +21,13 @@ void requireBlock(Eigen::Index rows, int n, const char* arg) {
 Metric Metric::differences(int order, int n_free, bool free_end) {
   if (order < 1) throw InvalidArgument("order must be >= 1, got " + std::to_string(order));
   if (n_free < 1) throw InvalidArgument("n_free must be >= 1, got " + std::to_string(n_free));
-  Metric m;
   const int n_points = n_free + (free_end ? 1 : 2);
-  const int ghosts = order - 1;
-  const int rows = n_points + order - 2;
   const double scale = std::pow(static_cast<double>(n_points - 1), order - 0.5);
+  FiniteDifference k = FiniteDifference::restingEnds(order, n_points, scale);
+  Metric m;
   m.k_points_ = n_points;
-  m.k_first_.resize(rows);
-  m.k_coef_ = RowMatrix::Zero(rows, order + 1);
-  for (int r = 0; r < rows; ++r) {
-    // Window of order + 1 consecutive points of the ghost-extended sequence, clamped to the
-    // real waypoints (the trajectory rests at both ends).
-    const int first = std::clamp(r - ghosts, 0, n_points - 1);
-    m.k_first_[r] = first;
-    for (int j = 0; j <= order; ++j) {
-      const int real = std::clamp(r + j - ghosts, 0, n_points - 1);
-      const double sign = ((order - j) % 2 == 0) ? 1.0 : -1.0;
-      m.k_coef_(r, real - first) += scale * sign * binomial(order, j);
-    }
-  }
+  m.k_first_ = std::move(k.first);
+  m.k_coef_ = std::move(k.coef);
   m.n_ = n_free;
   m.p_ = order;
   m.bandsFromDifferencing();

@@ -8,6 +8,8 @@
 #include <sstream>
 #include <vector>
 
+#include "legible/norms/finite_difference.hpp"
+
 namespace legible {
 
 namespace {
@@ -49,25 +51,15 @@ void requireSymmetricFinite(const Sparse& m, const std::string& arg) {
                               ", " + std::to_string(it.col()) + ") differs from its transpose)");
 }
 
-/// The k-th order difference operator on a trajectory whose endpoints are replicated (k-1)
-/// times on each side, as a sparse (N + k - 2) x N matrix.
-Sparse paddedDifference(int order, int n) {
-  const int pad = order - 1;
-  const int padded = n + 2 * pad;
-  const int rows = padded - order;
-  // Binomial coefficients with alternating sign: the k-th forward difference.
-  std::vector<double> coeff(order + 1);
-  coeff[0] = 1.0;
-  for (int i = 1; i <= order; ++i) coeff[i] = -coeff[i - 1] * (order - i + 1) / i;
+/// The k-th order difference operator of finite_difference.hpp (unscaled, integer entries) as
+/// a sparse (N + k - 2) x N matrix.
+Sparse differenceMatrix(int order, int n) {
+  const FiniteDifference k = FiniteDifference::restingEnds(order, n);
   std::vector<Triplet> triplets;
-  for (int r = 0; r < rows; ++r)
-    for (int c = 0; c <= order; ++c) {
-      const int padded_index = r + c;
-      const int original = std::clamp(padded_index - pad, 0, n - 1);
-      // Forward difference sum_c (-1)^(k-c) binom(k, c) x_{r+c}: coefficient for x_{r+c}.
-      triplets.emplace_back(r, original, coeff[order - c]);
-    }
-  Sparse d(rows, n);
+  for (int r = 0; r < k.rows(); ++r)
+    for (int a = 0; a <= order && k.first[r] + a < n; ++a)
+      if (k.coef(r, a) != 0.0) triplets.emplace_back(r, k.first[r] + a, k.coef(r, a));
+  Sparse d(k.rows(), n);
   d.setFromTriplets(triplets.begin(), triplets.end());
   return d;
 }
@@ -140,7 +132,7 @@ TrajectoryNorm TrajectoryNorm::finiteDifference(int order, int n_waypoints, bool
                                                 const Vector* segment_weights,
                                                 const std::string& kind) {
   requireWaypointCount(n_waypoints, "n_waypoints");
-  const Sparse d = paddedDifference(order, n_waypoints);
+  const Sparse d = differenceMatrix(order, n_waypoints);
   const double scale = std::pow(static_cast<double>(n_waypoints - 1), 2 * order - 1);
   Sparse full;
   if (segment_weights) {
@@ -149,7 +141,10 @@ TrajectoryNorm TrajectoryNorm::finiteDifference(int order, int n_waypoints, bool
     full = Sparse(d.transpose() * d) * scale;
   }
   if (free_translations) full = dropFirst(full, 1);
-  return TrajectoryNorm(full, n_waypoints, 0, free_translations, kind, false);
+  TrajectoryNorm norm(full, n_waypoints, 0, free_translations, kind, false);
+  norm.difference_order_ = order;
+  if (segment_weights) norm.difference_weights_ = *segment_weights;
+  return norm;
 }
 
 TrajectoryNorm TrajectoryNorm::velocity(int n_waypoints, bool free_translations) {
@@ -308,18 +303,31 @@ double TrajectoryNorm::halfSquaredDistanceGradient(const Trajectory& x, const Tr
   return value;
 }
 
-RowMatrix TrajectoryNorm::freeBlockBands() const {
-  if (isGeneral()) throw InvalidArgument("freeBlockBands needs a time-only norm");
-  const int shift = free_translations_ ? 1 : 0;  // matrix row of waypoint w is w - shift
-  const int n_free = n_waypoints_ - 2;
-  RowMatrix bands = RowMatrix::Zero(bandwidth_ + 1, n_free);
+Metric TrajectoryNorm::metric(bool free_end) const {
+  if (isGeneral())
+    throw InvalidArgument(
+        "a joint-coupled (general) TrajectoryNorm has no Metric: a Metric applies one banded "
+        "time matrix to every joint (times a per-joint weight) and cannot couple joints");
+  const int n_free = n_waypoints_ - (free_end ? 1 : 2);
+  if (difference_order_ > 0) {
+    const Metric m = Metric::differences(difference_order_, n_free, free_end);
+    return difference_weights_.size() > 0 ? m.reweighted(difference_weights_) : m;
+  }
+  // Matrix row of waypoint w is w - shift; the free waypoints are 1 .. n_free.
+  const int shift = free_translations_ ? 1 : 0;
+  std::vector<Triplet> lower;
+  int band = 0;
   for (int k = 0; k < matrix_.outerSize(); ++k)
     for (Sparse::InnerIterator it(matrix_, k); it; ++it) {
-      const int r = static_cast<int>(it.row()) + shift - 1, c = static_cast<int>(it.col()) + shift - 1;
-      if (r < 0 || c < 0 || r >= n_free || c >= n_free || r < c) continue;
-      bands(r - c, c) = it.value();
+      const int r = static_cast<int>(it.row()) + shift - 1;
+      const int c = static_cast<int>(it.col()) + shift - 1;
+      if (r < 0 || c < 0 || r >= n_free || c >= n_free || r < c || it.value() == 0.0) continue;
+      band = std::max(band, r - c);
+      lower.emplace_back(r, c, it.value());
     }
-  return bands;
+  RowMatrix bands = RowMatrix::Zero(band + 1, n_free);
+  for (const Triplet& t : lower) bands(t.row() - t.col(), t.col()) = t.value();
+  return Metric::fromBands(bands);
 }
 
 std::string TrajectoryNorm::describe() const {

@@ -28,8 +28,8 @@ class AdaptationPriorCost : public Cost {
   double valueAndGradient(const Trajectory& trajectory, Trajectory& gradient,
                           CostWorkspace& workspace) const override;
 
-  /// The CHOMP step metric matching this prior: the free block M_ff of a time-only norm
-  /// (then eta = 1 is a Newton step on the prior); the velocity metric for general norms,
+  /// The CHOMP step metric matching this prior: the free block M_ff of a time-only norm,
+  /// TrajectoryNorm::metric() (then eta = 1 is a Newton step on the prior); the velocity metric for general norms,
   /// which a banded Metric cannot represent.
   Metric stepMetric() const;
 

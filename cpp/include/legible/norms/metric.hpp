@@ -1,15 +1,23 @@
-// Metric: the SPD inner product on trajectory space used by CHOMP's natural gradient and by
-// demonstration adaptation. A banded n x n matrix over the free waypoints (time), applied to
-// every joint, optionally scaled per joint (W of Eq. 5.20). Factorised once at construction;
-// solves apply A^-1 to a whole (n, dof) block in O(n * dof * bandwidth).
+// Metric: the SPD inner product on trajectory space that CHOMP's natural gradient, the KKT
+// projection and the trust-region step solve with. A banded n x n matrix over the free
+// waypoints (time), applied to every joint, optionally scaled per joint (W of Eq. 5.20).
+// Factorised once at construction; solves apply A^-1 to a whole (n, dof) block in
+// O(n * dof * bandwidth).
+//
+// One trajectory-norm layer with TrajectoryNorm (trajectory_norm.hpp): a TrajectoryNorm is the
+// inner product over whole trajectories (all N waypoints, what demonstration adaptation needs);
+// a Metric is its block over the free rows (waypoints 1..N-2, or 1..N-1 with a free end),
+// factorised, which is all a solver with fixed endpoints needs. TrajectoryNorm::metric() gives
+// that block; for the finite-difference norms it is exactly Metric::differences, keeping K.
 //
 // Discretisation (DESIGN.md): an N-point trajectory has time step dt = 1 / (N - 1). The
 // order-k metric is the Hessian of C_k = 1/2 * integral |d^k xi / dt^k|^2 dt discretised as
 // C_k = 1/2 * sum_r dt * |D_r xi / dt^k|^2, where D_r runs over the k-th finite differences of
 // consecutive waypoints. So A = K^T K with K = dt^(1/2 - k) * (differencing matrix of Eq. 4.7
-// for k = 1), restricted to the free columns. For k = 1 there are exactly the N - 1 rows of
-// Eq. 4.7. For k >= 2 the trajectory is taken to rest at both ends (k - 1 ghost copies of the
-// first and last waypoint), which keeps A positive definite with a free end as well.
+// for k = 1), restricted to the free columns; K is the shared operator of
+// finite_difference.hpp. For k = 1 there are exactly the N - 1 rows of Eq. 4.7. For k >= 2 the
+// trajectory is taken to rest at both ends (k - 1 ghost copies of the first and last
+// waypoint), which keeps A positive definite with a free end as well.
 #pragma once
 
 #include <vector>

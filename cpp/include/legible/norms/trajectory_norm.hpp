@@ -16,6 +16,13 @@
 // The norm is immutable; construction factorises the free block once (Eigen sparse Cholesky)
 // and caches the endpoint influence -M_ff^-1 M_fc, the only part of M^-1 that an adaptation
 // uses, so each adaptation costs O(N * dof) whatever the bandwidth (Aside 1).
+//
+// One trajectory-norm layer with Metric (metric.hpp): this class is the inner product over
+// whole trajectories; a Metric is its factorised block over the free rows that CHOMP, the KKT
+// projection and the trust region solve with (their start, and goal unless it is a set, are
+// fixed, so only that block of the Hessian acts). metric() hands it over, so a norm chosen or
+// learned for adaptation is also a CHOMP metric. The finite-difference norms are built from
+// the same operator K as Metric::differences (finite_difference.hpp) and keep it in metric().
 #pragma once
 
 #include <Eigen/Sparse>
@@ -24,6 +31,7 @@
 #include <string>
 
 #include "legible/core/types.hpp"
+#include "legible/norms/metric.hpp"
 
 namespace legible {
 
@@ -87,9 +95,18 @@ class TrajectoryNorm {
   double halfSquaredDistanceGradient(const Trajectory& x, const Trajectory& ref, Trajectory& out,
                                      RowMatrix& scratch_difference,
                                      RowMatrix& scratch_product) const;
-  /// Lower bands of the free block M_ff over waypoints 1..N-2 of a time-only norm:
-  /// bands(k, i) = M_ff(i + k, i), k = 0..bandwidth (the layout of Metric::fromBands).
-  RowMatrix freeBlockBands() const;
+  /// The norm's block over CHOMP's free rows as a Metric: waypoints 1..N-2, or 1..N-1 when
+  /// `free_end` (a goal set leaves the last waypoint free). Because the start is fixed, a
+  /// perturbation d with d_0 = 0 has ||d||_M^2 = d_f^T M_ff d_f whichever domain the norm is in
+  /// (with free translations M~ measures d_i - d_0 = d_i), so the block is just rows/columns
+  /// of the matrix. The finite-difference norms (velocity, acceleration, jerk, reweighted)
+  /// give Metric::differences(k, n_free, free_end) (reweighted for segment weights), which
+  /// keeps the differencing matrix K: K annihilates translations, so it is the same in both
+  /// domains. Other time-only norms (coupled waypoints, user time matrices) give
+  /// Metric::fromBands of the block. Throws InvalidArgument for general (joint-coupled) norms:
+  /// a Metric applies one time matrix to every joint (times a per-joint weight), so it cannot
+  /// couple joints.
+  Metric metric(bool free_end = false) const;
   /// Throws InvalidArgument naming `arg` unless `trajectory` is (N, dof) with N = waypoints(),
   /// dof matching a general norm, and finite.
   void requireTrajectory(const Trajectory& trajectory, const std::string& arg) const;
@@ -113,6 +130,11 @@ class TrajectoryNorm {
   int bandwidth_ = 0;
   std::string kind_;
   std::shared_ptr<const RowMatrix> influence_;
+  /// Order k of a pure finite-difference norm (its matrix is K^T K, K of finite_difference.hpp,
+  /// times per-row weights); 0 for every other norm.
+  int difference_order_ = 0;
+  /// Row weights of K for the reweighted norm; empty for unit weights.
+  Vector difference_weights_;
 };
 
 }  // namespace legible
