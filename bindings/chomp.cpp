@@ -328,6 +328,9 @@ void bindChomp(py::module_& m) {
           "initial", [](const TrajectoryProblem& p) { return p.initial; },
           [](TrajectoryProblem& p, const py::object& v) { p.initial = v.is_none() ? Trajectory() : toMatrix(v, "initial"); })
       .def_readwrite("metric", &TrajectoryProblem::metric)
+      .def_readwrite("norm", &TrajectoryProblem::norm,
+                     "A TrajectoryNorm over the problem's N waypoints as the metric (plan() takes "
+                     "its block over the free rows); at most one of metric, norm, joint_weights.")
       .def_property(
           "joint_weights", [](const TrajectoryProblem& p) { return p.joint_weights; },
           [](TrajectoryProblem& p, const py::object& v) {

@@ -74,6 +74,9 @@ void bindDemonstrations(py::module_& m) {
       .def_property_readonly("matrix", &Norm::matrix, "the norm matrix (scipy.sparse)")
       .def_property_readonly("influence", &Norm::influence,
                              "-M_ff^-1 M_fc: how endpoint changes move the free waypoints")
+      .def("metric", &Norm::metric, py::arg("free_end") = false, Release(),
+           "The block over CHOMP's free rows (waypoints 1..N-2, 1..N-1 with free_end) as a "
+           "legible.Metric; finite-difference norms keep their differencing matrix.")
       .def("squared_distance", &Norm::squaredDistance, py::arg("a"), py::arg("b"),
            "||a - b||_M^2 (translated to a common start with free translations).")
       .def("__repr__", &Norm::describe);

@@ -3,7 +3,9 @@
 A norm object here is a *recipe*: it knows its kind and parameters and builds the compiled
 ``legible._core.TrajectoryNorm`` for a given number of waypoints N (cached), so the same
 ``norms.velocity()`` serves demonstrations of any length. ``adapt``, ``DMP`` and ``learn_norm``
-accept these objects (or a compiled ``TrajectoryNorm``).
+accept these objects (or a compiled ``TrajectoryNorm``), and so does CHOMP as its step metric
+(``legible.chomp(..., metric=norms.jerk())``): it uses the norm's block over its free rows,
+``TrajectoryNorm.metric(free_end)``, a :class:`legible.Metric` (time-only norms only).
 
 Every norm measures trajectories with t_i = i/(N-1); the finite-difference norms are scaled so
 that x^T M x is the discrete ∫|x^(k)|^2 dt. ``free_translations=True`` selects the domain of

@@ -17,6 +17,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import _core
+from . import norms as _norms
 from ._core import Cost, IterationInfo, Metric, PlanStatus, Result, path_length
 from .goals import as_goal_region
 
@@ -128,6 +129,21 @@ def _waypoints(n_waypoints):
     return int(n_waypoints)
 
 
+def _compiled_norm(norm, initial, n_waypoints, dof):
+    """The compiled norm for a problem of N waypoints: a ``legible.norms`` recipe is built for
+    N (or for the N it is tied to, which plan() then checks against the problem's); a compiled
+    ``TrajectoryNorm`` is taken as it is. plan() derives the Metric and checks the norm."""
+    if isinstance(norm, _core.TrajectoryNorm):
+        return norm
+    n = norm.n_waypoints
+    if n is None:
+        n = initial.shape[0] if initial is not None and initial.size > 0 else n_waypoints
+    try:
+        return norm.build(n, dof)
+    except _core.InvalidArgumentError as e:
+        raise _core.InvalidArgumentError(f"metric (a legible.norms norm): {e}") from None
+
+
 class TrajectoryProblem(_core.TrajectoryProblem):
     """One trajectory-optimisation problem, solved by :func:`plan`.
 
@@ -137,8 +153,11 @@ class TrajectoryProblem(_core.TrajectoryProblem):
       configurations): the last waypoint is free and ends in the set, with ``goal`` (if given)
       as the initial goal, else the member nearest ``start`` or an IK solution into the region;
     - ``n_waypoints`` (N >= 3) of the straight-line initial trajectory, or ``initial`` (N, dof);
-    - ``metric``: a :class:`legible.Metric` over the free waypoints, or ``dof`` positive joint
-      weights C_W (Eq. 5.20) on the velocity metric; works with goal sets and constraints;
+    - ``metric``: a :class:`legible.Metric` over the free waypoints; a trajectory norm (a
+      :mod:`legible.norms` norm, compiled for the problem's N, or a compiled
+      ``TrajectoryNorm``), kept as ``norm``, whose block over the free rows plan() takes; or
+      ``dof`` positive joint weights C_W (Eq. 5.20) on the velocity metric; works with goal
+      sets and constraints;
     - ``costs``: ``[(cost, weight), ...]`` added to U, e.g. Python :class:`legible.Cost` terms;
     - ``constraints``: path constraints on every free waypoint and cost bounds
       (``CostBoundConstraint``: a trust region C <= beta);
@@ -162,6 +181,8 @@ class TrajectoryProblem(_core.TrajectoryProblem):
         self.initial = initial
         if isinstance(metric, Metric):
             self.metric = metric
+        elif isinstance(metric, (_core.TrajectoryNorm, _norms.Norm)):
+            self.norm = _compiled_norm(metric, self.initial, self.n_waypoints, robot.dof)
         elif metric is not None:
             self.joint_weights = np.atleast_1d(np.asarray(metric, dtype=float))
         terms = []
@@ -224,10 +245,15 @@ def chomp(robot, scene, start, goal=None, n_waypoints=100, init=None, options=No
         constraints give status 'constraints_infeasible'.
     projection : 'kkt' (default, general) or 'goal_set' (Eq. 4.19, goal constraints only)
     metric : optional step metric and smoothness prior: a :class:`legible.Metric` over the N - 2
-        interior waypoints, or a 1-D array of ``dof`` positive joint weights C_W (Eq. 5.20), which
-        gives ``Metric.velocity(n_free).with_joint_weights(w)``: the prior becomes
+        interior waypoints; a trajectory norm over all N waypoints (a :mod:`legible.norms` norm
+        such as ``norms.jerk()``, or a compiled ``TrajectoryNorm``), of which CHOMP uses the
+        block over its free rows (``TrajectoryNorm.metric``; ``norms.jerk()`` gives
+        ``Metric.jerk(N - 2)``, joint-coupled norms are rejected); or a 1-D array of ``dof``
+        positive joint weights C_W (Eq. 5.20), which gives
+        ``Metric.velocity(n_free).with_joint_weights(w)``: the prior becomes
         ``1/2 integral |xi'|_W^2 dt`` and the step ``-(1/eta) (A W)^-1 grad U``, with every step
-        rule (goal sets and constraints too; a Metric for a goal set is over the N - 1 free rows).
+        rule (goal sets and constraints too; for a goal set a Metric is over the N - 1 free
+        rows, and a norm's block is taken with the free last waypoint).
     callback : optional callable ``callback(info)`` called after each accepted iteration with a
         :class:`legible.IterationInfo` (``iteration``, ``cost`` = U, ``terms``, ``stationarity``,
         ``eta``, ``rejected_trials``); returning a falsy value other than None stops the solve

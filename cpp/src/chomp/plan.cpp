@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <sstream>
 
 #include "legible/chomp/goal_region_choice.hpp"
@@ -139,8 +140,23 @@ Result plan(const TrajectoryProblem& p, const ChompOptions& options) {
     if (!p.constraints[c]) throw InvalidArgument("constraints[" + std::to_string(c) + "] is None");
   for (const auto& [cost, weight] : p.costs)
     if (!cost || !std::isfinite(weight)) throw InvalidArgument("costs must hold non-null costs with finite weights");
-  if (p.metric && p.joint_weights.size() > 0)
-    throw InvalidArgument("give metric or metric joint_weights, not both");
+  if ((p.metric ? 1 : 0) + (p.norm ? 1 : 0) + (p.joint_weights.size() > 0 ? 1 : 0) > 1)
+    throw InvalidArgument("give at most one of metric (a Metric), metric norm (a TrajectoryNorm) and "
+                          "metric joint_weights, not several");
+  // The norm's block over the free rows, decided here once: its N must be the problem's.
+  std::optional<Metric> norm_metric;
+  if (p.norm) {
+    const int n_points = p.initial.size() > 0 ? static_cast<int>(p.initial.rows()) : p.n_waypoints;
+    if (p.norm->waypoints() != n_points)
+      throw InvalidArgument("metric (a TrajectoryNorm) must be built for the problem's " +
+                            std::to_string(n_points) + " waypoints, got one for " +
+                            std::to_string(p.norm->waypoints()));
+    try {
+      norm_metric = p.norm->metric(free_goal);
+    } catch (const InvalidArgument& e) {
+      throw InvalidArgument(std::string("metric (a TrajectoryNorm): ") + e.what());
+    }
+  }
   if (p.joint_weights.size() > 0) {
     requireVector(p.joint_weights, dof, "metric joint_weights (C_W, Eq. 5.20)");
     if ((p.joint_weights.array() <= 0.0).any())
@@ -213,6 +229,7 @@ Result plan(const TrajectoryProblem& p, const ChompOptions& options) {
   chomp.free_goal = free_goal;
   const int n_free = static_cast<int>(chomp.initial.rows()) - (free_goal ? 1 : 2);
   if (p.metric) chomp.metric = p.metric;
+  else if (norm_metric) chomp.metric = std::move(norm_metric);
   else if (p.joint_weights.size() > 0) chomp.metric = Metric::velocity(n_free, free_goal).withJointWeights(p.joint_weights);
   chomp.prior = p.prior;
   chomp.extra_costs = p.costs;

@@ -18,6 +18,7 @@
 #include "legible/constraints/constraint.hpp"
 #include "legible/core/cost.hpp"
 #include "legible/norms/metric.hpp"
+#include "legible/norms/trajectory_norm.hpp"
 #include "legible/robot/robot_model.hpp"
 #include "legible/world/distance_field.hpp"
 #include "legible/world/scene.hpp"
@@ -44,10 +45,14 @@ struct TrajectoryProblem {
   /// Initial trajectory (N >= 3, dof) instead of the straight line; empty = none. It ends at
   /// `goal` unless the goal is a set.
   Trajectory initial;
-  /// Step metric A over the free rows (velocity over them when none), or ...
+  /// The step metric and smoothness prior, at most one of the next three (velocity over the
+  /// free rows when none): a Metric A over the free rows, or ...
   std::optional<Metric> metric;
-  /// ... per-joint weights C_W of Eq. 5.20 on the velocity metric (empty = none; not with
-  /// `metric`): the prior becomes 1/2 integral |xi'|_W^2 dt, the step -(1/eta) (A W)^-1 g.
+  /// ... a trajectory norm over all N waypoints (the problem's N), whose block over the free
+  /// rows plan() takes as the metric (TrajectoryNorm::metric, free end for a goal set), or ...
+  std::optional<TrajectoryNorm> norm;
+  /// ... per-joint weights C_W of Eq. 5.20 on the velocity metric (empty = none): the prior
+  /// becomes 1/2 integral |xi'|_W^2 dt, the step -(1/eta) (A W)^-1 g.
   Vector joint_weights;
   /// Prior term U_prior (weight 1); default: the smoothness cost over the metric.
   CostPtr prior;
