@@ -319,6 +319,12 @@ def _per_iteration_markdown(per_it, cpp):
         met = x["us_per_iteration"] <= 100.0 and x["cpu_us_per_iteration"] <= 100.0
         lines.append(f"- {label}: {x['us_per_iteration']:.0f} us wall, {x['cpu_us_per_iteration']:.0f} us CPU: "
                      f"target {'met' if met else 'not met'}")
+    lines += ["", "The iteration loop alone (evaluations, steps and solves, the loop's FCL path checks; not the "
+              "once-per-solve prepare and finalise), us per iteration (wall):", ""]
+    for case, label in (("forced_200", "1 problem, 200 iterations"), ("suite", "32 problems, default tolerances")):
+        st = cpp[case]["safeguarded"]["after"]["us_per_iteration_by_stage"]
+        loop = sum(v for k, v in st.items() if k not in ("prepare", "finalise"))
+        lines.append(f"- {label}: {loop:.0f} us (prepare and finalise add {st['prepare'] + st['finalise']:.0f})")
     lines.append("")
     for case in ("forced_200", "suite"):
         x = cpp[case]["safeguarded"]["after"]

@@ -11,6 +11,7 @@
 #include "legible/chomp/plan.hpp"
 #include "legible/norms/finite_difference.hpp"
 #include "legible/norms/metric.hpp"
+#include "legible/norms/norm_cost.hpp"
 #include "legible/norms/trajectory_norm.hpp"
 #include "legible/robot/builtin_robots.hpp"
 #include "test_util.hpp"
@@ -209,6 +210,62 @@ TEST(TrajectoryNormMetric, PlanTakesANormAsItsMetric) {
   TrajectoryProblem coupled = p;
   coupled.norm = TrajectoryNorm::velocity(n).withJointCoupling(RowMatrix::Identity(2, 2));
   expectMetricError(coupled, "a joint-coupled norm");
+}
+
+TEST(NormCost, GradientMatchesCentralDifferencesInBothDomains) {
+  std::mt19937 rng(11);
+  std::normal_distribution<double> normal;
+  const int n = 9, dof = 2;
+  Trajectory reference(n, dof), xi(n, dof);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < dof; ++j) {
+      reference(i, j) = normal(rng);
+      xi(i, j) = normal(rng);
+    }
+  for (bool free_translations : {false, true}) {
+    const TrajectoryNorm norm = TrajectoryNorm::jerk(n, free_translations).withCoupledWaypoints(1, n - 2, 3.0);
+    const NormCost cost(norm, reference, "norm");
+    auto w = cost.makeWorkspace();
+    Trajectory g;
+    const double v = cost.valueAndGradient(xi, g, *w);
+    EXPECT_NEAR(v, 0.5 * norm.squaredDistance(xi, reference), 1e-12 * std::max(1.0, v));
+    const Trajectory fd = test::centralDifferences(xi, [&](const Trajectory& x) { return cost.value(x, *w); });
+    EXPECT_LT((g - fd).cwiseAbs().maxCoeff(), 1e-6 * std::max(1.0, g.cwiseAbs().maxCoeff())) << free_translations;
+    // With free translations a constant shift of xi changes nothing.
+    if (free_translations) {
+      EXPECT_NEAR(cost.value((xi.array() + 0.7).matrix(), *w), v, 1e-9 * std::max(1.0, v));
+    }
+  }
+}
+
+TEST(TrajectoryNormMetric, ANormWithoutDifferencesIsAlsoThePrior) {
+  // Coupled waypoints have no K: CHOMP's smoothness is then 1/2 ||xi||_M^2 of that norm (for a
+  // norm with K the SmoothnessCost over its metric is the same number).
+  auto robot = robots::pointRobot(2);
+  const int n = 16;
+  TrajectoryProblem p;
+  p.robot = robot;
+  p.scene = std::make_shared<Scene>();
+  p.start = Vector::Zero(2);
+  p.goal = (Vector(2) << 1.0, 0.5).finished();
+  p.n_waypoints = n;
+  ChompOptions o;
+  o.max_iterations = 50;
+  for (const TrajectoryNorm& norm :
+       {TrajectoryNorm::velocity(n).withCoupledWaypoints(2, n - 3, 40.0), TrajectoryNorm::acceleration(n)}) {
+    TrajectoryProblem q = p;
+    q.norm = norm;
+    const Result r = plan(q, o);
+    ASSERT_GT(r.iterations, 0);
+    const double expected = 0.5 * norm.squaredDistance(r.trajectory, Trajectory::Zero(n, 2));
+    EXPECT_NEAR(r.scores.at("smoothness"), expected, 1e-9 * std::max(1.0, expected)) << norm.describe();
+  }
+  // The coupling pulls waypoints 2 and n - 3 together, which the velocity prior would not.
+  TrajectoryProblem coupled = p, plain = p;
+  coupled.norm = TrajectoryNorm::velocity(n).withCoupledWaypoints(2, n - 3, 40.0);
+  const Result a = plan(coupled, o), b = plan(plain, o);
+  EXPECT_LT((a.trajectory.row(2) - a.trajectory.row(n - 3)).norm(),
+            0.5 * (b.trajectory.row(2) - b.trajectory.row(n - 3)).norm());
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include "legible/constraints/discrete_goal_set.hpp"
 #include "legible/constraints/goal_region.hpp"
 #include "legible/constraints/path_constraints.hpp"
+#include "legible/norms/norm_cost.hpp"
 #include "legible/observer/trust_region_step.hpp"
 
 namespace legible {
@@ -232,6 +233,11 @@ Result plan(const TrajectoryProblem& p, const ChompOptions& options) {
   else if (norm_metric) chomp.metric = std::move(norm_metric);
   else if (p.joint_weights.size() > 0) chomp.metric = Metric::velocity(n_free, free_goal).withJointWeights(p.joint_weights);
   chomp.prior = p.prior;
+  // A norm without a differencing matrix (coupled waypoints, user or learned time matrices) is
+  // also the prior, 1/2 ||xi||_M^2, so that step and objective come from the same norm; with K
+  // the solver's SmoothnessCost over the metric is that same quantity.
+  if (!chomp.prior && p.norm && !chomp.metric->hasDifferencing())
+    chomp.prior = std::make_shared<NormCost>(*p.norm, Trajectory::Zero(chomp.initial.rows(), dof), "smoothness");
   chomp.extra_costs = p.costs;
   chomp.step_rule = rule;
   chomp.start_time = t0;

@@ -3,39 +3,13 @@
 #include <utility>
 
 namespace legible {
-namespace {
 
-struct AdaptationWorkspace : CostWorkspace {
-  Trajectory gradient;
-  RowMatrix difference, product;
-};
-
-}  // namespace
-
-std::unique_ptr<CostWorkspace> AdaptationPriorCost::makeWorkspace() const {
-  return std::make_unique<AdaptationWorkspace>();
-}
-
-AdaptationPriorCost::AdaptationPriorCost(TrajectoryNorm norm, Trajectory demonstration,
-                                         std::string name)
-    : norm_(std::move(norm)), demonstration_(std::move(demonstration)), name_(std::move(name)) {
-  norm_.requireTrajectory(demonstration_, "demonstration");
-}
-
-double AdaptationPriorCost::value(const Trajectory& trajectory, CostWorkspace& workspace) const {
-  auto& w = workspaceAs<AdaptationWorkspace>(workspace, "AdaptationPriorCost");
-  return norm_.halfSquaredDistanceGradient(trajectory, demonstration_, w.gradient, w.difference, w.product);
-}
-
-double AdaptationPriorCost::valueAndGradient(const Trajectory& trajectory, Trajectory& gradient,
-                                             CostWorkspace& workspace) const {
-  auto& w = workspaceAs<AdaptationWorkspace>(workspace, "AdaptationPriorCost");
-  return norm_.halfSquaredDistanceGradient(trajectory, demonstration_, gradient, w.difference, w.product);
-}
+AdaptationPriorCost::AdaptationPriorCost(TrajectoryNorm norm, Trajectory demonstration, std::string name)
+    : NormCost(std::move(norm), std::move(demonstration), std::move(name)) {}
 
 Metric AdaptationPriorCost::stepMetric() const {
-  if (norm_.isGeneral()) return Metric::velocity(norm_.waypoints() - 2);
-  return norm_.metric();
+  if (norm().isGeneral()) return Metric::velocity(norm().waypoints() - 2);
+  return norm().metric();
 }
 
 }  // namespace legible
