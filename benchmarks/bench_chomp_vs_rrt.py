@@ -130,30 +130,76 @@ def _total_cost(res, params):
     return float(res.scores.get("smoothness", 0.0) + alpha * res.scores.get("obstacle", 0.0))
 
 
-def goal_set_comparison(problems, params, budget):
+#: Dense check of a grasp circle when the planners' choice finds no collision-free grasp on it:
+#: this many yaws over the whole circle, each its own one-yaw region, IK from the start and
+#: from DENSE_ATTEMPTS seeded restarts per yaw (the C++ choice, choose_configuration).
+DENSE_YAWS = 360
+DENSE_ATTEMPTS = 16
+
+
+def _dense_grasp(p, region):
+    """The collision-free configuration on the grasp circle nearest the start found by the
+    dense check (DENSE_YAWS fixed yaws, DENSE_ATTEMPTS + 1 IK starts each), or None."""
+    best, best_distance = None, np.inf
+    for i, yaw in enumerate(np.linspace(-np.pi, np.pi, DENSE_YAWS, endpoint=False)):
+        bounds = np.array(region.bounds)
+        bounds[5] = (yaw, yaw)
+        one = lg.GoalRegionConstraint(p.robot, lg.GoalRegion(region.pose, bounds, region.offset))
+        q = one.choose_configuration(p.start, p.scene, seed=i, attempts=DENSE_ATTEMPTS)
+        if q is not None and np.linalg.norm(q - p.start) < best_distance:
+            best, best_distance = np.asarray(q), float(np.linalg.norm(q - p.start))
+    return best
+
+
+def initial_grasp(p, region):
+    """(configuration, source) of a goal-set run's initial grasp on `region`: the choice every
+    planner makes for a region goal (C++ ``chooseGoalRegionConfiguration`` via
+    ``GoalRegionConstraint.choose_configuration``: IK from the start and 16 seeded restarts,
+    colliding solutions dropped, nearest the start), source ``"choice"``; when it finds none,
+    the dense check's configuration, source ``"dense"``; when neither does, ``(None,
+    "no_free_ik")``: the circle has no collision-free IK at that resolution."""
+    q = lg.GoalRegionConstraint(p.robot, region).choose_configuration(p.start, p.scene)
+    if q is not None:
+        return np.asarray(q), "choice"
+    q = _dense_grasp(p, region)
+    return (q, "dense") if q is not None else (None, "no_free_ik")
+
+
+def goal_set_comparison(problems, params, budget, progress=None):
     """Goal Set CHOMP (thesis §4.2.3-4.2.4) against CHOMP to a fixed goal on the same problems:
     the goal set is the circle of grasps around the bottle (``lg.grasp_circle``, radius
-    ``learning.GRASP_RADIUS``, yaw free, horizontal approach); the fixed goal, which is also
-    the goal-set run's initial goal, is the IK solution into that circle seeded by the suite's
-    pre-grasp goal (the suite's goal itself may approach tilted, off the circle). Problems
-    where that IK fails or collides are skipped (counted). The final objective U of both, paired."""
+    ``learning.GRASP_RADIUS``, yaw free, horizontal approach; the suite's own pre-grasp goal
+    may approach tilted, off the circle); the fixed goal, which is also the goal-set run's
+    initial goal, is ``initial_grasp``. Problems whose circle has no collision-free IK are
+    skipped; those where only the dense check found a grasp run from it, and both are counted.
+    The final objective U of both, paired; where Goal Set CHOMP fails, whether its end left the
+    region or is in collision."""
     from legible.learning.situations import GRASP_RADIUS
-    rows, skipped = [], 0
+    rows, skipped, sources = [], [], {"choice": 0, "dense": 0, "no_free_ik": 0}
     for p in problems:
         bottle = np.asarray(p.scene.object("bottle")["pose"])[:3, 3]
         region = lg.grasp_circle(bottle, GRASP_RADIUS, approach=(bottle[0], bottle[1], 0.0))
-        goal = lg.GoalRegionConstraint(p.robot, region).ik(p.goal)
-        if goal is None or lg.CollisionChecker(p.robot, p.scene).in_collision(goal):
-            skipped += 1
+        goal, source = initial_grasp(p, region)
+        sources[source] += 1
+        if progress is not None:
+            progress.update(1)
+        if goal is None:
+            rpy = region.displacement(p.robot.fk(p.goal))[3:]
+            skipped.append(dict(problem=p.name, suite_goal_roll=float(rpy[0]), suite_goal_pitch=float(rpy[1])))
             continue
         options = lg.ChompOptions(**params, time_limit_s=budget)
         fixed = lg.chomp(p.robot, p.scene, p.start, goal, n_waypoints=N_WAYPOINTS, options=options)
         free = lg.chomp(p.robot, p.scene, p.start, goal, n_waypoints=N_WAYPOINTS, options=options,
                         goal_set=region)
-        rows.append(dict(problem=p.name, chomp_cost=_total_cost(fixed, params), goal_set_cost=_total_cost(free, params),
+        end = free.trajectory[-1]
+        rows.append(dict(problem=p.name, initial_goal=source,
+                         chomp_cost=_total_cost(fixed, params), goal_set_cost=_total_cost(free, params),
                          chomp_success=bool(fixed.success), goal_set_success=bool(free.success),
-                         goal_set_status=str(free.status),
-                         in_region=bool(region.contains(p.robot.fk(free.trajectory[-1]), 1e-4))))
+                         chomp_status=str(fixed.status), goal_set_status=str(free.status),
+                         goal_set_iterations=int(free.iterations),
+                         in_region=bool(region.contains(p.robot.fk(end), 1e-4)),
+                         end_in_collision=bool(lg.CollisionChecker(p.robot, p.scene).in_collision(end)),
+                         end_moved_rad=float(np.linalg.norm(end - goal))))
 
     def reduction(sel):
         if not sel:
@@ -164,10 +210,15 @@ def goal_set_comparison(problems, params, budget):
                     reduction_pct=float(100 * (1 - b.mean() / a.mean())),
                     median_paired_reduction_pct=float(100 * np.median(1 - b / a)))
     both = [r for r in rows if r["chomp_success"] and r["goal_set_success"]]
-    return dict(both_succeed=reduction(both), pooled=reduction(rows),
+    failed = [r for r in rows if not r["goal_set_success"]]
+    return dict(problems=len(problems), both_succeed=reduction(both), pooled=reduction(rows),
                 chomp_success=sum(r["chomp_success"] for r in rows),
                 goal_set_success=sum(r["goal_set_success"] for r in rows),
-                goal_set_in_region=sum(r["in_region"] for r in rows), skipped=skipped, runs=rows)
+                goal_set_in_region=sum(r["in_region"] for r in rows),
+                goal_set_failed_end_in_collision=sum(r["end_in_collision"] for r in failed),
+                goal_set_failed_end_off_region=sum(not r["in_region"] for r in failed),
+                initial_goal=sources, skipped=sources["no_free_ik"], skipped_problems=skipped,
+                dense=dict(yaws=DENSE_YAWS, attempts=DENSE_ATTEMPTS), runs=rows)
 
 
 def _score(runs, by):
@@ -218,11 +269,22 @@ def main(argv=None):
     parser.add_argument("--full", action="store_true", help="thesis size (hours)")
     parser.add_argument("--suite", choices=("easy", "hard"), default="easy",
                         help="round-1 grasp suite (easy) or grasp_in_clutter_hard (hard)")
+    parser.add_argument("--goal-set-only", action="store_true",
+                        help="run only the Goal Set CHOMP section (no tuning, no RRT/CHOMP comparison); writes "
+                             "goal_set_<suite>.{json,md} and regenerates that section of chomp_vs_rrt_<suite>.*")
+    parser.add_argument("--goal-set-problems", type=int, default=None, metavar="K",
+                        help="test problems of the Goal Set section, spread over the split (default: the size's)")
     args = parser.parse_args(argv)
     size_name = "quick" if args.quick else ("full" if args.full else "default")
     size = SIZES[size_name]
+    if args.goal_set_problems is not None and args.goal_set_problems < 1:
+        parser.error(f"--goal-set-problems must be >= 1, got {args.goal_set_problems}")
     os.makedirs(args.out, exist_ok=True)
     started = time.perf_counter()
+    goal_set_test = (None if args.goal_set_problems is None
+                     else _problems("test", args.goal_set_problems, args.suite))
+    if args.goal_set_only:
+        return goal_set_main(args, size_name, size, goal_set_test, started)
 
     train = _problems("train", size["n_train"], args.suite)
     test = _problems("test", size["n_test"], args.suite)
@@ -265,7 +327,7 @@ def main(argv=None):
                                chomp_length=c["path_length"], budget=r["first_feasible_s"]))
             progress.update(1)
 
-    goal_sets = goal_set_comparison(test, params["chomp"], budgets[-1])
+    goal_sets = goal_set_comparison(goal_set_test or test, params["chomp"], budgets[-1])
 
     micro = {"rrt_connect": [], "chomp": [], "chomp_randomized": []}
     for problem in microwave:
@@ -320,8 +382,92 @@ def main(argv=None):
     return result
 
 
+def goal_set_main(args, size_name, size, problems, started):
+    """--goal-set-only: the Goal Set section alone, with the CHOMP settings the full run uses
+    (bench_chomp.py's, which tune() keeps) at the full run's largest budget. Writes
+    goal_set_<suite>.{json,md}; when run on the size's own test problems (no
+    --goal-set-problems), also regenerates the section (and the JSON's goal_sets) of
+    chomp_vs_rrt_<suite>.{md,json} if they exist, leaving the rest of them as they are."""
+    if problems is None:
+        problems = _problems("test", size["n_test"], args.suite)
+    budget = size["budgets"][-1]
+    progress = tqdm(total=len(problems), desc="goal_set", unit="problem", file=sys.stderr)
+    goal_sets = goal_set_comparison(problems, CHOMP_PARAMS, budget, progress)
+    progress.close()
+    load = ", ".join(f"{x:.1f}" for x in os.getloadavg())
+    result = dict(size=size_name, suite=args.suite, budget_s=budget, chomp_parameters=CHOMP_PARAMS,
+                  goal_sets=goal_sets, wall_time_s=time.perf_counter() - started, load=load)
+    suffix = "" if args.suite == "easy" else f"_{args.suite}"
+    with open(os.path.join(args.out, f"goal_set{suffix}.json"), "w") as f:
+        json.dump(result, f, indent=2, default=float)
+    command = ("benchmarks/bench_chomp_vs_rrt.py --goal-set-only"
+               + (f" --suite {args.suite}" if args.suite != "easy" else "")
+               + (f" --goal-set-problems {args.goal_set_problems}" if args.goal_set_problems else "")
+               + (f" --{size_name}" if size_name != "default" else ""))
+    note = (f"Written by `{command}` in {result['wall_time_s']:.0f} s (load average {load} at the end, "
+            "2 CPUs shared with other jobs).")
+    lines = _goal_set_markdown(goal_sets, budget, note)
+    lines[0] = lines[0].replace("## ", "# ", 1) + f" on `{args.suite}` test problems"
+    with open(os.path.join(args.out, f"goal_set{suffix}.md"), "w") as f:
+        f.write("\n".join(lines))
+    stem = os.path.join(args.out, "chomp_vs_rrt" + suffix)
+    if args.goal_set_problems is None and os.path.exists(stem + ".md") and os.path.exists(stem + ".json"):
+        with open(stem + ".json") as f:
+            full = json.load(f)
+        full["goal_sets"] = goal_sets
+        with open(stem + ".json", "w") as f:
+            json.dump(full, f, indent=2, default=float)
+        with open(stem + ".md") as f:
+            text = f.read()
+        head, _, rest = text.partition("## Goal Set CHOMP")
+        tail = rest[rest.index("\n## "):] if "\n## " in rest else ""
+        section = _goal_set_markdown(goal_sets, budget, note.replace("Written by", "This section regenerated by"))
+        with open(stem + ".md", "w") as f:
+            f.write(head + "\n".join(section) + ("\n" + tail.lstrip("\n") if tail else ""))
+    return result
+
+
 def _fmt(x, digits=2):
     return "-" if x is None else f"{x:.{digits}f}"
+
+
+def _goal_set_markdown(g, budget, note=""):
+    """The Goal Set CHOMP section (markdown lines, ending with a blank line)."""
+    src = g["initial_goal"]
+    pitches = sorted({round(abs(k["suite_goal_pitch"]), 2) for k in g["skipped_problems"]
+                      if abs(k["suite_goal_pitch"]) > 1e-3})
+    n_tilted = sum(abs(k["suite_goal_pitch"]) > 1e-3 for k in g["skipped_problems"])
+    lines = ["## Goal Set CHOMP vs CHOMP (thesis §4.2.4: 43 % lower cost)", "",
+             f"On {g['problems']} test problems: CHOMP to a fixed grasp against Goal Set CHOMP over the circle of "
+             "grasps around the bottle (yaw free, horizontal approach), both from the straight line to that grasp, "
+             f"budget {budget:g} s; final objective U = C + alpha U_obs. The grasp is the one every planner chooses "
+             "for a region goal (IK from the start and 16 seeded restarts, colliding solutions dropped, nearest the "
+             f"start: `GoalRegionConstraint.choose_configuration`) on {src['choice']} problems; on {src['dense']} only "
+             f"the dense check ({g['dense']['yaws']} fixed yaws, IK from the start and {g['dense']['attempts']} seeded "
+             f"restarts each) found one, and the run starts from it; {src['no_free_ik']} problems are skipped because "
+             "the dense check finds no collision-free IK on the circle at all (every IK solution it finds there "
+             "collides; the suite's own collision-free pre-grasp goal approaches tilted down, off the circle, on "
+             f"{n_tilted} of them: pitch {', '.join(f'{x:g}' for x in pitches) or '-'} rad). "
+             f"Goal Set CHOMP succeeded on {g['goal_set_success']} / {len(g['runs'])}, CHOMP on "
+             f"{g['chomp_success']} / {len(g['runs'])}; of the {len(g['runs']) - g['goal_set_success']} Goal Set "
+             f"failures, {g['goal_set_failed_end_in_collision']} end in collision and "
+             f"{g['goal_set_failed_end_off_region']} off the region." + (f" {note}" if note else ""), "",
+             "| runs | n | CHOMP mean U | Goal Set mean U | reduction of the mean | median paired reduction |",
+             "|---|---|---|---|---|---|"]
+    for label, key in (("both succeed", "both_succeed"), ("pooled (all runs)", "pooled")):
+        s = g[key]
+        lines.append(f"| {label} | {s['runs']} | {_fmt(s['chomp_mean'], 3)} | {_fmt(s['goal_set_mean'], 3)} | "
+                     f"{_fmt(s['reduction_pct'], 1)} % | {_fmt(s['median_paired_reduction_pct'], 1)} % |")
+    lines += ["", "| problem | initial grasp | CHOMP | Goal Set CHOMP | end in region | end in collision | "
+              "CHOMP U | Goal Set U |", "|---|---|---|---|---|---|---|---|"]
+    for r in g["runs"]:
+        verdict = {True: "success", False: "failure"}
+        lines.append(f"| {r['problem']} | {r['initial_goal']} | {verdict[r['chomp_success']]} ({r['chomp_status']}) | "
+                     f"{verdict[r['goal_set_success']]} ({r['goal_set_status']}) | "
+                     f"{'yes' if r['in_region'] else 'no'} | {'yes' if r['end_in_collision'] else 'no'} | "
+                     f"{r['chomp_cost']:.3f} | {r['goal_set_cost']:.3f} |")
+    lines.append("")
+    return lines
 
 
 def _markdown(r, budgets, star_budgets):
@@ -373,22 +519,9 @@ def _markdown(r, budgets, star_budgets):
               f"{_fmt(h['chomp_shorter_pct_mean'], 1)} % shorter where feasible (thesis 57 %) than the "
               "RRT path as returned (shortcut within its budget), and "
               f"{_fmt(h['chomp_shorter_than_unshortcut_pct_mean'], 1)} % shorter than the RRT's "
-              "first solution before shortcutting.", "",
-              "## Goal Set CHOMP vs CHOMP (thesis §4.2.4: 43 % lower cost)", "",
-              "On the same test problems: CHOMP to a fixed grasp against Goal Set CHOMP over the circle of grasps "
-              "around the bottle (yaw free), both from the straight line to that grasp (the IK solution into the "
-              "circle seeded by the suite's pre-grasp goal), "
-              f"budget {budgets[-1]:g} s; final objective U = C + alpha U_obs; {r['goal_sets']['skipped']} problems "
-              "skipped (no collision-free IK into the circle). Goal Set CHOMP succeeded on "
-              f"{r['goal_sets']['goal_set_success']} / {len(r['goal_sets']['runs'])}, CHOMP on "
-              f"{r['goal_sets']['chomp_success']} / {len(r['goal_sets']['runs'])}.", "",
-              "| runs | n | CHOMP mean U | Goal Set mean U | reduction of the mean | median paired reduction |",
-              "|---|---|---|---|---|---|"]
-    for label, key in (("both succeed", "both_succeed"), ("pooled (all runs)", "pooled")):
-        g = r["goal_sets"][key]
-        lines.append(f"| {label} | {g['runs']} | {_fmt(g['chomp_mean'], 3)} | {_fmt(g['goal_set_mean'], 3)} | "
-                     f"{_fmt(g['reduction_pct'], 1)} % | {_fmt(g['median_paired_reduction_pct'], 1)} % |")
-    lines += ["", "## Microwave in a corner (Fig. 4.7)", "",
+              "first solution before shortcutting.", ""]
+    lines += _goal_set_markdown(r["goal_sets"], budgets[-1])
+    lines += ["## Microwave in a corner (Fig. 4.7)", "",
               f"CHOMP randomized: {MICROWAVE_RESTARTS} seeded restarts per run, one run per seed.", "",
               "| planner | runs | success % | median time (s) |", "|---|---|---|---|"]
     for name, m in r["microwave"].items():
