@@ -2,6 +2,7 @@
 // of Eq. 4.16 for constraints on the last waypoint only.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 #include "legible/constraints/goal_set.hpp"
@@ -105,6 +106,53 @@ TEST(GoalSet, InequalityGoalRowsAgreeWithTheGeneralActiveSet) {
     EXPECT_LE(end[0], 0.1 + 1e-9);
     EXPECT_GE(end[1], -0.1 - 1e-9);
   }
+}
+
+// atan(q0) = 0 on the goal: Newton's method overshoots from |q0| > 1.39 (the full step from
+// q0 = 2 lands at -3.54, where |atan| is 1.30 > atan(2) = 1.11), the textbook case of a
+// Gauss-Newton correction that leaves the iterate further off a nonlinear set.
+ConstraintPtr atanGoal(int dof) {
+  return std::make_shared<ConfigurationGoalConstraint>(
+      [dof](const Vector& q, Vector& value, RowMatrix& jacobian) {
+        value = Vector::Constant(1, std::atan(q[0]));
+        jacobian = RowMatrix::Zero(1, dof);
+        jacobian(0, 0) = 1.0 / (1.0 + q[0] * q[0]);
+      },
+      1, dof, ConstraintKind::Equality, "atan_goal");
+}
+
+TEST(GoalSet, FarFromANonlinearGoalSetTheCorrectionLowersTheViolation) {
+  const int rows = 20, dof = 2;
+  Trajectory xi = Trajectory::Zero(rows, dof);
+  for (int i = 0; i < rows; ++i) xi(i, 0) = 2.0 * i / (rows - 1);
+  const FreeRows free = FreeRows::of(xi, true);
+  const Metric metric = Metric::velocity(free.count(), true);
+  const Trajectory zero = Trajectory::Zero(rows, dof);
+  const StepContext context{xi, zero, metric, 1.0, free.first, free.last};
+  GoalSetStep special({atanGoal(dof)});
+  ProjectionOptions options;
+  options.free_goal = true;
+  KktProjectionStep general({atanGoal(dof)}, options);
+  Trajectory a, b;
+  const auto special_ws = special.makeWorkspace();
+  special.step(context, a, *special_ws);
+  const auto general_ws = general.makeWorkspace();
+  general.step(context, b, *general_ws);
+  for (const Trajectory* delta : {&a, &b}) {
+    const double end = xi(rows - 1, 0) + (*delta)(rows - 1, 0);
+    EXPECT_LT(std::abs(std::atan(end)), 0.9 * std::atan(2.0)) << "endpoint moved to " << end;
+  }
+  EXPECT_LT((a - b).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT(special.lastCorrectionScale(*special_ws), 1.0);
+  EXPECT_EQ(special.lastCorrectionScale(*special_ws), general.lastReport(*general_ws).correction_scale);
+  EXPECT_TRUE(general.lastReport(*general_ws).feasible);
+
+  // Near the set the whole Newton correction is taken: Eq. 4.19 unchanged.
+  for (int i = 0; i < rows; ++i) xi(i, 0) = 0.01 * i / (rows - 1);
+  const StepContext near{xi, zero, metric, 1.0, free.first, free.last};
+  special.step(near, a, *special_ws);
+  EXPECT_EQ(special.lastCorrectionScale(*special_ws), 1.0);
+  EXPECT_NEAR(a(rows - 1, 0), -std::atan(0.01) * (1.0 + 0.01 * 0.01), 1e-12);
 }
 
 TEST(GoalSet, BadInput) {

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "correction_backtracking.hpp"
 #include "legible/norms/metric.hpp"
 
 namespace legible {
@@ -20,6 +21,8 @@ struct GoalSetStep::Workspace : StepWorkspace {
   double residual = 0.0;
   Vector smoothing;  ///< a_i / a_n: last column of A^-1, normalised to 1 at the goal
   Trajectory trial;  ///< xi_i plus the unconstrained step (for Constraint::evaluateTowards)
+  Trajectory corrected;  ///< xi_i with the endpoint moved by a fraction of the offset correction
+  double correction_scale = 1.0;  ///< the fraction taken in the last step
 };
 
 ConfigurationGoalConstraint::ConfigurationGoalConstraint(Function f, int k, int dof,
@@ -103,6 +106,10 @@ double GoalSetStep::lastLinearisedResidual(const StepWorkspace& workspace) const
   return workspaceAs<Workspace>(workspace, "GoalSetStep").residual;
 }
 
+double GoalSetStep::lastCorrectionScale(const StepWorkspace& workspace) const {
+  return workspaceAs<Workspace>(workspace, "GoalSetStep").correction_scale;
+}
+
 void GoalSetStep::step(const StepContext& context, Trajectory& delta, StepWorkspace& workspace) const {
   Workspace& w = workspaceAs<Workspace>(workspace, "GoalSetStep");
   FreeRows free;
@@ -173,21 +180,26 @@ void GoalSetStep::step(const StepContext& context, Trajectory& delta, StepWorksp
   std::vector<char> active(k, 0);
   for (int r = 0; r < k; ++r) active[r] = kind[r] == ConstraintKind::Equality || b[r] >= 0.0;
   Vector dq = Vector::Zero(dof);
+  std::vector<int> rows;
+  RowMatrix Ba;
+  Vector ba;
+  Eigen::LDLT<Eigen::MatrixXd> ldlt;
   for (int pass = 0; pass < 4 * k + 4; ++pass) {
-    std::vector<int> rows;
+    rows.clear();
     for (int r = 0; r < k; ++r)
       if (active[r]) rows.push_back(r);
     const int m = static_cast<int>(rows.size());
     Vector mu = Vector::Zero(m);
     dq.setZero();
     if (m > 0) {
-      RowMatrix Ba(m, dof);
-      Vector ba(m);
+      Ba.resize(m, dof);
+      ba.resize(m);
       for (int a = 0; a < m; ++a) Ba.row(a) = Bt.row(rows[a]), ba[a] = b[rows[a]];
       Eigen::MatrixXd S = Ba * D.asDiagonal() * Ba.transpose();
       const double scale = std::max(S.diagonal().maxCoeff(), 1e-300);
       S.diagonal().array() += regularization_ * scale;
-      mu = S.ldlt().solve(Ba * u + ba);
+      ldlt.compute(S);
+      mu = ldlt.solve(Ba * u + ba);
       dq = -(D.asDiagonal() * (Ba.transpose() * mu));
     }
     const Vector lin = Bt * (u + dq) + b;
@@ -203,13 +215,39 @@ void GoalSetStep::step(const StepContext& context, Trajectory& delta, StepWorksp
     if (drop < 0) break;
     active[drop] = 0;
   }
+  if (!dq.allFinite()) dq.setZero();
+
+  // The offset part of dq, -D B~^T S^-1 b over the active rows, shortened when the full
+  // Gauss-Newton correction would leave the endpoint further off a nonlinear goal set
+  // (correction_backtracking.hpp). The trial endpoint moves by the correction alone: the
+  // gradient part is the solver's to shorten.
+  w.correction_scale = 1.0;
+  double current = 0.0;
+  for (int r = 0; r < k; ++r)
+    current = std::max(current, kind[r] == ConstraintKind::Equality ? std::abs(b[r]) : std::max(b[r], 0.0));
+  if (!rows.empty() && current > detail::kCorrectionCheckThreshold) {
+    const Vector correction = -(D.asDiagonal() * (Ba.transpose() * ldlt.solve(ba)));
+    if (correction.allFinite()) {
+      w.corrected = context.trajectory;
+      w.correction_scale = detail::correctionScale(current, [&](double s) {
+        w.corrected.row(free.last) = context.trajectory.row(free.last) + s * correction.transpose();
+        double worst = 0.0;
+        for (std::size_t c = 0; c < constraints_.size(); ++c) {
+          constraints_[c]->evaluateTowards(w.corrected, trial, free, w.constraints.blocks[c],
+                                           *w.constraints.workspaces[c]);
+          worst = std::max(worst, constraintViolation(w.constraints.blocks[c]));
+        }
+        return worst;
+      });
+      dq -= (1.0 - w.correction_scale) * correction;
+    }
+  }
   const Vector lin = Bt * (u + dq) + b;
   w.residual = 0.0;
   for (int r = 0; r < k; ++r)
     w.residual = std::max(w.residual, kind[r] == ConstraintKind::Equality || active[r]
                                         ? std::abs(lin[r])
                                         : std::max(lin[r], 0.0));
-  if (!dq.allFinite()) dq.setZero();
 
   // Smooth the endpoint correction back linearly (the 1/beta A_1^T term of Eq. 4.19).
   delta.setZero(free.rows, dof);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "correction_backtracking.hpp"
 #include "legible/norms/metric.hpp"
 
 namespace legible {
@@ -28,6 +29,9 @@ struct KktProjectionStep::Workspace : StepWorkspace {
   std::vector<int> active_rows;
   std::vector<int> pattern_outer, pattern_inner;  ///< KKT pattern of the last analysis
   Vector gradient, rhs, solution, residual, correction, delta_vars, lambda_all;
+  double eps = 0.0;          ///< (2,2)-block regularisation of the last factorisation
+  Vector offset_rhs, offset_solution;  ///< the KKT solve with g = 0: the offset correction alone
+  Trajectory corrected;      ///< xi moved by a fraction of the offset correction
   RowMatrix trial_step;  ///< unconstrained step over the free rows
   Trajectory trial;      ///< xi + trial_step (Constraint::evaluateTowards)
 };
@@ -109,6 +113,28 @@ void KktProjectionStep::evaluateAll(Workspace& w, const Trajectory& trajectory, 
   w.B.setFromTriplets(w.triplets.begin(), w.triplets.end());
 }
 
+// Solves the factorised KKT system for `rhs` into `solution`, refined against the
+// unregularised system (w.kkt + eps on the (2,2) block); false if the factorisation failed or
+// the solution is not finite.
+bool KktProjectionStep::solveFactorised(Workspace& w, const Vector& rhs, Vector& solution) const {
+  const int m = static_cast<int>(w.active_rows.size());
+  solution.setZero(rhs.size());
+  if (w.ldlt.info() != Eigen::Success) return false;
+  solution = w.ldlt.solve(rhs);
+  double last = std::numeric_limits<double>::infinity();
+  for (int pass = 0; pass < options_.refinement_steps; ++pass) {
+    w.residual = rhs - w.kkt * solution;
+    w.residual.tail(m) -= w.eps * solution.tail(m);
+    const double norm = w.residual.lpNorm<Eigen::Infinity>();
+    if (!(norm < 0.5 * last) || norm == 0.0) break;
+    last = norm;
+    w.correction = w.ldlt.solve(w.residual);
+    if (!w.correction.allFinite()) break;
+    solution += w.correction;
+  }
+  return solution.allFinite();
+}
+
 // One KKT solve over the rows flagged in w.active: fills w.delta_vars and the multipliers.
 void KktProjectionStep::solveActive(Workspace& w, double eta, int n_vars) const {
   const int dof = w.free.dof;
@@ -171,23 +197,8 @@ void KktProjectionStep::solveActive(Workspace& w, double eta, int n_vars) const 
   w.rhs.resize(size);
   w.rhs.head(n_vars) = -w.gradient;
   for (int a = 0; a < m; ++a) w.rhs[n_vars + a] = -w.b[w.active_rows[a]];
-  w.solution.setZero(size);
-  if (w.ldlt.info() == Eigen::Success) {
-    w.solution = w.ldlt.solve(w.rhs);
-    // Refine against the unregularised system (w.kkt + eps on the (2,2) block).
-    double last = std::numeric_limits<double>::infinity();
-    for (int pass = 0; pass < options_.refinement_steps; ++pass) {
-      w.residual = w.rhs - w.kkt * w.solution;
-      w.residual.tail(m) -= eps * w.solution.tail(m);
-      const double norm = w.residual.lpNorm<Eigen::Infinity>();
-      if (!(norm < 0.5 * last) || norm == 0.0) break;
-      last = norm;
-      w.correction = w.ldlt.solve(w.residual);
-      if (!w.correction.allFinite()) break;
-      w.solution += w.correction;
-    }
-  }
-  if (!w.solution.allFinite() || w.ldlt.info() != Eigen::Success) {
+  w.eps = eps;
+  if (!solveFactorised(w, w.rhs, w.solution)) {
     // Factorisation failed: fall back to the unconstrained natural-gradient step.
     w.solution.setZero(size);
     w.report.feasible = false;
@@ -274,6 +285,37 @@ void KktProjectionStep::step(const StepContext& context, Trajectory& delta, Step
     if (pass + 1 == options_.max_active_set_passes) solveActive(w, context.eta, n_vars);
   }
 
+  // Far from nonlinear constraints, shorten the offset correction (the solve with g = 0, on
+  // the final active set) until it reduces the violation (correction_backtracking.hpp).
+  w.report.correction_scale = 1.0;
+  double current = 0.0;
+  for (int r = 0; r < m; ++r)
+    current = std::max(current, w.kind[r] == ConstraintKind::Equality ? std::abs(w.b[r]) : std::max(w.b[r], 0.0));
+  if (current > detail::kCorrectionCheckThreshold && std::isfinite(current) && w.report.feasible &&
+      !w.active_rows.empty()) {
+    const int n_rows = static_cast<int>(w.active_rows.size());
+    w.offset_rhs.setZero(n_vars + n_rows);
+    for (int a = 0; a < n_rows; ++a) w.offset_rhs[n_vars + a] = -w.b[w.active_rows[a]];
+    if (solveFactorised(w, w.offset_rhs, w.offset_solution)) {
+      w.corrected = context.trajectory;
+      const Trajectory& trial = needs_trial ? w.trial : context.trajectory;
+      w.report.correction_scale = detail::correctionScale(current, [&](double s) {
+        for (int i = free.first; i <= free.last; ++i)
+          for (int j = 0; j < free.dof; ++j)
+            w.corrected(i, j) = context.trajectory(i, j) + s * w.offset_solution[free.column(i, j)];
+        double worst = 0.0;
+        for (std::size_t c = 0; c < constraints_.size(); ++c) {
+          constraints_[c]->evaluateTowards(w.corrected, trial, free, w.constraints.blocks[c],
+                                           *w.constraints.workspaces[c]);
+          worst = std::max(worst, constraintViolation(w.constraints.blocks[c]));
+        }
+        return worst;
+      });
+      w.solution -= (1.0 - w.report.correction_scale) * w.offset_solution;
+      w.delta_vars = w.solution.head(n_vars);
+    }
+  }
+
   w.lambda_all.setZero(m);
   const int n_active = static_cast<int>(w.active_rows.size());
   for (int a = 0; a < n_active; ++a) w.lambda_all[w.active_rows[a]] = w.solution[n_vars + a];
@@ -288,7 +330,9 @@ void KktProjectionStep::step(const StepContext& context, Trajectory& delta, Step
   w.report.active_rows = n_active;
   w.report.linearised_residual = residual;
   w.report.max_multiplier = n_active ? w.lambda_all.lpNorm<Eigen::Infinity>() : 0.0;
-  if (!(residual <= options_.feasibility_tolerance)) w.report.feasible = false;
+  // A shortened correction leaves (1 - s) b on the active rows by design.
+  if (!(residual <= options_.feasibility_tolerance + (1.0 - w.report.correction_scale) * current))
+    w.report.feasible = false;
 
   delta.setZero(free.rows, free.dof);
   for (int i = free.first; i <= free.last; ++i)

@@ -9,7 +9,9 @@
 // it. Two notes: (1) the offset term enters with a minus sign (the thesis prints "+" in
 // Eq. 4.19; Eq. 4.16 and the derivation give "-", which the test confirms); (2) with per-joint
 // weights W (Eq. 5.20) the endpoint projection is Euclidean in the W^-1-weighted norm, which
-// reduces to the thesis's form for W = I.
+// reduces to the thesis's form for W = I; (3) far from a nonlinear goal set the offset term is
+// shortened until it reduces the violation, because the solver's step control shortens only
+// the gradient part (cpp/src/constraints/correction_backtracking.hpp).
 #pragma once
 
 #include <functional>
@@ -54,7 +56,9 @@ void requireFreeGoal(const FreeRows& free, const std::string& constraint_name);
 /// Eq. 4.19 as a StepRule, for equality and inequality constraints on the last waypoint only
 /// (inequalities by a small active set on the k x k endpoint system). Constraints are
 /// linearised with Constraint::evaluateTowards at the unconstrained trial step, so a
-/// DiscreteGoalSet projects onto the member nearest the trial endpoint.
+/// DiscreteGoalSet projects onto the member nearest the trial endpoint. Far from a nonlinear
+/// goal set the offset correction is shortened until it reduces the violation (file comment of
+/// cpp/src/constraints/correction_backtracking.hpp); near it the step is Eq. 4.19 exactly.
 class GoalSetStep : public StepRule {
  public:
   explicit GoalSetStep(std::vector<ConstraintPtr> goal_constraints, double regularization = 1e-12);
@@ -67,8 +71,12 @@ class GoalSetStep : public StepRule {
   /// Throws InvalidArgument if the last waypoint is not free or a constraint acts elsewhere.
   void step(const StepContext& context, Trajectory& delta, StepWorkspace& workspace) const override;
   double violation(const Trajectory& trajectory, StepWorkspace& workspace) const override;
-  /// Largest |B~ dq + b| over the active rows after the last step taken with `workspace`.
+  /// Largest |B~ dq + b| over the active rows after the last step taken with `workspace`
+  /// (0 up to round-off when the whole offset correction was taken).
   double lastLinearisedResidual(const StepWorkspace& workspace) const;
+  /// The fraction of the offset correction the last step took (1 but far from a nonlinear
+  /// goal set; correction_backtracking.hpp in cpp/src/constraints).
+  double lastCorrectionScale(const StepWorkspace& workspace) const;
 
  private:
   struct Workspace;

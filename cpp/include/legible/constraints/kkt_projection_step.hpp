@@ -20,6 +20,14 @@
 // step, so the goal-set projection onto a finite set also works here, with path constraints
 // and joint limits in the same KKT system.
 //
+// Far from nonlinear constraints (violation above 1e-3) the offset correction, the part of the
+// step the KKT solve with g = 0 gives, is shortened until it reduces the violation: CHOMP's
+// step control lengthens eta on a rejected trial, which shortens only the gradient part, so a
+// Gauss-Newton correction that overshoots (an initial goal 0.7 rad off a grasp circle) would
+// otherwise be rejected at every eta and the solve would stall before its first iteration
+// (cpp/src/constraints/correction_backtracking.hpp). Near the constraints the step is Eq. 4.16
+// exactly; `lastReport().correction_scale` says which fraction was taken.
+//
 // Inequalities (h <= 0) are handled by an active set (thesis §4.2.1 margin note), warm-started
 // from the previous iteration and updated every iteration: violated linearised rows are added,
 // the active row with the most negative multiplier is dropped, until the set is stable.
@@ -62,6 +70,7 @@ struct ProjectionReport {
   int active_inequalities = 0;
   int passes = 0;                 ///< active-set passes (KKT solves)
   double max_multiplier = 0.0;    ///< max |lambda|
+  double correction_scale = 1.0;  ///< fraction of the offset correction taken (file comment)
 };
 
 class KktProjectionStep : public StepRule {
@@ -94,6 +103,7 @@ class KktProjectionStep : public StepRule {
   void evaluateAll(Workspace& w, const Trajectory& trajectory, const Trajectory& trial,
                    const FreeRows& free) const;
   void solveActive(Workspace& w, double eta, int n_vars) const;
+  bool solveFactorised(Workspace& w, const Vector& rhs, Vector& solution) const;
 
   std::vector<ConstraintPtr> constraints_;
   ProjectionOptions options_;
