@@ -192,6 +192,10 @@ def goal_set_comparison(problems, params, budget, progress=None):
         free = lg.chomp(p.robot, p.scene, p.start, goal, n_waypoints=N_WAYPOINTS, options=options,
                         goal_set=region)
         end = free.trajectory[-1]
+        # The same goal set from the suite's own pre-grasp goal, which lies off the circle (tilted
+        # or rolled): the first projections must bring the end onto it.
+        off = lg.chomp(p.robot, p.scene, p.start, p.goal, n_waypoints=N_WAYPOINTS, options=options,
+                       goal_set=region)
         rows.append(dict(problem=p.name, initial_goal=source,
                          chomp_cost=_total_cost(fixed, params), goal_set_cost=_total_cost(free, params),
                          chomp_success=bool(fixed.success), goal_set_success=bool(free.success),
@@ -199,7 +203,10 @@ def goal_set_comparison(problems, params, budget, progress=None):
                          goal_set_iterations=int(free.iterations),
                          in_region=bool(region.contains(p.robot.fk(end), 1e-4)),
                          end_in_collision=bool(lg.CollisionChecker(p.robot, p.scene).in_collision(end)),
-                         end_moved_rad=float(np.linalg.norm(end - goal))))
+                         end_moved_rad=float(np.linalg.norm(end - goal)),
+                         suite_goal_off_region=float(region.distance(p.robot.fk(p.goal))),
+                         from_suite_goal_success=bool(off.success), from_suite_goal_status=str(off.status),
+                         from_suite_goal_in_region=bool(region.contains(p.robot.fk(off.trajectory[-1]), 1e-4))))
 
     def reduction(sel):
         if not sel:
@@ -217,6 +224,13 @@ def goal_set_comparison(problems, params, budget, progress=None):
                 goal_set_in_region=sum(r["in_region"] for r in rows),
                 goal_set_failed_end_in_collision=sum(r["end_in_collision"] for r in failed),
                 goal_set_failed_end_off_region=sum(not r["in_region"] for r in failed),
+                from_suite_goal=dict(runs=sum(r["suite_goal_off_region"] > 1e-4 for r in rows),
+                                     success=sum(r["from_suite_goal_success"] for r in rows
+                                                 if r["suite_goal_off_region"] > 1e-4),
+                                     in_region=sum(r["from_suite_goal_in_region"] for r in rows
+                                                   if r["suite_goal_off_region"] > 1e-4),
+                                     constraints_infeasible=sum(r["from_suite_goal_status"] == "constraints_infeasible"
+                                                                for r in rows)),
                 initial_goal=sources, skipped=sources["no_free_ik"], skipped_problems=skipped,
                 dense=dict(yaws=DENSE_YAWS, attempts=DENSE_ATTEMPTS), runs=rows)
 
@@ -437,6 +451,7 @@ def _goal_set_markdown(g, budget, note=""):
     pitches = sorted({round(abs(k["suite_goal_pitch"]), 2) for k in g["skipped_problems"]
                       if abs(k["suite_goal_pitch"]) > 1e-3})
     n_tilted = sum(abs(k["suite_goal_pitch"]) > 1e-3 for k in g["skipped_problems"])
+    off = g["from_suite_goal"]
     lines = ["## Goal Set CHOMP vs CHOMP (thesis §4.2.4: 43 % lower cost)", "",
              f"On {g['problems']} test problems: CHOMP to a fixed grasp against Goal Set CHOMP over the circle of "
              "grasps around the bottle (yaw free, horizontal approach), both from the straight line to that grasp, "
@@ -451,7 +466,11 @@ def _goal_set_markdown(g, budget, note=""):
              f"Goal Set CHOMP succeeded on {g['goal_set_success']} / {len(g['runs'])}, CHOMP on "
              f"{g['chomp_success']} / {len(g['runs'])}; of the {len(g['runs']) - g['goal_set_success']} Goal Set "
              f"failures, {g['goal_set_failed_end_in_collision']} end in collision and "
-             f"{g['goal_set_failed_end_off_region']} off the region." + (f" {note}" if note else ""), "",
+             f"{g['goal_set_failed_end_off_region']} off the region. Goal Set CHOMP started instead from the "
+             "suite's own pre-grasp goal, which lies off the circle (tilted or rolled), on the "
+             f"{off['runs']} problems where it does: ends on the circle in {off['in_region']}, succeeds in "
+             f"{off['success']}, status constraints_infeasible in {off['constraints_infeasible']}."
+             + (f" {note}" if note else ""), "",
              "| runs | n | CHOMP mean U | Goal Set mean U | reduction of the mean | median paired reduction |",
              "|---|---|---|---|---|---|"]
     for label, key in (("both succeed", "both_succeed"), ("pooled (all runs)", "pooled")):
@@ -459,13 +478,15 @@ def _goal_set_markdown(g, budget, note=""):
         lines.append(f"| {label} | {s['runs']} | {_fmt(s['chomp_mean'], 3)} | {_fmt(s['goal_set_mean'], 3)} | "
                      f"{_fmt(s['reduction_pct'], 1)} % | {_fmt(s['median_paired_reduction_pct'], 1)} % |")
     lines += ["", "| problem | initial grasp | CHOMP | Goal Set CHOMP | end in region | end in collision | "
-              "CHOMP U | Goal Set U |", "|---|---|---|---|---|---|---|---|"]
+              "CHOMP U | Goal Set U | from the suite's goal (off by, rad) |", "|---|---|---|---|---|---|---|---|---|"]
     for r in g["runs"]:
         verdict = {True: "success", False: "failure"}
         lines.append(f"| {r['problem']} | {r['initial_goal']} | {verdict[r['chomp_success']]} ({r['chomp_status']}) | "
                      f"{verdict[r['goal_set_success']]} ({r['goal_set_status']}) | "
                      f"{'yes' if r['in_region'] else 'no'} | {'yes' if r['end_in_collision'] else 'no'} | "
-                     f"{r['chomp_cost']:.3f} | {r['goal_set_cost']:.3f} |")
+                     f"{r['chomp_cost']:.3f} | {r['goal_set_cost']:.3f} | "
+                     f"{verdict[r['from_suite_goal_success']]} ({r['from_suite_goal_status']}, "
+                     f"{r['suite_goal_off_region']:.2f}) |")
     lines.append("")
     return lines
 
