@@ -5,38 +5,15 @@
 #include <memory>
 
 #include "bindings.hpp"
-#include "legible/demonstrations/adaptation_prior_cost.hpp"
 #include "legible/chomp/chomp_solver.hpp"
 #include "legible/demonstrations/dmp.hpp"
 #include "legible/demonstrations/hilbert_adaptation.hpp"
+#include "legible/demonstrations/obstacle_adaptation.hpp"
 #include "legible/norms/trajectory_norm.hpp"
 
 namespace legible::python {
 
 namespace py = pybind11;
-
-namespace {
-
-/// §5.2.3: CHOMP from the obstacle-free adaptation with ||xi - xi_D||_M^2 as its prior.
-Result adaptWithObstacles(const std::shared_ptr<RobotModel>& robot,
-                          const std::shared_ptr<Scene>& scene, const Trajectory& demo,
-                          const Vector& start, const Vector& goal, const TrajectoryNorm& norm,
-                          const ChompOptions& options) {
-  if (!robot) throw InvalidArgument("robot must not be None");
-  if (demo.cols() != robot->dof())
-    throw InvalidArgument("demo must have " + std::to_string(robot->dof()) +
-                          " columns (the robot's dof), got " + std::to_string(demo.cols()));
-  ChompProblem problem;
-  problem.robot = robot;
-  problem.scene = scene;
-  problem.initial = adapt(demo, start, goal, norm);
-  auto prior = std::make_shared<AdaptationPriorCost>(norm, demo);
-  problem.metric = prior->stepMetric();
-  problem.prior = prior;
-  return solveChomp(problem, options);
-}
-
-}  // namespace
 
 void bindDemonstrations(py::module_& m) {
   using Norm = TrajectoryNorm;

@@ -166,9 +166,7 @@ def adapt_with_obstacles(robot, scene, demo, start, goal, norm=None, options=Non
     from .optimization import _resolve_options  # CHOMP's option handling, shared
 
     d = _trajectory(demo)
-    dof = d.shape[1]
-    if getattr(robot, "dof", dof) != dof:
-        raise InvalidArgumentError(f"demo has {dof} columns but the robot has {robot.dof} joints")
+    dof = d.shape[1]  # the C++ call checks it against the robot's
     s = _endpoint(start, dof, "start")
     g = _endpoint(goal, dof, "goal")
     if obstacle_weight is not None:
