@@ -32,6 +32,7 @@ import argparse
 import importlib.util
 import json
 import os
+import shutil
 import statistics
 import subprocess
 import tempfile
@@ -174,6 +175,7 @@ def per_iteration_cpp(binary, baseline=None, rounds=3):
                     for which, b in binaries.items():
                         summary, rows = _run_suite_bench(b, path, control, **kw)
                         samples.setdefault((case, control, which), []).append((summary, rows))
+        out["instructions"] = _instructions(binaries, path, cases)
     for (case, control, which), runs in samples.items():
         summaries = [r[0] for r in runs]
         mid = sorted(summaries, key=lambda x: x["us_per_iteration"])[len(summaries) // 2]
@@ -192,6 +194,29 @@ def per_iteration_cpp(binary, baseline=None, rounds=3):
                 a["ratio_after_over_before"] = a["us_per_iteration"] / b["us_per_iteration"]
                 a["cpu_ratio_after_over_before"] = a["cpu_us_per_iteration"] / b["cpu_us_per_iteration"]
     out["load_average_1min_after"] = os.getloadavg()[0]
+    return out
+
+
+def _instructions(binaries, path, cases):
+    """Instructions executed inside legible::plan per accepted iteration, safeguarded step, counted
+    by valgrind's callgrind (one run per binary and case): unlike the timings above this does not
+    depend on the machine's load or clock. None without valgrind."""
+    if shutil.which("valgrind") is None:
+        return None
+    out = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        for case, kw in cases.items():
+            for which, b in binaries.items():
+                trace = os.path.join(tmp, f"{case}-{which}.out")
+                args = ["valgrind", "--tool=callgrind", f"--callgrind-out-file={trace}", "--toggle-collect=legible::plan*",
+                        b, path, "safeguarded", "1", str(kw["cap"]), "1" if kw["zero_tolerance"] else "0"]
+                run = subprocess.run(args + ([kw["name"]] if kw.get("name") else []), check=True, capture_output=True,
+                                     text=True)
+                summary = json.loads(run.stdout)[-1]
+                with open(trace) as fh:
+                    total = next(int(line.split()[1]) for line in fh if line.startswith("totals:"))
+                out.setdefault(case, {})[which] = {"instructions": total, "iterations": summary["iterations"],
+                                                   "per_iteration": total / summary["iterations"]}
     return out
 
 
@@ -325,6 +350,16 @@ def _per_iteration_markdown(per_it, cpp):
         st = cpp[case]["safeguarded"]["after"]["us_per_iteration_by_stage"]
         loop = sum(v for k, v in st.items() if k not in ("prepare", "finalise"))
         lines.append(f"- {label}: {loop:.0f} us (prepare and finalise add {st['prepare'] + st['finalise']:.0f})")
+    ins = cpp.get("instructions")
+    if ins:
+        lines += ["", "Instructions inside `plan()` per accepted iteration, safeguarded step (valgrind callgrind, one "
+                  "run each; independent of load and clock):", ""]
+        for case, label in (("forced_200", "1 problem, 200 iterations"), ("suite", "32 problems, default tolerances")):
+            row = ins[case]
+            text = ", ".join(f"{w} {row[w]['per_iteration'] / 1e6:.2f} M ({row[w]['iterations']} iterations)" for w in row)
+            if "before" in row:
+                text += f"; after / before = {row['after']['per_iteration'] / row['before']['per_iteration']:.2f}"
+            lines.append(f"- {label}: {text}")
     lines.append("")
     for case in ("forced_200", "suite"):
         x = cpp[case]["safeguarded"]["after"]
@@ -360,8 +395,10 @@ def _markdown(step_rows, step_summary, per_it, mrows, thr, pose_rows=(), cpp=Non
     lines += ["", "## Two solves in two threads vs in a row (WAM, high clutter, N = 100, 200 iterations)", "",
               f"Median wall time: in a row {thr['serial_s']:.3f} s, two threads {thr['two_threads_s']:.3f} s, "
               f"ratio {thr['ratio_two_threads_over_serial']:.2f}, at a 1-minute load average of "
-              f"{thr['load_average_1min']:.1f} on {thr['cpus']} CPUs: a ratio near 1 under such load says "
-              "nothing about parallelism; rerun on an idle machine.", "",
+              f"{thr['load_average_1min']:.1f} on {thr['cpus']} CPUs"
+              + (": a ratio near 1 under such load says nothing about parallelism; rerun on an idle machine."
+                 if thr["ratio_two_threads_over_serial"] >= 0.75 else
+                 " (the solves release the GIL; 0.5 would be perfect scaling on two cores)."), "",
               "## Property matrix: legible solves (N = 15, eta 1, cap 40 iterations)", "",
               "| robot | space | w | beta/C_pred | LEG pred | LEG result | gain | C/beta | status | it | ms |",
               "|---|---|---|---|---|---|---|---|---|---|---|"]
