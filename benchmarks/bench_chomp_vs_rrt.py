@@ -20,8 +20,8 @@ What it measures, in one process (planners interleaved problem by problem):
 * Collision-check cost in the RRT runs (thesis: 444 µs per OpenRAVE check).
 
 * Equal work, not only equal seconds: per RRT budget, the median number of collision checks a
-  run made (planning and shortcutting, both of which run to the budget) and what that work
-  would have cost at the thesis's 444 µs per OpenRAVE check.
+  run made (planning, then path simplification until it stops shortening the path or the
+  budget ends) and what that work would have cost at the thesis's 444 µs per OpenRAVE check.
 * ``--suite hard`` runs all of it on ``scenes.grasp_in_clutter_hard`` (170 test problems at
   ``--full``, clutter around the target and across the reach) instead of the round-1 suite, and
   reports the suite's difficulty (``scenes.suite_difficulty``: straight-line penetration depth,
@@ -30,7 +30,8 @@ What it measures, in one process (planners interleaved problem by problem):
 Sizes: ``--quick`` (smoke), default (``make bench``, a few minutes on 2 cores: 12 of the 32
 test problems spread over the clutter levels, 4 training problems, 8 seeds, budgets
 0.01 s .. 5 s (not 10 and 20 s), RRT* at 0.1, 0.5 and 1 s, microwave with 5 seeds at 5 s),
-``--full`` (the thesis size: every problem, 20 seeds, budgets 0.01 s .. 20 s).
+``--full`` (the thesis size: every problem, 20 seeds, budgets 0.01 s .. 20 s), ``--all-test``
+(every test problem at 0.01, 0.1 and 1 s, 4 seeds, planners only; writes ``<stem>_all_test.*``).
 H2 compares CHOMP with the RRT-Connect path as returned (shortcut within its budget).
 Writes ``chomp_vs_rrt.json``, ``chomp_vs_rrt.md``, ``chomp_vs_rrt.png`` (Table 4.1 against the
 budget) and ``chomp_vs_rrt_h2.png`` (H2 path lengths) to ``--out``.
@@ -69,6 +70,11 @@ SIZES = {
     "full": dict(n_test=None, n_train=None, seeds=20, budgets=FAST_BUDGETS + THESIS_BUDGETS,
                  star_budgets=FAST_BUDGETS + THESIS_BUDGETS, random_seeds=20, microwave_pairs=8,
                  microwave_seeds=20, microwave_budget=20.0, tune_seeds=5, tune_budget=5.0),
+    # Every test problem at the thesis's headline budget (1 s) and two smaller ones: planners
+    # only, no Goal Set section (goal_set_<suite>.md covers every test problem) and no microwave.
+    "all_test": dict(n_test=None, n_train=4, seeds=4, budgets=[0.01, 0.1, 1.0], star_budgets=[1.0],
+                     random_seeds=2, microwave_pairs=0, microwave_seeds=0, microwave_budget=5.0,
+                     tune_seeds=2, tune_budget=1.0, goal_sets=False),
 }
 
 RRT_GRID = [dict(range=None), dict(range=0.5), dict(range=1.0)]
@@ -281,6 +287,9 @@ def main(argv=None):
     parser.add_argument("--out", default=os.path.join(HERE, "results"))
     parser.add_argument("--quick", action="store_true", help="smoke-test size")
     parser.add_argument("--full", action="store_true", help="thesis size (hours)")
+    parser.add_argument("--all-test", action="store_true",
+                        help="every test problem, budgets 0.01, 0.1 and 1 s, 4 seeds, no Goal Set or microwave "
+                             "sections (about 15 minutes for the hard suite); writes <stem>_all_test.*")
     parser.add_argument("--suite", choices=("easy", "hard"), default="easy",
                         help="round-1 grasp suite (easy) or grasp_in_clutter_hard (hard)")
     parser.add_argument("--goal-set-only", action="store_true",
@@ -289,7 +298,7 @@ def main(argv=None):
     parser.add_argument("--goal-set-problems", type=int, default=None, metavar="K",
                         help="test problems of the Goal Set section, spread over the split (default: the size's)")
     args = parser.parse_args(argv)
-    size_name = "quick" if args.quick else ("full" if args.full else "default")
+    size_name = "quick" if args.quick else ("full" if args.full else ("all_test" if args.all_test else "default"))
     size = SIZES[size_name]
     if args.goal_set_problems is not None and args.goal_set_problems < 1:
         parser.error(f"--goal-set-problems must be >= 1, got {args.goal_set_problems}")
@@ -341,7 +350,8 @@ def main(argv=None):
                                chomp_length=c["path_length"], budget=r["first_feasible_s"]))
             progress.update(1)
 
-    goal_sets = goal_set_comparison(goal_set_test or test, params["chomp"], budgets[-1])
+    goal_sets = (goal_set_comparison(goal_set_test or test, params["chomp"], budgets[-1])
+                 if size.get("goal_sets", True) else None)
 
     micro = {"rrt_connect": [], "chomp": [], "chomp_randomized": []}
     for problem in microwave:
@@ -387,7 +397,7 @@ def main(argv=None):
         wall_time_s=time.perf_counter() - started,
         load=", ".join(f"{x:.1f}" for x in os.getloadavg()),
     )
-    stem = "chomp_vs_rrt" if args.suite == "easy" else "chomp_vs_rrt_hard"
+    stem = ("chomp_vs_rrt" if args.suite == "easy" else "chomp_vs_rrt_hard") + ("_all_test" if args.all_test else "")
     with open(os.path.join(args.out, f"{stem}.json"), "w") as f:
         json.dump(result, f, indent=2, default=float)
     with open(os.path.join(args.out, f"{stem}.md"), "w") as f:
@@ -494,11 +504,12 @@ def _goal_set_markdown(g, budget, note=""):
 def _markdown(r, budgets, star_budgets):
     t = r["table_4_1"]
     lines = [
-        "# CHOMP vs RRT-Connect vs RRT* (thesis §4.1.4, Table 4.1)", "",
+        "# CHOMP vs RRT-Connect vs RRT* (thesis §4.1.4, Table 4.1)"
+        + (", every test problem" if r["size"] == "all_test" else ""), "",
         f"Size `{r['size']}`: {r['n_test_problems']} test problems (parameters tuned on "
         f"{r['n_train_problems']} training problems), {r['size_settings']['seeds']} seeds per RRT "
         f"run; wall time {r['wall_time_s']:.0f} s. Written by `benchmarks/bench_chomp_vs_rrt.py"
-        f"{' --suite hard' if r['suite'] == 'hard' else ''}`."
+        f"{' --suite hard' if r['suite'] == 'hard' else ''}{' --all-test' if r['size'] == 'all_test' else ''}`."
         + (f" Machine: 2 CPUs shared with other jobs (load average {r['load']} at the end): small budgets "
            "are pessimistic." if r.get("load") else ""), "",
         "Suite: " + ("`scenes.grasp_in_clutter_hard`" if r["suite"] == "hard" else "`scenes.grasp_in_clutter`")
@@ -541,18 +552,21 @@ def _markdown(r, budgets, star_budgets):
               "RRT path as returned (shortcut within its budget), and "
               f"{_fmt(h['chomp_shorter_than_unshortcut_pct_mean'], 1)} % shorter than the RRT's "
               "first solution before shortcutting.", ""]
-    lines += _goal_set_markdown(r["goal_sets"], budgets[-1])
-    lines += ["## Microwave in a corner (Fig. 4.7)", "",
-              f"CHOMP randomized: {MICROWAVE_RESTARTS} seeded restarts per run, one run per seed.", "",
-              "| planner | runs | success % | median time (s) |", "|---|---|---|---|"]
-    for name, m in r["microwave"].items():
-        lines.append(f"| {name} | {m['runs']} | {_fmt(m['success_pct'], 1)} | {_fmt(m['time']['median'], 3)} |")
+    if r["goal_sets"] is not None:
+        lines += _goal_set_markdown(r["goal_sets"], budgets[-1])
+    if any(m["runs"] for m in r["microwave"].values()):
+        lines += ["## Microwave in a corner (Fig. 4.7)", "",
+                  f"CHOMP randomized: {MICROWAVE_RESTARTS} seeded restarts per run, one run per seed.", "",
+                  "| planner | runs | success % | median time (s) |", "|---|---|---|---|"]
+        for name, m in r["microwave"].items():
+            lines.append(f"| {name} | {m['runs']} | {_fmt(m['success_pct'], 1)} | {_fmt(m['time']['median'], 3)} |")
     c = r["collision_checks"]
     lines += ["", "## Collision checks in the RRT runs", "",
               f"{c['total']} checks, {_fmt(c['us_per_check'], 1)} µs per check (FCL; thesis: 444 µs "
               "per OpenRAVE check).", "",
               "## Equal work: collision checks per RRT run, at the thesis's 444 µs per check", "",
-              "Median checks of a run at each budget (planning and shortcutting run to the budget), "
+              "Median checks of a run at each budget (planning, then OMPL's path simplification until it "
+              "stops shortening the path or the budget ends), "
               "and the time that work would have taken on the thesis's checker. Success at a budget "
               "here corresponds to the thesis's success at the equivalent time, not at the budget.", "",
               "| planner | budget (s) | success % | median checks | thesis-equivalent time (s) |",
