@@ -131,9 +131,12 @@ def run_chomp(problem, budget, params, restarts=0, seed=0):
 
 
 def _total_cost(res, params):
-    """The CHOMP objective U = C + alpha U_obs of a result (its final trajectory)."""
+    """The CHOMP objective U = C + alpha U_obs of a result (its final trajectory), U_obs as in
+    Eq. 4.2: a free goal's dwell term (ChompOptions.goal_dwell) is left out, so that CHOMP to a
+    fixed goal and Goal Set CHOMP are compared on one objective."""
     alpha = params.get("obstacle_weight", lg.ChompOptions().obstacle_weight)
-    return float(res.scores.get("smoothness", 0.0) + alpha * res.scores.get("obstacle", 0.0))
+    u_obs = res.scores.get("obstacle", 0.0) - res.scores.get("obstacle_goal_dwell", 0.0)
+    return float(res.scores.get("smoothness", 0.0) + alpha * u_obs)
 
 
 #: Dense check of a grasp circle when the planners' choice finds no collision-free grasp on it:
@@ -238,7 +241,8 @@ def goal_set_comparison(problems, params, budget, progress=None):
                                      constraints_infeasible=sum(r["from_suite_goal_status"] == "constraints_infeasible"
                                                                 for r in rows)),
                 initial_goal=sources, skipped=sources["no_free_ik"], skipped_problems=skipped,
-                dense=dict(yaws=DENSE_YAWS, attempts=DENSE_ATTEMPTS), runs=rows)
+                dense=dict(yaws=DENSE_YAWS, attempts=DENSE_ATTEMPTS),
+                goal_dwell=lg.ChompOptions(**params).goal_dwell, runs=rows)
 
 
 def _score(runs, by):
@@ -465,7 +469,11 @@ def _goal_set_markdown(g, budget, note=""):
     lines = ["## Goal Set CHOMP vs CHOMP (thesis §4.2.4: 43 % lower cost)", "",
              f"On {g['problems']} test problems: CHOMP to a fixed grasp against Goal Set CHOMP over the circle of "
              "grasps around the bottle (yaw free, horizontal approach), both from the straight line to that grasp, "
-             f"budget {budget:g} s; final objective U = C + alpha U_obs. The grasp is the one every planner chooses "
+             f"budget {budget:g} s; final objective U = C + alpha U_obs"
+             + (f", U_obs as in Eq. 4.2 for both (Goal Set CHOMP minimises it plus its goal dwell term, "
+                f"goal_dwell = {g['goal_dwell']:g} m, obstacle_cost.hpp, which is left out here)"
+                if g.get("goal_dwell") else "")
+             + ". The grasp is the one every planner chooses "
              "for a region goal (IK from the start and 16 seeded restarts, colliding solutions dropped, nearest the "
              f"start: `GoalRegionConstraint.choose_configuration`) on {src['choice']} problems; on {src['dense']} only "
              f"the dense check ({g['dense']['yaws']} fixed yaws, IK from the start and {g['dense']['attempts']} seeded "

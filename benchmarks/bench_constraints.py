@@ -149,7 +149,10 @@ def microwave(robot, reps):
 
 # ------------------------------------------------------------------ goal sets (§4.2.4)
 def _total(res, weight):
-    return res.scores.get("smoothness", 0.0) + weight * res.scores.get("obstacle", 0.0)
+    """C + weight U_obs with U_obs as in Eq. 4.2: a free goal's dwell term (ChompOptions.goal_dwell)
+    is left out, so that both planners are scored on one objective."""
+    u_obs = res.scores.get("obstacle", 0.0) - res.scores.get("obstacle_goal_dwell", 0.0)
+    return res.scores.get("smoothness", 0.0) + weight * u_obs
 
 
 def _tasks(robot, quick, goals_per_scenario=None):
@@ -337,7 +340,11 @@ def _markdown(result):
                   "goal; the region version moves continuously."]
     ps = result["projection"]
     lines += ["", "## Projection step, upright constraint on the WAM (2 rows per waypoint)", "",
-              "Per iteration (the rule reused as inside a solve); first step includes the AMD ordering.", "",
+              "Per iteration (the rule reused as inside a solve); first step includes the AMD ordering. The "
+              "trajectories lie 0.01 rad off the constraint set (violation above 1e-3), so every step here also "
+              "checks its offset correction (correction_backtracking.hpp: one more solve and one more constraint "
+              "evaluation, about twice the cost); near the set, as in most iterations of a solve, the check is "
+              "skipped.", "",
               "| N | rows | sparse KKT per iteration (ms) | first step (ms) | dense B A^-1 B^T (ms) | ratio | max abs difference |",
               "|---|---|---|---|---|---|---|"]
     for r in ps["rows"]:

@@ -94,7 +94,7 @@ std::string metricRepr(const Metric& m) {
 std::string optionsRepr(const ChompOptions& o) {
   std::ostringstream os;
   os << "ChompOptions(max_iterations=" << o.max_iterations << ", eta=" << o.eta
-     << ", obstacle_weight=" << o.obstacle_weight << ", epsilon=" << o.epsilon
+     << ", obstacle_weight=" << o.obstacle_weight << ", epsilon=" << o.epsilon << ", goal_dwell=" << o.goal_dwell
      << ", relative_tolerance=" << o.relative_tolerance << ", time_limit_s=" << o.time_limit_s
      << ", collision_check_resolution=" << o.collision_check_resolution
      << ", check_interval=" << o.check_interval
@@ -246,6 +246,7 @@ void bindChomp(py::module_& m) {
       .def_readwrite("eta", &ChompOptions::eta)
       .def_readwrite("obstacle_weight", &ChompOptions::obstacle_weight)
       .def_readwrite("epsilon", &ChompOptions::epsilon)
+      .def_readwrite("goal_dwell", &ChompOptions::goal_dwell)
       .def_readwrite("relative_tolerance", &ChompOptions::relative_tolerance)
       .def_readwrite("time_limit_s", &ChompOptions::time_limit_s)
       .def_readwrite("collision_check_resolution", &ChompOptions::collision_check_resolution)

@@ -176,6 +176,36 @@ TEST(ObstacleCost, DiscreteGradientConvergesToEq43) {
   EXPECT_LT(previous, 0.01);
 }
 
+// A free goal's dwell (obstacle_cost.hpp): the last waypoint's cost counted once more, times
+// the dwell length. The gradient, including the last row's, still matches finite differences,
+// and the added cost is linear in the dwell.
+TEST(ObstacleCost, GoalDwellAddsTheRestingConfigurationsCost) {
+  auto robot = robots::planarArm({0.5, 0.4, 0.3});
+  Vector s(3), e(3);
+  s << -0.3, 0.4, 0.2;
+  e << 1.2, -0.5, 0.6;
+  KinematicsData end(*robot);
+  forwardKinematics(*robot, end, e);
+  const Eigen::Vector3d tip = end.link_poses.back().translation();
+  Scene scene;
+  scene.addSphere(0.1, at(tip.x() + 0.1, tip.y(), 0.0));
+  const auto sdf = field(scene);
+  const Trajectory xi = wiggle(straightLine(s, e, 20), 0.1, 4u);
+  ObstacleCost plain(robot, sdf, 0.1), dwell(robot, sdf, 0.1, 0.3), twice(robot, sdf, 0.1, 0.6);
+  const double added = dwell.value(xi) - plain.value(xi);
+  EXPECT_GT(added, 0.0);
+  EXPECT_NEAR(twice.value(xi) - plain.value(xi), 2.0 * added, 1e-12);
+  auto w = dwell.makeWorkspace();
+  dwell.value(xi, *w);
+  EXPECT_NEAR(ObstacleCost::workspace(*w).last_goal_dwell_cost, added, 1e-12);
+  EXPECT_LT(fdRelativeError(dwell, xi), 1e-5);
+  Trajectory g_plain, g_dwell;
+  plain.valueAndGradient(xi, g_plain);
+  dwell.valueAndGradient(xi, g_dwell);
+  EXPECT_GT((g_dwell.row(19) - g_plain.row(19)).norm(), 0.0);
+  EXPECT_EQ((g_dwell.topRows(19) - g_plain.topRows(19)).norm(), 0.0);
+}
+
 TEST(ObstacleCost, BadInput) {
   auto robot = robots::pointRobot(2);
   Scene scene;
@@ -184,6 +214,8 @@ TEST(ObstacleCost, BadInput) {
   EXPECT_THROW(ObstacleCost(robot, nullptr, 0.1), InvalidArgument);
   EXPECT_THROW(ObstacleCost(robot, sdf, 0.0), InvalidArgument);
   EXPECT_THROW(ObstacleCost(nullptr, sdf, 0.1), InvalidArgument);
+  EXPECT_THROW(ObstacleCost(robot, sdf, 0.1, -0.1), InvalidArgument);
+  EXPECT_THROW(ObstacleCost(robot, sdf, 0.1, std::nan("")), InvalidArgument);
   ObstacleCost cost(robot, sdf, 0.1);
   EXPECT_THROW(cost.value(Trajectory::Zero(5, 3)), InvalidArgument);
   Trajectory nan = Trajectory::Zero(5, 2);

@@ -33,6 +33,9 @@ class ChompOptions(_core.ChompOptions):
       discretisation above ``eta = 1`` is a full Newton step on the smoothness prior.
     - ``obstacle_weight`` [10.0]: alpha, the weight of the obstacle term.
     - ``epsilon`` [0.05]: clearance band of the workspace cost, Eq. 4.1 (m).
+    - ``goal_dwell`` [0.5]: with a free goal (``goal_set=``, goal regions, pose goals) the
+      obstacle cost of the last waypoint, where the robot rests, also counts this length (m);
+      0 is Eq. 4.2 as printed. ``Result.scores['obstacle_goal_dwell']`` is its share.
     - ``relative_tolerance`` [1e-2], ``absolute_tolerance`` [1e-9]: ``converged`` means the
       stationarity residual r = ||A^-1 grad U||_A (projected onto the joint limits and the
       constraints) fell to ``max(absolute_tolerance, relative_tolerance * r_0)``, r_0 its value at

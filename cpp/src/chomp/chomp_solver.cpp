@@ -112,6 +112,7 @@ void validate(const ChompOptions& o) {
   require(o.obstacle_weight >= 0.0 && std::isfinite(o.obstacle_weight),
           "obstacle_weight must be >= 0 and finite");
   require(o.epsilon > 0.0 && std::isfinite(o.epsilon), "epsilon must be positive (metres)");
+  require(o.goal_dwell >= 0.0 && std::isfinite(o.goal_dwell), "goal_dwell must be >= 0 and finite (metres)");
   require(o.relative_tolerance >= 0.0 && std::isfinite(o.relative_tolerance),
           "relative_tolerance must be >= 0 and finite");
   require(o.time_limit_s > 0.0 && !std::isnan(o.time_limit_s), "time_limit_s must be positive (seconds)");
@@ -304,7 +305,8 @@ std::optional<Result> ChompRun::prepare() {
                          std::to_string(options_.sdf_resolution) +
                          " m); the field is still built and cached for the next call");
     }
-    obstacle_ = std::make_shared<ObstacleCost>(problem_.robot, sdf, options_.epsilon);
+    obstacle_ = std::make_shared<ObstacleCost>(problem_.robot, sdf, options_.epsilon,
+                                               problem_.free_goal ? options_.goal_dwell : 0.0);
   }
   // 64-bit, and capped: max_iterations may be 2^31 - 1.
   const std::size_t reserve = static_cast<std::size_t>(std::min<std::int64_t>(
@@ -680,6 +682,9 @@ Result ChompRun::finalise() {
   if (obstacle_ && !options_.verify_with_fcl)
     workspaceAs<ObstacleCost::Workspace>(*obstacle_workspace_, "ObstacleCost").exact_clearance = true;
   for (Term& t : terms_) result.scores[t.cost->name()] = t.cost->value(result.trajectory, *t.workspace);
+  // The part of "obstacle" that the goal dwell added (0 for Eq. 4.2 as printed).
+  if (obstacle_ && obstacle_->goalDwell() > 0.0)
+    result.scores["obstacle_goal_dwell"] = ObstacleCost::workspace(*obstacle_workspace_).last_goal_dwell_cost;
   // Clearance: the minimum of FCL's signed distance over the waypoints, by branch and bound
   // on covering-sphere bounds (the same value as one query per waypoint; SDF body spheres
   // without FCL).

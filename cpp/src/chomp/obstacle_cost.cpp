@@ -27,12 +27,14 @@ double normAndDirection(const Eigen::Vector3d& v, Eigen::Vector3d& unit) {
 }  // namespace
 
 ObstacleCost::ObstacleCost(RobotModelPtr robot, std::shared_ptr<const DistanceField> sdf,
-                           double epsilon)
-    : robot_(std::move(robot)), sdf_(std::move(sdf)), epsilon_(epsilon) {
+                           double epsilon, double goal_dwell)
+    : robot_(std::move(robot)), sdf_(std::move(sdf)), epsilon_(epsilon), goal_dwell_(goal_dwell) {
   if (!robot_) throw InvalidArgument("robot must not be null");
   if (!sdf_) throw InvalidArgument("sdf must not be null");
   if (!(epsilon > 0.0) || !std::isfinite(epsilon))
     throw InvalidArgument("epsilon must be positive and finite (metres), got " + std::to_string(epsilon));
+  if (!(goal_dwell >= 0.0) || !std::isfinite(goal_dwell))
+    throw InvalidArgument("goal_dwell must be >= 0 and finite (metres), got " + std::to_string(goal_dwell));
   spheres_ = robot_->bodySpheres();
   if (spheres_.empty()) throw InvalidArgument("robot '" + robot_->name() + "' has no body spheres");
   for (const BodySphere& b : spheres_)
@@ -123,6 +125,7 @@ double ObstacleCost::evaluate(const Trajectory& xi, bool with_gradient, Workspac
   w.last_min_clearance = min_clearance;
 
   double total_cost = 0.0;
+  w.last_goal_dwell_cost = 0.0;
   // Forces are written, and later read, only on the waypoints next to an active sphere.
   if (with_gradient)
     for (int i = 0; i < n; ++i)
@@ -133,8 +136,10 @@ double ObstacleCost::evaluate(const Trajectory& xi, bool with_gradient, Workspac
     const int i = static_cast<int>(k / s), u = static_cast<int>(k % s);
     const int lo = std::max(i - 1, 0), hi = std::min(i + 1, n - 1);
     const double c = w.cost[k];
-    const double len = 0.5 * normAndDirection(w.centers[hi * s + u] - w.centers[lo * s + u], unit);
+    const double len = 0.5 * normAndDirection(w.centers[hi * s + u] - w.centers[lo * s + u], unit) +
+                       (i == n - 1 ? goal_dwell_ : 0.0);
     total_cost += c * len;
+    if (i == n - 1) w.last_goal_dwell_cost += c * goal_dwell_;
     if (!with_gradient) continue;
     w.force[k] += len * w.cost_grad[k];
     w.force[hi * s + u] += 0.5 * c * unit;

@@ -117,6 +117,9 @@ struct ChompOptions {
   double eta = 10.0;                 ///< step regulariser: delta = -(1/eta) A^-1 grad U (> 0)
   double obstacle_weight = 10.0;     ///< alpha, weight of U_obs (>= 0)
   double epsilon = 0.05;             ///< clearance band of Eq. 4.1 (m, > 0)
+  /// With a free goal: the obstacle cost of the last waypoint also counts this dwell length
+  /// (m, >= 0; obstacle_cost.hpp), since the robot rests there. 0 is the thesis's Eq. 4.2.
+  double goal_dwell = 0.5;
   /// Converged when r <= max(absolute_tolerance, relative_tolerance r_0), r the natural-
   /// gradient norm ||A^-1 g||_A (projected; see the file comment), r_0 its initial value.
   double relative_tolerance = 1e-2;

@@ -6,7 +6,12 @@
 // Discrete arc-length integral (Eq. 4.2): with x_i the sphere centre at waypoint i,
 //   U_obs = sum_spheres sum_i c(x_i) s_i,   s_i = |x_{i+1} - x_{i-1}| / 2
 // (one-sided at the two ends), i.e. c times the workspace arc length each waypoint stands for,
-// which makes U_obs invariant to re-timing as in the thesis. The gradient is the exact
+// which makes U_obs invariant to re-timing as in the thesis. With a free goal (Goal Set CHOMP,
+// pose goals) the robot comes to rest at the last waypoint, but s_{N-1} = |x_{N-1} - x_{N-2}| / 2
+// weighs that configuration least of all, and not at all once the last segment shrinks: the
+// end slid into collision along its goal set on 28 of 128 hard-suite problems. A dwell length
+// l (m) adds c(x_{N-1}) l per sphere, counting the rest at the goal like l metres of motion
+// there; with a fixed goal it is a constant and stays 0. The gradient is the exact
 // derivative of this sum: per waypoint J^T (s_i grad c + sum of c_k ds_k/dx_i). The second part
 // is the discrete form of Eq. 4.3's velocity-orthogonal projection and curvature term (its
 // tangential parts cancel between neighbours), so it converges to Eq. 4.3 as N grows while
@@ -33,7 +38,9 @@ struct ObstacleCostTimings {
 class ObstacleCost : public Cost {
  public:
   /// `epsilon` (m, > 0) is the clearance band of Eq. 4.1. `sdf` must not be null.
-  ObstacleCost(RobotModelPtr robot, std::shared_ptr<const DistanceField> sdf, double epsilon);
+  /// `goal_dwell` (m, >= 0): the dwell length l of the last waypoint (file comment).
+  ObstacleCost(RobotModelPtr robot, std::shared_ptr<const DistanceField> sdf, double epsilon,
+               double goal_dwell = 0.0);
 
   /// What one evaluation writes: kinematics, per (waypoint, sphere) centre, cost, cost
   /// gradient and force, per link the force and moment about the world origin accumulated
@@ -55,6 +62,8 @@ class ObstacleCost : public Cost {
     /// Smallest sphere clearance over the trajectory of the last evaluation (m), in the same
     /// sense (so its sign, and whether it is <= epsilon, are always exact).
     double last_min_clearance = 0.0;
+    /// The goal-dwell part of the last evaluation's U_obs, c(x_{N-1}) l summed over spheres.
+    double last_goal_dwell_cost = 0.0;
     /// Look every sphere up exactly, so the clearances above are exact at any distance.
     bool exact_clearance = false;
     ObstacleCostTimings timings;  ///< filled only when the cost is profiling
@@ -71,6 +80,7 @@ class ObstacleCost : public Cost {
   static const Workspace& workspace(const CostWorkspace& workspace);
 
   double epsilon() const { return epsilon_; }
+  double goalDwell() const { return goal_dwell_; }
   const RobotModel& robot() const { return *robot_; }
 
   /// Record timings in the workspace (set before solves start).
@@ -84,6 +94,7 @@ class ObstacleCost : public Cost {
   RobotModelPtr robot_;
   std::shared_ptr<const DistanceField> sdf_;
   double epsilon_;
+  double goal_dwell_;
   std::vector<BodySphere> spheres_;
   bool profiling_ = false;
 };
