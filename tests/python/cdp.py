@@ -8,7 +8,9 @@ needs: navigate, evaluate JavaScript, take a screenshot, press and release the m
 import base64
 import io
 import json
+import os
 import shutil
+import signal
 import socket
 import subprocess
 import tempfile
@@ -37,13 +39,14 @@ class Browser:
         from websockets.sync.client import connect
 
         self.port = _free_port()
-        self.profile = tempfile.TemporaryDirectory()
+        # Chromium's helper processes may still write to the profile after the browser exits.
+        self.profile = tempfile.TemporaryDirectory(ignore_cleanup_errors=True)
         self.proc = subprocess.Popen(
             [find_chromium(), "--headless=new", "--no-sandbox", "--enable-unsafe-swiftshader", "--use-angle=swiftshader",
              "--no-first-run", "--no-default-browser-check", f"--window-size={width},{height}",
              f"--remote-debugging-port={self.port}", "--remote-debugging-address=127.0.0.1",
              f"--user-data-dir={self.profile.name}", "about:blank"],
-            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
         deadline = time.monotonic() + timeout
         ws_url = None
         while time.monotonic() < deadline and ws_url is None:
@@ -94,9 +97,18 @@ class Browser:
             self.ws.close()
         except Exception:
             pass
-        self.proc.terminate()
+        # The browser and its helpers (renderer, GPU, crashpad) share one session: stop them all.
+        self._signal_group(signal.SIGTERM)
         try:
             self.proc.wait(timeout=10)
         except subprocess.TimeoutExpired:
-            self.proc.kill()
+            self._signal_group(signal.SIGKILL)
+            self.proc.wait(timeout=10)
+        self._signal_group(signal.SIGKILL)  # helpers that outlived the browser
         self.profile.cleanup()
+
+    def _signal_group(self, sig):
+        try:
+            os.killpg(self.proc.pid, sig)
+        except (ProcessLookupError, PermissionError):
+            pass
